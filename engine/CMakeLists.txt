@@ -1,0 +1,10 @@
+# The core: knows nothing of Python or Blender.
+file(GLOB_RECURSE STRATA_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(strata_engine STATIC ${STRATA_ENGINE_SOURCES})
+target_include_directories(strata_engine
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(strata_engine PUBLIC embree TBB::tbb)
+target_compile_options(strata_engine PRIVATE ${STRATA_WARNINGS})
+# Kernel code: fast math is not used (NaN checks and robust offsets rely on IEEE).
+target_compile_options(strata_engine PRIVATE -O3)

@@ -1,0 +1,32 @@
+// What to render and how: image size and region, sample count, light-path limits,
+// pixel filter, threads. Named and defaulted as Cycles names them.
+#pragma once
+
+#include <cstdint>
+
+namespace strata {
+
+enum class FilterType { Box, Gaussian, BlackmanHarris };
+
+/// The image: the full frame (after resolution percentage) and the rendered region
+/// inside it, in pixels from the lower-left corner (Blender's rows go bottom-up).
+struct FilmDesc {
+  int full_width = 64, full_height = 64;
+  int x0 = 0, y0 = 0;           ///< region origin in the full frame
+  int width = 64, height = 64;  ///< region size
+};
+
+struct RenderSettings {
+  std::uint32_t samples = 64;
+  std::uint32_t seed = 0;
+  int max_bounces = 12;
+  int diffuse_bounces = 4;
+  int glossy_bounces = 4;
+  int transmission_bounces = 12;
+  FilterType filter = FilterType::BlackmanHarris;
+  float filter_width = 1.5f;  ///< pixels
+  int threads = 0;            ///< 0: all cores
+  double time_limit = 0;      ///< seconds, 0: none
+};
+
+}  // namespace strata

@@ -1,0 +1,102 @@
+// The edit-time description of a scene, as the add-on exports it: plain arrays and
+// small records, no Embree, no derived data. `commit()` (render/render_scene.h)
+// validates it and turns it into the immutable render-time scene.
+//
+// Conventions: metres; matrices are row-major 4x4 in double, mapping the object's
+// local space to world space (Blender's `matrix_world`); colours are linear RGB in
+// the scene-linear space; light power as Blender shows it (W, or W/m^2 for a sun),
+// already multiplied by the light's colour.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace strata {
+
+using Matrix4d = std::array<double, 16>;  ///< row-major, m[4*row + col]
+
+inline constexpr Matrix4d identity_matrix() {
+  return {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+}
+
+struct Color3 {
+  float r = 0, g = 0, b = 0;
+};
+
+/// One mesh in object space, shared by every instance that uses it.
+struct MeshDesc {
+  std::string name;                     ///< mesh (or object) name, for messages
+  std::vector<float> positions;         ///< 3 per vertex
+  std::vector<std::uint32_t> triangles; ///< 3 vertex indices per triangle
+  std::vector<float> corner_normals;    ///< 9 per triangle (3 corners x xyz); empty: flat
+  std::vector<float> corner_uvs;        ///< 6 per triangle (3 corners x uv); may be empty
+  std::vector<std::uint32_t> material_slots;  ///< 1 per triangle; empty: slot 0 everywhere
+};
+
+/// A placement of a mesh. `materials[slot]` is an index into SceneDesc::materials.
+struct InstanceDesc {
+  std::string name;  ///< object name, for messages
+  std::uint32_t mesh = 0;
+  Matrix4d object_to_world = identity_matrix();
+  std::vector<std::uint32_t> materials;  ///< empty: the default material
+};
+
+/// Materials of the foundation: a diffuse base colour plus emitted radiance.
+struct MaterialDesc {
+  std::string name;
+  Color3 base_color{0.8f, 0.8f, 0.8f};  ///< diffuse albedo
+  Color3 emission{0, 0, 0};             ///< emitted radiance (colour x strength)
+};
+
+enum class LightType { Point, Spot, Sun, Area };
+enum class AreaShape { Square, Rectangle, Disk, Ellipse };
+
+/// A Blender lamp. It emits along -Z of `light_to_world`; area lights lie in its XY plane.
+struct LightDesc {
+  std::string name;
+  LightType type = LightType::Point;
+  Matrix4d light_to_world = identity_matrix();
+  Color3 power{10, 10, 10};   ///< colour x energy: W (point, spot, area) or W/m^2 (sun)
+  float radius = 0;           ///< point and spot: shadow_soft_size (m)
+  float spot_size = 0.785398f;///< spot: full cone angle (rad)
+  float spot_blend = 0.15f;   ///< spot: softness of the cone edge, 0..1
+  float angle = 0;            ///< sun: angular diameter (rad)
+  AreaShape shape = AreaShape::Square;
+  float size_x = 1, size_y = 1;  ///< area: extent in light space (before object scale)
+};
+
+enum class Projection { Perspective, Orthographic };
+
+/// The camera as Blender defines it: looks along -Z of `camera_to_world`, +Y up.
+struct CameraDesc {
+  Projection projection = Projection::Perspective;
+  Matrix4d camera_to_world = identity_matrix();
+  /// Half extent of the full frame: for perspective at unit distance (tan of half
+  /// the field of view), for orthographic in metres. Sensor fit already applied.
+  double half_width = 0.5, half_height = 0.5;
+  /// Shift of the frame centre, in the same units as the half extents.
+  double shift_x = 0, shift_y = 0;
+  double clip_start = 0.1, clip_end = 100;
+  double aperture_radius = 0;   ///< 0: pinhole
+  double focus_distance = 10;   ///< along the view axis (m)
+  int aperture_blades = 0;      ///< 0 or < 3: round aperture
+  double aperture_rotation = 0; ///< rad
+  double aperture_ratio = 1;    ///< anamorphic squeeze of the aperture (x / y)
+};
+
+struct WorldDesc {
+  Color3 background{0.05f, 0.05f, 0.05f};  ///< radiance (colour x strength)
+};
+
+struct SceneDesc {
+  std::vector<MeshDesc> meshes;
+  std::vector<InstanceDesc> instances;
+  std::vector<MaterialDesc> materials;
+  std::vector<LightDesc> lights;
+  CameraDesc camera;
+  WorldDesc world;
+};
+
+}  // namespace strata
