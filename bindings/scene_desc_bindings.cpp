@@ -1,0 +1,345 @@
+// Python view of strata::SceneDesc: the add-on fills it mesh by mesh, instance by
+// instance. Buffers go through buffer_views.h (one copy into the core's vectors);
+// every argument is validated here, so a malformed export raises TypeError or
+// ValueError naming the mesh, object, material or light instead of reaching the core.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <cstring>
+#include <numbers>
+
+#include "bindings.h"
+#include "buffer_views.h"
+#include "strata/scene/scene_desc.h"
+
+namespace strata::bindings {
+
+namespace {
+
+using namespace pybind11::literals;
+
+constexpr double kInf = INFINITY;
+
+std::string light_type_name(LightType t) {
+  switch (t) {
+    case LightType::Point: return "POINT";
+    case LightType::Spot: return "SPOT";
+    case LightType::Sun: return "SUN";
+    case LightType::Area: return "AREA";
+  }
+  return "?";
+}
+
+std::string area_shape_name(AreaShape s) {
+  switch (s) {
+    case AreaShape::Square: return "SQUARE";
+    case AreaShape::Rectangle: return "RECTANGLE";
+    case AreaShape::Disk: return "DISK";
+    case AreaShape::Ellipse: return "ELLIPSE";
+  }
+  return "?";
+}
+
+py::tuple matrix_tuple(const Matrix4d& m) {
+  py::tuple rows(4);
+  for (int r = 0; r < 4; ++r) {
+    rows[r] = py::make_tuple(m[4 * r], m[4 * r + 1], m[4 * r + 2], m[4 * r + 3]);
+  }
+  return rows;
+}
+
+py::tuple color_tuple(const Color3& c) { return py::make_tuple(c.r, c.g, c.b); }
+
+template <typename T>
+py::array_t<T> array_copy(const std::vector<T>& v, std::vector<py::ssize_t> shape) {
+  py::array_t<T> a(shape);
+  if (!v.empty()) std::memcpy(a.mutable_data(), v.data(), v.size() * sizeof(T));
+  return a;
+}
+
+void check_name(const std::string& name, const char* kind) {
+  if (name.empty()) throw py::value_error(std::string(kind) + ": name must not be empty");
+}
+
+std::size_t checked_index(std::size_t index, std::size_t size, const char* what) {
+  if (index >= size) {
+    throw py::index_error(std::string(what) + " index " + std::to_string(index) +
+                          " out of range (" + std::to_string(size) + " defined)");
+  }
+  return index;
+}
+
+// ---- add_* methods ------------------------------------------------------------
+
+std::size_t add_mesh(SceneDesc& scene, const std::string& name, py::handle positions,
+                     py::handle triangles, py::handle corner_normals, py::handle corner_uvs,
+                     py::handle material_slots) {
+  check_name(name, "mesh");
+  MeshDesc mesh;
+  mesh.name = name;
+  const std::size_t vertices =
+      copy_float_buffer(positions, {"mesh", name, "positions"}, {3}, -1, mesh.positions);
+  if (vertices == 0) throw py::value_error("mesh '" + name + "': positions is empty");
+  if (vertices > 0xffffffffull) {
+    throw py::value_error("mesh '" + name + "': more than 2^32 - 1 vertices");
+  }
+  const std::size_t tris = copy_index_buffer(triangles, {"mesh", name, "triangles"}, {3}, -1,
+                                             vertices, mesh.triangles);
+  if (tris == 0) throw py::value_error("mesh '" + name + "': triangles is empty");
+  const auto count = static_cast<py::ssize_t>(tris);
+  if (!corner_normals.is_none()) {
+    copy_float_buffer(corner_normals, {"mesh", name, "corner_normals"}, {3, 3}, count,
+                      mesh.corner_normals);
+  }
+  if (!corner_uvs.is_none()) {
+    copy_float_buffer(corner_uvs, {"mesh", name, "corner_uvs"}, {3, 2}, count, mesh.corner_uvs);
+  }
+  if (!material_slots.is_none()) {
+    copy_index_buffer(material_slots, {"mesh", name, "material_slots"}, {}, count, 0,
+                      mesh.material_slots);
+  }
+  scene.meshes.push_back(std::move(mesh));
+  return scene.meshes.size() - 1;
+}
+
+std::size_t add_instance(SceneDesc& scene, const std::string& name, std::int64_t mesh,
+                         py::handle matrix, py::handle materials) {
+  check_name(name, "object");
+  if (mesh < 0 || static_cast<std::size_t>(mesh) >= scene.meshes.size()) {
+    throw py::value_error("object '" + name + "': mesh index " + std::to_string(mesh) +
+                          " out of range (" + std::to_string(scene.meshes.size()) +
+                          " meshes defined)");
+  }
+  InstanceDesc inst;
+  inst.name = name;
+  inst.mesh = static_cast<std::uint32_t>(mesh);
+  inst.object_to_world = to_matrix(matrix, {"object", name, "matrix"});
+  if (!materials.is_none()) {
+    inst.materials = to_index_list(materials, {"object", name, "materials"},
+                                   scene.materials.size());
+  }
+  scene.instances.push_back(std::move(inst));
+  return scene.instances.size() - 1;
+}
+
+std::size_t add_material(SceneDesc& scene, const std::string& name, py::handle base_color,
+                         py::handle emission) {
+  check_name(name, "material");
+  MaterialDesc mat;
+  mat.name = name;
+  mat.base_color = to_color(base_color, {"material", name, "base_color"}, false);
+  mat.emission = to_color(emission, {"material", name, "emission"}, false);
+  scene.materials.push_back(std::move(mat));
+  return scene.materials.size() - 1;
+}
+
+std::size_t add_light(SceneDesc& scene, const std::string& name, const std::string& type,
+                      py::handle matrix, py::handle power, py::handle radius,
+                      py::handle spot_size, py::handle spot_blend, py::handle angle,
+                      const std::string& shape, py::handle size_x, py::handle size_y) {
+  check_name(name, "light");
+  LightDesc light;
+  light.name = name;
+  light.type = to_enum<LightType>(type, {"light", name, "type"},
+                                  {{"POINT", LightType::Point},
+                                   {"SPOT", LightType::Spot},
+                                   {"SUN", LightType::Sun},
+                                   {"AREA", LightType::Area}});
+  light.shape = to_enum<AreaShape>(shape, {"light", name, "shape"},
+                                   {{"SQUARE", AreaShape::Square},
+                                    {"RECTANGLE", AreaShape::Rectangle},
+                                    {"DISK", AreaShape::Disk},
+                                    {"ELLIPSE", AreaShape::Ellipse}});
+  light.light_to_world = to_matrix(matrix, {"light", name, "matrix"});
+  light.power = to_color(power, {"light", name, "power"}, false);
+  const double pi = std::numbers::pi;
+  light.radius = static_cast<float>(to_finite(radius, {"light", name, "radius"}, 0, kInf));
+  // Blender's spot_size is 1..180 degrees; 0 would be a cone that emits nothing.
+  light.spot_size = static_cast<float>(to_finite(spot_size, {"light", name, "spot_size"}, 0, pi));
+  if (light.spot_size <= 0) throw py::value_error("light '" + name + "': spot_size must be > 0");
+  light.spot_blend =
+      static_cast<float>(to_finite(spot_blend, {"light", name, "spot_blend"}, 0, 1));
+  light.angle = static_cast<float>(to_finite(angle, {"light", name, "angle"}, 0, pi));
+  light.size_x = static_cast<float>(to_finite(size_x, {"light", name, "size_x"}, 0, kInf));
+  light.size_y = static_cast<float>(to_finite(size_y, {"light", name, "size_y"}, 0, kInf));
+  scene.lights.push_back(std::move(light));
+  return scene.lights.size() - 1;
+}
+
+void set_camera(SceneDesc& scene, const std::string& projection, py::handle matrix,
+                py::handle half_width, py::handle half_height, py::handle shift_x,
+                py::handle shift_y, py::handle clip_start, py::handle clip_end,
+                py::handle aperture_radius, py::handle focus_distance, int aperture_blades,
+                py::handle aperture_rotation, py::handle aperture_ratio) {
+  auto field = [](const char* n) { return FieldName{"camera", "", n}; };
+  CameraDesc cam;
+  cam.projection = to_enum<Projection>(projection, field("projection"),
+                                       {{"PERSP", Projection::Perspective},
+                                        {"ORTHO", Projection::Orthographic}});
+  cam.camera_to_world = to_matrix(matrix, field("matrix"));
+  cam.half_width = to_finite(half_width, field("half_width"), 0, kInf);
+  cam.half_height = to_finite(half_height, field("half_height"), 0, kInf);
+  if (cam.half_width <= 0 || cam.half_height <= 0) {
+    throw py::value_error("camera: half_width and half_height must be > 0");
+  }
+  cam.shift_x = to_finite(shift_x, field("shift_x"), -kInf, kInf);
+  cam.shift_y = to_finite(shift_y, field("shift_y"), -kInf, kInf);
+  cam.clip_start = to_finite(clip_start, field("clip_start"), 0, kInf);
+  cam.clip_end = to_finite(clip_end, field("clip_end"), 0, kInf);
+  if (!(cam.clip_end > cam.clip_start)) {
+    throw py::value_error("camera: clip_end (" + std::to_string(cam.clip_end) +
+                          ") must be greater than clip_start (" +
+                          std::to_string(cam.clip_start) + ")");
+  }
+  cam.aperture_radius = to_finite(aperture_radius, field("aperture_radius"), 0, kInf);
+  cam.focus_distance = to_finite(focus_distance, field("focus_distance"), 0, kInf);
+  if (cam.aperture_radius > 0 && cam.focus_distance <= 0) {
+    throw py::value_error("camera: focus_distance must be > 0 when aperture_radius > 0");
+  }
+  if (aperture_blades < 0) throw py::value_error("camera: aperture_blades must be >= 0");
+  cam.aperture_blades = aperture_blades;
+  cam.aperture_rotation =
+      to_finite(aperture_rotation, field("aperture_rotation"), -kInf, kInf);
+  cam.aperture_ratio = to_finite(aperture_ratio, field("aperture_ratio"), 0, kInf);
+  if (cam.aperture_ratio <= 0) throw py::value_error("camera: aperture_ratio must be > 0");
+  scene.camera = cam;
+}
+
+// ---- read-back (tests and diagnostics) -----------------------------------------
+
+py::dict mesh_info(const SceneDesc& s, std::size_t i) {
+  const MeshDesc& m = s.meshes[checked_index(i, s.meshes.size(), "mesh")];
+  const auto nv = static_cast<py::ssize_t>(m.positions.size() / 3);
+  const auto nt = static_cast<py::ssize_t>(m.triangles.size() / 3);
+  py::dict d("name"_a = m.name, "vertex_count"_a = nv, "triangle_count"_a = nt,
+             "positions"_a = array_copy(m.positions, {nv, 3}),
+             "triangles"_a = array_copy(m.triangles, {nt, 3}));
+  d["corner_normals"] = m.corner_normals.empty() ? py::object(py::none())
+                                                 : py::object(array_copy(m.corner_normals, {nt, 3, 3}));
+  d["corner_uvs"] = m.corner_uvs.empty() ? py::object(py::none())
+                                         : py::object(array_copy(m.corner_uvs, {nt, 3, 2}));
+  d["material_slots"] = m.material_slots.empty()
+                            ? py::object(py::none())
+                            : py::object(array_copy(m.material_slots, {nt}));
+  return d;
+}
+
+py::dict instance_info(const SceneDesc& s, std::size_t i) {
+  const InstanceDesc& inst = s.instances[checked_index(i, s.instances.size(), "instance")];
+  return py::dict("name"_a = inst.name, "mesh"_a = inst.mesh,
+                  "matrix"_a = matrix_tuple(inst.object_to_world),
+                  "materials"_a = inst.materials);
+}
+
+py::dict material_info(const SceneDesc& s, std::size_t i) {
+  const MaterialDesc& m = s.materials[checked_index(i, s.materials.size(), "material")];
+  return py::dict("name"_a = m.name, "base_color"_a = color_tuple(m.base_color),
+                  "emission"_a = color_tuple(m.emission));
+}
+
+py::dict light_info(const SceneDesc& s, std::size_t i) {
+  const LightDesc& l = s.lights[checked_index(i, s.lights.size(), "light")];
+  return py::dict("name"_a = l.name, "type"_a = light_type_name(l.type),
+                  "matrix"_a = matrix_tuple(l.light_to_world), "power"_a = color_tuple(l.power),
+                  "radius"_a = l.radius, "spot_size"_a = l.spot_size,
+                  "spot_blend"_a = l.spot_blend, "angle"_a = l.angle,
+                  "shape"_a = area_shape_name(l.shape), "size_x"_a = l.size_x,
+                  "size_y"_a = l.size_y);
+}
+
+py::dict camera_info(const SceneDesc& s) {
+  const CameraDesc& c = s.camera;
+  return py::dict(
+      "projection"_a = c.projection == Projection::Perspective ? "PERSP" : "ORTHO",
+      "matrix"_a = matrix_tuple(c.camera_to_world), "half_width"_a = c.half_width,
+      "half_height"_a = c.half_height, "shift_x"_a = c.shift_x, "shift_y"_a = c.shift_y,
+      "clip_start"_a = c.clip_start, "clip_end"_a = c.clip_end,
+      "aperture_radius"_a = c.aperture_radius, "focus_distance"_a = c.focus_distance,
+      "aperture_blades"_a = c.aperture_blades, "aperture_rotation"_a = c.aperture_rotation,
+      "aperture_ratio"_a = c.aperture_ratio);
+}
+
+std::size_t total_triangles(const SceneDesc& s) {
+  std::size_t n = 0;
+  for (const MeshDesc& m : s.meshes) n += m.triangles.size() / 3;
+  return n;
+}
+
+std::size_t total_vertices(const SceneDesc& s) {
+  std::size_t n = 0;
+  for (const MeshDesc& m : s.meshes) n += m.positions.size() / 3;
+  return n;
+}
+
+}  // namespace
+
+void bind_scene_desc(py::module_& m) {
+  const CameraDesc cam_default;
+  const LightDesc light_default;
+  py::class_<SceneDesc>(m, "SceneDesc",
+                        "Edit-time scene description: meshes, instances, materials, lights, "
+                        "camera and world, filled by the add-on's export.")
+      .def(py::init<>())
+      .def("add_mesh", &add_mesh, "name"_a, "positions"_a, "triangles"_a,
+           "corner_normals"_a = py::none(), "corner_uvs"_a = py::none(),
+           "material_slots"_a = py::none(),
+           "Adds a mesh in object space and returns its index.\n"
+           "positions: float32 (N, 3) or (3N,); triangles: int32/uint32 (T, 3) or (3T,);\n"
+           "corner_normals: float32 (T, 3, 3), (3T, 3) or (9T,); corner_uvs: float32\n"
+           "(T, 3, 2), (3T, 2) or (6T,); material_slots: int32/uint32 (T,).")
+      .def("add_instance", &add_instance, "name"_a, "mesh"_a, "matrix"_a,
+           "materials"_a = py::tuple(),
+           "Places mesh `mesh` with the row-major 4x4 object-to-world `matrix`;\n"
+           "materials[slot] are material indices (empty: the default material).")
+      .def("add_material", &add_material, "name"_a,
+           "base_color"_a = py::make_tuple(0.8, 0.8, 0.8),
+           "emission"_a = py::make_tuple(0.0, 0.0, 0.0),
+           "Adds a diffuse material with emitted radiance; returns its index.")
+      .def("add_light", &add_light, "name"_a, "type"_a, "matrix"_a, "power"_a,
+           "radius"_a = 0.0, "spot_size"_a = static_cast<double>(light_default.spot_size),
+           "spot_blend"_a = static_cast<double>(light_default.spot_blend), "angle"_a = 0.0,
+           "shape"_a = "SQUARE", "size_x"_a = 1.0, "size_y"_a = 1.0,
+           "Adds a lamp. type: 'POINT', 'SPOT', 'SUN', 'AREA'; shape: 'SQUARE',\n"
+           "'RECTANGLE', 'DISK', 'ELLIPSE'; power: colour x energy (r, g, b).")
+      .def("set_camera", &set_camera, py::kw_only(), "projection"_a = "PERSP",
+           "matrix"_a = matrix_tuple(cam_default.camera_to_world),
+           "half_width"_a = cam_default.half_width, "half_height"_a = cam_default.half_height,
+           "shift_x"_a = 0.0, "shift_y"_a = 0.0, "clip_start"_a = cam_default.clip_start,
+           "clip_end"_a = cam_default.clip_end, "aperture_radius"_a = 0.0,
+           "focus_distance"_a = cam_default.focus_distance, "aperture_blades"_a = 0,
+           "aperture_rotation"_a = 0.0, "aperture_ratio"_a = 1.0,
+           "Sets the camera. projection: 'PERSP' or 'ORTHO'; half extents of the full\n"
+           "frame (at unit distance for perspective, metres for orthographic).")
+      .def(
+          "set_world",
+          [](SceneDesc& s, py::handle background) {
+            s.world.background = to_color(background, {"world", "", "background"}, false);
+          },
+          py::kw_only(), "background"_a, "Sets the world's background radiance (r, g, b).")
+      .def_property_readonly("mesh_count", [](const SceneDesc& s) { return s.meshes.size(); })
+      .def_property_readonly("instance_count",
+                             [](const SceneDesc& s) { return s.instances.size(); })
+      .def_property_readonly("material_count",
+                             [](const SceneDesc& s) { return s.materials.size(); })
+      .def_property_readonly("light_count", [](const SceneDesc& s) { return s.lights.size(); })
+      .def_property_readonly("triangle_count", &total_triangles)
+      .def_property_readonly("vertex_count", &total_vertices)
+      .def("mesh_info", &mesh_info, "index"_a, "The stored mesh (copies of its arrays).")
+      .def("instance_info", &instance_info, "index"_a)
+      .def("material_info", &material_info, "index"_a)
+      .def("light_info", &light_info, "index"_a)
+      .def("camera_info", &camera_info)
+      .def("world_info",
+           [](const SceneDesc& s) { return py::dict("background"_a = color_tuple(s.world.background)); })
+      .def("__repr__", [](const SceneDesc& s) {
+        return "<strata.SceneDesc meshes=" + std::to_string(s.meshes.size()) +
+               " instances=" + std::to_string(s.instances.size()) +
+               " materials=" + std::to_string(s.materials.size()) +
+               " lights=" + std::to_string(s.lights.size()) +
+               " triangles=" + std::to_string(total_triangles(s)) + ">";
+      });
+}
+
+}  // namespace strata::bindings

@@ -1,0 +1,155 @@
+// Python view of strata::RenderSettings and strata::FilmDesc: keyword constructors
+// that validate every field (unknown filter names, non-positive sizes, a region
+// outside the frame are errors, never silently clamped) and read-only attributes.
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <optional>
+#include <string>
+
+#include "bindings.h"
+#include "buffer_views.h"
+#include "strata/render/settings.h"
+
+namespace strata::bindings {
+
+namespace {
+
+using namespace pybind11::literals;
+
+std::string filter_name(FilterType f) {
+  switch (f) {
+    case FilterType::Box: return "BOX";
+    case FilterType::Gaussian: return "GAUSSIAN";
+    case FilterType::BlackmanHarris: return "BLACKMAN_HARRIS";
+  }
+  return "?";
+}
+
+int bounces(int v, const char* field) {
+  if (v < 0 || v > 1024) {
+    throw py::value_error(std::string("render settings: ") + field + " must be in [0, 1024], got " +
+                          std::to_string(v));
+  }
+  return v;
+}
+
+RenderSettings make_settings(std::int64_t samples, std::int64_t seed, int max_bounces,
+                             int diffuse_bounces, int glossy_bounces, int transmission_bounces,
+                             const std::string& filter, double filter_width, int threads,
+                             double time_limit) {
+  RenderSettings s;
+  if (samples < 1 || samples > 0xffffffffll) {
+    throw py::value_error("render settings: samples must be in [1, 2^32), got " +
+                          std::to_string(samples));
+  }
+  s.samples = static_cast<std::uint32_t>(samples);
+  // Seeds follow Blender's integer property (may be negative): keep the low 32 bits.
+  s.seed = static_cast<std::uint32_t>(seed);
+  s.max_bounces = bounces(max_bounces, "max_bounces");
+  s.diffuse_bounces = bounces(diffuse_bounces, "diffuse_bounces");
+  s.glossy_bounces = bounces(glossy_bounces, "glossy_bounces");
+  s.transmission_bounces = bounces(transmission_bounces, "transmission_bounces");
+  s.filter = to_enum<FilterType>(filter, {"render settings", "", "filter"},
+                                 {{"BLACKMAN_HARRIS", FilterType::BlackmanHarris},
+                                  {"GAUSSIAN", FilterType::Gaussian},
+                                  {"BOX", FilterType::Box}});
+  if (!std::isfinite(filter_width) || filter_width <= 0 || filter_width > 1000) {
+    throw py::value_error("render settings: filter_width must be in (0, 1000] pixels, got " +
+                          std::to_string(filter_width));
+  }
+  s.filter_width = static_cast<float>(filter_width);
+  if (threads < 0) {
+    throw py::value_error("render settings: threads must be >= 0 (0: all cores), got " +
+                          std::to_string(threads));
+  }
+  s.threads = threads;
+  if (!std::isfinite(time_limit) || time_limit < 0) {
+    throw py::value_error("render settings: time_limit must be >= 0 seconds (0: none)");
+  }
+  s.time_limit = time_limit;
+  return s;
+}
+
+FilmDesc make_film(int full_width, int full_height, int x0, int y0, std::optional<int> width,
+                   std::optional<int> height) {
+  constexpr int kMaxSide = 65536;  // Blender's resolution limit
+  if (full_width <= 0 || full_height <= 0 || full_width > kMaxSide || full_height > kMaxSide) {
+    throw py::value_error("film: full_width and full_height must be in [1, 65536], got " +
+                          std::to_string(full_width) + " x " + std::to_string(full_height));
+  }
+  if (x0 < 0 || y0 < 0 || x0 >= full_width || y0 >= full_height) {
+    throw py::value_error("film: region origin (" + std::to_string(x0) + ", " +
+                          std::to_string(y0) + ") lies outside the " + std::to_string(full_width) +
+                          " x " + std::to_string(full_height) + " frame");
+  }
+  FilmDesc f;
+  f.full_width = full_width;
+  f.full_height = full_height;
+  f.x0 = x0;
+  f.y0 = y0;
+  f.width = width.value_or(full_width - x0);
+  f.height = height.value_or(full_height - y0);
+  if (f.width <= 0 || f.height <= 0) {
+    throw py::value_error("film: region size must be > 0, got " + std::to_string(f.width) +
+                          " x " + std::to_string(f.height));
+  }
+  if (x0 + f.width > full_width || y0 + f.height > full_height) {
+    throw py::value_error("film: region (" + std::to_string(x0) + ", " + std::to_string(y0) +
+                          ") + " + std::to_string(f.width) + " x " + std::to_string(f.height) +
+                          " extends beyond the " + std::to_string(full_width) + " x " +
+                          std::to_string(full_height) + " frame");
+  }
+  return f;
+}
+
+}  // namespace
+
+void bind_settings(py::module_& m) {
+  const RenderSettings d;
+  py::class_<RenderSettings>(m, "RenderSettings",
+                             "Samples, seed, light-path limits, pixel filter, threads and time "
+                             "limit (named and defaulted as Cycles).")
+      .def(py::init(&make_settings), py::kw_only(), "samples"_a = d.samples, "seed"_a = d.seed,
+           "max_bounces"_a = d.max_bounces, "diffuse_bounces"_a = d.diffuse_bounces,
+           "glossy_bounces"_a = d.glossy_bounces,
+           "transmission_bounces"_a = d.transmission_bounces, "filter"_a = "BLACKMAN_HARRIS",
+           "filter_width"_a = static_cast<double>(d.filter_width), "threads"_a = d.threads,
+           "time_limit"_a = d.time_limit)
+      .def_readonly("samples", &RenderSettings::samples)
+      .def_readonly("seed", &RenderSettings::seed)
+      .def_readonly("max_bounces", &RenderSettings::max_bounces)
+      .def_readonly("diffuse_bounces", &RenderSettings::diffuse_bounces)
+      .def_readonly("glossy_bounces", &RenderSettings::glossy_bounces)
+      .def_readonly("transmission_bounces", &RenderSettings::transmission_bounces)
+      .def_property_readonly("filter", [](const RenderSettings& s) { return filter_name(s.filter); })
+      .def_readonly("filter_width", &RenderSettings::filter_width)
+      .def_readonly("threads", &RenderSettings::threads)
+      .def_readonly("time_limit", &RenderSettings::time_limit)
+      .def("__repr__", [](const RenderSettings& s) {
+        return "<strata.RenderSettings samples=" + std::to_string(s.samples) +
+               " seed=" + std::to_string(s.seed) + " max_bounces=" + std::to_string(s.max_bounces) +
+               " filter=" + filter_name(s.filter) + " threads=" + std::to_string(s.threads) + ">";
+      });
+
+  py::class_<FilmDesc>(m, "FilmDesc",
+                       "The full frame (after resolution percentage) and the rendered region "
+                       "inside it, in pixels from the lower-left corner.")
+      .def(py::init(&make_film), "full_width"_a, "full_height"_a, "x0"_a = 0, "y0"_a = 0,
+           "width"_a = py::none(), "height"_a = py::none())
+      .def_readonly("full_width", &FilmDesc::full_width)
+      .def_readonly("full_height", &FilmDesc::full_height)
+      .def_readonly("x0", &FilmDesc::x0)
+      .def_readonly("y0", &FilmDesc::y0)
+      .def_readonly("width", &FilmDesc::width)
+      .def_readonly("height", &FilmDesc::height)
+      .def("__repr__", [](const FilmDesc& f) {
+        return "<strata.FilmDesc " + std::to_string(f.full_width) + "x" +
+               std::to_string(f.full_height) + " region (" + std::to_string(f.x0) + ", " +
+               std::to_string(f.y0) + ") " + std::to_string(f.width) + "x" +
+               std::to_string(f.height) + ">";
+      });
+}
+
+}  // namespace strata::bindings
