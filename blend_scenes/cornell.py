@@ -157,6 +157,7 @@ def build():
     light.cycles.use_multiple_importance_sampling = True
     light_ob = bpy.data.objects.new("CeilingLight", light)
     light_ob.location = to_blender(LIGHT_CENTRE_MM)   # no rotation: emits along -Z
+    light_ob.visible_camera = True   # Blender's default for lights is False; show the lamp
     scene.collection.objects.link(light_ob)
 
     cam = bpy.data.cameras.new("Camera")

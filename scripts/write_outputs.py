@@ -82,8 +82,10 @@ def main():
          color_depth='32', exr_codec='ZIP', color_mode='RGBA', use_preview=False)
     save(image, scene, prefix + ".png", file_format='PNG', color_depth='8',
          color_mode='RGBA', compression=15)
-    print(f"write_outputs.py: wrote {prefix}.exr and {prefix}.png "
-          f"({scene.render.engine}, {image.size[0]}x{image.size[1]})")
+    r = scene.render
+    print(f"write_outputs.py: wrote {prefix}.exr and {prefix}.png ({r.engine}, "
+          f"{r.resolution_x * r.resolution_percentage // 100}x"
+          f"{r.resolution_y * r.resolution_percentage // 100})")
 
 
 main()

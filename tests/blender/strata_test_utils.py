@@ -1,0 +1,307 @@
+"""Shared code of the end-to-end tests that run inside `blender -b`.
+
+Each test_<x>.py puts this folder on sys.path and imports this module. It renders
+through `bpy.ops.render.render()` (the path a user's F12 takes), reads the Render
+Result back as float pixels (saved as a 32-bit EXR into a temporary folder and
+loaded with bpy.data.images), builds the analytic test scenes, and runs Blender
+subprocesses for the tests that need a fresh process.
+
+Pixel arrays are numpy float32 of shape (height, width, 4), rows bottom-up as in
+Blender (row 0 is the bottom of the image), so pixel (x, y) is `a[y, x]` and
+matches `bpy_extras.object_utils.world_to_camera_view`.
+"""
+import atexit
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+import bmesh
+import bpy
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.dirname(os.path.dirname(HERE))
+SCENES = os.path.join(REPO, "blend_scenes")
+sys.path.insert(0, SCENES)
+import matched_settings  # noqa: E402  (blend_scenes/matched_settings.py)
+
+CORNELL = os.path.join(SCENES, "cornell.blend")
+
+_tmp = tempfile.mkdtemp(prefix="strata_blender_test_")
+atexit.register(shutil.rmtree, _tmp, ignore_errors=True)
+
+
+def tmp_path(name):
+    """A path inside this test's temporary folder (removed at exit)."""
+    return os.path.join(_tmp, name)
+
+
+def args():
+    """The test's arguments: what follows `--` on Blender's command line."""
+    argv = sys.argv
+    return argv[argv.index("--") + 1:] if "--" in argv else []
+
+
+def check(condition, message):
+    """Fails the test (an uncaught exception + --python-exit-code 1) with a message."""
+    if not condition:
+        raise AssertionError(message)
+
+
+def log(message):
+    print(f"[strata test] {message}", flush=True)
+
+
+def require_strata():
+    """Fails clearly when the add-on is not enabled (the test must run with
+    --addons strata and BLENDER_USER_SCRIPTS pointing at the build)."""
+    import addon_utils
+    enabled = "strata" in bpy.context.preferences.addons
+    check(enabled and hasattr(bpy.types.Scene, "strata"),
+          "the strata add-on is not enabled: run with --addons strata and "
+          f"BLENDER_USER_SCRIPTS set (now {os.environ.get('BLENDER_USER_SCRIPTS')!r}); "
+          f"add-on paths: {addon_utils.paths()}")
+
+
+# ---------------------------------------------------------------------------------
+# Rendering and reading pixels
+# ---------------------------------------------------------------------------------
+
+def read_exr(path):
+    """Float RGBA pixels of a single-layer EXR, shape (h, w, 4), rows bottom-up."""
+    image = bpy.data.images.load(path, check_existing=False)
+    try:
+        w, h = image.size
+        buf = np.empty(w * h * 4, dtype=np.float32)
+        image.pixels.foreach_get(buf)
+    finally:
+        bpy.data.images.remove(image)
+    return buf.reshape(h, w, 4)
+
+
+def save_render_result(scene, path):
+    """Saves the Render Result as a 32-bit float RGBA EXR (scene-linear)."""
+    settings = scene.render.image_settings
+    settings.file_format = 'OPEN_EXR'
+    settings.color_depth = '32'
+    settings.color_mode = 'RGBA'
+    settings.exr_codec = 'ZIP'
+    bpy.data.images["Render Result"].save_render(path, scene=scene)
+
+
+_render_count = 0
+
+
+def render(scene, engine=None):
+    """Renders `scene` with `engine` (default: the scene's) through the render
+    operator. Returns (pixels, seconds); seconds is the operator's wall time."""
+    global _render_count
+    if engine is not None:
+        scene.render.engine = engine
+    t0 = time.perf_counter()
+    result = bpy.ops.render.render(scene=scene.name)
+    seconds = time.perf_counter() - t0
+    check(result == {'FINISHED'}, f"render with {scene.render.engine} returned {result}")
+    _render_count += 1
+    path = tmp_path(f"render_{_render_count:03d}.exr")
+    save_render_result(scene, path)
+    return read_exr(path), seconds
+
+
+# ---------------------------------------------------------------------------------
+# Image statistics
+# ---------------------------------------------------------------------------------
+
+def rgb(a):
+    return a[..., :3].astype(np.float64)
+
+
+def rel_mse(a, ref):
+    """mean((a - ref)^2 / (ref^2 + 0.01)) over pixels and RGB (REFERENCES.md §7)."""
+    a, ref = rgb(a), rgb(ref)
+    return float(np.mean((a - ref) ** 2 / (ref ** 2 + 0.01)))
+
+
+def rmse(a, ref):
+    return float(np.sqrt(np.mean((rgb(a) - rgb(ref)) ** 2)))
+
+
+def channel_means(a):
+    return rgb(a).mean(axis=(0, 1))
+
+
+def block_mean(a, k):
+    """Averages k x k blocks (lowers noise, keeps any bias)."""
+    h, w = a.shape[0] // k * k, a.shape[1] // k * k
+    a = a[:h, :w]
+    return a.reshape(h // k, k, w // k, k, a.shape[2]).mean(axis=(1, 3))
+
+
+def check_finite(a, what):
+    bad = ~np.isfinite(a)
+    if bad.any():
+        first = tuple(int(i) for i in np.argwhere(bad)[0])
+        check(False, f"{what}: {int(bad.sum())} non-finite values "
+              f"(first at row, column, channel {first})")
+
+
+# ---------------------------------------------------------------------------------
+# Scenes
+# ---------------------------------------------------------------------------------
+
+def open_cornell():
+    bpy.ops.wm.open_mainfile(filepath=CORNELL)
+    scene = bpy.context.scene
+    # Without the add-on Blender falls back to EEVEE (only when checking a test
+    # against Cycles); with it, the file's engine id must have survived.
+    check(scene.render.engine == 'STRATA' or "strata" not in bpy.context.preferences.addons,
+          f"{CORNELL} opened with engine {scene.render.engine}, not STRATA")
+    return scene
+
+
+def empty_scene():
+    """The current scene emptied of objects, lights, cameras, materials and worlds."""
+    for coll in (bpy.data.objects, bpy.data.meshes, bpy.data.lights, bpy.data.cameras,
+                 bpy.data.materials, bpy.data.worlds):
+        for block in list(coll):
+            coll.remove(block)
+    scene = bpy.context.scene
+    if "strata" in bpy.context.preferences.addons:
+        scene.render.engine = 'STRATA'
+    scene.frame_set(1)
+    return scene
+
+
+def diffuse_material(name, colour):
+    mat = bpy.data.materials.new(name)
+    mat.use_nodes = True
+    nodes = mat.node_tree.nodes
+    nodes.clear()
+    bsdf = nodes.new("ShaderNodeBsdfDiffuse")
+    bsdf.inputs["Color"].default_value = (*colour, 1.0)
+    bsdf.inputs["Roughness"].default_value = 0.0
+    out = nodes.new("ShaderNodeOutputMaterial")
+    mat.node_tree.links.new(bsdf.outputs["BSDF"], out.inputs["Surface"])
+    return mat
+
+
+def emission_material(name, colour, strength):
+    mat = bpy.data.materials.new(name)
+    mat.use_nodes = True
+    nodes = mat.node_tree.nodes
+    nodes.clear()
+    em = nodes.new("ShaderNodeEmission")
+    em.inputs["Color"].default_value = (*colour, 1.0)
+    em.inputs["Strength"].default_value = strength
+    out = nodes.new("ShaderNodeOutputMaterial")
+    mat.node_tree.links.new(em.outputs["Emission"], out.inputs["Surface"])
+    return mat
+
+
+def world(scene, colour, strength=1.0):
+    w = bpy.data.worlds.new("World")
+    w.use_nodes = True
+    bg = w.node_tree.nodes["Background"]
+    bg.inputs["Color"].default_value = (*colour, 1.0)
+    bg.inputs["Strength"].default_value = strength
+    w.color = colour
+    scene.world = w
+    return w
+
+
+def ico_sphere(name, radius, subdivisions, material, location=(0.0, 0.0, 0.0)):
+    """A flat-shaded ico sphere (flat: no shading normals to disagree about)."""
+    mesh = bpy.data.meshes.new(name)
+    bm = bmesh.new()
+    bmesh.ops.create_icosphere(bm, subdivisions=subdivisions, radius=radius)
+    bm.to_mesh(mesh)
+    bm.free()
+    mesh.materials.append(material)
+    ob = bpy.data.objects.new(name, mesh)
+    ob.location = location
+    bpy.context.scene.collection.objects.link(ob)
+    return ob
+
+
+def camera(scene, location, rotation, *, type='PERSP', lens=35.0, ortho_scale=2.0,
+           shift=(0.0, 0.0), sensor_width=36.0):
+    cam = bpy.data.cameras.new("Camera")
+    cam.type = type
+    cam.lens = lens
+    cam.ortho_scale = ortho_scale
+    cam.shift_x, cam.shift_y = shift
+    cam.sensor_fit = 'AUTO'
+    cam.sensor_width = sensor_width
+    cam.clip_start = 0.01
+    cam.clip_end = 1000.0
+    ob = bpy.data.objects.new("Camera", cam)
+    ob.location = location
+    ob.rotation_euler = rotation
+    scene.collection.objects.link(ob)
+    scene.camera = ob
+    return ob
+
+
+# The pbrt-v4 analytic scene (REFERENCES.md §5): inside a diffuse sphere of radius
+# 1 and albedo 0.5, a point light of intensity pi W/sr at the centre. Blender's point
+# light of radius 0 has intensity P / (4 pi) W/sr (BLENDER_NOTES "Lights"), so
+# intensity pi needs P = 4 pi^2 W. Irradiance on the sphere: E = I / r^2 = pi; direct
+# radiance rho E / pi = 0.5; each further diffuse bounce adds half of the previous
+# term (the sphere sees only itself, uniformly lit), so with at most n diffuse
+# bounces after the first hit L = 0.5 (1 + 0.5 + ... + 0.5^n) = 1 - 0.5^(n + 1),
+# and L = 1 without a limit.
+FURNACE_POINT_POWER = 4.0 * math.pi ** 2
+
+
+def furnace_point_expected(diffuse_bounces):
+    return 1.0 - 0.5 ** (diffuse_bounces + 1)
+
+
+def build_furnace_point(power=FURNACE_POINT_POWER, albedo=0.5):
+    scene = empty_scene()
+    world(scene, (0.0, 0.0, 0.0))
+    # Subdivision 5: 20480 flat facets whose centres lie within 2e-4 of radius 1,
+    # far below the tolerances that use this scene.
+    ico_sphere("FurnaceSphere", 1.0, 5, diffuse_material("Half", (albedo,) * 3))
+    light = bpy.data.lights.new("CentreLight", 'POINT')
+    light.energy = power
+    light.shadow_soft_size = 0.0
+    light.color = (1.0, 1.0, 1.0)
+    lob = bpy.data.objects.new("CentreLight", light)
+    scene.collection.objects.link(lob)
+    camera(scene, (0.0, 0.0, 0.0), (math.radians(80), 0.0, math.radians(30)), lens=20.0)
+    return scene
+
+
+def build_white_furnace():
+    """A convex diffuse sphere of albedo 1 under a uniform world of radiance 1: the
+    sphere sees only the world, so every pixel, sphere or background, is 1 with any
+    number of bounces >= 0."""
+    scene = empty_scene()
+    world(scene, (1.0, 1.0, 1.0), 1.0)
+    ico_sphere("WhiteSphere", 1.0, 5, diffuse_material("White", (1.0, 1.0, 1.0)))
+    camera(scene, (0.0, -4.0, 0.0), (math.pi / 2, 0.0, 0.0), lens=50.0)
+    return scene
+
+
+# ---------------------------------------------------------------------------------
+# Subprocesses
+# ---------------------------------------------------------------------------------
+
+def blender_subprocess(cli_args, timeout=300):
+    """Runs a fresh `blender -b` with BLENDER_USER_SCRIPTS as this test has it.
+    Returns (exit status, stdout + stderr)."""
+    cmd = [bpy.app.binary_path, "-b", *cli_args]
+    log("running: " + " ".join(cmd))
+    proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                          text=True, timeout=timeout, env=dict(os.environ))
+    return proc.returncode, proc.stdout
+
+
+def save_blend(path):
+    bpy.context.preferences.filepaths.save_version = 0
+    bpy.ops.wm.save_as_mainfile(filepath=path, copy=True, relative_remap=False)
