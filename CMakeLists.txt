@@ -23,7 +23,8 @@ find_package(Python 3.11 EXACT REQUIRED COMPONENTS Interpreter Development.Modul
 
 find_package(embree 3 REQUIRED)
 find_package(OpenImageIO REQUIRED)
-find_package(OpenColorIO REQUIRED)
+# Debian installs its package file straight into /usr/share/cmake.
+find_package(OpenColorIO CONFIG REQUIRED HINTS /usr/share/cmake)
 find_package(TBB REQUIRED)
 find_package(pybind11 CONFIG REQUIRED)
 

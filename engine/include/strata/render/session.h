@@ -18,6 +18,7 @@ namespace strata {
 struct Progress {
   std::uint32_t samples_done = 0;   ///< samples every pixel of the region has
   std::uint32_t samples_total = 0;
+  double fraction_done = 0;         ///< of all pixel samples, for a progress bar
   double elapsed_seconds = 0;       ///< since start()
   std::uint64_t rays_traced = 0;    ///< camera, bounce and shadow rays
   std::size_t memory_bytes = 0;     ///< the engine's own accounting: scene, BVH, film

@@ -27,6 +27,7 @@ struct RenderSettings {
   float filter_width = 1.5f;  ///< pixels
   int threads = 0;            ///< 0: all cores
   double time_limit = 0;      ///< seconds, 0: none
+  bool film_transparent = false;  ///< the world seen directly is transparent (alpha 0)
 };
 
 }  // namespace strata

@@ -1,0 +1,65 @@
+// The ray-query back end: one Embree BVH per unique mesh, instanced into a top-level
+// scene, all built with RTC_SCENE_FLAG_ROBUST (watertight triangle tests). The only
+// file that knows Embree.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "strata/math/ray.h"
+#include "strata/math/transform.h"
+
+struct RTCDeviceTy;
+struct RTCSceneTy;
+
+namespace strata {
+
+struct Hit {
+  float t = 0;
+  float u = 0, v = 0;  ///< barycentrics of vertices 1 and 2
+  std::uint32_t instance = 0, primitive = 0;
+};
+
+/// The geometry of one mesh as Embree reads it (buffers stay owned by the caller and
+/// must outlive the EmbreeScene; `positions` must have one padding element at the end).
+struct EmbreeMeshInput {
+  const Vec3* positions;
+  std::size_t vertex_count;
+  const std::array<std::uint32_t, 3>* triangles;
+  std::size_t triangle_count;
+};
+
+class EmbreeScene {
+ public:
+  /// `threads` limits Embree's own build threads (0: all).
+  explicit EmbreeScene(int threads);
+  ~EmbreeScene();
+  EmbreeScene(const EmbreeScene&) = delete;
+  EmbreeScene& operator=(const EmbreeScene&) = delete;
+
+  void add_mesh(const EmbreeMeshInput& mesh);  ///< meshes get ids 0, 1, ... in order
+  void add_instance(std::uint32_t mesh, const Affine& to_world);  ///< ids 0, 1, ... = Hit::instance
+  void commit();  ///< builds every BVH; throws strata::Error on an Embree error
+
+  bool intersect(const Ray& ray, Hit& hit) const;
+  bool occluded(const Ray& ray) const;
+  std::size_t memory_bytes() const { return std::size_t(std::max<long long>(0, memory_.load())); }
+
+ private:
+  RTCDeviceTy* device_ = nullptr;
+  RTCSceneTy* top_ = nullptr;
+  std::vector<RTCSceneTy*> meshes_;
+  std::atomic<long long> memory_{0};
+  mutable std::mutex error_mutex_;
+  std::string error_;
+
+  static void on_error(void* self, int code, const char* message);
+  static bool on_memory(void* self, std::ptrdiff_t bytes, bool post);
+  void throw_if_error(const char* stage);
+};
+
+}  // namespace strata

@@ -1,0 +1,37 @@
+// Camera rays for Blender's perspective and orthographic cameras: sensor fit and
+// shift (already folded into the description's half extents), clipping, and a thin
+// lens with a round or polygonal aperture.
+#pragma once
+
+#include "strata/math/ray.h"
+#include "strata/math/transform.h"
+#include "strata/render/settings.h"
+#include "strata/scene/scene_desc.h"
+
+namespace strata {
+
+class Camera {
+ public:
+  /// `world_offset` is subtracted from world positions (camera-relative rendering).
+  /// Throws strata::Error for an unusable description (zero frame, clip_end <= clip_start...).
+  Camera(const CameraDesc& desc, const FilmDesc& film, const Vec3d& world_offset);
+
+  /// The ray through the continuous full-frame position (fx, fy) in pixels from the
+  /// lower-left corner of the full frame; (u1, u2) pick the point on the lens.
+  Ray generate_ray(float fx, float fy, float u1, float u2) const;
+
+  /// The camera's position in world space (double), used as the world offset.
+  static Vec3d position(const CameraDesc& desc);
+
+ private:
+  Projection projection_;
+  Affine to_world_;  ///< camera -> camera-relative world, scale removed
+  float inv_width_, inv_height_;
+  float half_width_, half_height_, shift_x_, shift_y_;
+  float clip_start_, clip_end_;
+  float aperture_radius_, focus_distance_;
+  int blades_;
+  float blade_rotation_, inv_aperture_ratio_;
+};
+
+}  // namespace strata

@@ -1,0 +1,53 @@
+// The film: one double-precision accumulator per requested pass and a sample count
+// per pixel. Tiles accumulate privately and merge in one locked step, so pixels can be
+// read while the render runs, and each pixel's sum is formed in the same order on any
+// thread count (bit-identical images).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "strata/render/settings.h"
+
+namespace strata {
+
+struct PassSpec {
+  std::string name;
+  int channels = 4;
+};
+
+/// One tile's samples of one round, before they are merged into the film.
+struct TileBuffer {
+  int x0 = 0, y0 = 0, width = 0, height = 0;  ///< in region pixels
+  std::vector<std::vector<double>> passes;    ///< per pass: width*height*channels
+  std::vector<std::uint32_t> counts;          ///< samples per pixel
+
+  void reset(int x0_, int y0_, int w, int h, const std::vector<PassSpec>& specs);
+};
+
+class Film {
+ public:
+  Film(const FilmDesc& desc, std::vector<PassSpec> passes);
+
+  const std::vector<PassSpec>& passes() const { return passes_; }
+  int pass_index(const std::string& name) const;  ///< -1 when absent
+  int width() const { return width_; }
+  int height() const { return height_; }
+
+  void merge(const TileBuffer& tile);
+  /// Pass `index` divided by each pixel's sample count; rows bottom-up.
+  void read(int index, float* dst, std::size_t float_count) const;
+  std::size_t memory_bytes() const;
+
+ private:
+  int width_, height_;
+  std::vector<PassSpec> passes_;
+  std::vector<std::vector<double>> sums_;
+  std::vector<std::uint32_t> counts_;
+  mutable std::mutex mutex_;
+};
+
+}  // namespace strata

@@ -1,0 +1,34 @@
+// Pixel filter by importance sampling (as Cycles does): each camera sample is offset
+// from the pixel centre with density proportional to the separable filter f(x) f(y)
+// and counts with weight 1 in its own pixel only, so pixels stay independent and a
+// render region matches the same pixels of a full render exactly.
+#pragma once
+
+#include <vector>
+
+#include "strata/math/sampling.h"
+#include "strata/render/settings.h"
+
+namespace strata {
+
+/// The 1D filter profile on [-width/2, width/2], as Cycles defines it.
+float filter_profile(FilterType type, float width, float x);
+
+class PixelFilter {
+ public:
+  PixelFilter(FilterType type, float width);
+  /// Offset from the pixel centre, in pixels, for random numbers (u1, u2).
+  Point2 sample(float u1, float u2) const { return {sample_1d(u1), sample_1d(u2)}; }
+  /// Density of a 1D offset produced by sample_1d (integrates to 1 over the support).
+  float pdf_1d(float x) const;
+  float sample_1d(float u) const;
+  float width() const { return width_; }
+
+ private:
+  static constexpr int kBins = 1024;
+  FilterType type_;
+  float width_;
+  std::vector<float> cdf_;  ///< kBins + 1 entries, piecewise-constant density per bin
+};
+
+}  // namespace strata

@@ -1,0 +1,83 @@
+// The immutable render-time scene that commit() makes from a SceneDesc: validated,
+// camera-relative, flat arrays, only the per-vertex data the scene uses (corner
+// normals are dropped for flat meshes), the light sampler and the Embree BVH.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "strata/accel/embree_scene.h"
+#include "strata/camera/camera.h"
+#include "strata/light/light_sampler.h"
+#include "strata/math/transform.h"
+#include "strata/render/settings.h"
+#include "strata/scene/scene_desc.h"
+
+namespace strata {
+
+struct RenderMesh {
+  std::string name;
+  std::vector<Vec3> positions;  ///< object space, one padding element at the end (Embree)
+  std::vector<std::array<std::uint32_t, 3>> triangles;
+  std::vector<Vec3> corner_normals;          ///< 3 per triangle; empty: flat shaded
+  std::vector<std::uint32_t> material_slots; ///< 1 per triangle; empty: slot 0
+  std::size_t vertex_count() const { return positions.empty() ? 0 : positions.size() - 1; }
+};
+
+struct RenderInstance {
+  std::string name;
+  std::uint32_t mesh = 0;
+  Affine to_world;      ///< object -> camera-relative world
+  Affine normal_to_world;
+  std::uint32_t material_offset = 0, material_count = 0;  ///< into RenderScene::material_map
+  bool negative_scale = false;  ///< determinant < 0: the winding is reversed
+};
+
+struct RenderMaterial {
+  Rgb albedo;
+  Rgb emission;
+};
+
+/// Feature bits derived once at commit, so the kernel pays only for what a scene uses.
+struct SceneFeatures {
+  bool has_lights = false;          ///< anything next-event estimation can sample
+  bool has_intersectable_lights = false;
+  bool has_distant_lights = false;
+  bool has_emissive_triangles = false;
+  bool has_background = false;      ///< non-black world
+};
+
+class RenderScene {
+ public:
+  /// Validates and builds. Throws strata::Error naming the object and the problem.
+  RenderScene(const SceneDesc& desc, const FilmDesc& film, const RenderSettings& settings,
+              std::vector<std::string>& warnings);
+
+  const Camera& camera() const { return camera_; }
+  const EmbreeScene& accel() const { return accel_; }
+  const LightSampler& lights() const { return lights_; }
+  const SceneFeatures& features() const { return features_; }
+  const Rgb& background() const { return background_; }
+
+  const RenderInstance& instance(std::uint32_t i) const { return instances_[i]; }
+  const RenderMesh& mesh(std::uint32_t i) const { return meshes_[i]; }
+  const RenderMaterial& material_of(const RenderInstance& inst, std::uint32_t primitive) const;
+  std::size_t memory_bytes() const;
+
+ private:
+  Vec3d world_offset_;
+  Camera camera_;
+  std::vector<RenderMesh> meshes_;
+  std::vector<RenderInstance> instances_;
+  std::vector<RenderMaterial> materials_;     ///< [0] is the default material
+  std::vector<std::uint32_t> material_map_;   ///< per instance slot -> materials_ index
+  LightSampler lights_;
+  Rgb background_;
+  SceneFeatures features_;
+  EmbreeScene accel_;
+};
+
+}  // namespace strata

@@ -1,0 +1,20 @@
+// A ray's hit turned into what shading needs: the position rebuilt from barycentrics
+// (precise enough for ray offsets), geometric and shading normals facing the ray, and
+// the material.
+#pragma once
+
+#include "strata/scene/render_scene.h"
+
+namespace strata {
+
+struct SurfacePoint {
+  Vec3 p;
+  Vec3 ng;  ///< unit geometric normal, on the side the ray came from
+  Vec3 ns;  ///< unit shading normal, in the same hemisphere as ng
+  float area;  ///< of the hit triangle (world space)
+  const RenderMaterial* material;
+};
+
+SurfacePoint make_surface_point(const RenderScene& scene, const Ray& ray, const Hit& hit);
+
+}  // namespace strata

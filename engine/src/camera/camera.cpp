@@ -1,0 +1,109 @@
+// Camera ray generation (see camera/camera.h).
+#include "strata/camera/camera.h"
+
+#include <cmath>
+#include <string>
+
+#include "strata/core/error.h"
+#include "strata/math/sampling.h"
+
+namespace strata {
+
+namespace {
+
+bool positive_finite(double v) { return std::isfinite(v) && v > 0; }
+
+}  // namespace
+
+Vec3d Camera::position(const CameraDesc& desc) {
+  return Affined::from_matrix(desc.camera_to_world).translation();
+}
+
+Camera::Camera(const CameraDesc& d, const FilmDesc& film, const Vec3d& world_offset)
+    : projection_(d.projection),
+      inv_width_(1.0f / float(film.full_width)),
+      inv_height_(1.0f / float(film.full_height)),
+      half_width_(float(d.half_width)),
+      half_height_(float(d.half_height)),
+      shift_x_(float(d.shift_x)),
+      shift_y_(float(d.shift_y)),
+      clip_start_(float(d.clip_start)),
+      clip_end_(float(d.clip_end)),
+      aperture_radius_(float(d.aperture_radius)),
+      focus_distance_(float(d.focus_distance)),
+      blades_(d.aperture_blades >= 3 ? d.aperture_blades : 0),
+      blade_rotation_(float(d.aperture_rotation)),
+      inv_aperture_ratio_(d.aperture_ratio > 0 ? float(1.0 / d.aperture_ratio) : 1.0f) {
+  for (double v : d.camera_to_world)
+    if (!std::isfinite(v)) throw Error("camera: its matrix has a non-finite entry");
+  if (!positive_finite(d.half_width) || !positive_finite(d.half_height))
+    throw Error("camera: the frame has zero or invalid size (check focal length, sensor and resolution)");
+  if (!(d.clip_start >= 0) || !(d.clip_end > d.clip_start))
+    throw Error("camera: clip end must be greater than clip start, and clip start at least 0");
+  if (!(d.aperture_radius >= 0) || !std::isfinite(d.aperture_radius))
+    throw Error("camera: the aperture radius must be finite and at least 0");
+  if (d.aperture_radius > 0 && !positive_finite(d.focus_distance))
+    throw Error("camera: depth of field needs a focus distance greater than 0");
+
+  // Remove scale from the camera matrix, as Cycles does: a scaled camera object
+  // must not scale the frame or the clipping distances.
+  Affined m = Affined::from_matrix(d.camera_to_world);
+  for (int c = 0; c < 3; ++c) {
+    Vec3d axis = m.column(c);
+    const double len = length(axis);
+    if (!(len > 0)) throw Error("camera: its matrix is degenerate (zero scale)");
+    axis = axis / len;
+    m.m[c] = axis.x;
+    m.m[4 + c] = axis.y;
+    m.m[8 + c] = axis.z;
+  }
+  m.translate(-world_offset);
+  to_world_ = Affine::from(m);
+}
+
+Ray Camera::generate_ray(float fx, float fy, float u1, float u2) const {
+  // Position on the frame: [-1, 1] across the full frame, then scaled and shifted.
+  const float sx = (2.0f * fx * inv_width_ - 1.0f) * half_width_ + shift_x_;
+  const float sy = (2.0f * fy * inv_height_ - 1.0f) * half_height_ + shift_y_;
+
+  Vec3 origin, dir;
+  float tmin, tmax;
+  if (projection_ == Projection::Orthographic) {
+    origin = {sx, sy, 0};
+    dir = {0, 0, -1};
+    tmin = clip_start_;
+    tmax = clip_end_;
+  } else {
+    origin = {0, 0, 0};
+    dir = normalize(Vec3{sx, sy, -1.0f});
+    // Clipping distances are depths along the view axis, not ray lengths.
+    const float inv_depth = 1.0f / -dir.z;
+    tmin = clip_start_ * inv_depth;
+    tmax = clip_end_ * inv_depth;
+  }
+
+  if (aperture_radius_ > 0) {
+    Point2 lens = blades_ ? sample_regular_polygon(blades_, blade_rotation_, u1, u2) : sample_uniform_disk(u1, u2);
+    lens.x *= inv_aperture_ratio_;
+    const Vec3 lens_point{lens.x * aperture_radius_, lens.y * aperture_radius_, 0};
+    // The point every lens position sees sharp: on the focal plane, depth focus_distance.
+    const float t_focus = focus_distance_ / -dir.z;
+    const Vec3 focus = origin + dir * t_focus;
+    const Vec3 new_origin = origin + lens_point;
+    const Vec3 new_dir = normalize(focus - new_origin);
+    // Keep clipping at the same depths along the view axis.
+    tmin = clip_start_ / -new_dir.z;
+    tmax = clip_end_ / -new_dir.z;
+    origin = new_origin;
+    dir = new_dir;
+  }
+
+  Ray ray;
+  ray.origin = to_world_.point(origin);
+  ray.direction = normalize(to_world_.vector(dir));
+  ray.tmin = tmin;
+  ray.tmax = tmax;
+  return ray;
+}
+
+}  // namespace strata

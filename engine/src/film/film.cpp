@@ -1,0 +1,70 @@
+// Pass accumulation (see film/film.h).
+#include "strata/film/film.h"
+
+#include <algorithm>
+
+#include "strata/core/error.h"
+
+namespace strata {
+
+void TileBuffer::reset(int x0_, int y0_, int w, int h, const std::vector<PassSpec>& specs) {
+  x0 = x0_;
+  y0 = y0_;
+  width = w;
+  height = h;
+  passes.resize(specs.size());
+  for (std::size_t p = 0; p < specs.size(); ++p) passes[p].assign(std::size_t(w) * h * specs[p].channels, 0.0);
+  counts.assign(std::size_t(w) * h, 0);
+}
+
+Film::Film(const FilmDesc& desc, std::vector<PassSpec> passes)
+    : width_(desc.width), height_(desc.height), passes_(std::move(passes)) {
+  const std::size_t pixels = std::size_t(width_) * std::size_t(height_);
+  sums_.resize(passes_.size());
+  for (std::size_t p = 0; p < passes_.size(); ++p) sums_[p].assign(pixels * passes_[p].channels, 0.0);
+  counts_.assign(pixels, 0);
+}
+
+int Film::pass_index(const std::string& name) const {
+  for (std::size_t p = 0; p < passes_.size(); ++p)
+    if (passes_[p].name == name) return int(p);
+  return -1;
+}
+
+void Film::merge(const TileBuffer& tile) {
+  std::lock_guard lock(mutex_);
+  for (int y = 0; y < tile.height; ++y) {
+    const std::size_t film_row = std::size_t(tile.y0 + y) * width_ + tile.x0;
+    const std::size_t tile_row = std::size_t(y) * tile.width;
+    for (int x = 0; x < tile.width; ++x) counts_[film_row + x] += tile.counts[tile_row + x];
+    for (std::size_t p = 0; p < passes_.size(); ++p) {
+      const int c = passes_[p].channels;
+      double* dst = sums_[p].data() + film_row * c;
+      const double* src = tile.passes[p].data() + tile_row * c;
+      for (int i = 0; i < tile.width * c; ++i) dst[i] += src[i];
+    }
+  }
+}
+
+void Film::read(int index, float* dst, std::size_t float_count) const {
+  if (index < 0 || std::size_t(index) >= passes_.size()) throw Error("film: no such pass");
+  const int c = passes_[index].channels;
+  const std::size_t pixels = std::size_t(width_) * height_;
+  if (float_count != pixels * c)
+    throw Error("film: pass '" + passes_[index].name + "' needs " + std::to_string(pixels * c) +
+                " floats, the destination holds " + std::to_string(float_count));
+  std::lock_guard lock(mutex_);
+  const double* src = sums_[index].data();
+  for (std::size_t i = 0; i < pixels; ++i) {
+    const double inv = counts_[i] ? 1.0 / double(counts_[i]) : 0.0;
+    for (int k = 0; k < c; ++k) dst[i * c + k] = float(src[i * c + k] * inv);
+  }
+}
+
+std::size_t Film::memory_bytes() const {
+  std::size_t bytes = counts_.capacity() * sizeof(std::uint32_t);
+  for (const auto& s : sums_) bytes += s.capacity() * sizeof(double);
+  return bytes;
+}
+
+}  // namespace strata

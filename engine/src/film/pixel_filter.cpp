@@ -1,0 +1,60 @@
+// Tabulated inverse CDF of the pixel filter (see film/pixel_filter.h).
+#include "strata/film/pixel_filter.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "strata/core/error.h"
+
+namespace strata {
+
+float filter_profile(FilterType type, float width, float x) {
+  switch (type) {
+    case FilterType::Box:
+      return 1.0f;
+    case FilterType::Gaussian: {
+      // Cycles: the Gaussian spans +-3 sigma over the width.
+      const float v = x * 6.0f / width;
+      return std::exp(-2.0f * v * v);
+    }
+    case FilterType::BlackmanHarris: {
+      const float v = 2.0f * kPi * (x / width + 0.5f);
+      return std::max(0.0f, 0.35875f - 0.48829f * std::cos(v) + 0.14128f * std::cos(2 * v) -
+                                0.01168f * std::cos(3 * v));
+    }
+  }
+  return 1.0f;
+}
+
+PixelFilter::PixelFilter(FilterType type, float width) : type_(type), width_(width) {
+  if (!(width > 0) || !std::isfinite(width)) throw Error("render settings: the pixel filter width must be > 0");
+  cdf_.resize(kBins + 1);
+  double sum = 0;
+  cdf_[0] = 0;
+  std::vector<double> acc(kBins + 1, 0.0);
+  for (int i = 0; i < kBins; ++i) {
+    const float x = (float(i) + 0.5f) / float(kBins) * width - 0.5f * width;
+    sum += double(filter_profile(type, width, x));
+    acc[i + 1] = sum;
+  }
+  for (int i = 0; i <= kBins; ++i) cdf_[i] = float(acc[i] / sum);
+  cdf_[kBins] = 1.0f;
+}
+
+float PixelFilter::sample_1d(float u) const {
+  // First bin whose upper CDF exceeds u, then linear inside it.
+  const auto it = std::upper_bound(cdf_.begin() + 1, cdf_.end(), u);
+  const int bin = std::min(kBins - 1, int(it - cdf_.begin()) - 1);
+  const float lo = cdf_[bin], hi = cdf_[bin + 1];
+  const float t = hi > lo ? (u - lo) / (hi - lo) : 0.5f;
+  return ((float(bin) + t) / float(kBins) - 0.5f) * width_;
+}
+
+float PixelFilter::pdf_1d(float x) const {
+  const float s = x / width_ + 0.5f;
+  if (s < 0 || s >= 1) return 0.0f;
+  const int bin = std::min(kBins - 1, int(s * float(kBins)));
+  return (cdf_[bin + 1] - cdf_[bin]) * float(kBins) / width_;
+}
+
+}  // namespace strata

@@ -1,0 +1,243 @@
+// The render loop: progressive rounds of samples over tiles on TBB, in a background
+// thread, with cancellation and a time limit checked between tiles.
+#include "strata/render/session.h"
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include "strata/core/error.h"
+#include "strata/film/film.h"
+#include "strata/film/pixel_filter.h"
+#include "strata/integrator/path_tracer.h"
+#include "strata/scene/render_scene.h"
+
+namespace strata {
+
+namespace {
+
+constexpr int kTileSize = 32;
+using Clock = std::chrono::steady_clock;
+
+void validate(const RenderSettings& s, const FilmDesc& f) {
+  if (s.samples < 1) throw Error("render settings: samples must be at least 1");
+  if (s.max_bounces < 0 || s.diffuse_bounces < 0 || s.glossy_bounces < 0 || s.transmission_bounces < 0)
+    throw Error("render settings: bounce limits must not be negative");
+  if (!(s.time_limit >= 0)) throw Error("render settings: the time limit must not be negative");
+  if (f.full_width <= 0 || f.full_height <= 0) throw Error("film: the image size must be positive");
+  if (f.width <= 0 || f.height <= 0) throw Error("film: the render region is empty");
+  if (f.x0 < 0 || f.y0 < 0 || f.x0 + f.width > f.full_width || f.y0 + f.height > f.full_height)
+    throw Error("film: the render region lies outside the image");
+}
+
+/// Samples per pixel in each progressive round: small first rounds give a quick
+/// preview, then larger ones keep overhead low. Fixed, so images never depend on timing.
+std::uint32_t round_size(int round) { return std::min<std::uint32_t>(16u, 1u << std::min(round, 4)); }
+
+}  // namespace
+
+struct Session::Impl {
+  RenderSettings settings;
+  FilmDesc film_desc;
+  std::vector<std::string> warnings;
+  std::unique_ptr<RenderScene> scene;
+  PixelFilter filter;
+  Film film;
+
+  std::thread worker;
+  std::atomic<bool> cancel_requested{false};
+  std::atomic<std::uint32_t> samples_done{0};
+  std::atomic<std::uint64_t> pixel_samples_done{0};
+  std::atomic<std::uint64_t> rays{0};
+  std::atomic<std::uint64_t> dropped_samples{0};
+
+  mutable std::mutex mutex;
+  std::condition_variable finished_cv;
+  bool started = false, finished = false, cancelled = false;
+  std::string error;
+  Clock::time_point start_time;
+  double end_seconds = 0;
+
+  Impl(const SceneDesc& desc, const RenderSettings& s, const FilmDesc& f)
+      : settings(s),
+        film_desc((validate(s, f), f)),
+        scene(std::make_unique<RenderScene>(desc, f, s, warnings)),
+        filter(s.filter, s.filter == FilterType::Box ? std::max(s.filter_width, 1e-3f) : s.filter_width),
+        film(f, {PassSpec{"Combined", 4}}) {}
+
+  double elapsed() const { return std::chrono::duration<double>(Clock::now() - start_time).count(); }
+  bool should_stop() const {
+    return cancel_requested.load(std::memory_order_relaxed) ||
+           (settings.time_limit > 0 && elapsed() >= settings.time_limit);
+  }
+
+  void render_tile(const PathTracer& tracer, TileBuffer& tile, int tx, int ty, std::uint32_t s0, std::uint32_t s1) {
+    const int w = std::min(kTileSize, film_desc.width - tx), h = std::min(kTileSize, film_desc.height - ty);
+    tile.reset(tx, ty, w, h, film.passes());
+    std::uint64_t tile_rays = 0, dropped = 0;
+    std::vector<double>& combined = tile.passes[0];
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        // Full-frame pixel coordinates: a region renders the same pixels as a full frame.
+        const int px = film_desc.x0 + tx + x, py = film_desc.y0 + ty + y;
+        double sum[4] = {0, 0, 0, 0};
+        for (std::uint32_t s = s0; s < s1; ++s) {
+          Pcg32 rng = Pcg32::for_sample(std::uint32_t(px), std::uint32_t(py), s, settings.seed);
+          const Point2 offset = filter.sample(rng.next_float(), rng.next_float());
+          const float lens_u = rng.next_float(), lens_v = rng.next_float();
+          const Ray ray = scene->camera().generate_ray(float(px) + 0.5f + offset.x, float(py) + 0.5f + offset.y,
+                                                       lens_u, lens_v);
+          const PathResult r = tracer.trace(ray, rng, tile_rays);
+          if (!is_finite(r.radiance)) {
+            ++dropped;  // never let one bad path poison a pixel
+            sum[3] += r.alpha;
+            continue;
+          }
+          sum[0] += r.radiance.x;
+          sum[1] += r.radiance.y;
+          sum[2] += r.radiance.z;
+          sum[3] += r.alpha;
+        }
+        const std::size_t i = std::size_t(y) * w + x;
+        for (int c = 0; c < 4; ++c) combined[4 * i + c] = sum[c];
+        tile.counts[i] = s1 - s0;
+      }
+    }
+    film.merge(tile);
+    rays += tile_rays;
+    dropped_samples += dropped;
+    pixel_samples_done += std::uint64_t(w) * h * (s1 - s0);
+  }
+
+  void run() {
+    const PathTracer tracer(*scene, settings);
+    const int tiles_x = (film_desc.width + kTileSize - 1) / kTileSize;
+    const int tiles_y = (film_desc.height + kTileSize - 1) / kTileSize;
+    const int tile_count = tiles_x * tiles_y;
+    tbb::task_arena arena(settings.threads > 0 ? settings.threads : tbb::task_arena::automatic);
+    tbb::enumerable_thread_specific<TileBuffer> buffers;
+
+    std::uint32_t s0 = 0;
+    for (int round = 0; s0 < settings.samples && !should_stop(); ++round) {
+      const std::uint32_t s1 = std::min(settings.samples, s0 + round_size(round));
+      arena.execute([&] {
+        tbb::parallel_for(tbb::blocked_range<int>(0, tile_count, 1), [&](const tbb::blocked_range<int>& range) {
+          for (int t = range.begin(); t < range.end(); ++t) {
+            if (should_stop()) return;
+            render_tile(tracer, buffers.local(), (t % tiles_x) * kTileSize, (t / tiles_x) * kTileSize, s0, s1);
+          }
+        });
+      });
+      if (should_stop()) break;
+      samples_done = s1;
+      s0 = s1;
+    }
+    if (dropped_samples > 0) {
+      std::lock_guard lock(mutex);
+      warnings.push_back(std::to_string(dropped_samples.load()) +
+                         " samples gave a non-finite value and were dropped");
+    }
+  }
+};
+
+Session::Session(const SceneDesc& scene, const RenderSettings& settings, const FilmDesc& film)
+    : impl_(std::make_unique<Impl>(scene, settings, film)) {}
+
+Session::~Session() {
+  cancel();
+  if (impl_->worker.joinable()) impl_->worker.join();
+}
+
+void Session::start() {
+  Impl& s = *impl_;
+  {
+    std::lock_guard lock(s.mutex);
+    if (s.started) return;
+    s.started = true;
+    s.start_time = Clock::now();
+  }
+  s.worker = std::thread([&s] {
+    std::string error;
+    try {
+      s.run();
+    } catch (const std::exception& e) {
+      error = e.what();
+    } catch (...) {
+      error = "unknown error on a render thread";
+    }
+    std::lock_guard lock(s.mutex);
+    s.error = error;
+    s.cancelled = s.cancel_requested.load();
+    s.finished = true;
+    s.end_seconds = s.elapsed();
+    s.finished_cv.notify_all();
+  });
+}
+
+void Session::cancel() { impl_->cancel_requested = true; }
+
+bool Session::wait(double timeout_seconds) {
+  Impl& s = *impl_;
+  std::unique_lock lock(s.mutex);
+  if (!s.started) throw Error("session: wait() before start()");
+  s.finished_cv.wait_for(lock, std::chrono::duration<double>(std::max(0.0, timeout_seconds)), [&] { return s.finished; });
+  if (!s.finished) return false;
+  if (s.worker.joinable()) {
+    lock.unlock();
+    s.worker.join();
+    lock.lock();
+  }
+  if (!s.error.empty()) throw Error(s.error);
+  return true;
+}
+
+Progress Session::progress() const {
+  const Impl& s = *impl_;
+  Progress p;
+  p.samples_total = s.settings.samples;
+  p.samples_done = s.samples_done.load();
+  const double total = double(s.settings.samples) * s.film_desc.width * s.film_desc.height;
+  p.fraction_done = std::min(1.0, double(s.pixel_samples_done.load()) / total);
+  p.rays_traced = s.rays.load();
+  p.memory_bytes = s.scene->memory_bytes() + s.film.memory_bytes();
+  std::lock_guard lock(s.mutex);
+  p.finished = s.finished;
+  p.cancelled = s.cancelled;
+  p.elapsed_seconds = s.finished ? s.end_seconds : (s.started ? s.elapsed() : 0.0);
+  return p;
+}
+
+std::vector<std::string> Session::warnings() const {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->warnings;
+}
+
+std::vector<std::string> Session::pass_names() const {
+  std::vector<std::string> names;
+  for (const PassSpec& p : impl_->film.passes()) names.push_back(p.name);
+  return names;
+}
+
+int Session::pass_channels(const std::string& name) const {
+  const int i = impl_->film.pass_index(name);
+  if (i < 0) throw Error("session: no pass named '" + name + "'");
+  return impl_->film.passes()[i].channels;
+}
+
+void Session::read_pass(const std::string& name, float* dst, std::size_t float_count) const {
+  const int i = impl_->film.pass_index(name);
+  if (i < 0) throw Error("session: no pass named '" + name + "'");
+  impl_->film.read(i, dst, float_count);
+}
+
+const FilmDesc& Session::film() const { return impl_->film_desc; }
+
+}  // namespace strata

@@ -1,0 +1,222 @@
+// commit(): from the add-on's description to the render-time scene (see
+// scene/render_scene.h). Every check here names the object, so a user can find it.
+#include "strata/scene/render_scene.h"
+
+#include <cmath>
+#include <string>
+
+#include "strata/core/error.h"
+
+namespace strata {
+
+namespace {
+
+std::string quoted(const std::string& s) { return "'" + s + "'"; }
+
+Rgb to_rgb(const Color3& c) { return {c.r, c.g, c.b}; }
+
+bool is_finite_matrix(const Matrix4d& m) {
+  for (double v : m)
+    if (!std::isfinite(v)) return false;
+  return true;
+}
+
+RenderMesh convert_mesh(const MeshDesc& d, std::vector<std::string>& warnings) {
+  const std::string what = "mesh " + quoted(d.name);
+  if (d.positions.size() % 3 != 0)
+    throw Error(what + ": positions hold " + std::to_string(d.positions.size()) + " floats, not a multiple of 3");
+  if (d.triangles.size() % 3 != 0)
+    throw Error(what + ": triangles hold " + std::to_string(d.triangles.size()) + " indices, not a multiple of 3");
+  const std::size_t nv = d.positions.size() / 3, nt = d.triangles.size() / 3;
+  if (nv >= std::size_t(UINT32_MAX)) throw Error(what + ": too many vertices");
+  if (!d.corner_normals.empty() && d.corner_normals.size() != 9 * nt)
+    throw Error(what + ": corner normals hold " + std::to_string(d.corner_normals.size()) + " floats, expected " +
+                std::to_string(9 * nt) + " (9 per triangle)");
+  if (!d.corner_uvs.empty() && d.corner_uvs.size() != 6 * nt)
+    throw Error(what + ": corner UVs hold " + std::to_string(d.corner_uvs.size()) + " floats, expected " +
+                std::to_string(6 * nt) + " (6 per triangle)");
+  if (!d.material_slots.empty() && d.material_slots.size() != nt)
+    throw Error(what + ": material slots hold " + std::to_string(d.material_slots.size()) + " entries, expected " +
+                std::to_string(nt) + " (1 per triangle)");
+
+  RenderMesh m;
+  m.name = d.name;
+  m.positions.resize(nv + 1);
+  for (std::size_t i = 0; i < nv; ++i) {
+    const Vec3 p{d.positions[3 * i], d.positions[3 * i + 1], d.positions[3 * i + 2]};
+    if (!is_finite(p)) throw Error(what + ": vertex " + std::to_string(i) + " has a non-finite position");
+    m.positions[i] = p;
+  }
+  m.triangles.resize(nt);
+  for (std::size_t t = 0; t < nt; ++t) {
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t v = d.triangles[3 * t + k];
+      if (v >= nv)
+        throw Error(what + ": triangle " + std::to_string(t) + " uses vertex " + std::to_string(v) +
+                    " but the mesh has " + std::to_string(nv) + " vertices");
+      m.triangles[t][k] = v;
+    }
+  }
+  if (!d.material_slots.empty()) {
+    bool any_nonzero = false;
+    for (std::uint32_t s : d.material_slots) any_nonzero |= s != 0;
+    if (any_nonzero) m.material_slots = d.material_slots;
+  }
+
+  // Keep corner normals only where they differ from the face normal: a flat-shaded
+  // mesh needs none (model only what the scene needs).
+  if (!d.corner_normals.empty()) {
+    bool smooth = false;
+    std::size_t bad = 0;
+    for (std::size_t t = 0; t < nt && !smooth; ++t) {
+      const auto& tri = m.triangles[t];
+      const Vec3 c = cross(m.positions[tri[1]] - m.positions[tri[0]], m.positions[tri[2]] - m.positions[tri[0]]);
+      const float len = length(c);
+      for (int k = 0; k < 3; ++k) {
+        const float* n = &d.corner_normals[9 * t + 3 * k];
+        const Vec3 cn{n[0], n[1], n[2]};
+        if (!is_finite(cn)) {
+          ++bad;
+          continue;
+        }
+        if (!(len > 0) || dot(cn, c) < 0.99999f * len * length(cn)) smooth = true;
+      }
+    }
+    if (smooth) {
+      m.corner_normals.resize(3 * nt);
+      for (std::size_t i = 0; i < 3 * nt; ++i) {
+        Vec3 n{d.corner_normals[3 * i], d.corner_normals[3 * i + 1], d.corner_normals[3 * i + 2]};
+        if (!is_finite(n)) {
+          n = Vec3(0.0f);  // shading falls back to the geometric normal
+          ++bad;
+        }
+        m.corner_normals[i] = n;
+      }
+    }
+    if (bad)
+      warnings.push_back(what + ": " + std::to_string(bad) +
+                         " corner normals are not finite; those corners use the face normal");
+  }
+  return m;
+}
+
+}  // namespace
+
+RenderScene::RenderScene(const SceneDesc& desc, const FilmDesc& film, const RenderSettings& settings,
+                         std::vector<std::string>& warnings)
+    : world_offset_(Camera::position(desc.camera)),
+      camera_(desc.camera, film, world_offset_),
+      background_(to_rgb(desc.world.background)),
+      accel_(settings.threads) {
+  if (!is_finite(background_) || background_.x < 0 || background_.y < 0 || background_.z < 0)
+    throw Error("world: the background colour must be finite and not negative");
+
+  // Materials: [0] is the default grey diffuse, as Blender uses for objects without one.
+  materials_.push_back({Rgb(0.8f), Rgb(0.0f)});
+  for (const MaterialDesc& md : desc.materials) {
+    const Rgb albedo = to_rgb(md.base_color), emission = to_rgb(md.emission);
+    if (!is_finite(albedo) || !is_finite(emission))
+      throw Error("material " + quoted(md.name) + ": a colour is not finite");
+    materials_.push_back({max(min(albedo, Rgb(1.0f)), Rgb(0.0f)), max(emission, Rgb(0.0f))});
+  }
+
+  meshes_.reserve(desc.meshes.size());
+  for (const MeshDesc& md : desc.meshes) meshes_.push_back(convert_mesh(md, warnings));
+
+  // Instances: camera-relative transforms (translate in double, then round to float).
+  std::vector<EmissiveTriangle> emitters;
+  instances_.reserve(desc.instances.size());
+  for (std::size_t i = 0; i < desc.instances.size(); ++i) {
+    const InstanceDesc& id = desc.instances[i];
+    const std::string what = "object " + quoted(id.name);
+    if (id.mesh >= meshes_.size())
+      throw Error(what + ": uses mesh " + std::to_string(id.mesh) + " but the scene has " +
+                  std::to_string(meshes_.size()) + " meshes");
+    if (!is_finite_matrix(id.object_to_world)) throw Error(what + ": its matrix has a non-finite entry");
+    RenderInstance inst;
+    inst.name = id.name;
+    inst.mesh = id.mesh;
+    Affined m = Affined::from_matrix(id.object_to_world);
+    m.translate(-world_offset_);
+    inst.to_world = Affine::from(m);
+    inst.normal_to_world = Affine::from(m.normal_matrix());
+    inst.negative_scale = m.determinant3() < 0;
+    inst.material_offset = std::uint32_t(material_map_.size());
+    for (std::uint32_t mat : id.materials) {
+      if (mat >= desc.materials.size())
+        throw Error(what + ": uses material " + std::to_string(mat) + " but the scene has " +
+                    std::to_string(desc.materials.size()) + " materials");
+      material_map_.push_back(mat + 1);
+    }
+    inst.material_count = std::uint32_t(id.materials.size());
+    instances_.push_back(inst);
+
+    // Emissive triangles, in world space, for next-event estimation.
+    const RenderMesh& mesh = meshes_[inst.mesh];
+    for (std::uint32_t t = 0; t < mesh.triangles.size(); ++t) {
+      const RenderMaterial& mat = material_of(inst, t);
+      if (is_black(mat.emission)) continue;
+      const auto& tri = mesh.triangles[t];
+      const Vec3 p0 = inst.to_world.point(mesh.positions[tri[0]]);
+      const Vec3 e1 = inst.to_world.point(mesh.positions[tri[1]]) - p0;
+      const Vec3 e2 = inst.to_world.point(mesh.positions[tri[2]]) - p0;
+      const float area = 0.5f * length(cross(e1, e2));
+      if (area > 0 && std::isfinite(area)) emitters.push_back({p0, e1, e2, mat.emission, area});
+    }
+  }
+
+  for (const MeshDesc& md : desc.meshes)
+    if (md.triangles.empty()) warnings.push_back("mesh " + quoted(md.name) + ": has no triangles");
+
+  // Lamps, then the light sampler over lamps and emissive triangles.
+  std::vector<Light> lights;
+  for (const LightDesc& ld : desc.lights) {
+    Light l = make_light(ld, world_offset_);
+    if (luminance(l.emission) <= 0) {
+      warnings.push_back("light " + quoted(ld.name) + ": emits no light (zero power or size); skipped");
+      continue;
+    }
+    lights.push_back(std::move(l));
+  }
+
+  // BVH.
+  for (const RenderMesh& m : meshes_)
+    accel_.add_mesh({m.positions.data(), m.vertex_count(), m.triangles.data(), m.triangles.size()});
+  for (const RenderInstance& inst : instances_) accel_.add_instance(inst.mesh, inst.to_world);
+  accel_.commit();
+
+  // Scene radius around the camera (the sun's selection weight needs one).
+  float radius = 1.0f;
+  for (const RenderInstance& inst : instances_) {
+    const RenderMesh& mesh = meshes_[inst.mesh];
+    for (std::size_t v = 0; v < mesh.vertex_count(); v += std::max<std::size_t>(1, mesh.vertex_count() / 64))
+      radius = std::max(radius, length(inst.to_world.point(mesh.positions[v])));
+  }
+
+  lights_ = LightSampler(std::move(lights), std::move(emitters), radius);
+  features_.has_lights = !lights_.empty();
+  features_.has_intersectable_lights = !lights_.intersectable().empty();
+  features_.has_distant_lights = !lights_.distant().empty();
+  features_.has_emissive_triangles = !lights_.triangles().empty();
+  features_.has_background = !is_black(background_);
+}
+
+const RenderMaterial& RenderScene::material_of(const RenderInstance& inst, std::uint32_t primitive) const {
+  if (inst.material_count == 0) return materials_[0];
+  const RenderMesh& mesh = meshes_[inst.mesh];
+  std::uint32_t slot = mesh.material_slots.empty() ? 0 : mesh.material_slots[primitive];
+  slot = std::min(slot, inst.material_count - 1);  // as Blender: past the last slot, the last one
+  return materials_[material_map_[inst.material_offset + slot]];
+}
+
+std::size_t RenderScene::memory_bytes() const {
+  std::size_t bytes = accel_.memory_bytes() + lights_.memory_bytes();
+  for (const RenderMesh& m : meshes_)
+    bytes += m.positions.capacity() * sizeof(Vec3) + m.triangles.capacity() * sizeof(m.triangles[0]) +
+             m.corner_normals.capacity() * sizeof(Vec3) + m.material_slots.capacity() * sizeof(std::uint32_t);
+  bytes += instances_.capacity() * sizeof(RenderInstance) + material_map_.capacity() * sizeof(std::uint32_t) +
+           materials_.capacity() * sizeof(RenderMaterial);
+  return bytes;
+}
+
+}  // namespace strata
