@@ -91,6 +91,7 @@ void bind_session(py::module_& m) {
   py::class_<Progress>(m, "Progress", "A snapshot of a session's progress.")
       .def_readonly("samples_done", &Progress::samples_done)
       .def_readonly("samples_total", &Progress::samples_total)
+      .def_readonly("fraction_done", &Progress::fraction_done)
       .def_readonly("elapsed_seconds", &Progress::elapsed_seconds)
       .def_readonly("rays_traced", &Progress::rays_traced)
       .def_readonly("memory_bytes", &Progress::memory_bytes)
@@ -100,6 +101,7 @@ void bind_session(py::module_& m) {
            [](const Progress& p) {
              return py::dict("samples_done"_a = p.samples_done,
                              "samples_total"_a = p.samples_total,
+                             "fraction_done"_a = p.fraction_done,
                              "elapsed_seconds"_a = p.elapsed_seconds,
                              "rays_traced"_a = p.rays_traced, "memory_bytes"_a = p.memory_bytes,
                              "finished"_a = p.finished, "cancelled"_a = p.cancelled);

@@ -38,7 +38,7 @@ int bounces(int v, const char* field) {
 RenderSettings make_settings(std::int64_t samples, std::int64_t seed, int max_bounces,
                              int diffuse_bounces, int glossy_bounces, int transmission_bounces,
                              const std::string& filter, double filter_width, int threads,
-                             double time_limit) {
+                             double time_limit, bool film_transparent) {
   RenderSettings s;
   if (samples < 1 || samples > 0xffffffffll) {
     throw py::value_error("render settings: samples must be in [1, 2^32), got " +
@@ -69,6 +69,7 @@ RenderSettings make_settings(std::int64_t samples, std::int64_t seed, int max_bo
     throw py::value_error("render settings: time_limit must be >= 0 seconds (0: none)");
   }
   s.time_limit = time_limit;
+  s.film_transparent = film_transparent;
   return s;
 }
 
@@ -116,7 +117,7 @@ void bind_settings(py::module_& m) {
            "glossy_bounces"_a = d.glossy_bounces,
            "transmission_bounces"_a = d.transmission_bounces, "filter"_a = "BLACKMAN_HARRIS",
            "filter_width"_a = static_cast<double>(d.filter_width), "threads"_a = d.threads,
-           "time_limit"_a = d.time_limit)
+           "time_limit"_a = d.time_limit, "film_transparent"_a = d.film_transparent)
       .def_readonly("samples", &RenderSettings::samples)
       .def_readonly("seed", &RenderSettings::seed)
       .def_readonly("max_bounces", &RenderSettings::max_bounces)
@@ -127,6 +128,7 @@ void bind_settings(py::module_& m) {
       .def_readonly("filter_width", &RenderSettings::filter_width)
       .def_readonly("threads", &RenderSettings::threads)
       .def_readonly("time_limit", &RenderSettings::time_limit)
+      .def_readonly("film_transparent", &RenderSettings::film_transparent)
       .def("__repr__", [](const RenderSettings& s) {
         return "<strata.RenderSettings samples=" + std::to_string(s.samples) +
                " seed=" + std::to_string(s.seed) + " max_bounces=" + std::to_string(s.max_bounces) +
