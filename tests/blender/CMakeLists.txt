@@ -1,1 +1,32 @@
-# placeholder until its owner writes it
+# End-to-end tests inside `blender -b`: each test_<x>.py renders through Blender's
+# render operator with the add-on of this build tree (BLENDER_USER_SCRIPTS points at
+# ${CMAKE_BINARY_DIR}/blender_user_scripts, whose addons/strata is the assembled
+# package) and fails with an exception, which --python-exit-code 1 turns into a
+# non-zero exit status. Shared code: strata_test_utils.py.
+find_program(BLENDER_EXECUTABLE blender REQUIRED)
+
+# name, timeout in seconds (each is several times the test's run time on 2 cores)
+set(strata_blender_tests
+  cornell 300
+  cycles_match 600
+  furnace 300
+  determinism 300
+  render_region 300
+  time_limit 300
+  broken_scene 300
+  plain_render 300
+  camera 300
+  write_outputs 300)
+
+while(strata_blender_tests)
+  list(POP_FRONT strata_blender_tests name timeout)
+  add_test(NAME blender_${name}
+    COMMAND ${BLENDER_EXECUTABLE} -b --factory-startup --addons strata
+            --python-exit-code 1 --python ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py --)
+  set_tests_properties(blender_${name} PROPERTIES
+    ENVIRONMENT "BLENDER_USER_SCRIPTS=${CMAKE_BINARY_DIR}/blender_user_scripts"
+    TIMEOUT ${timeout}
+    LABELS blender
+    # Renders use 2 threads; two at once would only slow each other down.
+    RUN_SERIAL TRUE)
+endwhile()

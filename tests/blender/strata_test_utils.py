@@ -71,8 +71,9 @@ def require_strata():
 # Rendering and reading pixels
 # ---------------------------------------------------------------------------------
 
-def read_exr(path):
-    """Float RGBA pixels of a single-layer EXR, shape (h, w, 4), rows bottom-up."""
+def read_image(path):
+    """Float RGBA pixels of an image file Blender reads (a single-layer EXR: scene-
+    linear floats; an 8-bit PNG: stored values / 255), shape (h, w, 4), bottom-up."""
     image = bpy.data.images.load(path, check_existing=False)
     try:
         w, h = image.size
@@ -109,7 +110,7 @@ def render(scene, engine=None):
     _render_count += 1
     path = tmp_path(f"render_{_render_count:03d}.exr")
     save_render_result(scene, path)
-    return read_exr(path), seconds
+    return read_image(path), seconds
 
 
 # ---------------------------------------------------------------------------------
@@ -286,6 +287,27 @@ def build_white_furnace():
     ico_sphere("WhiteSphere", 1.0, 5, diffuse_material("White", (1.0, 1.0, 1.0)))
     camera(scene, (0.0, -4.0, 0.0), (math.pi / 2, 0.0, 0.0), lens=50.0)
     return scene
+
+
+def add_nan_mesh(scene, name):
+    """Adds a one-triangle mesh object `name` with a NaN vertex coordinate (set through
+    vertices.foreach_set, which Blender accepts): a scene the core must reject."""
+    mesh = bpy.data.meshes.new(name)
+    mesh.vertices.add(3)
+    mesh.vertices.foreach_set("co", [1.0, 2.0, 1.0, 2.0, 2.0, 1.0, 1.5, 2.0, float("nan")])
+    mesh.polygons.add(1)
+    mesh.loops.add(3)
+    mesh.loops.foreach_set("vertex_index", [0, 1, 2])
+    mesh.polygons.foreach_set("loop_start", [0])
+    mesh.polygons.foreach_set("loop_total", [3])
+    mesh.update()
+    mesh.materials.append(diffuse_material(name + "Material", (0.8, 0.8, 0.8)))
+    ob = bpy.data.objects.new(name, mesh)
+    scene.collection.objects.link(ob)
+    co = [0.0] * 9
+    mesh.vertices.foreach_get("co", co)
+    check(co[8] != co[8], f"Blender did not keep the NaN coordinate: {co}")
+    return ob
 
 
 # ---------------------------------------------------------------------------------

@@ -1,0 +1,60 @@
+"""Same seed, samples and scene give the same image bit for bit, whatever the
+thread count (DESIGN.md: render farms merge frames and tiles from many machines);
+a different seed gives a different image.
+
+The Cornell box at 64 x 64, 16 samples, rendered with threads_mode FIXED and 2
+threads, again with 2 threads, with 1 thread, and with seed 1. Pixels are compared
+as raw float bits (no tolerance: any difference is a determinism bug). A different
+seed must change most pixels (noise is independent per pixel: with 16 samples
+virtually every lit pixel changes; required: > 50 % of them).
+
+    blender -b --factory-startup --addons strata --python-exit-code 1 \
+        --python test_determinism.py
+"""
+import os
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import strata_test_utils as U  # noqa: E402
+
+engine = (U.args() or ["STRATA"])[0]
+if engine == "STRATA":
+    U.require_strata()
+scene = U.open_cornell()
+
+
+def render(threads, seed):
+    U.matched_settings.apply(scene, samples=16, seed=seed, resolution=(64, 64),
+                             threads=threads)
+    a, seconds = U.render(scene, engine)
+    U.check_finite(a, f"threads {threads}, seed {seed}")
+    U.log(f"threads {threads}, seed {seed}: {seconds:.2f} s, mean {U.rgb(a).mean():.5f}")
+    return a
+
+
+def differing(a, b):
+    return int(np.count_nonzero((a.view(np.uint32) != b.view(np.uint32)).any(axis=2)))
+
+
+two = render(2, 0)
+two_again = render(2, 0)
+one = render(1, 0)
+other_seed = render(2, 1)
+
+n = two.shape[0] * two.shape[1]
+failures = []
+d = differing(two, two_again)
+if d:
+    failures.append(f"the same render twice differs in {d} of {n} pixels")
+d = differing(two, one)
+if d:
+    failures.append(f"2 threads and 1 thread differ in {d} of {n} pixels "
+                    f"(max abs difference {np.abs(two - one).max():.3e})")
+d = differing(two, other_seed)
+U.log(f"seed 0 and seed 1 differ in {d} of {n} pixels")
+if d <= n // 2:
+    failures.append(f"seeds 0 and 1 differ in only {d} of {n} pixels")
+U.check(not failures, "; ".join(failures))
+U.log("passed")
