@@ -1,0 +1,15 @@
+# Benchmarks against Cycles. bench/run.sh runs them in full; nothing is timed in
+# CI. These tests check that the harnesses run end to end at a tiny size (--quick);
+# their tables, plots and reference cache go to this build folder, not the source
+# tree.
+find_program(BLENDER_EXECUTABLE blender REQUIRED)
+set(bench_blender ${BLENDER_EXECUTABLE} -b --factory-startup --addons strata --python-exit-code 1)
+add_test(NAME bench_quick
+  COMMAND ${bench_blender} --python ${CMAKE_CURRENT_SOURCE_DIR}/compare_cycles.py --
+          --quick --out ${CMAKE_CURRENT_BINARY_DIR}/results --cache ${CMAKE_CURRENT_BINARY_DIR}/cache)
+add_test(NAME bench_export_quick
+  COMMAND ${bench_blender} --python ${CMAKE_CURRENT_SOURCE_DIR}/export_bvh.py --
+          --quick --out ${CMAKE_CURRENT_BINARY_DIR}/results)
+set_tests_properties(bench_quick bench_export_quick PROPERTIES
+  ENVIRONMENT "BLENDER_USER_SCRIPTS=${CMAKE_BINARY_DIR}/blender_user_scripts"
+  TIMEOUT 600 LABELS bench RUN_SERIAL TRUE)

@@ -1,0 +1,300 @@
+"""Speed against error: Strata and Cycles side by side on every scene in blend_scenes/.
+
+    blender -b --factory-startup --addons strata --python bench/compare_cycles.py -- \
+        [--quick] [--scenes cornell,...] [--resolution 256] [--samples 16,64,256,1024] \
+        [--ref-samples 8192] [--threads 2] [--out bench/results]
+
+(bench/run.sh sets BLENDER_USER_SCRIPTS for a build tree and runs this.)
+
+For each scene, in one Blender process:
+1. A Cycles reference at --ref-samples, cached in bench/cache/ under a hash of the
+   .blend's bytes, the settings and Blender's version, so it is rendered once per
+   machine. It is rendered as two halves with different seeds and averaged; the
+   halves' difference estimates the reference's own remaining noise (relMSE of the
+   average = relMSE(half 1, half 2) / 4), printed as the "reference floor": errors
+   near it are not meaningful.
+2. Strata and Cycles at each sample count of the ladder with matched settings
+   (blend_scenes/matched_settings.py: resolution, bounces, pixel filter, threads;
+   Cycles without denoising, adaptive sampling, filter glossy, clamping or light
+   threshold). Each engine first renders one 1-sample warm-up frame (not counted:
+   it pays one-off costs such as loading kernels and modules).
+3. Per render: wall time of bpy.ops.render.render() (scene sync, BVH build, render
+   and result write; Blender's start-up excluded), samples per second (pixels x
+   samples / time), and relMSE, RMSE and mean-brightness ratio against the
+   reference, for Combined.
+Outputs: a markdown table (bench/results/compare_cycles.md, also printed) with the
+command, machine and commit, and per scene a log-log plot of relMSE against time,
+one curve per engine (bench/results/<scene>_error_vs_time.png). Derived figures per
+scene: the speed ratio (Strata / Cycles samples per second) at each rung, Strata's
+relMSE at Cycles' time, the time ratio to reach equal error (both interpolated on the
+log-log curves), the fitted slope of log relMSE against log samples (-1 for an
+unbiased estimator; flatter means bias or a noisy reference) and the error floor at
+the top rung against the reference floor.
+
+--quick (for CI, ctest bench_quick): 32 x 32 pixels, samples 4 and 16, reference
+256 samples. It checks that the harness runs end to end and writes its outputs; it
+asserts nothing about speed (no timing is asserted anywhere).
+"""
+import argparse
+import glob
+import hashlib
+import json
+import math
+import os
+import platform
+import shlex
+import subprocess
+import sys
+import time
+
+import bpy
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.dirname(HERE)
+sys.path.insert(0, os.path.join(REPO, "tests", "blender"))
+import strata_test_utils as U  # noqa: E402  (rendering, pixel reading, metrics)
+
+ENGINES = ("STRATA", "CYCLES")
+LABEL = {"STRATA": "Strata", "CYCLES": "Cycles"}
+REF_SEEDS = (1_000_003, 2_000_003)   # far from the ladder's seed 0
+
+
+def parse_args():
+    argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
+    p = argparse.ArgumentParser(prog="compare_cycles.py")
+    p.add_argument("--quick", action="store_true")
+    p.add_argument("--scenes", default="", help="comma-separated names (default: all)")
+    p.add_argument("--resolution", type=int)
+    p.add_argument("--samples", help="comma-separated ladder")
+    p.add_argument("--ref-samples", type=int)
+    p.add_argument("--threads", type=int, default=2)
+    p.add_argument("--out", default=os.path.join(HERE, "results"))
+    p.add_argument("--cache", default=os.path.join(HERE, "cache"))
+    a = p.parse_args(argv)
+    quick = dict(resolution=32, samples="4,16", ref_samples=256)
+    full = dict(resolution=256, samples="16,64,256,1024", ref_samples=8192)
+    for k, v in (quick if a.quick else full).items():
+        if getattr(a, k) is None:
+            setattr(a, k, v)
+    a.samples = [int(s) for s in a.samples.split(",")]
+    a.command = "blender -b --factory-startup --addons strata --python bench/compare_cycles.py -- " \
+        + " ".join(shlex.quote(x) for x in argv)
+    return a
+
+
+def machine():
+    cpu = platform.processor() or "unknown CPU"
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    cpu = line.split(":", 1)[1].strip()
+                    break
+    except OSError:
+        pass
+    try:
+        commit = subprocess.run(["git", "-C", REPO, "rev-parse", "--short", "HEAD"],
+                                capture_output=True, text=True).stdout.strip()
+    except OSError:
+        commit = "?"
+    return (f"{cpu}, {os.cpu_count()} cores, Blender {bpy.app.version_string}, "
+            f"commit {commit or '?'}")
+
+
+def prepare(scene_path, args, samples, seed):
+    bpy.ops.wm.open_mainfile(filepath=scene_path)
+    scene = bpy.context.scene
+    U.matched_settings.apply(scene, samples=samples, seed=seed,
+                             resolution=(args.resolution, args.resolution),
+                             threads=args.threads)
+    return scene
+
+
+def reference(scene_path, args):
+    """The cached Cycles reference: (pixels, reference floor relMSE, seconds)."""
+    scene = prepare(scene_path, args, args.ref_samples // 2, REF_SEEDS[0])
+    with open(scene_path, "rb") as f:
+        blend_hash = hashlib.sha256(f.read()).hexdigest()
+    key = json.dumps(dict(blend=blend_hash, settings=U.matched_settings.describe(scene),
+                          samples=args.ref_samples, seeds=REF_SEEDS,
+                          blender=bpy.app.version_string), sort_keys=True)
+    digest = hashlib.sha256(key.encode()).hexdigest()[:16]
+    name = os.path.splitext(os.path.basename(scene_path))[0]
+    base = os.path.join(args.cache, f"{name}_{digest}")
+    if os.path.exists(base + ".exr") and os.path.exists(base + ".json"):
+        with open(base + ".json") as f:
+            meta = json.load(f)
+        print(f"bench: {name}: cached reference {base}.exr", flush=True)
+        return U.read_image(base + ".exr"), meta["floor_relmse"], meta["seconds"]
+
+    print(f"bench: {name}: rendering the Cycles reference ({args.ref_samples} samples, "
+          f"{U.matched_settings.describe(scene)}); cached in {base}.exr", flush=True)
+    halves, seconds = [], 0.0
+    for seed in REF_SEEDS:
+        scene.cycles.seed = seed
+        pixels, t = U.render(scene, 'CYCLES')
+        halves.append(pixels)
+        seconds += t
+    ref = (halves[0] + halves[1]) * 0.5
+    floor = U.rel_mse(halves[0], halves[1]) / 4.0
+    os.makedirs(args.cache, exist_ok=True)
+    # Written through Blender: a float image datablock saved as a 32-bit EXR.
+    h, w = ref.shape[:2]
+    img = bpy.data.images.new("bench_reference", w, h, alpha=True, float_buffer=True)
+    img.pixels.foreach_set(ref.astype(np.float32).ravel())
+    img.filepath_raw = base + ".exr"
+    img.file_format = 'OPEN_EXR'
+    img.save()
+    bpy.data.images.remove(img)
+    back = U.read_image(base + ".exr")
+    U.check(np.array_equal(back, ref.astype(np.float32)), "the cached reference did not round-trip")
+    with open(base + ".json", "w") as f:
+        json.dump(dict(key=json.loads(key), floor_relmse=floor, seconds=seconds), f, indent=1)
+    return ref, floor, seconds
+
+
+def run_ladder(scene_path, args, ref):
+    rows = []
+    for engine in ENGINES:
+        scene = prepare(scene_path, args, 1, 0)
+        U.render(scene, engine)   # warm-up, not counted
+        for spp in args.samples:
+            scene = prepare(scene_path, args, spp, 0)
+            pixels, seconds = U.render(scene, engine)
+            U.check_finite(pixels, f"{engine} {spp} spp")
+            mean_ratio = float(U.rgb(pixels).mean() / U.rgb(ref).mean())
+            row = dict(engine=engine, spp=spp, seconds=seconds,
+                       msps=pixels.shape[0] * pixels.shape[1] * spp / seconds / 1e6,
+                       relmse=U.rel_mse(pixels, ref), rmse=U.rmse(pixels, ref),
+                       mean_ratio=mean_ratio)
+            print(f"bench: {LABEL[engine]:6s} {spp:6d} spp {seconds:8.3f} s "
+                  f"{row['msps']:8.3f} Msamples/s relMSE {row['relmse']:.4e} "
+                  f"RMSE {row['rmse']:.4e} mean ratio {mean_ratio:.4f}", flush=True)
+            rows.append(row)
+    return rows
+
+
+def loglog_interp(x, xs, ys):
+    """y at x on the piecewise-linear log-log curve (xs ascending); None outside."""
+    lx, lxs, lys = math.log(x), np.log(xs), np.log(ys)
+    if lx < lxs[0] - 1e-12 or lx > lxs[-1] + 1e-12:
+        return None
+    return float(np.exp(np.interp(lx, lxs, lys)))
+
+
+def derived(rows):
+    """Ratios between the engines for one scene."""
+    by = {e: sorted((r for r in rows if r["engine"] == e), key=lambda r: r["spp"])
+          for e in ENGINES}
+    s, c = by["STRATA"], by["CYCLES"]
+    out = {}
+    out["speed"] = [(a["spp"], a["msps"] / b["msps"]) for a, b in zip(s, c)]
+    for name, rs in by.items():
+        spp = np.log([r["spp"] for r in rs])
+        err = np.log([r["relmse"] for r in rs])
+        out[f"slope_{name}"] = float(np.polyfit(spp, err, 1)[0]) if len(rs) > 1 else float("nan")
+    # Strata's error at Cycles' times; time for Strata to reach Cycles' errors.
+    s_t = [r["seconds"] for r in s]
+    s_e = [r["relmse"] for r in s]
+    at_time, to_error = [], []
+    for r in c:
+        e = loglog_interp(r["seconds"], s_t, s_e)
+        at_time.append((r["spp"], r["seconds"], r["relmse"], e))
+        # error decreases with time: interpolate time as a function of error
+        order = np.argsort(s_e)
+        t = loglog_interp(r["relmse"], np.array(s_e)[order], np.array(s_t)[order])
+        to_error.append((r["spp"], r["relmse"], r["seconds"], t))
+    out["at_time"] = at_time
+    out["to_error"] = to_error
+    return out
+
+
+def fmt(x, spec):
+    return "n/a" if x is None or (isinstance(x, float) and math.isnan(x)) else format(x, spec)
+
+
+def table(name, args, rows, floor, ref_seconds, d):
+    lines = [f"### {name}", "",
+             f"Reference: Cycles, {args.ref_samples} samples ({ref_seconds:.1f} s when rendered); "
+             f"its own remaining relMSE (reference floor) {floor:.2e}.", "",
+             "| engine | samples | time (s) | Msamples/s | relMSE | RMSE | mean / ref |",
+             "|---|---:|---:|---:|---:|---:|---:|"]
+    for r in rows:
+        lines.append(f"| {LABEL[r['engine']]} | {r['spp']} | {r['seconds']:.3f} | "
+                     f"{r['msps']:.3f} | {r['relmse']:.3e} | {r['rmse']:.3e} | "
+                     f"{r['mean_ratio']:.4f} |")
+    lines += ["", "| samples | Strata/Cycles samples per second | Cycles time (s) | "
+              "Cycles relMSE | Strata relMSE at that time | Strata time to that relMSE (s) | "
+              "time ratio Strata/Cycles |", "|---:|---:|---:|---:|---:|---:|---:|"]
+    for (spp, ratio), (_, ct, ce, se), (_, _, _, st) in zip(d["speed"], d["at_time"], d["to_error"]):
+        lines.append(f"| {spp} | {ratio:.3f} | {ct:.3f} | {ce:.3e} | {fmt(se, '.3e')} | "
+                     f"{fmt(st, '.3f')} | {fmt(st / ct if st else None, '.3f')} |")
+    top = max(args.samples)
+    tops = {r["engine"]: r["relmse"] for r in rows if r["spp"] == top}
+    lines += ["", f"Slope of log relMSE against log samples (unbiased: -1): "
+              f"Strata {d['slope_STRATA']:.3f}, Cycles {d['slope_CYCLES']:.3f}. "
+              f"Error floor at {top} samples: Strata {tops['STRATA']:.3e}, "
+              f"Cycles {tops['CYCLES']:.3e}, reference floor {floor:.2e}.", ""]
+    return lines
+
+
+def plot(name, rows, floor, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(6, 4.5), dpi=100)
+    for engine, style in zip(ENGINES, ("o-", "s--")):
+        rs = sorted((r for r in rows if r["engine"] == engine), key=lambda r: r["spp"])
+        ax.loglog([r["seconds"] for r in rs], [r["relmse"] for r in rs], style,
+                  label=LABEL[engine])
+        for r in rs:
+            ax.annotate(str(r["spp"]), (r["seconds"], r["relmse"]), fontsize=7,
+                        textcoords="offset points", xytext=(4, 4))
+    ax.axhline(floor, color="grey", lw=0.8, ls=":", label="reference floor")
+    ax.set_xlabel("render wall time (s)")
+    ax.set_ylabel("relMSE against the Cycles reference")
+    ax.set_title(f"{name}: error against time")
+    ax.grid(True, which="both", lw=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def main():
+    args = parse_args()
+    U.require_strata()
+    wanted = [s for s in args.scenes.split(",") if s]
+    scenes = sorted(glob.glob(os.path.join(REPO, "blend_scenes", "*.blend")))
+    if wanted:
+        scenes = [p for p in scenes if os.path.splitext(os.path.basename(p))[0] in wanted]
+    U.check(scenes, f"no scenes matched {wanted or 'blend_scenes/*.blend'}")
+    os.makedirs(args.out, exist_ok=True)
+    suffix = "_quick" if args.quick else ""
+    lines = ["## Strata against Cycles: speed and error", "",
+             f"Command: `{args.command}`", "", f"Machine: {machine()}.", "",
+             f"Settings: {args.resolution}x{args.resolution} px, {args.threads} threads, "
+             "bounces and pixel filter from each scene file, matched in both engines "
+             "(blend_scenes/matched_settings.py). Time: wall time of one "
+             "bpy.ops.render.render() (sync, BVH, render, result), after a warm-up "
+             "render; Blender's start-up excluded.", ""]
+    t0 = time.perf_counter()
+    for path in scenes:
+        name = os.path.splitext(os.path.basename(path))[0]
+        ref, floor, ref_seconds = reference(path, args)
+        rows = run_ladder(path, args, ref)
+        d = derived(rows)
+        lines += table(name, args, rows, floor, ref_seconds, d)
+        png = os.path.join(args.out, f"{name}_error_vs_time{suffix}.png")
+        plot(name, rows, floor, png)
+        lines += [f"Plot: `{os.path.relpath(png, REPO)}`", ""]
+    lines.append(f"Total bench time {time.perf_counter() - t0:.0f} s.")
+    md = os.path.join(args.out, f"compare_cycles{suffix}.md")
+    with open(md, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    print("\n".join(lines))
+    print(f"bench: wrote {md}")
+
+
+main()

@@ -1,0 +1,158 @@
+"""Scene export + BVH build time for a 1M-triangle mesh: Strata against Cycles.
+
+    blender -b --factory-startup --addons strata --python bench/export_bvh.py -- \
+        [--quick] [--triangles 1000000] [--repeats 3] [--threads 2] [--out bench/results]
+
+The scene (built here, nothing read from disk): a heightfield grid of
+--triangles triangles (quads, which both engines split into two triangles each;
+a wavy surface so the BVH is not degenerate), a sun lamp, a camera, a black world.
+
+Method: each engine renders the scene at 16 x 16 pixels with 1 sample, so the
+render itself costs next to nothing and the wall time of bpy.ops.render.render() is
+dominated by the work that depends on the mesh: reading it from Blender (Strata:
+depsgraph export with foreach_get; Cycles: its sync), building the BVH, freeing it.
+The same render with the mesh hidden (hide_render) is the baseline for everything
+else (engine start-up, result allocation, the 1-sample render). Export + BVH =
+median(with mesh) - median(without mesh) over --repeats renders each, after one
+warm-up render per engine. Cycles also reports its own "synchronization_time" in
+the render's metadata (read from the saved EXR); it is printed alongside as a
+check of the subtraction (it covers Cycles' sync including its BVH build, the
+closest Cycles has to "export + BVH").
+The ratio reported is Strata / Cycles (below 1: Strata is faster).
+
+--quick: 20,000 triangles and 1 repeat, to check the script runs.
+"""
+import argparse
+import os
+import shlex
+import sys
+
+import bpy
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.dirname(HERE)
+sys.path.insert(0, os.path.join(REPO, "tests", "blender"))
+import strata_test_utils as U  # noqa: E402
+
+
+def parse_args():
+    argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
+    p = argparse.ArgumentParser(prog="export_bvh.py")
+    p.add_argument("--quick", action="store_true")
+    p.add_argument("--triangles", type=int)
+    p.add_argument("--repeats", type=int)
+    p.add_argument("--threads", type=int, default=2)
+    p.add_argument("--out", default=os.path.join(HERE, "results"))
+    a = p.parse_args(argv)
+    if a.triangles is None:
+        a.triangles = 20_000 if a.quick else 1_000_000
+    if a.repeats is None:
+        a.repeats = 1 if a.quick else 3
+    a.command = "blender -b --factory-startup --addons strata --python bench/export_bvh.py -- " \
+        + " ".join(shlex.quote(x) for x in argv)
+    return a
+
+
+def heightfield(name, triangles):
+    """A grid of n x n quads (2 n^2 >= triangles) over [-1, 1]^2 with a wavy height,
+    built with foreach_set (no Python loop per vertex)."""
+    n = int(np.ceil(np.sqrt(triangles / 2.0)))
+    v = n + 1
+    xs = np.linspace(-1.0, 1.0, v)
+    gx, gy = np.meshgrid(xs, xs, indexing="xy")
+    gz = 0.05 * np.sin(9.0 * gx) * np.cos(7.0 * gy)
+    co = np.stack([gx, gy, gz], axis=-1).astype(np.float32).ravel()
+    i = np.arange(n)
+    base = (i[None, :] + i[:, None] * v).ravel()           # lower-left vertex of each quad
+    quads = np.stack([base, base + 1, base + v + 1, base + v], axis=-1).astype(np.int32)
+    mesh = bpy.data.meshes.new(name)
+    mesh.vertices.add(v * v)
+    mesh.vertices.foreach_set("co", co)
+    mesh.loops.add(quads.size)
+    mesh.loops.foreach_set("vertex_index", quads.ravel())
+    mesh.polygons.add(n * n)
+    mesh.polygons.foreach_set("loop_start", np.arange(0, quads.size, 4, dtype=np.int32))
+    mesh.polygons.foreach_set("loop_total", np.full(n * n, 4, dtype=np.int32))
+    mesh.update()
+    mesh.validate()
+    ob = bpy.data.objects.new(name, mesh)
+    bpy.context.scene.collection.objects.link(ob)
+    return ob, 2 * n * n
+
+
+def seconds_of(stamp):
+    """Blender's "MM:SS.ss" or "HH:MM:SS.ss" time stamps in seconds."""
+    total = 0.0
+    for part in stamp.split(":"):
+        total = total * 60.0 + float(part)
+    return total
+
+
+def main():
+    args = parse_args()
+    U.require_strata()
+    scene = U.empty_scene()
+    U.world(scene, (0.0, 0.0, 0.0))
+    mesh_ob, tris = heightfield("Heightfield", args.triangles)
+    mesh_ob.data.materials.append(U.diffuse_material("Grey", (0.5, 0.5, 0.5)))
+    sun = bpy.data.lights.new("Sun", 'SUN')
+    sun.energy = 3.0
+    sun_ob = bpy.data.objects.new("Sun", sun)
+    scene.collection.objects.link(sun_ob)
+    U.camera(scene, (0.0, -3.0, 2.0), (np.radians(56), 0.0, 0.0), lens=35.0)
+    U.matched_settings.apply(scene, samples=1, seed=0, resolution=(16, 16),
+                             threads=args.threads, filter_type='BOX', filter_width=1.0)
+
+    results = {}
+    for engine in ("STRATA", "CYCLES"):
+        scene.render.engine = engine
+        mesh_ob.hide_render = False
+        U.render(scene, engine)   # warm-up
+        times = {}
+        sync = []
+        for with_mesh in (True, False):
+            mesh_ob.hide_render = not with_mesh
+            ts = []
+            for _ in range(args.repeats):
+                _, t = U.render(scene, engine)
+                ts.append(t)
+                if engine == "CYCLES" and with_mesh:
+                    path = U.tmp_path("cycles_meta.exr")
+                    U.save_render_result(scene, path)
+                    attrs = U.exr_strings(path)
+                    stamp = next((v for k, v in attrs.items()
+                                  if k.endswith("synchronization_time")), None)
+                    if stamp:
+                        sync.append(seconds_of(stamp))
+            times[with_mesh] = float(np.median(ts))
+            print(f"bench: {engine} {'with' if with_mesh else 'without'} the mesh: "
+                  f"{', '.join(f'{t:.3f}' for t in ts)} s", flush=True)
+        results[engine] = dict(with_mesh=times[True], without=times[False],
+                               export_bvh=times[True] - times[False],
+                               sync=float(np.median(sync)) if sync else None)
+
+    s, c = results["STRATA"], results["CYCLES"]
+    lines = ["## Scene export + BVH build: Strata against Cycles", "",
+             f"Command: `{args.command}`", "",
+             f"{tris:,} triangles ({tris // 2:,} quads), 16 x 16 px, 1 sample, "
+             f"{args.threads} threads, median of {args.repeats} render(s) each after a warm-up. "
+             "Export + BVH = render time with the mesh - render time with the mesh hidden.", "",
+             "| engine | with mesh (s) | without (s) | export + BVH (s) | engine's own sync time (s) |",
+             "|---|---:|---:|---:|---:|"]
+    for engine, label in (("STRATA", "Strata"), ("CYCLES", "Cycles")):
+        r = results[engine]
+        own = f"{r['sync']:.3f}" if r["sync"] is not None else "n/a"
+        lines.append(f"| {label} | {r['with_mesh']:.3f} | {r['without']:.3f} | "
+                     f"{r['export_bvh']:.3f} | {own} |")
+    ratio = s["export_bvh"] / c["export_bvh"] if c["export_bvh"] > 0 else float("nan")
+    lines += ["", f"Ratio Strata / Cycles (export + BVH): {ratio:.3f}", ""]
+    os.makedirs(args.out, exist_ok=True)
+    md = os.path.join(args.out, "export_bvh_quick.md" if args.quick else "export_bvh.md")
+    with open(md, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    print("\n".join(lines))
+    print(f"bench: wrote {md}")
+
+
+main()

@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Runs the benchmarks against Cycles with the add-on of a build tree:
+#   bench/run.sh [--quick] [compare_cycles.py options]
+# 1. bench/compare_cycles.py: speed against error on every scene in blend_scenes/
+#    (options are passed on; see its docstring);
+# 2. bench/export_bvh.py: scene export + BVH build of a 1M-triangle mesh.
+# Tables go to bench/results/*.md (and stdout), plots to bench/results/*.png,
+# the cached Cycles references to bench/cache/. Build first (scripts/setup.sh or
+# cmake); STRATA_BUILD_DIR selects the build tree (default: build/).
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${STRATA_BUILD_DIR:-$root/build}"
+[ -d "$build/blender_user_scripts/addons/strata" ] || {
+  echo "bench: no add-on in $build/blender_user_scripts (build first, or set STRATA_BUILD_DIR)" >&2
+  exit 1
+}
+export BLENDER_USER_SCRIPTS="$build/blender_user_scripts"
+quick=()
+for a in "$@"; do [ "$a" = "--quick" ] && quick=(--quick); done
+cd "$root"
+blender -b --factory-startup --addons strata --python-exit-code 1 \
+  --python bench/compare_cycles.py -- "$@"
+blender -b --factory-startup --addons strata --python-exit-code 1 \
+  --python bench/export_bvh.py -- "${quick[@]}"
