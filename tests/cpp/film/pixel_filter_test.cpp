@@ -1,0 +1,57 @@
+// The pixel filter's sampled offsets against its pdf, and the pdf against the filter.
+#include "strata/film/pixel_filter.h"
+
+#include <gtest/gtest.h>
+
+#include "strata/math/rng.h"
+#include "support/chi2.h"
+
+namespace strata {
+namespace {
+
+TEST(PixelFilter, SamplesFollowTheFilterProfile) {
+  for (const FilterType type : {FilterType::Box, FilterType::Gaussian, FilterType::BlackmanHarris}) {
+    for (const float width : {1.0f, 1.5f, 3.0f}) {
+      const PixelFilter filter(type, width);
+      // Expected bin probabilities from the analytic profile, normalised.
+      const int bins = 50;
+      std::vector<double> expected(bins);
+      double total = 0;
+      for (int i = 0; i < bins; ++i) {
+        double s = 0;
+        for (int k = 0; k < 64; ++k) {
+          const float x = ((i + (k + 0.5f) / 64) / bins - 0.5f) * width;
+          s += filter_profile(type, width, x);
+        }
+        expected[i] = s;
+        total += s;
+      }
+      for (double& e : expected) e /= total;
+      Pcg32 rng(21, 22);
+      const auto r = test::chi2_test(
+          [&] {
+            const float x = filter.sample_1d(rng.next_float());
+            EXPECT_LE(std::abs(x), 0.5f * width + 1e-5f);
+            const int b = int((x / width + 0.5f) * bins);
+            return b >= bins ? bins - 1 : b;
+          },
+          expected, 200000);
+      EXPECT_GT(r.p_value, 1e-4) << int(type) << " width " << width << ": " << r.summary();
+      // The pdf integrates to one over the support.
+      double integral = 0;
+      for (int i = 0; i < 10000; ++i) integral += filter.pdf_1d(((i + 0.5f) / 10000 - 0.5f) * width) * width / 10000;
+      EXPECT_NEAR(integral, 1.0, 1e-3);
+    }
+  }
+}
+
+TEST(PixelFilter, BlackmanHarrisIsPeakedAndBoxIsFlat) {
+  const PixelFilter bh(FilterType::BlackmanHarris, 1.5f), box(FilterType::Box, 1.0f);
+  EXPECT_GT(bh.pdf_1d(0.0f), 3 * bh.pdf_1d(0.6f));
+  EXPECT_NEAR(box.pdf_1d(-0.4f), box.pdf_1d(0.4f), 1e-4);
+  EXPECT_EQ(box.pdf_1d(0.6f), 0.0f);
+  EXPECT_THROW(PixelFilter(FilterType::Gaussian, 0.0f), std::exception);
+}
+
+}  // namespace
+}  // namespace strata

@@ -1,0 +1,264 @@
+// Analytic scenes rendered through the whole core (Session): furnaces with known
+// radiance, bounce limits as Cycles counts them, direct light from delta lamps in
+// closed form.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <chrono>
+#include <vector>
+
+#include "strata/math/vec.h"
+#include "strata/render/session.h"
+#include "support/test_scenes.h"
+
+namespace strata {
+namespace {
+
+std::vector<float> render(const SceneDesc& scene, const RenderSettings& settings, const FilmDesc& film) {
+  Session session(scene, settings, film);
+  session.start();
+  while (!session.wait(1.0)) {
+  }
+  std::vector<float> px(std::size_t(film.width) * film.height * 4);
+  session.read_pass("Combined", px.data(), px.size());
+  return px;
+}
+
+double mean_red(const std::vector<float>& px) {
+  double s = 0;
+  for (std::size_t i = 0; i < px.size(); i += 4) s += px[i];
+  return s / double(px.size() / 4);
+}
+
+/// Camera inside a closed sphere whose inside has albedo a and emits Le: every path
+/// sees L = Le (1 + a + a^2 + ...) truncated where the bounce limits stop it.
+SceneDesc emissive_furnace(float albedo, float emission) {
+  SceneDesc s;
+  s.meshes.push_back(test::sphere_mesh("Furnace", 2.0f, 24, 12));
+  MaterialDesc m;
+  m.name = "Glow";
+  m.base_color = {albedo, albedo, albedo};
+  m.emission = {emission, emission, emission};
+  s.materials.push_back(m);
+  s.instances.push_back({"Furnace", 0, test::translation(0, 0, 0), {0}});
+  s.camera = test::camera_looking_down(0.3, -0.2, 0.1, Projection::Perspective, 0.8);
+  s.world.background = {0, 0, 0};
+  return s;
+}
+
+TEST(PathTracer, EmissiveFurnaceConvergesToLeOverOneMinusAlbedo) {
+  RenderSettings rs;
+  rs.samples = 64;
+  rs.max_bounces = rs.diffuse_bounces = 1000;
+  const auto px = render(emissive_furnace(0.5f, 0.5f), rs, test::film(16, 16));
+  EXPECT_NEAR(mean_red(px), 1.0, 0.01);
+}
+
+TEST(PathTracer, BounceLimitsCountLikeCycles) {
+  // max_bounces = B: emission, then light reflected up to B + 1 times.
+  const auto expect_sum = [](int reflections) {
+    double s = 0, a = 1;
+    for (int k = 0; k <= reflections; ++k, a *= 0.5) s += 0.5 * a;
+    return s;
+  };
+  RenderSettings rs;
+  rs.samples = 32;
+  rs.diffuse_bounces = 1000;
+  for (const int b : {0, 1, 3}) {
+    rs.max_bounces = b;
+    EXPECT_NEAR(mean_red(render(emissive_furnace(0.5f, 0.5f), rs, test::film(12, 12))), expect_sum(b + 1), 0.01)
+        << "max_bounces " << b;
+  }
+  rs.max_bounces = 12;
+  rs.diffuse_bounces = 1;
+  EXPECT_NEAR(mean_red(render(emissive_furnace(0.5f, 0.5f), rs, test::film(12, 12))), expect_sum(2), 0.01)
+      << "diffuse_bounces 1";
+}
+
+TEST(PathTracer, WhiteFurnaceIsExactlyOne) {
+  // A convex albedo-1 sphere under a uniform world of radiance 1: every pixel is 1,
+  // whether it sees the world or the sphere (one bounce, then the world).
+  SceneDesc s;
+  s.meshes.push_back(test::sphere_mesh("Ball", 1.0f, 32, 16));
+  MaterialDesc m;
+  m.name = "White";
+  m.base_color = {1, 1, 1};
+  s.materials.push_back(m);
+  s.instances.push_back({"Ball", 0, identity_matrix(), {0}});
+  s.camera = test::camera_looking_down(0, 0, 4, Projection::Perspective, 0.4);
+  s.world.background = {1, 1, 1};
+  RenderSettings rs;
+  rs.samples = 8;
+  const auto px = render(s, rs, test::film(24, 24));
+  for (std::size_t i = 0; i < px.size(); ++i) ASSERT_NEAR(px[i], 1.0f, 1e-5f) << "at " << i;
+}
+
+/// An orthographic camera looking straight down at a diffuse plane, direct light only:
+/// each pixel sees one point, whose radiance has a closed form for delta lamps.
+struct DirectLightScene {
+  SceneDesc scene;
+  RenderSettings settings;
+  FilmDesc film = test::film(21, 21);
+  float albedo = 0.6f;
+  DirectLightScene() {
+    scene.meshes.push_back(test::plane_mesh("Floor", 100.0f));
+    MaterialDesc m;
+    m.name = "Floor";
+    m.base_color = {albedo, albedo, albedo};
+    scene.materials.push_back(m);
+    scene.instances.push_back({"Floor", 0, identity_matrix(), {0}});
+    scene.camera = test::camera_looking_down(0, 0, 10, Projection::Orthographic, 2.1);
+    scene.world.background = {0, 0, 0};
+    settings.samples = 1;
+    settings.max_bounces = 0;
+    settings.filter = FilterType::Box;
+    settings.filter_width = 1e-3f;  // sample pixel centres
+  }
+  /// Plane point seen by pixel (x, y).
+  Vec3 point(int x, int y) const {
+    return {float((x + 0.5) / film.width * 2 - 1) * 2.1f, float((y + 0.5) / film.height * 2 - 1) * 2.1f, 0};
+  }
+};
+
+TEST(PathTracer, PointLightDirectLightingIsInverseSquareTimesCosine) {
+  DirectLightScene d;
+  LightDesc l;
+  l.name = "Bulb";
+  l.type = LightType::Point;
+  l.light_to_world = test::translation(0.5, -0.3, 1.5);
+  l.power = {100, 100, 100};
+  d.scene.lights.push_back(l);
+  const auto px = render(d.scene, d.settings, d.film);
+  for (int y = 0; y < d.film.height; ++y)
+    for (int x = 0; x < d.film.width; ++x) {
+      const Vec3 p = d.point(x, y);
+      const Vec3 to_l = Vec3{0.5f, -0.3f, 1.5f} - p;
+      const float dist = length(to_l);
+      const double expected = d.albedo / M_PI * (100 / (4 * M_PI)) * (to_l.z / dist) / (dist * dist);
+      ASSERT_NEAR(px[4 * (y * d.film.width + x)], expected, 5e-4 * expected) << x << "," << y;
+    }
+}
+
+TEST(PathTracer, SunDirectLightingIsIrradianceTimesCosine) {
+  DirectLightScene d;
+  LightDesc l;
+  l.name = "Sun";
+  l.type = LightType::Sun;
+  const double c = std::cos(0.5), s = std::sin(0.5);  // tilted by 0.5 rad about X
+  l.light_to_world = {1, 0, 0, 0, 0, c, -s, 0, 0, s, c, 5, 0, 0, 0, 1};
+  l.power = {3, 3, 3};
+  l.angle = 0;
+  d.scene.lights.push_back(l);
+  const auto px = render(d.scene, d.settings, d.film);
+  const double expected = d.albedo / M_PI * 3 * c;
+  for (std::size_t i = 0; i < px.size(); i += 4) ASSERT_NEAR(px[i], expected, 1e-5) << i / 4;
+}
+
+TEST(PathTracer, AreaLightSeenFromBelowMatchesCyclesUnits) {
+  // A large area lamp seen by the camera directly: its radiance is P / (4 A).
+  SceneDesc s;
+  LightDesc l;
+  l.name = "Panel";
+  l.type = LightType::Area;
+  l.shape = AreaShape::Square;
+  l.size_x = 10;
+  l.light_to_world = {1, 0, 0, 0, 0, -1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1};  // flipped: emits up (+Z)
+  l.power = {400, 400, 400};
+  s.lights.push_back(l);
+  s.camera = test::camera_looking_down(0, 0, 5, Projection::Orthographic, 1.0);
+  s.camera.camera_to_world = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 5, 0, 0, 0, 1};
+  s.world.background = {0, 0, 0};
+  RenderSettings rs;
+  rs.samples = 1;
+  const auto px = render(s, rs, test::film(8, 8));
+  for (std::size_t i = 0; i < px.size(); i += 4) ASSERT_NEAR(px[i], 400.0 / (4 * 100), 1e-5);
+}
+
+TEST(Session, ImagesAreIdenticalForAnyThreadCountAndRegion) {
+  SceneDesc s = emissive_furnace(0.7f, 0.3f);
+  RenderSettings rs;
+  rs.samples = 20;  // several progressive rounds
+  const FilmDesc full = test::film(70, 40);
+  rs.threads = 1;
+  const auto one = render(s, rs, full);
+  rs.threads = 2;
+  const auto two = render(s, rs, full);
+  ASSERT_EQ(one, two);
+  FilmDesc region = full;
+  region.x0 = 33;
+  region.y0 = 7;
+  region.width = 30;
+  region.height = 20;
+  const auto part = render(s, rs, region);
+  for (int y = 0; y < region.height; ++y)
+    for (int x = 0; x < region.width; ++x)
+      for (int c = 0; c < 4; ++c)
+        ASSERT_EQ(part[4 * (y * region.width + x) + c], one[4 * ((y + 7) * full.width + x + 33) + c]);
+  rs.seed = 1;
+  EXPECT_NE(render(s, rs, full), one);
+}
+
+TEST(Session, CancelStopsQuicklyAndKeepsAPartialImage) {
+  SceneDesc s = emissive_furnace(0.5f, 0.5f);
+  RenderSettings rs;
+  rs.samples = 100000;
+  Session session(s, rs, test::film(64, 64));
+  session.start();
+  while (session.progress().samples_done < 2) session.wait(0.01);
+  session.cancel();
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!session.wait(0.05)) {
+  }
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 0.5);
+  const Progress p = session.progress();
+  EXPECT_TRUE(p.finished);
+  EXPECT_TRUE(p.cancelled);
+  EXPECT_LT(p.samples_done, 100000u);
+  std::vector<float> px(64 * 64 * 4);
+  session.read_pass("Combined", px.data(), px.size());
+  for (float v : px) ASSERT_TRUE(std::isfinite(v));
+  EXPECT_NEAR(mean_red(px), 1.0, 0.1);
+}
+
+TEST(Session, TimeLimitStopsTheRender) {
+  SceneDesc s = emissive_furnace(0.5f, 0.5f);
+  RenderSettings rs;
+  rs.samples = 1000000;
+  rs.time_limit = 0.3;
+  Session session(s, rs, test::film(64, 64));
+  session.start();
+  while (!session.wait(0.05)) {
+  }
+  const Progress p = session.progress();
+  EXPECT_FALSE(p.cancelled);
+  EXPECT_LT(p.elapsed_seconds, 1.5);
+  EXPECT_GT(p.samples_done, 0u);
+  EXPECT_GT(p.rays_traced, 0u);
+  EXPECT_GT(p.memory_bytes, 64u * 64 * 4 * 8);
+}
+
+TEST(Session, BadSceneErrorsNameTheObject) {
+  SceneDesc s = emissive_furnace(0.5f, 0.5f);
+  s.meshes[0].name = "Suzanne";
+  s.meshes[0].triangles[5] = 99999;
+  RenderSettings rs;
+  try {
+    Session session(s, rs, test::film(8, 8));
+    FAIL() << "expected an error";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("Suzanne"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("99999"), std::string::npos) << e.what();
+  }
+  s = emissive_furnace(0.5f, 0.5f);
+  s.instances[0].name = "Cube.001";
+  s.instances[0].materials = {7};
+  EXPECT_THROW(Session(s, rs, test::film(8, 8)), std::exception);
+  s = emissive_furnace(0.5f, 0.5f);
+  s.meshes[0].positions[4] = INFINITY;
+  EXPECT_THROW(Session(s, rs, test::film(8, 8)), std::exception);
+  rs.samples = 0;
+  EXPECT_THROW(Session(emissive_furnace(0.5f, 0.5f), rs, test::film(8, 8)), std::exception);
+}
+
+}  // namespace
+}  // namespace strata

@@ -1,0 +1,58 @@
+// Scene builders for tests (see support/test_scenes.h).
+#include "support/test_scenes.h"
+
+#include <cmath>
+
+namespace strata::test {
+
+Matrix4d translation(double x, double y, double z) { return {1, 0, 0, x, 0, 1, 0, y, 0, 0, 1, z, 0, 0, 0, 1}; }
+
+MeshDesc plane_mesh(const std::string& name, float size) {
+  const float h = 0.5f * size;
+  MeshDesc m;
+  m.name = name;
+  m.positions = {-h, -h, 0, h, -h, 0, h, h, 0, -h, h, 0};
+  m.triangles = {0, 1, 2, 0, 2, 3};
+  return m;
+}
+
+MeshDesc sphere_mesh(const std::string& name, float radius, int segments, int rings) {
+  MeshDesc m;
+  m.name = name;
+  for (int r = 0; r <= rings; ++r) {
+    const double theta = M_PI * r / rings;
+    for (int s = 0; s < segments; ++s) {
+      const double phi = 2 * M_PI * s / segments;
+      m.positions.push_back(float(radius * std::sin(theta) * std::cos(phi)));
+      m.positions.push_back(float(radius * std::sin(theta) * std::sin(phi)));
+      m.positions.push_back(float(radius * std::cos(theta)));
+    }
+  }
+  auto idx = [&](int r, int s) { return std::uint32_t(r * segments + (s % segments)); };
+  for (int r = 0; r < rings; ++r)
+    for (int s = 0; s < segments; ++s) {
+      const std::uint32_t a = idx(r, s), b = idx(r + 1, s), c = idx(r + 1, s + 1), d = idx(r, s + 1);
+      if (r != 0) m.triangles.insert(m.triangles.end(), {a, b, d});
+      if (r != rings - 1) m.triangles.insert(m.triangles.end(), {d, b, c});
+    }
+  return m;
+}
+
+CameraDesc camera_looking_down(double x, double y, double z, Projection projection, double half_extent) {
+  CameraDesc c;
+  c.projection = projection;
+  c.camera_to_world = translation(x, y, z);
+  c.half_width = c.half_height = half_extent;
+  c.clip_start = 0.01;
+  c.clip_end = 1000;
+  return c;
+}
+
+FilmDesc film(int width, int height) {
+  FilmDesc f;
+  f.full_width = f.width = width;
+  f.full_height = f.height = height;
+  return f;
+}
+
+}  // namespace strata::test

@@ -1,0 +1,18 @@
+// Small scene descriptions for analytic tests: planes, spheres, cameras.
+#pragma once
+
+#include "strata/render/settings.h"
+#include "strata/scene/scene_desc.h"
+
+namespace strata::test {
+
+Matrix4d translation(double x, double y, double z);
+/// A square in the XY plane, centred at the origin, facing +Z, side `size`.
+MeshDesc plane_mesh(const std::string& name, float size);
+/// A UV sphere of radius r around the origin (flat triangles, outward winding).
+MeshDesc sphere_mesh(const std::string& name, float radius, int segments, int rings);
+/// A camera at `position` looking down -Z (Blender's default orientation).
+CameraDesc camera_looking_down(double x, double y, double z, Projection projection, double half_extent);
+FilmDesc film(int width, int height);
+
+}  // namespace strata::test
