@@ -9,7 +9,7 @@ build="${STRATA_BUILD_DIR:-$root/build}"
 
 packages=(blender cmake g++ make git pkg-config
           libembree-dev libopenimageio-dev libopencolorio-dev libtbb-dev
-          pybind11-dev python3-dev googletest openimageio-tools
+          pybind11-dev python3-dev libgtest-dev openimageio-tools
           python3-numpy python3-pytest python3-matplotlib hyperfine)
 missing=()
 for p in "${packages[@]}"; do
