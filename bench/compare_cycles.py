@@ -139,16 +139,7 @@ def reference(scene_path, args):
     ref = (halves[0] + halves[1]) * 0.5
     floor = U.rel_mse(halves[0], halves[1]) / 4.0
     os.makedirs(args.cache, exist_ok=True)
-    # Written through Blender: a float image datablock saved as a 32-bit EXR.
-    h, w = ref.shape[:2]
-    img = bpy.data.images.new("bench_reference", w, h, alpha=True, float_buffer=True)
-    img.pixels.foreach_set(ref.astype(np.float32).ravel())
-    img.filepath_raw = base + ".exr"
-    img.file_format = 'OPEN_EXR'
-    img.save()
-    bpy.data.images.remove(img)
-    back = U.read_image(base + ".exr")
-    U.check(np.array_equal(back, ref.astype(np.float32)), "the cached reference did not round-trip")
+    U.write_exr(ref, base + ".exr", scene)
     with open(base + ".json", "w") as f:
         json.dump(dict(key=json.loads(key), floor_relmse=floor, seconds=seconds), f, indent=1)
     return ref, floor, seconds

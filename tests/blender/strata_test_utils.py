@@ -14,6 +14,7 @@ import atexit
 import math
 import os
 import shutil
+import struct
 import subprocess
 import sys
 import tempfile
@@ -84,14 +85,68 @@ def read_image(path):
     return buf.reshape(h, w, 4)
 
 
-def save_render_result(scene, path):
-    """Saves the Render Result as a 32-bit float RGBA EXR (scene-linear)."""
+def exr_header(path):
+    """The attributes of an OpenEXR file's (first) header: {name: (type, raw bytes)}.
+    Enough to check channels and read metadata without OpenImageIO's Python module,
+    which Blender's Python does not have."""
+    with open(path, "rb") as f:
+        data = f.read(1 << 20)
+    check(data[:4] == b"\x76\x2f\x31\x01", f"{path} is not an OpenEXR file")
+    pos, attrs = 8, {}
+    while data[pos] != 0:
+        end = data.index(b"\0", pos)
+        tend = data.index(b"\0", end + 1)
+        size, = struct.unpack_from("<i", data, tend + 1)
+        attrs[data[pos:end].decode(errors="replace")] = (
+            data[end + 1:tend].decode(errors="replace"), data[tend + 5:tend + 5 + size])
+        pos = tend + 5 + size
+    return attrs
+
+
+def exr_channels(path):
+    """{channel name: pixel type} of an OpenEXR file (0 uint, 1 half, 2 float)."""
+    _, value = exr_header(path)["channels"]
+    p, channels = 0, {}
+    while value[p] != 0:
+        end = value.index(b"\0", p)
+        channels[value[p:end].decode()], = struct.unpack_from("<i", value, end + 1)
+        p = end + 1 + 16
+    return channels
+
+
+def exr_strings(path):
+    """The string attributes of an OpenEXR file (Blender's and Cycles' metadata)."""
+    return {k: v.decode(errors="replace") for k, (t, v) in exr_header(path).items()
+            if t == "string"}
+
+
+def _exr_settings(scene):
     settings = scene.render.image_settings
     settings.file_format = 'OPEN_EXR'
     settings.color_depth = '32'
     settings.color_mode = 'RGBA'
     settings.exr_codec = 'ZIP'
+
+
+def save_render_result(scene, path):
+    """Saves the Render Result as a 32-bit float RGBA EXR (scene-linear)."""
+    _exr_settings(scene)
     bpy.data.images["Render Result"].save_render(path, scene=scene)
+
+
+def write_exr(pixels, path, scene):
+    """Writes float RGBA pixels (h, w, 4), rows bottom-up, as a 32-bit EXR, exactly."""
+    h, w = pixels.shape[:2]
+    image = bpy.data.images.new("strata_write_exr", w, h, alpha=True, float_buffer=True)
+    try:
+        image.colorspace_settings.name = 'Linear'
+        image.pixels.foreach_set(np.ascontiguousarray(pixels, dtype=np.float32).ravel())
+        _exr_settings(scene)
+        image.save_render(path, scene=scene)
+    finally:
+        bpy.data.images.remove(image)
+    check(np.array_equal(read_image(path), pixels.astype(np.float32)),
+          f"{path} did not read back as written")
 
 
 _render_count = 0

@@ -15,7 +15,6 @@ multilayer float EXR and a colour-managed PNG, and fails loudly.
         --python test_write_outputs.py
 """
 import os
-import struct
 import sys
 
 import numpy as np
@@ -26,29 +25,6 @@ import strata_test_utils as U  # noqa: E402
 SCRIPT = os.path.join(U.REPO, "scripts", "write_outputs.py")
 SETUP = ("import bpy; s = bpy.context.scene; s.render.resolution_x = 32; "
          "s.render.resolution_y = 32; s.strata.samples = 8")
-
-
-def exr_channels(path):
-    """{channel name: pixel type} from an OpenEXR header (0 uint, 1 half, 2 float)."""
-    with open(path, "rb") as f:
-        data = f.read(1 << 16)
-    U.check(data[:4] == b"\x76\x2f\x31\x01", f"{path} is not an OpenEXR file")
-    pos, channels = 8, {}
-    while data[pos] != 0:
-        end = data.index(b"\0", pos)
-        name = data[pos:end].decode()
-        tend = data.index(b"\0", end + 1)
-        size, = struct.unpack_from("<i", data, tend + 1)
-        value = data[tend + 5:tend + 5 + size]
-        if name == "channels":
-            p = 0
-            while value[p] != 0:
-                cend = value.index(b"\0", p)
-                ptype, = struct.unpack_from("<i", value, cend + 1)
-                channels[value[p:cend].decode()] = ptype
-                p = cend + 1 + 16
-        pos = tend + 5 + size
-    return channels
 
 
 def run(blend, prefix):
@@ -64,7 +40,7 @@ U.check(rc == 0, f"write_outputs.py exited with status {rc}:\n{output[-3000:]}")
 for ext in (".exr", ".png"):
     U.check(os.path.isfile(prefix + ext), f"{prefix + ext} was not written:\n{output[-3000:]}")
 
-channels = exr_channels(prefix + ".exr")
+channels = U.exr_channels(prefix + ".exr")
 U.log(f"EXR channels: {channels}")
 for c in "RGBA":
     name = f"ViewLayer.Combined.{c}"
