@@ -111,8 +111,9 @@ void bind_session(py::module_& m) {
   py::class_<Session, SessionHolder>(m, "Session",
                                      "Validates and commits a scene, renders it in the "
                                      "background and hands out progress and pass pixels.")
-      // keep_alive: the scene description outlives the session whatever the core keeps.
-      .def(py::init(&make_session), "scene"_a, "settings"_a, "film"_a, py::keep_alive<1, 2>(),
+      // No keep_alive: the core converts the description into its own render-time
+      // data, so the add-on may drop a large SceneDesc once the session exists.
+      .def(py::init(&make_session), "scene"_a, "settings"_a, "film"_a,
            "Validates the scene and builds the BVH (GIL released). Raises ValueError\n"
            "naming the object and the problem when the scene cannot be rendered.")
       .def("start", &Session::start, "Starts rendering in the background; returns at once.")

@@ -1,0 +1,228 @@
+"""The render job: the only module that imports the compiled core `strata._core`.
+
+`render()` exports the depsgraph's view layer into a SceneDesc, starts a core
+Session (which renders on its own threads with the GIL released) and polls it from
+Blender's Python thread: progress bar, stats line, Esc, periodic previews, and
+finally the pixels into the RenderResult. `begin_result` is always paired with
+`end_result` (an unpaired one crashes Blender 3.4 when it writes EXR), and errors go
+through `report` + `error_set` so `blender -b` exits non-zero."""
+import os
+import sys
+import time
+import traceback
+
+import bpy
+import numpy as np
+
+from . import export
+
+try:
+    from . import _core
+    _IMPORT_ERROR = None
+except ImportError as _exc:  # the add-on still registers; rendering reports this
+    _core = None
+    _IMPORT_ERROR = (
+        f"Strata: the compiled core (strata/_core) could not be loaded: {_exc}. "
+        f"It must be built for this Blender's Python {sys.version_info.major}."
+        f"{sys.version_info.minor}: rebuild Strata or reinstall strata-addon.zip.")
+
+# Seconds between progress polls, and between preview updates in the UI.
+_POLL_INTERVAL = 0.1
+_PREVIEW_INTERVAL = 1.5
+# After Esc, how long to wait for the core to stop before giving up on it.
+_CANCEL_GRACE = 30.0
+
+_VERBOSE = bool(os.environ.get("STRATA_VERBOSE"))
+
+
+def import_error():
+    """None when the core loaded, otherwise the message explaining why not."""
+    return _IMPORT_ERROR
+
+
+def register_passes(engine, scene, view_layer):
+    """update_render_passes: the passes every begin_result allocates."""
+    engine.register_pass(scene, view_layer, "Combined", 4, "RGBA", 'COLOR')
+
+
+# ---- settings -------------------------------------------------------------------
+
+class Region:
+    """The full frame (after resolution percentage) and the rendered rectangle in it,
+    computed as Blender's render pipeline does (float border x integer size,
+    truncated), so it matches the RenderResult that begin_result allocates."""
+
+    def __init__(self, render):
+        self.full_width = render.resolution_x * render.resolution_percentage // 100
+        self.full_height = render.resolution_y * render.resolution_percentage // 100
+        self.x0, self.y0 = 0, 0
+        self.width, self.height = self.full_width, self.full_height
+        full = (render.border_min_x == 0.0 and render.border_min_y == 0.0 and
+                render.border_max_x == 1.0 and render.border_max_y == 1.0)
+        if render.use_border and not full:
+            f32 = np.float32
+            x0 = int(f32(render.border_min_x) * f32(self.full_width))
+            x1 = int(f32(render.border_max_x) * f32(self.full_width))
+            y0 = int(f32(render.border_min_y) * f32(self.full_height))
+            y1 = int(f32(render.border_max_y) * f32(self.full_height))
+            self.x0, self.y0 = x0, y0
+            self.width, self.height = x1 - x0, y1 - y0
+
+    def film(self):
+        return _core.FilmDesc(self.full_width, self.full_height, x0=self.x0, y0=self.y0,
+                              width=self.width, height=self.height)
+
+
+def render_settings(scene):
+    s = scene.strata
+    r = scene.render
+    # threads_mode reads FIXED when `blender -t N` overrides it; threads is then N.
+    threads = 0 if r.threads_mode == 'AUTO' else int(r.threads)
+    return _core.RenderSettings(
+        samples=s.samples, seed=s.seed, max_bounces=s.max_bounces,
+        diffuse_bounces=s.diffuse_bounces, glossy_bounces=s.glossy_bounces,
+        transmission_bounces=s.transmission_bounces, filter=s.pixel_filter_type,
+        filter_width=s.filter_width, threads=threads, time_limit=s.time_limit,
+        film_transparent=r.film_transparent)
+
+
+# ---- pixels ---------------------------------------------------------------------
+
+def _fast_write_supported():
+    # Blender 4.0 replaced RenderPass.rect by an ImBuf: the struct layout the core
+    # knows is the 3.x one.
+    return bpy.app.version[0] == 3
+
+
+def write_passes(session, result, region):
+    """Copies every pass the session has and the result allocated into the result:
+    through the pass's address on Blender 3.x, else `pass.rect = array`. Returns
+    (seconds, number of passes written by pointer, by rect)."""
+    t0 = time.perf_counter()
+    layer = result.layers[0]
+    fast, slow = 0, 0
+    for name in session.pass_names():
+        rpass = layer.passes.find_by_name(name, "")
+        if rpass is None:
+            continue
+        channels = rpass.channels
+        if _fast_write_supported() and session.write_render_pass(
+                name, rpass.as_pointer(), region.width, region.height, channels):
+            fast += 1
+            continue
+        pixels = session.read_pass(name)
+        rpass.rect = pixels.reshape(-1, channels)
+        slow += 1
+    return time.perf_counter() - t0, fast, slow
+
+
+# ---- stats line -----------------------------------------------------------------
+
+def _format_time(seconds):
+    minutes, seconds = divmod(max(seconds, 0.0), 60.0)
+    hours, minutes = divmod(int(minutes), 60)
+    if hours:
+        return f"{hours:02d}:{minutes:02d}:{seconds:04.1f}"
+    return f"{minutes:02d}:{seconds:04.1f}"
+
+
+def stats_line(progress, cancelled=False):
+    mem = progress.memory_bytes / (1024.0 * 1024.0)
+    text = (f"Sample {progress.samples_done}/{progress.samples_total} | "
+            f"Time {_format_time(progress.elapsed_seconds)} | Mem {mem:.1f}M")
+    if cancelled:
+        text += " | Cancelled"
+    return text
+
+
+# ---- the render job -------------------------------------------------------------
+
+def _fail(engine, message):
+    engine.report({'ERROR'}, message)
+    engine.error_set(message)
+    print(f"Strata: error: {message}", file=sys.stderr, flush=True)
+
+
+def _camera_object(engine, depsgraph):
+    camera = engine.camera_override or depsgraph.scene_eval.camera
+    if camera is not None and not camera.is_evaluated:
+        camera = camera.evaluated_get(depsgraph)
+    return camera
+
+
+def _run(engine, depsgraph, region, result):
+    scene = depsgraph.scene_eval
+    warn = export.Warnings()
+
+    t0 = time.perf_counter()
+    scene_desc = _core.SceneDesc()
+    export.export_scene(scene_desc, depsgraph, _camera_object(engine, depsgraph),
+                        region.full_width, region.full_height, warn)
+    t_export = time.perf_counter() - t0
+    for message in warn.messages:
+        engine.report({'WARNING'}, message)
+
+    engine.update_stats("", "Building BVH")
+    t0 = time.perf_counter()
+    session = _core.Session(scene_desc, render_settings(scene), region.film())
+    t_build = time.perf_counter() - t0
+    del scene_desc  # the session keeps what it needs
+    for message in session.warnings():
+        engine.report({'WARNING'}, message)
+    if _VERBOSE:
+        print(f"Strata: export {t_export * 1e3:.1f} ms, session {t_build * 1e3:.1f} ms",
+              flush=True)
+
+    interactive = not bpy.app.background
+    session.start()
+    cancelled = False
+    cancel_time = None
+    last_preview = time.monotonic()
+    while not session.wait(_POLL_INTERVAL):
+        if not cancelled and engine.test_break():
+            session.cancel()
+            cancelled = True
+            cancel_time = time.monotonic()
+        progress = session.progress()
+        engine.update_progress(min(max(progress.fraction_done, 0.0), 1.0))
+        engine.update_stats("", stats_line(progress, cancelled))
+        if cancelled and time.monotonic() - cancel_time > _CANCEL_GRACE:
+            raise RuntimeError("the core did not stop within "
+                               f"{_CANCEL_GRACE:.0f} s of cancelling")
+        if interactive and not cancelled and time.monotonic() - last_preview > _PREVIEW_INTERVAL:
+            write_passes(session, result, region)
+            engine.update_result(result)
+            last_preview = time.monotonic()
+
+    progress = session.progress()
+    engine.update_progress(1.0)
+    engine.update_stats("", stats_line(progress, cancelled or progress.cancelled))
+    seconds, fast, slow = write_passes(session, result, region)
+    if _VERBOSE:
+        print(f"Strata: wrote {fast + slow} pass(es) of {region.width}x{region.height} in "
+              f"{seconds * 1e3:.1f} ms ({fast} by pointer, {slow} by rect)", flush=True)
+    for message in session.warnings():
+        engine.report({'WARNING'}, message)
+
+
+def render(engine, depsgraph):
+    """RenderEngine.render: renders `depsgraph.view_layer` only."""
+    scene = depsgraph.scene_eval
+    layer_name = depsgraph.view_layer.name
+    region = Region(scene.render)
+    result = engine.begin_result(0, 0, region.width, region.height, layer=layer_name)
+    try:
+        if _core is None:
+            raise export.ExportError(_IMPORT_ERROR)
+        if (result.resolution_x, result.resolution_y) != (region.width, region.height):
+            raise export.ExportError(
+                f"Blender allocated a {result.resolution_x}x{result.resolution_y} result for a "
+                f"{region.width}x{region.height} render region")
+        _run(engine, depsgraph, region, result)
+    except (export.ExportError, ValueError, TypeError) as exc:
+        _fail(engine, str(exc))
+    except Exception as exc:  # a bug: keep the trace in the console, fail the job
+        traceback.print_exc()
+        _fail(engine, f"Strata: internal error: {exc!r}")
+    finally:
+        engine.end_result(result)

@@ -1,0 +1,106 @@
+"""Depsgraph export: walks `depsgraph.object_instances` once and fills a
+`SceneDesc` (from engine.py) with meshes, instances, materials, lights, camera and
+world. One module per Blender data type does the conversion.
+
+Sharing: every instance of the same evaluated mesh data (linked duplicates,
+collection instances, geometry-node instances) reuses one core mesh, keyed by the
+data's address. `DepsgraphObjectInstance` objects are only valid during the
+iteration, so everything needed is copied out inside the loop."""
+from . import camera, light, material, mesh, world
+from .common import ExportError, Warnings, matrix_rows
+
+__all__ = ["ExportError", "Warnings", "export_scene"]
+
+# Object types whose evaluated geometry is reached through `to_mesh()`.
+_TO_MESH_TYPES = {'CURVE', 'SURFACE', 'FONT', 'META'}
+_IGNORED_TYPES = {'CAMERA', 'EMPTY', 'ARMATURE', 'LATTICE', 'SPEAKER', 'LIGHT_PROBE'}
+
+
+class _SceneExport:
+    def __init__(self, scene_desc, depsgraph, warn):
+        self.scene = scene_desc
+        self.depsgraph = depsgraph
+        self.warn = warn
+        self.materials = material.MaterialTable(scene_desc, warn)
+        self.meshes = {}  # key -> (mesh index or None, slot count)
+        self.stats = dict(objects=0, instances=0, lights=0, skipped=0)
+
+    def _material_ids(self, ob, slot_count):
+        mats = [slot.material for slot in ob.material_slots]
+        if not mats and ob.data is not None and hasattr(ob.data, "materials"):
+            mats = list(ob.data.materials)
+        ids = [self.materials.id_of(m) for m in mats]
+        # Pad so every slot the mesh uses has a material (missing: default grey).
+        while len(ids) < max(slot_count, 1):
+            ids.append(self.materials.default_id())
+        return ids
+
+    def _mesh_index(self, ob):
+        data = ob.data
+        if ob.type == 'MESH':
+            key = ('MESH', data.as_pointer())
+        else:
+            # to_mesh() results belong to the evaluated object, not to shared data.
+            key = (ob.type, data.as_pointer() if data is not None else 0, ob.original.name_full)
+        cached = self.meshes.get(key)
+        if cached is not None:
+            return cached
+        slot_count = max(len(ob.material_slots), 1)
+        if ob.type == 'MESH':
+            index = mesh.export_mesh(self.scene, ob.name, data, slot_count)
+        else:
+            try:
+                evaluated = ob.to_mesh()
+            except RuntimeError as exc:
+                self.warn(f"object '{ob.name}': could not convert to a mesh ({exc}); skipped")
+                evaluated = None
+            try:
+                index = (mesh.export_mesh(self.scene, ob.name, evaluated, slot_count)
+                         if evaluated is not None else None)
+            finally:
+                if evaluated is not None:
+                    ob.to_mesh_clear()
+        self.meshes[key] = (index, slot_count)
+        return index, slot_count
+
+    def add_instance(self, instance):
+        ob = instance.object
+        is_instance = instance.is_instance
+        name = ob.name
+        if is_instance and instance.parent is not None:
+            name = f"{instance.parent.name}/{ob.name}"
+        kind = ob.type
+        if kind == 'LIGHT':
+            light.export_light(self.scene, name, ob.data, instance.matrix_world.copy(), self.warn)
+            self.stats["lights"] += 1
+            return
+        if kind in _IGNORED_TYPES:
+            return
+        if kind != 'MESH' and kind not in _TO_MESH_TYPES:
+            self.warn(f"object '{ob.name}': {kind.lower()} objects are not supported yet; skipped")
+            self.stats["skipped"] += 1
+            return
+        if not instance.show_self:
+            return
+        matrix = instance.matrix_world.copy()
+        index, slot_count = self._mesh_index(ob)
+        if index is None:
+            return  # no triangles
+        materials = self._material_ids(ob, slot_count)
+        try:
+            self.scene.add_instance(name, index, matrix_rows(matrix), materials)
+        except (TypeError, ValueError) as exc:
+            raise ExportError(f"object '{name}': {exc}") from exc
+        self.stats["instances" if is_instance else "objects"] += 1
+
+
+def export_scene(scene_desc, depsgraph, camera_object, width, height, warn):
+    """Fills `scene_desc` from the evaluated `depsgraph` (its view layer only).
+    `camera_object` is the evaluated camera; `width` x `height` the full frame.
+    Raises ExportError (naming the object) for a scene that cannot be rendered."""
+    job = _SceneExport(scene_desc, depsgraph, warn)
+    for instance in depsgraph.object_instances:
+        job.add_instance(instance)
+    camera.export_camera(scene_desc, depsgraph, camera_object, width, height)
+    world.export_world(scene_desc, depsgraph.scene_eval.world, warn)
+    return job.stats

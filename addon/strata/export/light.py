@@ -1,0 +1,35 @@
+"""Lamp export: Blender's point, spot, sun and area lights with their Cycles 3.4
+parameters. Power is colour x energy (W, or W/m^2 for a sun); the core converts it
+to radiance as Cycles does and applies the object's scale to area sizes, so the
+matrix goes over unchanged. Lights emit along -Z of their matrix."""
+from .common import ExportError, matrix_rows, rgb
+
+
+def export_light(scene_desc, name, light, matrix, warn):
+    """Adds one lamp; `matrix` is the instance's matrix_world (copied by the caller)."""
+    energy = float(light.energy)
+    if energy < 0.0:
+        warn(f"light '{name}': negative power is not supported; light skipped")
+        return
+    if energy == 0.0:
+        return
+    if light.use_nodes:
+        warn(f"light '{name}': light node trees are not supported yet; using colour x power")
+    power = tuple(c * energy for c in rgb(light.color))
+    kwargs = {}
+    if light.type in {'POINT', 'SPOT'}:
+        kwargs["radius"] = float(light.shadow_soft_size)
+    if light.type == 'SPOT':
+        kwargs["spot_size"] = float(light.spot_size)
+        kwargs["spot_blend"] = float(light.spot_blend)
+    elif light.type == 'SUN':
+        kwargs["angle"] = float(light.angle)
+    elif light.type == 'AREA':
+        kwargs["shape"] = light.shape
+        kwargs["size_x"] = float(light.size)
+        # SQUARE and DISK use `size` for both axes, as Blender draws them.
+        kwargs["size_y"] = float(light.size_y if light.shape in {'RECTANGLE', 'ELLIPSE'} else light.size)
+    try:
+        scene_desc.add_light(name, light.type, matrix_rows(matrix), power, **kwargs)
+    except (TypeError, ValueError) as exc:
+        raise ExportError(f"light object '{name}': {exc}") from exc

@@ -1,0 +1,74 @@
+"""Scene settings, `scene.strata`: sampling, light-path limits and pixel filter,
+named and defaulted as Cycles names them (so scripts and users find them where they
+expect). Threads are not here: they follow Blender's own render threads setting."""
+import bpy
+from bpy.props import EnumProperty, FloatProperty, IntProperty, PointerProperty
+
+
+class StrataSceneSettings(bpy.types.PropertyGroup):
+    samples: IntProperty(
+        name="Samples",
+        description="Number of samples per pixel",
+        default=128, min=1, max=1 << 24, soft_max=4096,
+    )
+    seed: IntProperty(
+        name="Seed",
+        description="Seed of the random numbers; the same seed, samples and scene give "
+                    "the same image whatever the thread count",
+        default=0, min=0,
+    )
+    time_limit: FloatProperty(
+        name="Time Limit",
+        description="Stop rendering after this time, keeping the samples done so far "
+                    "(0 disables the limit)",
+        default=0.0, min=0.0, subtype='TIME_ABSOLUTE',
+    )
+    max_bounces: IntProperty(
+        name="Total",
+        description="Total maximum number of bounces",
+        default=12, min=0, max=1024,
+    )
+    diffuse_bounces: IntProperty(
+        name="Diffuse",
+        description="Maximum number of diffuse reflection bounces, bounded by total maximum",
+        default=4, min=0, max=1024,
+    )
+    glossy_bounces: IntProperty(
+        name="Glossy",
+        description="Maximum number of glossy reflection bounces, bounded by total maximum",
+        default=4, min=0, max=1024,
+    )
+    transmission_bounces: IntProperty(
+        name="Transmission",
+        description="Maximum number of transmission bounces, bounded by total maximum",
+        default=12, min=0, max=1024,
+    )
+    pixel_filter_type: EnumProperty(
+        name="Filter Type",
+        description="Pixel filter type",
+        items=(
+            ('BOX', "Box", "Box filter"),
+            ('GAUSSIAN', "Gaussian", "Gaussian filter"),
+            ('BLACKMAN_HARRIS', "Blackman-Harris", "Blackman-Harris filter"),
+        ),
+        default='BLACKMAN_HARRIS',
+    )
+    filter_width: FloatProperty(
+        name="Filter Width",
+        description="Pixel filter width",
+        default=1.5, min=0.01, max=10.0, subtype='PIXEL',
+    )
+
+
+def register():
+    bpy.utils.register_class(StrataSceneSettings)
+    bpy.types.Scene.strata = PointerProperty(
+        name="Strata Render Settings",
+        description="Strata render settings",
+        type=StrataSceneSettings,
+    )
+
+
+def unregister():
+    del bpy.types.Scene.strata
+    bpy.utils.unregister_class(StrataSceneSettings)
