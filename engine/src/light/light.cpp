@@ -7,6 +7,7 @@
 #include "strata/light/light_units.h"
 #include "strata/math/frame.h"
 #include "strata/math/sampling.h"
+#include "strata/math/spherical_rectangle.h"
 #include "strata/math/transform.h"
 
 namespace strata {
@@ -64,6 +65,9 @@ Light make_light(const LightDesc& d, const Vec3d& world_offset) {
       const float parallelogram = length(cross(l.axis_u, l.axis_v));
       l.area = l.ellipse ? 0.25f * kPi * parallelogram : parallelogram;
       l.emission = l.area > 0 ? light_units::area_radiance(power, l.area) : Rgb(0.0f);
+      // Solid-angle sampling needs a true rectangle (a sheared parent makes a parallelogram).
+      l.solid_angle_sampling = !l.ellipse && parallelogram > 0 &&
+                               std::abs(dot(l.axis_u, l.axis_v)) <= 1e-4f * length(l.axis_u) * length(l.axis_v);
       break;
     }
   }
@@ -111,6 +115,11 @@ float Light::spot_attenuation(const Vec3& light_to_point) const {
   return a;
 }
 
+std::optional<SphericalRectangle> Light::subtended_from(const Vec3& p) const {
+  if (!solid_angle_sampling) return std::nullopt;
+  return SphericalRectangle::make(p, position - (axis_u + axis_v) * 0.5f, axis_u, axis_v);
+}
+
 std::optional<LightSample> Light::sample(const Vec3& p, float u1, float u2) const {
   switch (type) {
     case LightType::Point:
@@ -150,8 +159,11 @@ std::optional<LightSample> Light::sample(const Vec3& p, float u1, float u2) cons
     }
     case LightType::Area: {
       if (!(area > 0)) return std::nullopt;
+      const auto rect = subtended_from(p);
       Vec3 q;
-      if (ellipse) {
+      if (rect) {
+        q = rect->sample(u1, u2);
+      } else if (ellipse) {
         const Point2 disk = sample_uniform_disk(u1, u2);
         q = position + axis_u * (0.5f * disk.x) + axis_v * (0.5f * disk.y);
       } else {
@@ -164,7 +176,8 @@ std::optional<LightSample> Light::sample(const Vec3& p, float u1, float u2) cons
       const Vec3 wi = to_q / dist;
       const float cos_l = -dot(direction, wi);
       if (!(cos_l > 0)) return std::nullopt;  // one-sided: p is behind the light
-      return LightSample{wi, dist, q, emission, d2 / (area * cos_l), false};
+      const float pdf = rect ? 1.0f / rect->solid_angle() : d2 / (area * cos_l);
+      return LightSample{wi, dist, q, emission, pdf, false};
     }
   }
   return std::nullopt;
@@ -200,7 +213,8 @@ std::optional<LightHit> Light::intersect(const Ray& ray, float tmax) const {
       const float b = dot(local, axis_v) / length_squared(axis_v);
       const bool inside = ellipse ? (4.0f * (a * a + b * b) <= 1.0f) : (std::abs(a) <= 0.5f && std::abs(b) <= 0.5f);
       if (!inside) return std::nullopt;
-      return LightHit{t, emission, t * t / (area * -denom)};
+      const auto rect = subtended_from(ray.origin);
+      return LightHit{t, emission, rect ? 1.0f / rect->solid_angle() : t * t / (area * -denom)};
     }
     case LightType::Sun:
       return std::nullopt;

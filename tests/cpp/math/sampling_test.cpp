@@ -7,6 +7,7 @@
 #include <random>
 
 #include "strata/math/rng.h"
+#include "strata/math/spherical_rectangle.h"
 #include "support/chi2.h"
 
 namespace strata {
@@ -213,6 +214,41 @@ TEST(Rng, DependsOnlyOnPixelSampleAndSeed) {
     ASSERT_GE(u, 0.0f);
     ASSERT_LT(u, 1.0f);
   }
+}
+
+}  // namespace
+}  // namespace strata
+
+namespace strata {
+namespace {
+
+TEST(SphericalRectangle, SolidAngleMatchesNumericIntegral) {
+  const Vec3 corner{-0.4f, -0.2f, 1.0f}, ex{1.3f, 0, 0}, ey{0, 0.8f, 0};
+  for (const Vec3 o : {Vec3{0, 0, 0}, Vec3{0.5f, 0.3f, 0.2f}, Vec3{3, -2, -1}}) {
+    const auto r = SphericalRectangle::make(o, corner, ex, ey);
+    ASSERT_TRUE(r);
+    double numeric = 0;
+    const int n = 800;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        const Vec3 q = corner + ex * ((i + 0.5f) / n) + ey * ((j + 0.5f) / n);
+        const Vec3 d = q - o;
+        const double dist = length(d);
+        numeric += std::abs(d.z) / (dist * dist * dist) * (1.3 / n) * (0.8 / n);
+      }
+    EXPECT_NEAR(r->solid_angle(), numeric, 1e-4 * numeric + 1e-6);
+    // Samples land on the rectangle.
+    Pcg32 rng(1, 3);
+    for (int k = 0; k < 1000; ++k) {
+      const Vec3 q = r->sample(rng.next_float(), rng.next_float());
+      ASSERT_NEAR(q.z, 1.0f, 1e-4f);
+      ASSERT_GE(q.x, -0.4f - 1e-4f);
+      ASSERT_LE(q.x, 0.9f + 1e-4f);
+      ASSERT_GE(q.y, -0.2f - 1e-4f);
+      ASSERT_LE(q.y, 0.6f + 1e-4f);
+    }
+  }
+  EXPECT_FALSE(SphericalRectangle::make({0, 0, 1}, corner, ex, ey));  // in the plane
 }
 
 }  // namespace

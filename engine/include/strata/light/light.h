@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "strata/math/ray.h"
+#include "strata/math/spherical_rectangle.h"
 #include "strata/math/vec.h"
 #include "strata/scene/scene_desc.h"
 
@@ -35,6 +36,7 @@ struct Light {
   Vec3 direction;     ///< unit; spot axis / sun direction of travel / area normal (emitting side)
   Vec3 axis_u, axis_v;///< area: full edge vectors (include object scale)
   bool ellipse = false;
+  bool solid_angle_sampling = false;  ///< area: a rectangle with orthogonal edges
   float radius = 0;   ///< point, spot
   float area = 0;     ///< area: emitting surface
   float cos_spot = -1, spot_smooth = 0;  ///< spot: cos(size/2), (1 - cos) * blend
@@ -56,6 +58,8 @@ struct Light {
 
  private:
   float spot_attenuation(const Vec3& light_to_point) const;
+  /// The spherical rectangle this lamp subtends from p, when solid-angle sampling applies.
+  std::optional<SphericalRectangle> subtended_from(const Vec3& p) const;
 };
 
 /// Converts a Blender lamp into render-time form; `world_offset` is subtracted from
