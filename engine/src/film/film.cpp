@@ -2,6 +2,7 @@
 #include "strata/film/film.h"
 
 #include <algorithm>
+#include <limits>
 
 #include "strata/core/error.h"
 
@@ -15,6 +16,8 @@ void TileBuffer::reset(int x0_, int y0_, int w, int h, const std::vector<PassSpe
   passes.resize(specs.size());
   for (std::size_t p = 0; p < specs.size(); ++p) passes[p].assign(std::size_t(w) * h * specs[p].channels, 0.0);
   counts.assign(std::size_t(w) * h, 0);
+  odd_half.assign(std::size_t(w) * h * 3, 0.0);
+  odd_counts.assign(std::size_t(w) * h, 0);
 }
 
 Film::Film(const FilmDesc& desc, std::vector<PassSpec> passes)
@@ -23,6 +26,8 @@ Film::Film(const FilmDesc& desc, std::vector<PassSpec> passes)
   sums_.resize(passes_.size());
   for (std::size_t p = 0; p < passes_.size(); ++p) sums_[p].assign(pixels * passes_[p].channels, 0.0);
   counts_.assign(pixels, 0);
+  odd_half_.assign(pixels * 3, 0.0);
+  odd_counts_.assign(pixels, 0);
 }
 
 int Film::pass_index(const std::string& name) const {
@@ -36,7 +41,11 @@ void Film::merge(const TileBuffer& tile) {
   for (int y = 0; y < tile.height; ++y) {
     const std::size_t film_row = std::size_t(tile.y0 + y) * width_ + tile.x0;
     const std::size_t tile_row = std::size_t(y) * tile.width;
-    for (int x = 0; x < tile.width; ++x) counts_[film_row + x] += tile.counts[tile_row + x];
+    for (int x = 0; x < tile.width; ++x) {
+      counts_[film_row + x] += tile.counts[tile_row + x];
+      odd_counts_[film_row + x] += tile.odd_counts[tile_row + x];
+      for (int c = 0; c < 3; ++c) odd_half_[3 * (film_row + x) + c] += tile.odd_half[3 * (tile_row + x) + c];
+    }
     for (std::size_t p = 0; p < passes_.size(); ++p) {
       const int c = passes_[p].channels;
       double* dst = sums_[p].data() + film_row * c;
@@ -61,8 +70,29 @@ void Film::read(int index, float* dst, std::size_t float_count) const {
   }
 }
 
+double Film::estimate_relmse() const {
+  if (passes_.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::lock_guard lock(mutex_);
+  const std::vector<double>& combined = sums_[0];
+  const int c = passes_[0].channels;
+  double sum = 0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < counts_.size(); ++i) {
+    const std::uint32_t odd = odd_counts_[i], even = counts_[i] - odd;
+    if (odd == 0 || even == 0) continue;
+    for (int k = 0; k < 3; ++k) {
+      const double total = combined[i * c + k], b_sum = odd_half_[3 * i + k];
+      const double a = (total - b_sum) / even, b = b_sum / odd, mean = total / counts_[i];
+      sum += (a - b) * (a - b) / 4.0 / (mean * mean + 0.01);
+    }
+    n += 3;
+  }
+  return n ? sum / double(n) : std::numeric_limits<double>::quiet_NaN();
+}
+
 std::size_t Film::memory_bytes() const {
-  std::size_t bytes = counts_.capacity() * sizeof(std::uint32_t);
+  std::size_t bytes = counts_.capacity() * sizeof(std::uint32_t) + odd_counts_.capacity() * sizeof(std::uint32_t) +
+                      odd_half_.capacity() * sizeof(double);
   for (const auto& s : sums_) bytes += s.capacity() * sizeof(double);
   return bytes;
 }

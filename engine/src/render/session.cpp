@@ -11,6 +11,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <exception>
+#include <limits>
 #include <mutex>
 #include <thread>
 
@@ -58,6 +59,7 @@ struct Session::Impl {
   std::atomic<std::uint64_t> pixel_samples_done{0};
   std::atomic<std::uint64_t> rays{0};
   std::atomic<std::uint64_t> dropped_samples{0};
+  std::atomic<double> relmse_estimate{std::numeric_limits<double>::quiet_NaN()};
 
   mutable std::mutex mutex;
   std::condition_variable finished_cv;
@@ -88,7 +90,8 @@ struct Session::Impl {
       for (int x = 0; x < w; ++x) {
         // Full-frame pixel coordinates: a region renders the same pixels as a full frame.
         const int px = film_desc.x0 + tx + x, py = film_desc.y0 + ty + y;
-        double sum[4] = {0, 0, 0, 0};
+        double sum[4] = {0, 0, 0, 0}, odd[3] = {0, 0, 0};
+        std::uint32_t odd_count = 0;
         for (std::uint32_t s = s0; s < s1; ++s) {
           Pcg32 rng = Pcg32::for_sample(std::uint32_t(px), std::uint32_t(py), s, settings.seed);
           const Point2 offset = filter.sample(rng.next_float(), rng.next_float());
@@ -96,19 +99,27 @@ struct Session::Impl {
           const Ray ray = scene->camera().generate_ray(float(px) + 0.5f + offset.x, float(py) + 0.5f + offset.y,
                                                        lens_u, lens_v);
           const PathResult r = tracer.trace(ray, rng, tile_rays);
-          if (!is_finite(r.radiance)) {
+          Rgb radiance = r.radiance;
+          if (!is_finite(radiance)) {
             ++dropped;  // never let one bad path poison a pixel
-            sum[3] += r.alpha;
-            continue;
+            radiance = Rgb(0.0f);
           }
-          sum[0] += r.radiance.x;
-          sum[1] += r.radiance.y;
-          sum[2] += r.radiance.z;
+          sum[0] += radiance.x;
+          sum[1] += radiance.y;
+          sum[2] += radiance.z;
           sum[3] += r.alpha;
+          if (s & 1u) {
+            odd[0] += radiance.x;
+            odd[1] += radiance.y;
+            odd[2] += radiance.z;
+            ++odd_count;
+          }
         }
         const std::size_t i = std::size_t(y) * w + x;
         for (int c = 0; c < 4; ++c) combined[4 * i + c] = sum[c];
+        for (int c = 0; c < 3; ++c) tile.odd_half[3 * i + c] = odd[c];
         tile.counts[i] = s1 - s0;
+        tile.odd_counts[i] = odd_count;
       }
     }
     film.merge(tile);
@@ -137,9 +148,11 @@ struct Session::Impl {
         });
       });
       if (should_stop()) break;
+      relmse_estimate = film.estimate_relmse();
       samples_done = s1;
       s0 = s1;
     }
+    relmse_estimate = film.estimate_relmse();  // also after a cancelled or timed-out round
     if (dropped_samples > 0) {
       std::lock_guard lock(mutex);
       warnings.push_back(std::to_string(dropped_samples.load()) +
@@ -207,6 +220,7 @@ Progress Session::progress() const {
   const double total = double(s.settings.samples) * s.film_desc.width * s.film_desc.height;
   p.fraction_done = std::min(1.0, double(s.pixel_samples_done.load()) / total);
   p.rays_traced = s.rays.load();
+  p.relmse_estimate = s.relmse_estimate.load();
   p.memory_bytes = s.scene->memory_bytes() + s.film.memory_bytes();
   std::lock_guard lock(s.mutex);
   p.finished = s.finished;

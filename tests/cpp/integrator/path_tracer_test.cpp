@@ -262,3 +262,56 @@ TEST(Session, BadSceneErrorsNameTheObject) {
 
 }  // namespace
 }  // namespace strata
+
+namespace strata {
+namespace {
+
+TEST(Session, HalfBufferErrorEstimateTracksTheTrueError) {
+  // A ball on a floor under a small area lamp: noisy soft shadows and indirect light.
+  SceneDesc s;
+  s.meshes.push_back(test::plane_mesh("Floor", 20.0f));
+  s.meshes.push_back(test::sphere_mesh("Ball", 1.0f, 24, 12));
+  MaterialDesc m;
+  m.name = "Grey";
+  m.base_color = {0.7f, 0.6f, 0.5f};
+  s.materials.push_back(m);
+  s.instances.push_back({"Floor", 0, identity_matrix(), {0}});
+  s.instances.push_back({"Ball", 1, test::translation(0, 0, 1), {0}});
+  LightDesc l;
+  l.name = "Panel";
+  l.type = LightType::Area;
+  l.size_x = 0.5f;
+  l.light_to_world = test::translation(1, 1, 4);
+  l.power = {300, 300, 300};
+  s.lights.push_back(l);
+  s.camera = test::camera_looking_down(0, 0, 8, Projection::Perspective, 0.5);
+  s.world.background = {0.1f, 0.1f, 0.1f};
+  const FilmDesc f = test::film(32, 32);
+  RenderSettings rs;
+  rs.samples = 2048;
+  rs.seed = 99;
+  const auto reference = render(s, rs, f);
+  rs.seed = 0;
+  for (const std::uint32_t spp : {4u, 16u, 64u}) {
+    rs.samples = spp;
+    Session session(s, rs, f);
+    session.start();
+    while (!session.wait(1.0)) {
+    }
+    std::vector<float> px(32 * 32 * 4);
+    session.read_pass("Combined", px.data(), px.size());
+    double truth = 0;
+    for (std::size_t i = 0; i < px.size(); ++i) {
+      if (i % 4 == 3) continue;
+      const double d = px[i] - reference[i];
+      truth += d * d / (double(reference[i]) * reference[i] + 0.01);
+    }
+    truth /= 32 * 32 * 3;
+    const double estimate = session.progress().relmse_estimate;
+    EXPECT_GT(estimate / truth, 0.5) << spp << " spp: estimate " << estimate << ", true " << truth;
+    EXPECT_LT(estimate / truth, 2.0) << spp << " spp: estimate " << estimate << ", true " << truth;
+  }
+}
+
+}  // namespace
+}  // namespace strata

@@ -24,6 +24,9 @@ struct TileBuffer {
   int x0 = 0, y0 = 0, width = 0, height = 0;  ///< in region pixels
   std::vector<std::vector<double>> passes;    ///< per pass: width*height*channels
   std::vector<std::uint32_t> counts;          ///< samples per pixel
+  /// Combined RGB of the odd-numbered samples only (the even half is the rest).
+  std::vector<double> odd_half;
+  std::vector<std::uint32_t> odd_counts;
 
   void reset(int x0_, int y0_, int w, int h, const std::vector<PassSpec>& specs);
 };
@@ -40,6 +43,10 @@ class Film {
   void merge(const TileBuffer& tile);
   /// Pass `index` divided by each pixel's sample count; rows bottom-up.
   void read(int index, float* dst, std::size_t float_count) const;
+  /// Estimated relMSE of Combined without a reference, from its two half images A
+  /// (even samples) and B (odd samples): the variance of their mean is (A - B)^2 / 4
+  /// per pixel, divided by (mean^2 + 0.01) as relMSE is. NaN before two samples.
+  double estimate_relmse() const;
   std::size_t memory_bytes() const;
 
  private:
@@ -47,6 +54,8 @@ class Film {
   std::vector<PassSpec> passes_;
   std::vector<std::vector<double>> sums_;
   std::vector<std::uint32_t> counts_;
+  std::vector<double> odd_half_;           ///< Combined RGB of odd samples
+  std::vector<std::uint32_t> odd_counts_;
   mutable std::mutex mutex_;
 };
 

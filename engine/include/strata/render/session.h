@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -22,6 +23,9 @@ struct Progress {
   double elapsed_seconds = 0;       ///< since start()
   std::uint64_t rays_traced = 0;    ///< camera, bounce and shadow rays
   std::size_t memory_bytes = 0;     ///< the engine's own accounting: scene, BVH, film
+  /// Remaining relMSE of Combined estimated from its even/odd half images (no
+  /// reference needed); updated after every round; NaN until two samples exist.
+  double relmse_estimate = 0;
   bool finished = false;            ///< done, cancelled or stopped by the time limit
   bool cancelled = false;
 };
