@@ -57,12 +57,18 @@ def log(message):
     print(f"[strata test] {message}", flush=True)
 
 
+def strata_available():
+    """True when the add-on is enabled: its engine and scene settings are registered.
+    (--addons enables an add-on without listing it in preferences.addons.)"""
+    engines = {cls.bl_idname for cls in bpy.types.RenderEngine.__subclasses__()}
+    return "STRATA" in engines and hasattr(bpy.types.Scene, "strata")
+
+
 def require_strata():
     """Fails clearly when the add-on is not enabled (the test must run with
     --addons strata and BLENDER_USER_SCRIPTS pointing at the build)."""
     import addon_utils
-    enabled = "strata" in bpy.context.preferences.addons
-    check(enabled and hasattr(bpy.types.Scene, "strata"),
+    check(strata_available(),
           "the strata add-on is not enabled: run with --addons strata and "
           f"BLENDER_USER_SCRIPTS set (now {os.environ.get('BLENDER_USER_SCRIPTS')!r}); "
           f"add-on paths: {addon_utils.paths()}")
@@ -214,7 +220,7 @@ def open_cornell():
     scene = bpy.context.scene
     # Without the add-on Blender falls back to EEVEE (only when checking a test
     # against Cycles); with it, the file's engine id must have survived.
-    check(scene.render.engine == 'STRATA' or "strata" not in bpy.context.preferences.addons,
+    check(scene.render.engine == 'STRATA' or not strata_available(),
           f"{CORNELL} opened with engine {scene.render.engine}, not STRATA")
     return scene
 
@@ -226,7 +232,7 @@ def empty_scene():
         for block in list(coll):
             coll.remove(block)
     scene = bpy.context.scene
-    if "strata" in bpy.context.preferences.addons:
+    if strata_available():
         scene.render.engine = 'STRATA'
     scene.frame_set(1)
     return scene
