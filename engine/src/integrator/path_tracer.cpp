@@ -1,6 +1,7 @@
 // Path tracing kernel (see integrator/path_tracer.h).
 #include "strata/integrator/path_tracer.h"
 
+#include <bit>
 #include <cmath>
 
 #include "strata/math/frame.h"
@@ -10,7 +11,35 @@
 
 namespace strata {
 
-PathTracer::PathTracer(const RenderScene& scene, const RenderSettings& settings) : scene_(scene), settings_(settings) {}
+namespace {
+
+/// Where a path's light goes: Combined, and (when classifying) every path-class pass
+/// whose expression accepts the path's events followed by the light's own event.
+template <bool kClassify>
+struct Contributions {
+  Rgb combined{0.0f};
+  const LpeAutomaton* lpe;
+  std::span<Rgb> classes;
+
+  void add(const Rgb& value, std::int32_t state, PathSymbol terminal) {
+    combined += value;
+    if constexpr (kClassify) {
+      if (state == LpeAutomaton::kDeadState) return;
+      for (RuleMask m = lpe->accepted(lpe->advance(state, terminal)); m; m &= m - 1)
+        classes[std::size_t(std::countr_zero(m))] += value;
+    }
+  }
+};
+
+}  // namespace
+
+PathTracer::PathTracer(const RenderScene& scene, const RenderSettings& settings, const LpeAutomaton* classifier)
+    : scene_(scene), settings_(settings), classifier_(classifier) {}
+
+PathResult PathTracer::trace(Ray ray, Pcg32& rng, std::uint64_t& rays, std::span<Rgb> classes) const {
+  if (classifier_ && !classes.empty()) return trace_impl<true>(ray, rng, rays, classes);
+  return trace_impl<false>(ray, rng, rays, classes);
+}
 
 Rgb PathTracer::lamps_crossed(const Ray& ray, float t_end, bool from_camera, float bsdf_pdf) const {
   Rgb sum(0.0f);
@@ -24,11 +53,14 @@ Rgb PathTracer::lamps_crossed(const Ray& ray, float t_end, bool from_camera, flo
   return sum;
 }
 
-PathResult PathTracer::trace(Ray ray, Pcg32& rng, std::uint64_t& rays) const {
+template <bool kClassify>
+PathResult PathTracer::trace_impl(Ray ray, Pcg32& rng, std::uint64_t& rays, std::span<Rgb> classes) const {
   const SceneFeatures& features = scene_.features();
   const LightSampler& lights = scene_.lights();
   PathResult result;
-  Rgb L(0.0f), beta(1.0f);
+  Contributions<kClassify> L{Rgb(0.0f), classifier_, classes};
+  std::int32_t state = kClassify ? classifier_->start() : LpeAutomaton::kDeadState;  // events so far
+  Rgb beta(1.0f);
   bool from_camera = true;
   float bsdf_pdf = 0;  // solid-angle pdf of the BSDF sample that made `ray`
   int bounces = 0, diffuse_bounces = 0;
@@ -38,20 +70,20 @@ PathResult PathTracer::trace(Ray ray, Pcg32& rng, std::uint64_t& rays) const {
     ++rays;
     const bool found = scene_.accel().intersect(ray, hit);
     const float t_end = found ? hit.t : ray.tmax;
-    if (features.has_intersectable_lights) L += beta * lamps_crossed(ray, t_end, from_camera, bsdf_pdf);
+    if (features.has_intersectable_lights) L.add(beta * lamps_crossed(ray, t_end, from_camera, bsdf_pdf), state, kSymbolLamp);
 
     if (!found) {
       if (from_camera && settings_.film_transparent) {
         result.alpha = 0;
       } else {
-        L += beta * scene_.background();
+        L.add(beta * scene_.background(), state, kSymbolBackground);
       }
       if (features.has_distant_lights) {
         for (std::uint32_t index : lights.distant()) {
           const auto sun = lights.lights()[index].eval_distant(ray.direction);
           if (!sun) continue;
           const float w = from_camera ? 1.0f : power_heuristic(bsdf_pdf, lights.light_pmf(index) * sun->pdf);
-          L += beta * sun->radiance * w;
+          L.add(beta * sun->radiance * w, state, kSymbolLamp);
         }
       }
       break;
@@ -70,7 +102,7 @@ PathResult PathTracer::trace(Ray ray, Pcg32& rng, std::uint64_t& rays) const {
             cos_l > 0 ? lights.triangle_pmf(mat.emission, sp.area) * hit.t * hit.t / (sp.area * cos_l) : 0.0f;
         w = power_heuristic(bsdf_pdf, light_pdf);
       }
-      L += beta * mat.emission * w;
+      L.add(beta * mat.emission * w, state, kSymbolObjectEmission);
     }
 
     // Bounce limits, as Cycles counts them: a vertex reached after more scatters than
@@ -80,6 +112,8 @@ PathResult PathTracer::trace(Ray ray, Pcg32& rng, std::uint64_t& rays) const {
 
     const Vec3 origin = offset_ray_origin(sp.p, sp.ng);
     const Rgb f = mat.albedo * kInvPi;  // Lambertian
+    // The vertex's event: the one lobe there is, diffuse reflection.
+    if constexpr (kClassify) state = classifier_->advance(state, scatter_symbol(false, Scatter::Diffuse));
 
     // Next-event estimation: one emitter sample, MIS against BSDF sampling.
     if (features.has_lights) {
@@ -95,7 +129,9 @@ PathResult PathTracer::trace(Ray ray, Pcg32& rng, std::uint64_t& rays) const {
           ++rays;
           if (!scene_.accel().occluded(shadow)) {
             const float w = s.is_delta ? 1.0f : power_heuristic(s.pdf, cosine_hemisphere_pdf(cos_s));
-            L += beta * f * s.radiance * (cos_s * w / s.pdf);
+            const PathSymbol emitter =
+                es->emitter < lights.lights().size() ? kSymbolLamp : kSymbolObjectEmission;
+            L.add(beta * f * s.radiance * (cos_s * w / s.pdf), state, emitter);
           }
         }
       }
@@ -119,7 +155,7 @@ PathResult PathTracer::trace(Ray ray, Pcg32& rng, std::uint64_t& rays) const {
     }
     ray = Ray{origin, wi, 0.0f, std::numeric_limits<float>::infinity()};
   }
-  result.radiance = L;
+  result.radiance = L.combined;
   return result;
 }
 

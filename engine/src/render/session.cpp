@@ -7,6 +7,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -27,6 +28,33 @@ namespace {
 
 constexpr int kTileSize = 32;
 using Clock = std::chrono::steady_clock;
+
+std::vector<PassSpec> film_passes(const RenderSettings& s) {
+  std::vector<PassSpec> passes{{"Combined", 4}};
+  for (const PathPass& p : s.path_passes) {
+    if (p.name.empty()) throw Error("path pass: a pass needs a name");
+    for (const PassSpec& q : passes)
+      if (q.name == p.name) throw Error("path pass '" + p.name + "': the name is used twice");
+    passes.push_back({p.name, 3});
+  }
+  return passes;
+}
+
+std::unique_ptr<LpeAutomaton> compile_path_passes(const RenderSettings& s) {
+  if (s.path_passes.empty()) return nullptr;
+  if (s.path_passes.size() > LpeAutomaton::kMaxRules)
+    throw Error("path passes: at most " + std::to_string(LpeAutomaton::kMaxRules) + " per render");
+  std::vector<std::string> expressions;
+  for (const PathPass& p : s.path_passes) {
+    try {
+      LpeAutomaton({p.expression});  // compiled alone first, so an error names its pass
+    } catch (const LpeSyntaxError& e) {
+      throw Error("path pass '" + p.name + "': " + e.what());
+    }
+    expressions.push_back(p.expression);
+  }
+  return std::make_unique<LpeAutomaton>(expressions);
+}
 
 void validate(const RenderSettings& s, const FilmDesc& f) {
   if (s.samples < 1) throw Error("render settings: samples must be at least 1");
@@ -52,6 +80,7 @@ struct Session::Impl {
   std::unique_ptr<RenderScene> scene;
   PixelFilter filter;
   Film film;
+  std::unique_ptr<LpeAutomaton> classifier;  ///< null when no path pass is requested
 
   std::thread worker;
   std::atomic<bool> cancel_requested{false};
@@ -73,7 +102,8 @@ struct Session::Impl {
         film_desc((validate(s, f), f)),
         scene(std::make_unique<RenderScene>(desc, f, s, warnings)),
         filter(s.filter, s.filter == FilterType::Box ? std::max(s.filter_width, 1e-3f) : s.filter_width),
-        film(f, {PassSpec{"Combined", 4}}) {}
+        film(f, film_passes(s)),
+        classifier(compile_path_passes(s)) {}
 
   double elapsed() const { return std::chrono::duration<double>(Clock::now() - start_time).count(); }
   bool should_stop() const {
@@ -86,6 +116,8 @@ struct Session::Impl {
     tile.reset(tx, ty, w, h, film.passes());
     std::uint64_t tile_rays = 0, dropped = 0;
     std::vector<double>& combined = tile.passes[0];
+    const std::size_t class_count = settings.path_passes.size();
+    std::array<Rgb, LpeAutomaton::kMaxRules> classes;
     for (int y = 0; y < h; ++y) {
       for (int x = 0; x < w; ++x) {
         // Full-frame pixel coordinates: a region renders the same pixels as a full frame.
@@ -98,11 +130,19 @@ struct Session::Impl {
           const float lens_u = rng.next_float(), lens_v = rng.next_float();
           const Ray ray = scene->camera().generate_ray(float(px) + 0.5f + offset.x, float(py) + 0.5f + offset.y,
                                                        lens_u, lens_v);
-          const PathResult r = tracer.trace(ray, rng, tile_rays);
+          std::fill_n(classes.begin(), class_count, Rgb(0.0f));
+          const PathResult r = tracer.trace(ray, rng, tile_rays, std::span(classes.data(), class_count));
           Rgb radiance = r.radiance;
           if (!is_finite(radiance)) {
             ++dropped;  // never let one bad path poison a pixel
             radiance = Rgb(0.0f);
+            std::fill_n(classes.begin(), class_count, Rgb(0.0f));
+          }
+          for (std::size_t k = 0; k < class_count; ++k) {
+            double* dst = tile.passes[k + 1].data() + 3 * (std::size_t(y) * w + x);
+            dst[0] += classes[k].x;
+            dst[1] += classes[k].y;
+            dst[2] += classes[k].z;
           }
           sum[0] += radiance.x;
           sum[1] += radiance.y;
@@ -129,7 +169,7 @@ struct Session::Impl {
   }
 
   void run() {
-    const PathTracer tracer(*scene, settings);
+    const PathTracer tracer(*scene, settings, classifier.get());
     const int tiles_x = (film_desc.width + kTileSize - 1) / kTileSize;
     const int tiles_y = (film_desc.height + kTileSize - 1) / kTileSize;
     const int tile_count = tiles_x * tiles_y;

@@ -315,3 +315,82 @@ TEST(Session, HalfBufferErrorEstimateTracksTheTrueError) {
 
 }  // namespace
 }  // namespace strata
+
+#include "strata/lpe/default_passes.h"
+
+namespace strata {
+namespace {
+
+TEST(PathPasses, DefaultPassesSumToCombinedAndSplitTheFurnace) {
+  // Emissive furnace, Le = 0.5, albedo 0.5: Emission 0.5, Diffuse Direct 0.25,
+  // Diffuse Indirect 0.25 (the rest of the geometric series), nothing glossy.
+  SceneDesc s = emissive_furnace(0.5f, 0.5f);
+  LightDesc lamp;  // a small lamp inside too, so lamp events occur
+  lamp.name = "Bulb";
+  lamp.type = LightType::Point;
+  lamp.radius = 0.1f;
+  lamp.light_to_world = test::translation(0, 0, -1);
+  lamp.power = {20, 20, 20};
+  s.lights.push_back(lamp);
+  RenderSettings rs;
+  rs.samples = 64;
+  rs.max_bounces = rs.diffuse_bounces = 1000;
+  for (const auto& p : kDefaultPathPasses) rs.path_passes.push_back({std::string(p.name), std::string(p.expression)});
+  const FilmDesc f = test::film(16, 16);
+  Session session(s, rs, f);
+  session.start();
+  while (!session.wait(1.0)) {
+  }
+  const std::size_t n = 16 * 16;
+  std::vector<float> combined(n * 4);
+  session.read_pass("Combined", combined.data(), combined.size());
+  std::vector<std::vector<float>> passes;
+  for (const auto& p : kDefaultPathPasses) {
+    ASSERT_EQ(session.pass_channels(std::string(p.name)), 3);
+    passes.emplace_back(n * 3);
+    session.read_pass(std::string(p.name), passes.back().data(), passes.back().size());
+  }
+  double mean[7] = {};
+  for (std::size_t i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c) {
+      double sum = 0;
+      for (std::size_t k = 0; k < passes.size(); ++k) {
+        sum += passes[k][3 * i + c];
+        if (c == 0) mean[k] += passes[k][3 * i] / n;
+      }
+      ASSERT_NEAR(sum, combined[4 * i + c], 1e-5 * combined[4 * i + c]) << "pixel " << i;
+    }
+  EXPECT_EQ(mean[4], 0.0);  // Caustic
+  EXPECT_EQ(mean[5], 0.0);  // Glossy Direct
+  EXPECT_EQ(mean[6], 0.0);  // Glossy Indirect
+  EXPECT_EQ(mean[1], 0.0);  // Environment: the furnace is closed
+  EXPECT_GT(mean[2], 0.2);  // Diffuse Direct includes the lamp
+  EXPECT_GT(mean[3], 0.2);
+}
+
+TEST(PathPasses, ExpressionErrorsNameThePass) {
+  RenderSettings rs;
+  rs.path_passes.push_back({"Broken", "C D (L"});
+  try {
+    Session session(emissive_furnace(0.5f, 0.5f), rs, test::film(4, 4));
+    FAIL() << "expected an error";
+  } catch (const std::exception& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("Broken"), std::string::npos) << m;
+    EXPECT_NE(m.find("position 6"), std::string::npos) << m;
+  }
+  rs.path_passes = {{"Combined", "C L"}};
+  EXPECT_THROW(Session(emissive_furnace(0.5f, 0.5f), rs, test::film(4, 4)), std::exception);
+}
+
+TEST(PathPasses, ClassificationDoesNotChangeCombined) {
+  SceneDesc s = emissive_furnace(0.6f, 0.4f);
+  RenderSettings rs;
+  rs.samples = 8;
+  const auto plain = render(s, rs, test::film(16, 16));
+  rs.path_passes = {{"Direct", "C D L"}, {"All", "C .* L"}};
+  EXPECT_EQ(render(s, rs, test::film(16, 16)), plain);  // same random numbers, same image
+}
+
+}  // namespace
+}  // namespace strata

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
+#include <vector>
 
 namespace strata {
 
@@ -14,6 +16,13 @@ struct FilmDesc {
   int full_width = 64, full_height = 64;
   int x0 = 0, y0 = 0;           ///< region origin in the full frame
   int width = 64, height = 64;  ///< region size
+};
+
+/// A pass of the light that follows paths of one class, given as a light path
+/// expression (lpe/lpe_automaton.h), e.g. {"Caustic", "C D [GS]+ [LB]"}.
+struct PathPass {
+  std::string name;
+  std::string expression;
 };
 
 struct RenderSettings {
@@ -28,6 +37,8 @@ struct RenderSettings {
   int threads = 0;            ///< 0: all cores
   double time_limit = 0;      ///< seconds, 0: none
   bool film_transparent = false;  ///< the world seen directly is transparent (alpha 0)
+  /// Path-class passes to accumulate besides Combined (RGB each); none costs nothing.
+  std::vector<PathPass> path_passes;
 };
 
 }  // namespace strata
