@@ -140,7 +140,6 @@ def stats_line(progress, cancelled=False):
 def _fail(engine, message):
     engine.report({'ERROR'}, message)
     engine.error_set(message)
-    print(f"Strata: error: {message}", file=sys.stderr, flush=True)
 
 
 def _camera_object(engine, depsgraph):

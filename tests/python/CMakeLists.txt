@@ -5,3 +5,15 @@ add_test(NAME python_bindings
 set_tests_properties(python_bindings PROPERTIES
   ENVIRONMENT "STRATA_CORE_MODULE=$<TARGET_FILE:_core>"
   TIMEOUT 600)
+
+# The add-on's exporters and render job checked inside `blender -b` against
+# Blender's own answers (world_to_camera_view, RNA values, a real RenderPass).
+find_program(BLENDER_EXECUTABLE blender REQUIRED)
+add_test(NAME addon_export
+  COMMAND ${BLENDER_EXECUTABLE} -b --factory-startup --addons strata --python-exit-code 1
+          --python ${CMAKE_CURRENT_SOURCE_DIR}/blender/check_addon.py --)
+set_tests_properties(addon_export PROPERTIES
+  ENVIRONMENT "BLENDER_USER_SCRIPTS=${CMAKE_BINARY_DIR}/blender_user_scripts"
+  TIMEOUT 600
+  LABELS blender
+  RUN_SERIAL TRUE)

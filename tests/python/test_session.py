@@ -34,7 +34,7 @@ def test_minimal_scene_renders(core, quad):
     assert progress.samples_done == progress.samples_total == 4
     assert progress.rays_traced > 0 and progress.memory_bytes > 0
     d = progress.as_dict()
-    assert d["samples_done"] == 4 and d["finished"] is True
+    assert d["samples_done"] == 4 and d["finished"] is True and "relmse_estimate" in d
 
 
 def test_brightness_follows_light_power(core):

@@ -5,7 +5,12 @@ world. One module per Blender data type does the conversion.
 Sharing: every instance of the same evaluated mesh data (linked duplicates,
 collection instances, geometry-node instances) reuses one core mesh, keyed by the
 data's address. `DepsgraphObjectInstance` objects are only valid during the
-iteration, so everything needed is copied out inside the loop."""
+iteration, so everything needed is copied out inside the loop.
+
+Curves, text, surfaces and metaballs: Blender 3.4 presents their evaluated mesh as
+a separate MESH instance whose `object.original` is the curve object, so the curve
+object's own entry is skipped. Only when no such mesh appears (other Blender
+versions) is the object converted with `to_mesh()` after the walk."""
 from . import camera, light, material, mesh, world
 from .common import ExportError, Warnings, matrix_rows
 
@@ -24,6 +29,8 @@ class _SceneExport:
         self.materials = material.MaterialTable(scene_desc, warn)
         self.meshes = {}  # key -> (mesh index or None, slot count)
         self.stats = dict(objects=0, instances=0, lights=0, skipped=0)
+        self.mesh_originals = set()  # originals whose evaluated mesh was an entry
+        self.deferred = []  # (object, name, matrix) of curve-like entries
 
     def _material_ids(self, ob, slot_count):
         mats = [slot.material for slot in ob.material_slots]
@@ -67,8 +74,9 @@ class _SceneExport:
         ob = instance.object
         is_instance = instance.is_instance
         name = ob.name
-        if is_instance and instance.parent is not None:
-            name = f"{instance.parent.name}/{ob.name}"
+        parent = instance.parent
+        if is_instance and parent is not None and parent.original != ob.original:
+            name = f"{parent.name}/{ob.name}"
         kind = ob.type
         if kind == 'LIGHT':
             light.export_light(self.scene, name, ob.data, instance.matrix_world.copy(), self.warn)
@@ -83,6 +91,20 @@ class _SceneExport:
         if not instance.show_self:
             return
         matrix = instance.matrix_world.copy()
+        if kind != 'MESH':
+            self.deferred.append((ob, name, matrix))
+            return
+        self.mesh_originals.add(ob.original.as_pointer())
+        self._place(ob, name, matrix, is_instance)
+
+    def finish(self):
+        """Curve-like objects whose evaluated mesh did not appear as an entry."""
+        for ob, name, matrix in self.deferred:
+            if ob.original.as_pointer() not in self.mesh_originals:
+                self._place(ob, name, matrix, False)
+        self.deferred.clear()
+
+    def _place(self, ob, name, matrix, is_instance):
         index, slot_count = self._mesh_index(ob)
         if index is None:
             return  # no triangles
@@ -101,6 +123,7 @@ def export_scene(scene_desc, depsgraph, camera_object, width, height, warn):
     job = _SceneExport(scene_desc, depsgraph, warn)
     for instance in depsgraph.object_instances:
         job.add_instance(instance)
+    job.finish()
     camera.export_camera(scene_desc, depsgraph, camera_object, width, height)
     world.export_world(scene_desc, depsgraph.scene_eval.world, warn)
     return job.stats
