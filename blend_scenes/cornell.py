@@ -1,6 +1,6 @@
 """Builds cornell.blend, the Cornell box, next to this script.
 
-    blender -b --factory-startup --python blend_scenes/cornell.py
+    blender -b --factory-startup --python blend_scenes/cornell.py [-- OTHER_PATH.blend]
 
 Geometry is the measured data published by the Cornell Program of Computer Graphics
 (www.graphics.cornell.edu/online/box/data.html), in millimetres with Y up; here it
@@ -25,6 +25,7 @@ from mathutils import Vector
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import matched_settings  # noqa: E402
+from scene_parts import clear_file, diffuse_material, world  # noqa: E402
 
 MM = 0.01  # Blender units per millimetre of the measured data
 
@@ -66,28 +67,6 @@ CAMERA_MM = (278.0, 273.0, -800.0)
 def to_blender(p):
     x, y, z = p
     return Vector(((278.0 - x) * MM, z * MM, y * MM))
-
-
-def clear_file():
-    for coll in (bpy.data.objects, bpy.data.meshes, bpy.data.lights, bpy.data.cameras,
-                 bpy.data.materials, bpy.data.worlds):
-        for block in list(coll):
-            coll.remove(block)
-
-
-def diffuse_material(name, colour):
-    mat = bpy.data.materials.new(name)
-    mat.use_nodes = True
-    nodes = mat.node_tree.nodes
-    nodes.clear()
-    bsdf = nodes.new("ShaderNodeBsdfDiffuse")
-    bsdf.inputs["Color"].default_value = (*colour, 1.0)
-    bsdf.inputs["Roughness"].default_value = 0.0
-    out = nodes.new("ShaderNodeOutputMaterial")
-    out.target = 'ALL'
-    mat.node_tree.links.new(bsdf.outputs["BSDF"], out.inputs["Surface"])
-    mat.diffuse_color = (*colour, 1.0)   # the viewport's solid colour
-    return mat
 
 
 def mesh_object(name, quads, material, inward_to=None):
@@ -173,13 +152,7 @@ def build():
     scene.collection.objects.link(cam_ob)
     scene.camera = cam_ob
 
-    world = bpy.data.worlds.new("Black")
-    world.use_nodes = True
-    bg = world.node_tree.nodes["Background"]
-    bg.inputs["Color"].default_value = (0.0, 0.0, 0.0, 1.0)
-    bg.inputs["Strength"].default_value = 1.0
-    world.color = (0.0, 0.0, 0.0)
-    scene.world = world
+    world(scene, (0.0, 0.0, 0.0), name="Black")
 
     scene.frame_set(1)
     set_engine_strata(scene)
@@ -196,7 +169,8 @@ def build():
 
 if __name__ == "__main__":
     build()
-    path = os.path.join(HERE, "cornell.blend")
+    args = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
+    path = os.path.abspath(args[0]) if args else os.path.join(HERE, "cornell.blend")
     bpy.context.preferences.filepaths.save_version = 0   # no cornell.blend1
     bpy.ops.wm.save_as_mainfile(filepath=path, compress=True, relative_remap=False)
     print(f"cornell.py: wrote {path}")

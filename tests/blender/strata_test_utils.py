@@ -29,6 +29,7 @@ REPO = os.path.dirname(os.path.dirname(HERE))
 SCENES = os.path.join(REPO, "blend_scenes")
 sys.path.insert(0, SCENES)
 import matched_settings  # noqa: E402  (blend_scenes/matched_settings.py)
+from scene_parts import clear_file, diffuse_material, emission_material, world  # noqa: E402,F401
 
 CORNELL = os.path.join(SCENES, "cornell.blend")
 
@@ -227,52 +228,12 @@ def open_cornell():
 
 def empty_scene():
     """The current scene emptied of objects, lights, cameras, materials and worlds."""
-    for coll in (bpy.data.objects, bpy.data.meshes, bpy.data.lights, bpy.data.cameras,
-                 bpy.data.materials, bpy.data.worlds):
-        for block in list(coll):
-            coll.remove(block)
+    clear_file()
     scene = bpy.context.scene
     if strata_available():
         scene.render.engine = 'STRATA'
     scene.frame_set(1)
     return scene
-
-
-def diffuse_material(name, colour):
-    mat = bpy.data.materials.new(name)
-    mat.use_nodes = True
-    nodes = mat.node_tree.nodes
-    nodes.clear()
-    bsdf = nodes.new("ShaderNodeBsdfDiffuse")
-    bsdf.inputs["Color"].default_value = (*colour, 1.0)
-    bsdf.inputs["Roughness"].default_value = 0.0
-    out = nodes.new("ShaderNodeOutputMaterial")
-    mat.node_tree.links.new(bsdf.outputs["BSDF"], out.inputs["Surface"])
-    return mat
-
-
-def emission_material(name, colour, strength):
-    mat = bpy.data.materials.new(name)
-    mat.use_nodes = True
-    nodes = mat.node_tree.nodes
-    nodes.clear()
-    em = nodes.new("ShaderNodeEmission")
-    em.inputs["Color"].default_value = (*colour, 1.0)
-    em.inputs["Strength"].default_value = strength
-    out = nodes.new("ShaderNodeOutputMaterial")
-    mat.node_tree.links.new(em.outputs["Emission"], out.inputs["Surface"])
-    return mat
-
-
-def world(scene, colour, strength=1.0):
-    w = bpy.data.worlds.new("World")
-    w.use_nodes = True
-    bg = w.node_tree.nodes["Background"]
-    bg.inputs["Color"].default_value = (*colour, 1.0)
-    bg.inputs["Strength"].default_value = strength
-    w.color = colour
-    scene.world = w
-    return w
 
 
 def ico_sphere(name, radius, subdivisions, material, location=(0.0, 0.0, 0.0)):

@@ -1,0 +1,54 @@
+"""Building blocks for the scene scripts in this folder and the scenes the tests
+build (tests/blender/strata_test_utils.py): emptying a file, node materials made of
+one shader, a uniform world. Deterministic: no random numbers, no time.
+
+Run inside Blender.
+"""
+import bpy
+
+
+def clear_file():
+    """Removes every object, mesh, lamp, camera, material and world of the file."""
+    for coll in (bpy.data.objects, bpy.data.meshes, bpy.data.lights, bpy.data.cameras,
+                 bpy.data.materials, bpy.data.worlds):
+        for block in list(coll):
+            coll.remove(block)
+
+
+def _one_node_material(name, node_type, inputs, output_socket, viewport_colour):
+    mat = bpy.data.materials.new(name)
+    mat.use_nodes = True
+    nodes = mat.node_tree.nodes
+    nodes.clear()
+    node = nodes.new(node_type)
+    for socket, value in inputs.items():
+        node.inputs[socket].default_value = value
+    out = nodes.new("ShaderNodeOutputMaterial")
+    out.target = 'ALL'
+    mat.node_tree.links.new(node.outputs[output_socket], out.inputs["Surface"])
+    mat.diffuse_color = (*viewport_colour, 1.0)   # the viewport's solid colour
+    return mat
+
+
+def diffuse_material(name, colour):
+    """A Diffuse BSDF of roughness 0: Lambertian in Cycles as in Strata."""
+    return _one_node_material(name, "ShaderNodeBsdfDiffuse",
+                              {"Color": (*colour, 1.0), "Roughness": 0.0}, "BSDF", colour)
+
+
+def emission_material(name, colour, strength):
+    return _one_node_material(name, "ShaderNodeEmission",
+                              {"Color": (*colour, 1.0), "Strength": strength}, "Emission",
+                              colour)
+
+
+def world(scene, colour, strength=1.0, name="World"):
+    """A uniform world: a Background node of `colour` x `strength`."""
+    w = bpy.data.worlds.new(name)
+    w.use_nodes = True
+    bg = w.node_tree.nodes["Background"]
+    bg.inputs["Color"].default_value = (*colour, 1.0)
+    bg.inputs["Strength"].default_value = strength
+    w.color = colour
+    scene.world = w
+    return w
