@@ -11,5 +11,11 @@ add_test(NAME bench_export_quick
   COMMAND ${bench_blender} --python ${CMAKE_CURRENT_SOURCE_DIR}/export_bvh.py --
           --quick --out ${CMAKE_CURRENT_BINARY_DIR}/results)
 set_tests_properties(bench_quick bench_export_quick PROPERTIES
-  ENVIRONMENT "BLENDER_USER_SCRIPTS=${CMAKE_BINARY_DIR}/blender_user_scripts"
+  ENVIRONMENT "BLENDER_USER_SCRIPTS=${CMAKE_BINARY_DIR}/blender_user_scripts;STRATA_VERBOSE=1"
   TIMEOUT 600 LABELS bench RUN_SERIAL TRUE)
+
+# The limit: raw Embree throughput for incoherent rays on a 1M-triangle scene
+# (run by bench/run.sh; not a test).
+add_executable(strata_embree_limit embree_limit.cpp)
+target_link_libraries(strata_embree_limit PRIVATE strata_engine)
+target_compile_options(strata_embree_limit PRIVATE ${STRATA_WARNINGS})

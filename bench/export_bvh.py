@@ -17,13 +17,18 @@ median(with mesh) - median(without mesh) over --repeats renders each, after one
 warm-up render per engine. Cycles also reports its own "synchronization_time" in
 the render's metadata (read from the saved EXR); it is printed alongside as a
 check of the subtraction (it covers Cycles' sync including its BVH build, the
-closest Cycles has to "export + BVH").
+closest Cycles has to "export + BVH"). With STRATA_VERBOSE=1 in the environment
+(bench/run.sh sets it) the add-on prints its own export and session (BVH build)
+times, shown likewise for Strata.
 The ratio reported is Strata / Cycles (below 1: Strata is faster).
 
 --quick: 20,000 triangles and 1 repeat, to check the script runs.
 """
 import argparse
+import contextlib
+import io
 import os
+import re
 import shlex
 import sys
 
@@ -110,13 +115,20 @@ def main():
         mesh_ob.hide_render = False
         U.render(scene, engine)   # warm-up
         times = {}
-        sync = []
+        sync = []   # the engine's own figure, seconds
         for with_mesh in (True, False):
             mesh_ob.hide_render = not with_mesh
             ts = []
             for _ in range(args.repeats):
-                _, t = U.render(scene, engine)
+                out = io.StringIO()
+                with contextlib.redirect_stdout(out):
+                    _, t = U.render(scene, engine)
+                sys.stdout.write(out.getvalue())
                 ts.append(t)
+                own = re.search(r"Strata: export ([0-9.]+) ms, session ([0-9.]+) ms",
+                                out.getvalue())
+                if engine == "STRATA" and with_mesh and own:
+                    sync.append((float(own.group(1)) + float(own.group(2))) / 1e3)
                 if engine == "CYCLES" and with_mesh:
                     path = U.tmp_path("cycles_meta.exr")
                     U.save_render_result(scene, path)
@@ -138,7 +150,8 @@ def main():
              f"{tris:,} triangles ({tris // 2:,} quads), 16 x 16 px, 1 sample, "
              f"{args.threads} threads, median of {args.repeats} render(s) each after a warm-up. "
              "Export + BVH = render time with the mesh - render time with the mesh hidden.", "",
-             "| engine | with mesh (s) | without (s) | export + BVH (s) | engine's own sync time (s) |",
+             "| engine | with mesh (s) | without (s) | export + BVH (s) | "
+             "engine's own figure (s): Strata export + session, Cycles synchronization |",
              "|---|---:|---:|---:|---:|"]
     for engine, label in (("STRATA", "Strata"), ("CYCLES", "Cycles")):
         r = results[engine]

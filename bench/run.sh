@@ -20,5 +20,5 @@ for a in "$@"; do [ "$a" = "--quick" ] && quick=(--quick); done
 cd "$root"
 blender -b --factory-startup --addons strata --python-exit-code 1 \
   --python bench/compare_cycles.py -- "$@"
-blender -b --factory-startup --addons strata --python-exit-code 1 \
+STRATA_VERBOSE=1 blender -b --factory-startup --addons strata --python-exit-code 1 \
   --python bench/export_bvh.py -- "${quick[@]}"
