@@ -59,6 +59,7 @@ Camera::Camera(const CameraDesc& d, const FilmDesc& film, const Vec3d& world_off
   }
   m.translate(-world_offset);
   to_world_ = Affine::from(m);
+  forward_ = normalize(-to_world_.column(2));
 }
 
 Ray Camera::generate_ray(float fx, float fy, float u1, float u2) const {

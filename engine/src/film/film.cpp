@@ -65,7 +65,7 @@ void Film::read(int index, float* dst, std::size_t float_count) const {
   std::lock_guard lock(mutex_);
   const double* src = sums_[index].data();
   for (std::size_t i = 0; i < pixels; ++i) {
-    const double inv = counts_[i] ? 1.0 / double(counts_[i]) : 0.0;
+    const double inv = passes_[index].first_sample_only ? 1.0 : (counts_[i] ? 1.0 / double(counts_[i]) : 0.0);
     for (int k = 0; k < c; ++k) dst[i * c + k] = float(src[i * c + k] * inv);
   }
 }

@@ -13,32 +13,52 @@ namespace strata {
 
 namespace {
 
-/// Where a path's light goes: Combined, and (when classifying) every path-class pass
-/// whose expression accepts the path's events followed by the light's own event.
-template <bool kClassify>
+/// Where a path's light goes: Combined; when classifying, every path-class pass
+/// whose expression accepts the path's events followed by the light's own event;
+/// when splitting, the Cycles-compatible pass of the path's first bounce.
+template <bool kClassify, bool kSplit>
 struct Contributions {
   Rgb combined{0.0f};
   const LpeAutomaton* lpe;
   std::span<Rgb> classes;
+  std::array<Rgb, kCyclesLightCount>* light;
+  int first_lobe = kDiffuseDirect;  ///< kDiffuseDirect, kGlossyDirect or kTransmissionDirect
+  Rgb first_color{1.0f};            ///< the first hit's colour of that lobe type
 
-  void add(const Rgb& value, std::int32_t state, PathSymbol terminal) {
+  /// `scatters`: scattering events on the path before the light's event.
+  void add(const Rgb& value, std::int32_t state, PathSymbol terminal, int scatters) {
     combined += value;
     if constexpr (kClassify) {
-      if (state == LpeAutomaton::kDeadState) return;
-      for (RuleMask m = lpe->accepted(lpe->advance(state, terminal)); m; m &= m - 1)
-        classes[std::size_t(std::countr_zero(m))] += value;
+      if (state != LpeAutomaton::kDeadState)
+        for (RuleMask m = lpe->accepted(lpe->advance(state, terminal)); m; m &= m - 1)
+          classes[std::size_t(std::countr_zero(m))] += value;
+    }
+    if constexpr (kSplit) {
+      if (scatters == 0) {
+        (*light)[terminal == kSymbolBackground ? kEnvironment : kEmit] += value;
+        return;
+      }
+      const auto divide = [](float a, float b) { return b != 0 ? a / b : 0.0f; };
+      const Rgb v{divide(value.x, first_color.x), divide(value.y, first_color.y), divide(value.z, first_color.z)};
+      (*light)[first_lobe + (scatters == 1 ? 0 : 1)] += v;
     }
   }
 };
 
 }  // namespace
 
-PathTracer::PathTracer(const RenderScene& scene, const RenderSettings& settings, const LpeAutomaton* classifier)
-    : scene_(scene), settings_(settings), classifier_(classifier) {}
+PathTracer::PathTracer(const RenderScene& scene, const RenderSettings& settings, const LpeAutomaton* classifier,
+                       bool split_light)
+    : scene_(scene), settings_(settings), classifier_(classifier), split_light_(split_light) {}
 
 PathResult PathTracer::trace(Ray ray, Pcg32& rng, std::uint64_t& rays, std::span<Rgb> classes) const {
-  if (classifier_ && !classes.empty()) return trace_impl<true>(ray, rng, rays, classes);
-  return trace_impl<false>(ray, rng, rays, classes);
+  const bool classify = classifier_ && !classes.empty();
+  if (classify) {
+    return split_light_ ? trace_impl<true, true>(ray, rng, rays, classes)
+                        : trace_impl<true, false>(ray, rng, rays, classes);
+  }
+  return split_light_ ? trace_impl<false, true>(ray, rng, rays, classes)
+                      : trace_impl<false, false>(ray, rng, rays, classes);
 }
 
 Rgb PathTracer::lamps_crossed(const Ray& ray, float t_end, bool from_camera, float bsdf_pdf) const {
@@ -53,12 +73,12 @@ Rgb PathTracer::lamps_crossed(const Ray& ray, float t_end, bool from_camera, flo
   return sum;
 }
 
-template <bool kClassify>
+template <bool kClassify, bool kSplit>
 PathResult PathTracer::trace_impl(Ray ray, Pcg32& rng, std::uint64_t& rays, std::span<Rgb> classes) const {
   const SceneFeatures& features = scene_.features();
   const LightSampler& lights = scene_.lights();
   PathResult result;
-  Contributions<kClassify> L{Rgb(0.0f), classifier_, classes};
+  Contributions<kClassify, kSplit> L{Rgb(0.0f), classifier_, classes, &result.light};
   std::int32_t state = kClassify ? classifier_->start() : LpeAutomaton::kDeadState;  // events so far
   Rgb beta(1.0f);
   bool from_camera = true;
@@ -70,20 +90,22 @@ PathResult PathTracer::trace_impl(Ray ray, Pcg32& rng, std::uint64_t& rays, std:
     ++rays;
     const bool found = scene_.accel().intersect(ray, hit);
     const float t_end = found ? hit.t : ray.tmax;
-    if (features.has_intersectable_lights) L.add(beta * lamps_crossed(ray, t_end, from_camera, bsdf_pdf), state, kSymbolLamp);
+    if (features.has_intersectable_lights) L.add(beta * lamps_crossed(ray, t_end, from_camera, bsdf_pdf), state, kSymbolLamp, bounces);
 
     if (!found) {
       if (from_camera && settings_.film_transparent) {
         result.alpha = 0;
+        // Cycles still writes the world into Env behind a transparent film.
+        if constexpr (kSplit) result.light[kEnvironment] += scene_.background();
       } else {
-        L.add(beta * scene_.background(), state, kSymbolBackground);
+        L.add(beta * scene_.background(), state, kSymbolBackground, bounces);
       }
       if (features.has_distant_lights) {
         for (std::uint32_t index : lights.distant()) {
           const auto sun = lights.lights()[index].eval_distant(ray.direction);
           if (!sun) continue;
           const float w = from_camera ? 1.0f : power_heuristic(bsdf_pdf, lights.light_pmf(index) * sun->pdf);
-          L.add(beta * sun->radiance * w, state, kSymbolLamp);
+          L.add(beta * sun->radiance * w, state, kSymbolLamp, bounces);
         }
       }
       break;
@@ -92,6 +114,19 @@ PathResult PathTracer::trace_impl(Ray ray, Pcg32& rng, std::uint64_t& rays, std:
     const SurfacePoint sp = make_surface_point(scene_, ray, hit);
     const RenderMaterial& mat = *sp.material;
     const Vec3 wo = -ray.direction;
+    if (from_camera) {
+      FirstHit& f = result.first;
+      f.depth = scene_.camera().view_depth(sp.p);
+      f.normal = sp.ns;
+      f.u = sp.u;
+      f.v = sp.v;
+      f.uv_valid = 1;
+      f.object_index = sp.instance->pass_index;
+      f.material_index = mat.pass_index;
+      f.diffuse_color = mat.albedo;
+      L.first_lobe = kDiffuseDirect;  // the one lobe there is
+      L.first_color = mat.albedo;
+    }
 
     // Emission of the surface hit, weighted against next-event estimation.
     if (!is_black(mat.emission)) {
@@ -102,7 +137,7 @@ PathResult PathTracer::trace_impl(Ray ray, Pcg32& rng, std::uint64_t& rays, std:
             cos_l > 0 ? lights.triangle_pmf(mat.emission, sp.area) * hit.t * hit.t / (sp.area * cos_l) : 0.0f;
         w = power_heuristic(bsdf_pdf, light_pdf);
       }
-      L.add(beta * mat.emission * w, state, kSymbolObjectEmission);
+      L.add(beta * mat.emission * w, state, kSymbolObjectEmission, bounces);
     }
 
     // Bounce limits, as Cycles counts them: a vertex reached after more scatters than
@@ -131,7 +166,7 @@ PathResult PathTracer::trace_impl(Ray ray, Pcg32& rng, std::uint64_t& rays, std:
             const float w = s.is_delta ? 1.0f : power_heuristic(s.pdf, cosine_hemisphere_pdf(cos_s));
             const PathSymbol emitter =
                 es->emitter < lights.lights().size() ? kSymbolLamp : kSymbolObjectEmission;
-            L.add(beta * f * s.radiance * (cos_s * w / s.pdf), state, emitter);
+            L.add(beta * f * s.radiance * (cos_s * w / s.pdf), state, emitter, bounces + 1);
           }
         }
       }

@@ -31,29 +31,95 @@ using Clock = std::chrono::steady_clock;
 
 std::vector<PassSpec> film_passes(const RenderSettings& s) {
   std::vector<PassSpec> passes{{"Combined", 4}};
-  for (const PathPass& p : s.path_passes) {
-    if (p.name.empty()) throw Error("path pass: a pass needs a name");
+  for (const PassRequest& p : s.passes) {
+    if (p.name.empty()) throw Error("passes: a pass needs a name");
     for (const PassSpec& q : passes)
-      if (q.name == p.name) throw Error("path pass '" + p.name + "': the name is used twice");
-    passes.push_back({p.name, 3});
+      if (q.name == p.name) throw Error("pass '" + p.name + "': the name is used twice");
+    passes.push_back({p.name, pass_channels(p.type), pass_is_first_sample_only(p.type)});
   }
   return passes;
 }
 
+/// The automaton of the path-class passes, rule i = the i-th PathClass request.
 std::unique_ptr<LpeAutomaton> compile_path_passes(const RenderSettings& s) {
-  if (s.path_passes.empty()) return nullptr;
-  if (s.path_passes.size() > LpeAutomaton::kMaxRules)
-    throw Error("path passes: at most " + std::to_string(LpeAutomaton::kMaxRules) + " per render");
   std::vector<std::string> expressions;
-  for (const PathPass& p : s.path_passes) {
+  for (const PassRequest& p : s.passes) {
+    if (p.type != PassType::PathClass) continue;
     try {
       LpeAutomaton({p.expression});  // compiled alone first, so an error names its pass
     } catch (const LpeSyntaxError& e) {
-      throw Error("path pass '" + p.name + "': " + e.what());
+      throw Error("pass '" + p.name + "': " + e.what());
     }
     expressions.push_back(p.expression);
   }
+  if (expressions.empty()) return nullptr;
+  if (expressions.size() > LpeAutomaton::kMaxRules)
+    throw Error("passes: at most " + std::to_string(LpeAutomaton::kMaxRules) + " path-class passes per render");
   return std::make_unique<LpeAutomaton>(expressions);
+}
+
+/// Where a film pass (after Combined) takes its per-sample value from.
+struct PassSource {
+  PassType type;
+  int index;  ///< PathClass: rule; Cycles light passes: CyclesLight entry
+};
+
+std::vector<PassSource> pass_sources(const RenderSettings& s) {
+  std::vector<PassSource> out;
+  int rule = 0;
+  for (const PassRequest& p : s.passes) {
+    int index = 0;
+    switch (p.type) {
+      case PassType::PathClass: index = rule++; break;
+      case PassType::DiffuseDirect: index = kDiffuseDirect; break;
+      case PassType::DiffuseIndirect: index = kDiffuseIndirect; break;
+      case PassType::GlossyDirect: index = kGlossyDirect; break;
+      case PassType::GlossyIndirect: index = kGlossyIndirect; break;
+      case PassType::TransmissionDirect: index = kTransmissionDirect; break;
+      case PassType::TransmissionIndirect: index = kTransmissionIndirect; break;
+      case PassType::Emission: index = kEmit; break;
+      case PassType::Environment: index = kEnvironment; break;
+      default: break;
+    }
+    out.push_back({p.type, index});
+  }
+  return out;
+}
+
+bool is_cycles_light_pass(PassType t) {
+  switch (t) {
+    case PassType::DiffuseDirect: case PassType::DiffuseIndirect: case PassType::GlossyDirect:
+    case PassType::GlossyIndirect: case PassType::TransmissionDirect: case PassType::TransmissionIndirect:
+    case PassType::Emission: case PassType::Environment:
+      return true;
+    default:
+      return false;
+  }
+}
+
+/// Adds one sample's value of a pass (after Combined) into `dst`.
+void add_pass_value(const PassSource& src, const PathResult& r, std::span<const Rgb> classes, bool sample_zero,
+                    double* dst) {
+  const auto add3 = [dst](const Vec3& v) {
+    dst[0] += v.x;
+    dst[1] += v.y;
+    dst[2] += v.z;
+  };
+  const FirstHit& f = r.first;
+  switch (src.type) {
+    case PassType::PathClass: add3(classes[std::size_t(src.index)]); break;
+    case PassType::DiffuseColor: add3(f.diffuse_color); break;
+    case PassType::GlossyColor: add3(f.glossy_color); break;
+    case PassType::TransmissionColor: add3(f.transmission_color); break;
+    case PassType::Normal: add3(f.normal); break;
+    case PassType::DenoisingNormal: add3(f.normal); break;
+    case PassType::DenoisingAlbedo: add3(f.diffuse_color + f.glossy_color + f.transmission_color); break;
+    case PassType::UV: add3(Vec3{f.u, f.v, f.uv_valid}); break;
+    case PassType::Depth: if (sample_zero) dst[0] = f.depth; break;
+    case PassType::ObjectIndex: if (sample_zero) dst[0] = f.object_index; break;
+    case PassType::MaterialIndex: if (sample_zero) dst[0] = f.material_index; break;
+    default: add3(r.light[std::size_t(src.index)]); break;  // Cycles-compatible light passes
+  }
 }
 
 void validate(const RenderSettings& s, const FilmDesc& f) {
@@ -81,6 +147,8 @@ struct Session::Impl {
   PixelFilter filter;
   Film film;
   std::unique_ptr<LpeAutomaton> classifier;  ///< null when no path pass is requested
+  std::vector<PassSource> sources;           ///< film pass k + 1 comes from sources[k]
+  bool split_light = false;                  ///< a Cycles-compatible light pass is requested
 
   std::thread worker;
   std::atomic<bool> cancel_requested{false};
@@ -103,7 +171,10 @@ struct Session::Impl {
         scene(std::make_unique<RenderScene>(desc, f, s, warnings)),
         filter(s.filter, s.filter == FilterType::Box ? std::max(s.filter_width, 1e-3f) : s.filter_width),
         film(f, film_passes(s)),
-        classifier(compile_path_passes(s)) {}
+        classifier(compile_path_passes(s)),
+        sources(pass_sources(s)) {
+    for (const PassRequest& p : s.passes) split_light |= is_cycles_light_pass(p.type);
+  }
 
   double elapsed() const { return std::chrono::duration<double>(Clock::now() - start_time).count(); }
   bool should_stop() const {
@@ -116,7 +187,7 @@ struct Session::Impl {
     tile.reset(tx, ty, w, h, film.passes());
     std::uint64_t tile_rays = 0, dropped = 0;
     std::vector<double>& combined = tile.passes[0];
-    const std::size_t class_count = settings.path_passes.size();
+    const std::size_t class_count = classifier ? classifier->rule_count() : 0;
     std::array<Rgb, LpeAutomaton::kMaxRules> classes;
     for (int y = 0; y < h; ++y) {
       for (int x = 0; x < w; ++x) {
@@ -131,18 +202,18 @@ struct Session::Impl {
           const Ray ray = scene->camera().generate_ray(float(px) + 0.5f + offset.x, float(py) + 0.5f + offset.y,
                                                        lens_u, lens_v);
           std::fill_n(classes.begin(), class_count, Rgb(0.0f));
-          const PathResult r = tracer.trace(ray, rng, tile_rays, std::span(classes.data(), class_count));
-          Rgb radiance = r.radiance;
-          if (!is_finite(radiance)) {
-            ++dropped;  // never let one bad path poison a pixel
-            radiance = Rgb(0.0f);
+          PathResult r = tracer.trace(ray, rng, tile_rays, std::span(classes.data(), class_count));
+          if (!is_finite(r.radiance)) {
+            ++dropped;  // never let one bad path poison a pixel: drop its light everywhere
+            r.radiance = Rgb(0.0f);
+            r.light.fill(Rgb(0.0f));
             std::fill_n(classes.begin(), class_count, Rgb(0.0f));
           }
-          for (std::size_t k = 0; k < class_count; ++k) {
-            double* dst = tile.passes[k + 1].data() + 3 * (std::size_t(y) * w + x);
-            dst[0] += classes[k].x;
-            dst[1] += classes[k].y;
-            dst[2] += classes[k].z;
+          const Rgb radiance = r.radiance;
+          const std::size_t pixel = std::size_t(y) * w + x;
+          for (std::size_t k = 0; k < sources.size(); ++k) {
+            double* dst = tile.passes[k + 1].data() + std::size_t(film.passes()[k + 1].channels) * pixel;
+            add_pass_value(sources[k], r, std::span<const Rgb>(classes.data(), class_count), s == 0, dst);
           }
           sum[0] += radiance.x;
           sum[1] += radiance.y;
@@ -169,7 +240,7 @@ struct Session::Impl {
   }
 
   void run() {
-    const PathTracer tracer(*scene, settings, classifier.get());
+    const PathTracer tracer(*scene, settings, classifier.get(), split_light);
     const int tiles_x = (film_desc.width + kTileSize - 1) / kTileSize;
     const int tiles_y = (film_desc.height + kTileSize - 1) / kTileSize;
     const int tile_count = tiles_x * tiles_y;

@@ -21,7 +21,7 @@ bool is_finite_matrix(const Matrix4d& m) {
   return true;
 }
 
-RenderMesh convert_mesh(const MeshDesc& d, std::vector<std::string>& warnings) {
+RenderMesh convert_mesh(const MeshDesc& d, bool keep_uvs, std::vector<std::string>& warnings) {
   const std::string what = "mesh " + quoted(d.name);
   if (d.positions.size() % 3 != 0)
     throw Error(what + ": positions hold " + std::to_string(d.positions.size()) + " floats, not a multiple of 3");
@@ -56,6 +56,11 @@ RenderMesh convert_mesh(const MeshDesc& d, std::vector<std::string>& warnings) {
                     " but the mesh has " + std::to_string(nv) + " vertices");
       m.triangles[t][k] = v;
     }
+  }
+  if (keep_uvs && !d.corner_uvs.empty()) {
+    m.corner_uvs = d.corner_uvs;
+    for (float& v : m.corner_uvs)
+      if (!std::isfinite(v)) v = 0;
   }
   if (!d.material_slots.empty()) {
     bool any_nonzero = false;
@@ -112,16 +117,18 @@ RenderScene::RenderScene(const SceneDesc& desc, const FilmDesc& film, const Rend
     throw Error("world: the background colour must be finite and not negative");
 
   // Materials: [0] is the default grey diffuse, as Blender uses for objects without one.
-  materials_.push_back({Rgb(0.8f), Rgb(0.0f)});
+  materials_.push_back({Rgb(0.8f), Rgb(0.0f), 0.0f});
   for (const MaterialDesc& md : desc.materials) {
     const Rgb albedo = to_rgb(md.base_color), emission = to_rgb(md.emission);
     if (!is_finite(albedo) || !is_finite(emission))
       throw Error("material " + quoted(md.name) + ": a colour is not finite");
-    materials_.push_back({max(min(albedo, Rgb(1.0f)), Rgb(0.0f)), max(emission, Rgb(0.0f))});
+    materials_.push_back({max(min(albedo, Rgb(1.0f)), Rgb(0.0f)), max(emission, Rgb(0.0f)), float(md.pass_index)});
   }
 
+  bool uv_pass = false;
+  for (const PassRequest& p : settings.passes) uv_pass |= p.type == PassType::UV;
   meshes_.reserve(desc.meshes.size());
-  for (const MeshDesc& md : desc.meshes) meshes_.push_back(convert_mesh(md, warnings));
+  for (const MeshDesc& md : desc.meshes) meshes_.push_back(convert_mesh(md, uv_pass, warnings));
 
   // Instances: camera-relative transforms (translate in double, then round to float).
   std::vector<EmissiveTriangle> emitters;
@@ -141,6 +148,7 @@ RenderScene::RenderScene(const SceneDesc& desc, const FilmDesc& film, const Rend
     inst.to_world = Affine::from(m);
     inst.normal_to_world = Affine::from(m.normal_matrix());
     inst.negative_scale = m.determinant3() < 0;
+    inst.pass_index = float(id.pass_index);
     inst.material_offset = std::uint32_t(material_map_.size());
     for (std::uint32_t mat : id.materials) {
       if (mat >= desc.materials.size())
@@ -213,7 +221,8 @@ std::size_t RenderScene::memory_bytes() const {
   std::size_t bytes = accel_.memory_bytes() + lights_.memory_bytes();
   for (const RenderMesh& m : meshes_)
     bytes += m.positions.capacity() * sizeof(Vec3) + m.triangles.capacity() * sizeof(m.triangles[0]) +
-             m.corner_normals.capacity() * sizeof(Vec3) + m.material_slots.capacity() * sizeof(std::uint32_t);
+             m.corner_normals.capacity() * sizeof(Vec3) + m.material_slots.capacity() * sizeof(std::uint32_t) +
+             m.corner_uvs.capacity() * sizeof(float);
   bytes += instances_.capacity() * sizeof(RenderInstance) + material_map_.capacity() * sizeof(std::uint32_t) +
            materials_.capacity() * sizeof(RenderMaterial);
   return bytes;

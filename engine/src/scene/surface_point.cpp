@@ -33,7 +33,14 @@ SurfacePoint make_surface_point(const RenderScene& scene, const Ray& ray, const 
     sp.ns = -sp.ns;
   }
   if (dot(sp.ns, sp.ng) < 0) sp.ns = sp.ng;  // interpolation turned it inside the surface
+  if (!mesh.corner_uvs.empty()) {
+    const float* uv = &mesh.corner_uvs[6 * std::size_t(hit.primitive)];
+    const float w = 1.0f - hit.u - hit.v;
+    sp.u = uv[0] * w + uv[2] * hit.u + uv[4] * hit.v;
+    sp.v = uv[1] * w + uv[3] * hit.u + uv[5] * hit.v;
+  }
   sp.material = &scene.material_of(inst, hit.primitive);
+  sp.instance = &inst;
   return sp;
 }
 

@@ -335,7 +335,8 @@ TEST(PathPasses, DefaultPassesSumToCombinedAndSplitTheFurnace) {
   RenderSettings rs;
   rs.samples = 64;
   rs.max_bounces = rs.diffuse_bounces = 1000;
-  for (const auto& p : kDefaultPathPasses) rs.path_passes.push_back({std::string(p.name), std::string(p.expression)});
+  for (const auto& p : kDefaultPathPasses)
+    rs.passes.push_back({std::string(p.name), PassType::PathClass, std::string(p.expression)});
   const FilmDesc f = test::film(16, 16);
   Session session(s, rs, f);
   session.start();
@@ -370,7 +371,7 @@ TEST(PathPasses, DefaultPassesSumToCombinedAndSplitTheFurnace) {
 
 TEST(PathPasses, ExpressionErrorsNameThePass) {
   RenderSettings rs;
-  rs.path_passes.push_back({"Broken", "C D (L"});
+  rs.passes.push_back({"Broken", PassType::PathClass, "C D (L"});
   try {
     Session session(emissive_furnace(0.5f, 0.5f), rs, test::film(4, 4));
     FAIL() << "expected an error";
@@ -379,7 +380,7 @@ TEST(PathPasses, ExpressionErrorsNameThePass) {
     EXPECT_NE(m.find("Broken"), std::string::npos) << m;
     EXPECT_NE(m.find("position 6"), std::string::npos) << m;
   }
-  rs.path_passes = {{"Combined", "C L"}};
+  rs.passes = {{"Combined", PassType::PathClass, "C L"}};
   EXPECT_THROW(Session(emissive_furnace(0.5f, 0.5f), rs, test::film(4, 4)), std::exception);
 }
 
@@ -388,8 +389,102 @@ TEST(PathPasses, ClassificationDoesNotChangeCombined) {
   RenderSettings rs;
   rs.samples = 8;
   const auto plain = render(s, rs, test::film(16, 16));
-  rs.path_passes = {{"Direct", "C D L"}, {"All", "C .* L"}};
+  rs.passes = {{"Direct", PassType::PathClass, "C D L"}, {"All", PassType::PathClass, "C .* L"}};
   EXPECT_EQ(render(s, rs, test::film(16, 16)), plain);  // same random numbers, same image
+}
+
+}  // namespace
+}  // namespace strata
+
+namespace strata {
+namespace {
+
+std::vector<float> read(Session& s, const std::string& name, int pixels) {
+  std::vector<float> v(std::size_t(pixels) * s.pass_channels(name));
+  s.read_pass(name, v.data(), v.size());
+  return v;
+}
+
+TEST(CyclesPasses, LightSplitByFirstBounceRecombinesToCombined) {
+  // Cycles' compositing rule: Combined = (DiffDir + DiffInd) x DiffCol + Emit + Env
+  // (+ the glossy and transmission terms, zero here).
+  SceneDesc s = emissive_furnace(0.6f, 0.3f);
+  s.materials[0].base_color = {0.6f, 0.3f, 0.1f};
+  LightDesc lamp;
+  lamp.name = "Bulb";
+  lamp.type = LightType::Point;
+  lamp.radius = 0.1f;
+  lamp.light_to_world = test::translation(0, 0, -1);
+  lamp.power = {20, 20, 20};
+  s.lights.push_back(lamp);
+  RenderSettings rs;
+  rs.samples = 16;
+  for (PassType t : {PassType::DiffuseDirect, PassType::DiffuseIndirect, PassType::DiffuseColor,
+                     PassType::GlossyDirect, PassType::Emission, PassType::Environment})
+    rs.passes.push_back({std::string(blender_pass_name(t)), t, ""});
+  Session session(s, rs, test::film(12, 12));
+  session.start();
+  while (!session.wait(1.0)) {
+  }
+  const int n = 144;
+  const auto combined = read(session, "Combined", n), dd = read(session, "DiffDir", n),
+             di = read(session, "DiffInd", n), dc = read(session, "DiffCol", n), gd = read(session, "GlossDir", n),
+             emit = read(session, "Emit", n), env = read(session, "Env", n);
+  for (int i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c) {
+      const float k = 3 * i + c;
+      ASSERT_NEAR((dd[k] + di[k]) * dc[k] + emit[k] + env[k], combined[4 * i + c], 1e-4 * combined[4 * i + c]);
+      ASSERT_NEAR(dc[k], (c == 0 ? 0.6f : c == 1 ? 0.3f : 0.1f), 1e-6f);
+      ASSERT_GE(emit[k], 0.3f - 1e-6f);  // the furnace's own emission seen directly, plus the lamp
+      ASSERT_EQ(gd[k], 0.0f);
+    }
+  int plain = 0;
+  for (int i = 0; i < n; ++i) plain += std::abs(emit[3 * i] - 0.3f) < 1e-6f;
+  EXPECT_GT(plain, n - 12);  // only the few pixels that see the lamp differ
+}
+
+TEST(DataPasses, DepthNormalUvAndIndices) {
+  DirectLightScene d;
+  d.scene.meshes[0].corner_uvs = {0, 0, 1, 0, 1, 1, 0, 0, 1, 1, 0, 1};  // the plane's two triangles
+  d.scene.instances[0].pass_index = 7;
+  d.scene.materials[0].pass_index = 3;
+  for (PassType t : {PassType::Depth, PassType::Normal, PassType::UV, PassType::ObjectIndex,
+                     PassType::MaterialIndex, PassType::DenoisingAlbedo})
+    d.settings.passes.push_back({std::string(blender_pass_name(t)), t, ""});
+  d.settings.samples = 4;
+  Session session(d.scene, d.settings, d.film);
+  session.start();
+  while (!session.wait(1.0)) {
+  }
+  const int n = d.film.width * d.film.height;
+  const auto depth = read(session, "Depth", n), normal = read(session, "Normal", n), uv = read(session, "UV", n),
+             ob = read(session, "IndexOB", n), ma = read(session, "IndexMA", n),
+             albedo = read(session, "Denoising Albedo", n);
+  for (int i = 0; i < n; ++i) {
+    ASSERT_NEAR(depth[i], 10.0f, 1e-4f);  // the orthographic camera is 10 m above the plane
+    ASSERT_NEAR(normal[3 * i + 2], 1.0f, 1e-6f);
+    ASSERT_EQ(ob[i], 7.0f);
+    ASSERT_EQ(ma[i], 3.0f);
+    ASSERT_NEAR(albedo[3 * i], d.albedo, 1e-6f);
+    ASSERT_NEAR(uv[3 * i + 2], 1.0f, 1e-6f);
+  }
+  // The plane spans 100 m with UVs 0..1: the centre pixel sees (0.5, 0.5).
+  const int centre = (d.film.height / 2) * d.film.width + d.film.width / 2;
+  EXPECT_NEAR(uv[3 * centre], 0.5f, 1e-3f);
+  EXPECT_NEAR(uv[3 * centre + 1], 0.5f, 1e-3f);
+}
+
+TEST(DataPasses, TheWorldHasCyclesDepth) {
+  SceneDesc s;
+  s.camera = test::camera_looking_down(0, 0, 1, Projection::Perspective, 0.5);
+  RenderSettings rs;
+  rs.samples = 2;
+  rs.passes.push_back({"Depth", PassType::Depth, ""});
+  Session session(s, rs, test::film(4, 4));
+  session.start();
+  while (!session.wait(1.0)) {
+  }
+  for (float v : read(session, "Depth", 16)) EXPECT_EQ(v, 1e10f);
 }
 
 }  // namespace

@@ -22,10 +22,13 @@ class Camera {
 
   /// The camera's position in world space (double), used as the world offset.
   static Vec3d position(const CameraDesc& desc);
+  /// Depth of a (camera-relative) point along the view axis, as Blender's Z pass.
+  float view_depth(const Vec3& p) const { return dot(p - to_world_.translation(), forward_); }
 
  private:
   Projection projection_;
   Affine to_world_;  ///< camera -> camera-relative world, scale removed
+  Vec3 forward_;     ///< unit view axis (-Z of the camera)
   float inv_width_, inv_height_;
   float half_width_, half_height_, shift_x_, shift_y_;
   float clip_start_, clip_end_;

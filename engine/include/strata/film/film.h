@@ -17,6 +17,7 @@ namespace strata {
 struct PassSpec {
   std::string name;
   int channels = 4;
+  bool first_sample_only = false;  ///< holds sample 0's value: read without averaging
 };
 
 /// One tile's samples of one round, before they are merged into the film.

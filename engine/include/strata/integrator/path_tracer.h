@@ -3,8 +3,13 @@
 // sampling (power heuristic), bounce limits as Cycles counts them, and Russian
 // roulette. Lamps are transparent to rays, as in Cycles: a ray that crosses one
 // collects its light and goes on.
+//
+// Besides Combined, a path can be split (only when asked: each split is a template
+// instantiation, so an unsplit render pays nothing) by light path expressions and
+// into the Cycles-compatible light passes, and reports its first hit for data passes.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <span>
 
@@ -15,23 +20,42 @@
 
 namespace strata {
 
+/// The Cycles-compatible light passes, by first bounce (Direct / Indirect divided by
+/// the first hit's colour of that lobe type, as Cycles writes them).
+enum CyclesLight : int {
+  kDiffuseDirect, kDiffuseIndirect, kGlossyDirect, kGlossyIndirect,
+  kTransmissionDirect, kTransmissionIndirect, kEmit, kEnvironment, kCyclesLightCount
+};
+
+/// What the camera ray hit first (data passes).
+struct FirstHit {
+  float depth = 1e10f;  ///< along the view axis; 1e10 where the world is seen (Cycles' value)
+  Vec3 normal{0, 0, 0};
+  float u = 0, v = 0, uv_valid = 0;
+  float object_index = 0, material_index = 0;
+  Rgb diffuse_color{0.0f}, glossy_color{0.0f}, transmission_color{0.0f};
+};
+
 struct PathResult {
   Rgb radiance;
   float alpha = 1;  ///< 0 where a transparent film shows the world
+  FirstHit first;
+  std::array<Rgb, kCyclesLightCount> light{};  ///< filled only when split_light
 };
 
 class PathTracer {
  public:
   /// `classifier` (may be null) holds the path-class passes' automaton: rule i of it
-  /// accumulates into classes[i] of trace().
-  PathTracer(const RenderScene& scene, const RenderSettings& settings, const LpeAutomaton* classifier);
+  /// accumulates into classes[i] of trace(). `split_light` fills PathResult::light.
+  PathTracer(const RenderScene& scene, const RenderSettings& settings, const LpeAutomaton* classifier,
+             bool split_light);
   /// Traces one camera path. `rays` counts every ray cast. Each contribution is also
   /// added to the `classes` entries whose expression accepts its path (the caller
-  /// zeroes them); with no classifier or an empty span, classification costs nothing.
+  /// zeroes them).
   PathResult trace(Ray ray, Pcg32& rng, std::uint64_t& rays, std::span<Rgb> classes) const;
 
  private:
-  template <bool kClassify>
+  template <bool kClassify, bool kSplit>
   PathResult trace_impl(Ray ray, Pcg32& rng, std::uint64_t& rays, std::span<Rgb> classes) const;
   /// Emission of lamps the ray crosses before `t_end`, MIS-weighted against the
   /// BSDF pdf that produced the ray (unweighted for camera rays).
@@ -40,6 +64,7 @@ class PathTracer {
   const RenderScene& scene_;
   RenderSettings settings_;
   const LpeAutomaton* classifier_;
+  bool split_light_;
   static constexpr int kRouletteStart = 3;  ///< bounces before Russian roulette
 };
 

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "strata/render/passes.h"
+
 namespace strata {
 
 enum class FilterType { Box, Gaussian, BlackmanHarris };
@@ -16,13 +18,6 @@ struct FilmDesc {
   int full_width = 64, full_height = 64;
   int x0 = 0, y0 = 0;           ///< region origin in the full frame
   int width = 64, height = 64;  ///< region size
-};
-
-/// A pass of the light that follows paths of one class, given as a light path
-/// expression (lpe/lpe_automaton.h), e.g. {"Caustic", "C D [GS]+ [LB]"}.
-struct PathPass {
-  std::string name;
-  std::string expression;
 };
 
 struct RenderSettings {
@@ -37,8 +32,8 @@ struct RenderSettings {
   int threads = 0;            ///< 0: all cores
   double time_limit = 0;      ///< seconds, 0: none
   bool film_transparent = false;  ///< the world seen directly is transparent (alpha 0)
-  /// Path-class passes to accumulate besides Combined (RGB each); none costs nothing.
-  std::vector<PathPass> path_passes;
+  /// Passes to accumulate besides Combined (render/passes.h); none costs nothing.
+  std::vector<PassRequest> passes;
 };
 
 }  // namespace strata

@@ -23,6 +23,7 @@ struct RenderMesh {
   std::vector<Vec3> positions;  ///< object space, one padding element at the end (Embree)
   std::vector<std::array<std::uint32_t, 3>> triangles;
   std::vector<Vec3> corner_normals;          ///< 3 per triangle; empty: flat shaded
+  std::vector<float> corner_uvs;             ///< 6 per triangle; kept only when a pass reads them
   std::vector<std::uint32_t> material_slots; ///< 1 per triangle; empty: slot 0
   std::size_t vertex_count() const { return positions.empty() ? 0 : positions.size() - 1; }
 };
@@ -34,11 +35,13 @@ struct RenderInstance {
   Affine normal_to_world;
   std::uint32_t material_offset = 0, material_count = 0;  ///< into RenderScene::material_map
   bool negative_scale = false;  ///< determinant < 0: the winding is reversed
+  float pass_index = 0;
 };
 
 struct RenderMaterial {
   Rgb albedo;
   Rgb emission;
+  float pass_index = 0;
 };
 
 /// Feature bits derived once at commit, so the kernel pays only for what a scene uses.

@@ -41,6 +41,7 @@ struct InstanceDesc {
   std::uint32_t mesh = 0;
   Matrix4d object_to_world = identity_matrix();
   std::vector<std::uint32_t> materials;  ///< empty: the default material
+  int pass_index = 0;                    ///< Blender's object pass index (IndexOB)
 };
 
 /// Materials of the foundation: a diffuse base colour plus emitted radiance.
@@ -48,6 +49,7 @@ struct MaterialDesc {
   std::string name;
   Color3 base_color{0.8f, 0.8f, 0.8f};  ///< diffuse albedo
   Color3 emission{0, 0, 0};             ///< emitted radiance (colour x strength)
+  int pass_index = 0;                   ///< Blender's material pass index (IndexMA)
 };
 
 enum class LightType { Point, Spot, Sun, Area };

@@ -12,7 +12,9 @@ struct SurfacePoint {
   Vec3 ng;  ///< unit geometric normal, on the side the ray came from
   Vec3 ns;  ///< unit shading normal, in the same hemisphere as ng
   float area;  ///< of the hit triangle (world space)
+  float u = 0, v = 0;  ///< UV map coordinates, when the mesh keeps them
   const RenderMaterial* material;
+  const RenderInstance* instance;
 };
 
 SurfacePoint make_surface_point(const RenderScene& scene, const Ray& ray, const Hit& hit);
