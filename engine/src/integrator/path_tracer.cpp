@@ -22,11 +22,11 @@ struct Contributions {
   const LpeAutomaton* lpe;
   std::span<Rgb> classes;
   std::array<Rgb, kCyclesLightCount>* light;
-  int first_lobe = kDiffuseDirect;  ///< kDiffuseDirect, kGlossyDirect or kTransmissionDirect
-  Rgb first_color{1.0f};            ///< the first hit's colour of that lobe type
+  std::array<Rgb, 3> first_colors{};  ///< diffuse, glossy, transmission colour of the first hit
 
-  /// `scatters`: scattering events on the path before the light's event.
-  void add(const Rgb& value, std::int32_t state, PathSymbol terminal, int scatters) {
+  /// `scatters`: scattering events before the light's event; `lobe`: the first
+  /// vertex's lobe type (kDiffuseDirect, kGlossyDirect or kTransmissionDirect).
+  void add(const Rgb& value, std::int32_t state, PathSymbol terminal, int scatters, int lobe) {
     combined += value;
     if constexpr (kClassify) {
       if (state != LpeAutomaton::kDeadState)
@@ -38,12 +38,18 @@ struct Contributions {
         (*light)[terminal == kSymbolBackground ? kEnvironment : kEmit] += value;
         return;
       }
+      const Rgb& c = first_colors[std::size_t(lobe / 2)];
       const auto divide = [](float a, float b) { return b != 0 ? a / b : 0.0f; };
-      const Rgb v{divide(value.x, first_color.x), divide(value.y, first_color.y), divide(value.z, first_color.z)};
-      (*light)[first_lobe + (scatters == 1 ? 0 : 1)] += v;
+      (*light)[lobe + (scatters == 1 ? 0 : 1)] += Rgb{divide(value.x, c.x), divide(value.y, c.y), divide(value.z, c.z)};
     }
   }
 };
+
+/// The Cycles pass family of a scattering event.
+int lobe_family(Scatter s, bool transmission) {
+  if (s == Scatter::Diffuse) return kDiffuseDirect;
+  return transmission ? kTransmissionDirect : kGlossyDirect;
+}
 
 }  // namespace
 
@@ -61,13 +67,13 @@ PathResult PathTracer::trace(Ray ray, Pcg32& rng, std::uint64_t& rays, std::span
                       : trace_impl<false, false>(ray, rng, rays, classes);
 }
 
-Rgb PathTracer::lamps_crossed(const Ray& ray, float t_end, bool from_camera, float bsdf_pdf) const {
+Rgb PathTracer::lamps_crossed(const Ray& ray, float t_end, bool unweighted, float bsdf_pdf) const {
   Rgb sum(0.0f);
   const LightSampler& ls = scene_.lights();
   for (std::uint32_t index : ls.intersectable()) {
     const auto hit = ls.lights()[index].intersect(ray, t_end);
     if (!hit) continue;
-    const float w = from_camera ? 1.0f : power_heuristic(bsdf_pdf, ls.light_pmf(index) * hit->pdf);
+    const float w = unweighted ? 1.0f : power_heuristic(bsdf_pdf, ls.light_pmf(index) * hit->pdf);
     sum += hit->radiance * w;
   }
   return sum;
@@ -82,15 +88,18 @@ PathResult PathTracer::trace_impl(Ray ray, Pcg32& rng, std::uint64_t& rays, std:
   std::int32_t state = kClassify ? classifier_->start() : LpeAutomaton::kDeadState;  // events so far
   Rgb beta(1.0f);
   bool from_camera = true;
-  float bsdf_pdf = 0;  // solid-angle pdf of the BSDF sample that made `ray`
-  int bounces = 0, diffuse_bounces = 0;
+  bool skip_mis = true;  // the ray came from the camera or a delta lobe: no light sample could make it
+  float bsdf_pdf = 0;    // solid-angle pdf of the BSDF sample that made `ray`
+  int bounces = 0, diffuse_bounces = 0, glossy_bounces = 0, transmission_bounces = 0;
+  int first_lobe = kDiffuseDirect;
 
   for (;;) {
     Hit hit;
     ++rays;
     const bool found = scene_.accel().intersect(ray, hit);
     const float t_end = found ? hit.t : ray.tmax;
-    if (features.has_intersectable_lights) L.add(beta * lamps_crossed(ray, t_end, from_camera, bsdf_pdf), state, kSymbolLamp, bounces);
+    if (features.has_intersectable_lights)
+      L.add(beta * lamps_crossed(ray, t_end, skip_mis, bsdf_pdf), state, kSymbolLamp, bounces, first_lobe);
 
     if (!found) {
       if (from_camera && settings_.film_transparent) {
@@ -98,14 +107,14 @@ PathResult PathTracer::trace_impl(Ray ray, Pcg32& rng, std::uint64_t& rays, std:
         // Cycles still writes the world into Env behind a transparent film.
         if constexpr (kSplit) result.light[kEnvironment] += scene_.background();
       } else {
-        L.add(beta * scene_.background(), state, kSymbolBackground, bounces);
+        L.add(beta * scene_.background(), state, kSymbolBackground, bounces, first_lobe);
       }
       if (features.has_distant_lights) {
         for (std::uint32_t index : lights.distant()) {
           const auto sun = lights.lights()[index].eval_distant(ray.direction);
           if (!sun) continue;
-          const float w = from_camera ? 1.0f : power_heuristic(bsdf_pdf, lights.light_pmf(index) * sun->pdf);
-          L.add(beta * sun->radiance * w, state, kSymbolLamp, bounces);
+          const float w = skip_mis ? 1.0f : power_heuristic(bsdf_pdf, lights.light_pmf(index) * sun->pdf);
+          L.add(beta * sun->radiance * w, state, kSymbolLamp, bounces, first_lobe);
         }
       }
       break;
@@ -123,72 +132,111 @@ PathResult PathTracer::trace_impl(Ray ray, Pcg32& rng, std::uint64_t& rays, std:
       f.uv_valid = 1;
       f.object_index = sp.instance->pass_index;
       f.material_index = mat.pass_index;
-      f.diffuse_color = mat.albedo;
-      L.first_lobe = kDiffuseDirect;  // the one lobe there is
-      L.first_color = mat.albedo;
+      f.diffuse_color = mat.diffuse_color;
+      f.glossy_color = mat.glossy_color;
+      f.transmission_color = mat.transmission_color;
+      L.first_colors = {mat.diffuse_color, mat.glossy_color, mat.transmission_color};
     }
 
     // Emission of the surface hit, weighted against next-event estimation.
     if (!is_black(mat.emission)) {
       float w = 1.0f;
-      if (!from_camera) {
+      if (!skip_mis) {
         const float cos_l = std::abs(dot(sp.ng, wo));
         const float light_pdf =
             cos_l > 0 ? lights.triangle_pmf(mat.emission, sp.area) * hit.t * hit.t / (sp.area * cos_l) : 0.0f;
         w = power_heuristic(bsdf_pdf, light_pdf);
       }
-      L.add(beta * mat.emission * w, state, kSymbolObjectEmission, bounces);
+      L.add(beta * mat.emission * w, state, kSymbolObjectEmission, bounces, first_lobe);
     }
 
     // Bounce limits, as Cycles counts them: a vertex reached after more scatters than
     // allowed only contributes its emission.
-    if (bounces > settings_.max_bounces || diffuse_bounces > settings_.diffuse_bounces) break;
-    if (is_black(mat.albedo)) break;
+    if (bounces > settings_.max_bounces || diffuse_bounces > settings_.diffuse_bounces ||
+        glossy_bounces > settings_.glossy_bounces || transmission_bounces > settings_.transmission_bounces)
+      break;
+    if (mat.bsdf.size() == 0) break;
 
-    const Vec3 origin = offset_ray_origin(sp.p, sp.ng);
-    const Rgb f = mat.albedo * kInvPi;  // Lambertian
-    // The vertex's event: the one lobe there is, diffuse reflection.
-    if constexpr (kClassify) state = classifier_->advance(state, scatter_symbol(false, Scatter::Diffuse));
+    // The BSDF, with eta inverted when the ray leaves a dielectric from inside.
+    Bsdf exiting;
+    const Bsdf* bsdf = &mat.bsdf;
+    if (!sp.front_face && mat.has_dielectric) {
+      exiting = mat.bsdf;
+      exiting.set_exiting(true);
+      bsdf = &exiting;
+    }
+    // Shade in the frame of the shading normal unless the viewer is behind it.
+    const Vec3 n_shade = dot(sp.ns, wo) > 0 ? sp.ns : sp.ng;
+    const Frame frame = Frame::from_normal(n_shade);
+    const Vec3 wo_local = frame.to_local(wo);
 
     // Next-event estimation: one emitter sample, MIS against BSDF sampling.
-    if (features.has_lights) {
+    if (features.has_lights && bsdf->has_non_delta()) {
       const float u_select = rng.next_float(), u1 = rng.next_float(), u2 = rng.next_float();
       const auto es = lights.sample(sp.p, u_select, u1, u2);
-      if (es && es->sample.pdf > 0) {
+      if (es && es->sample.pdf > 0 && !is_black(es->sample.radiance)) {
         const LightSample& s = es->sample;
-        const float cos_s = dot(sp.ns, s.wi);
-        if (cos_s > 0 && dot(sp.ng, s.wi) > 0 && !is_black(s.radiance)) {
-          // Stop just short of the light's point, so the emitter itself never occludes.
-          Ray shadow{origin, s.wi, 0.0f, std::numeric_limits<float>::infinity()};
-          if (std::isfinite(s.distance)) shadow.tmax = length(s.point - origin) * 0.9999f;
-          ++rays;
-          if (!scene_.accel().occluded(shadow)) {
-            const float w = s.is_delta ? 1.0f : power_heuristic(s.pdf, cosine_hemisphere_pdf(cos_s));
-            const PathSymbol emitter =
-                es->emitter < lights.lights().size() ? kSymbolLamp : kSymbolObjectEmission;
-            L.add(beta * f * s.radiance * (cos_s * w / s.pdf), state, emitter, bounces + 1);
+        const Vec3 wi_local = frame.to_local(s.wi);
+        const bool above = dot(sp.ng, s.wi) > 0;
+        // The shading and geometric normals must agree on the side of wi (no leaks).
+        if (wi_local.z != 0 && above == (wi_local.z > 0)) {
+          const BsdfEval e = bsdf->eval(wo_local, wi_local);
+          if (!is_black(e.total())) {
+            const Vec3 shadow_origin = offset_ray_origin(sp.p, above ? sp.ng : -sp.ng);
+            // Stop just short of the light's point, so the emitter itself never occludes.
+            Ray shadow{shadow_origin, s.wi, 0.0f, std::numeric_limits<float>::infinity()};
+            if (std::isfinite(s.distance)) shadow.tmax = length(s.point - shadow_origin) * 0.9999f;
+            ++rays;
+            if (!scene_.accel().occluded(shadow)) {
+              const float w = s.is_delta ? 1.0f : power_heuristic(s.pdf, e.pdf);
+              const Rgb scale = beta * s.radiance * (w / s.pdf);
+              const PathSymbol emitter = es->emitter < lights.lights().size() ? kSymbolLamp : kSymbolObjectEmission;
+              const bool transmit = wi_local.z < 0;
+              const auto advanced = [&](Scatter sc) {
+                if constexpr (kClassify) return classifier_->advance(state, scatter_symbol(transmit, sc));
+                return LpeAutomaton::kDeadState;
+              };
+              const auto family = [&](Scatter sc) { return from_camera ? lobe_family(sc, transmit) : first_lobe; };
+              if (!is_black(e.diffuse))
+                L.add(e.diffuse * scale, advanced(Scatter::Diffuse), emitter, bounces + 1, family(Scatter::Diffuse));
+              if (!is_black(e.glossy))
+                L.add(e.glossy * scale, advanced(Scatter::Glossy), emitter, bounces + 1, family(Scatter::Glossy));
+              if (!is_black(e.transmission))
+                L.add(e.transmission * scale, advanced(Scatter::Glossy), emitter, bounces + 1,
+                      family(Scatter::Glossy));
+            }
           }
         }
       }
     }
 
-    // BSDF sampling: cosine-weighted around the shading normal.
-    const float u1 = rng.next_float(), u2 = rng.next_float();
-    const Vec3 wi = Frame::from_normal(sp.ns).to_world(sample_cosine_hemisphere(u1, u2));
-    const float cos_s = dot(sp.ns, wi);
-    if (!(cos_s > 0) || !(dot(sp.ng, wi) > 0)) break;  // would leave below the surface
-    beta *= mat.albedo;  // f cos / pdf for a Lambertian lobe sampled by its cosine
-    bsdf_pdf = cosine_hemisphere_pdf(cos_s);
-    from_camera = false;
+    // BSDF sampling.
+    const float u_lobe = rng.next_float(), u1 = rng.next_float(), u2 = rng.next_float(), uc = rng.next_float();
+    const auto bs = bsdf->sample(wo_local, u_lobe, u1, u2, uc);
+    if (!bs || is_black(bs->weight)) break;
+    const Vec3 wi = normalize(frame.to_world(bs->wi));
+    const bool transmit = bs->wi.z < 0;
+    if ((dot(sp.ng, wi) > 0) == transmit) break;  // the geometry disagrees with the shading frame
+    beta *= bs->weight;
+    bsdf_pdf = bs->pdf;
+    skip_mis = bs->delta;
     ++bounces;
-    ++diffuse_bounces;
+    if (bs->scatter == Scatter::Diffuse)
+      ++diffuse_bounces;
+    else if (transmit)
+      ++transmission_bounces;
+    else
+      ++glossy_bounces;
+    if constexpr (kClassify) state = classifier_->advance(state, scatter_symbol(transmit, bs->scatter));
+    if (from_camera) first_lobe = lobe_family(bs->scatter, transmit);
+    from_camera = false;
 
     if (bounces >= kRouletteStart) {
       const float survive = std::min(1.0f, max_component(beta));
       if (!(rng.next_float() < survive)) break;
       beta = beta / survive;
     }
-    ray = Ray{origin, wi, 0.0f, std::numeric_limits<float>::infinity()};
+    ray = Ray{offset_ray_origin(sp.p, transmit ? -sp.ng : sp.ng), wi, 0.0f, std::numeric_limits<float>::infinity()};
   }
   result.radiance = L.combined;
   return result;

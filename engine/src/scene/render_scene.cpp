@@ -2,6 +2,7 @@
 // scene/render_scene.h). Every check here names the object, so a user can find it.
 #include "strata/scene/render_scene.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -117,12 +118,39 @@ RenderScene::RenderScene(const SceneDesc& desc, const FilmDesc& film, const Rend
     throw Error("world: the background colour must be finite and not negative");
 
   // Materials: [0] is the default grey diffuse, as Blender uses for objects without one.
-  materials_.push_back({Rgb(0.8f), Rgb(0.0f), 0.0f});
+  const auto make_material = [](const std::vector<ClosureDesc>& closures, const Rgb& emission, float pass_index) {
+    RenderMaterial m;
+    m.bsdf = build_bsdf(closures);
+    m.emission = emission;
+    m.pass_index = pass_index;
+    for (int i = 0; i < m.bsdf.size(); ++i) m.has_dielectric |= m.bsdf.closure(i).dielectric;
+    m.diffuse_color = m.bsdf.diffuse_color();
+    m.glossy_color = m.bsdf.glossy_color();
+    m.transmission_color = m.bsdf.transmission_color();
+    return m;
+  };
+  const auto lambert = [](const Color3& c) {
+    ClosureDesc d;
+    d.type = ClosureType::Diffuse;
+    d.roughness = 0;
+    d.color = {std::clamp(c.r, 0.0f, 1.0f), std::clamp(c.g, 0.0f, 1.0f), std::clamp(c.b, 0.0f, 1.0f)};
+    return std::vector<ClosureDesc>{d};
+  };
+  materials_.push_back(make_material(lambert({0.8f, 0.8f, 0.8f}), Rgb(0.0f), 0.0f));
   for (const MaterialDesc& md : desc.materials) {
     const Rgb albedo = to_rgb(md.base_color), emission = to_rgb(md.emission);
     if (!is_finite(albedo) || !is_finite(emission))
       throw Error("material " + quoted(md.name) + ": a colour is not finite");
-    materials_.push_back({max(min(albedo, Rgb(1.0f)), Rgb(0.0f)), max(emission, Rgb(0.0f)), float(md.pass_index)});
+    for (const ClosureDesc& c : md.closures) {
+      const float values[] = {c.weight.r, c.weight.g, c.weight.b, c.color.r, c.color.g, c.color.b, c.roughness,
+                              c.ior, c.anisotropic, c.metallic, c.specular, c.specular_tint, c.sheen, c.sheen_tint,
+                              c.clearcoat, c.clearcoat_roughness, c.transmission, c.transmission_roughness,
+                              c.subsurface, c.subsurface_color.r, c.subsurface_color.g, c.subsurface_color.b};
+      for (float v : values)
+        if (!std::isfinite(v)) throw Error("material " + quoted(md.name) + ": a BSDF input is not finite");
+    }
+    materials_.push_back(make_material(md.closures.empty() ? lambert(md.base_color) : md.closures,
+                                       max(emission, Rgb(0.0f)), float(md.pass_index)));
   }
 
   bool uv_pass = false;

@@ -28,7 +28,8 @@ SurfacePoint make_surface_point(const RenderScene& scene, const Ray& ray, const 
     if (len > 0 && std::isfinite(len)) sp.ns = interpolated / len;
   }
   // Both sides of a surface are shaded: face the normals towards the ray.
-  if (dot(sp.ng, ray.direction) > 0) {
+  sp.front_face = dot(sp.ng, ray.direction) <= 0;
+  if (!sp.front_face) {
     sp.ng = -sp.ng;
     sp.ns = -sp.ns;
   }

@@ -58,8 +58,8 @@ class PathTracer {
   template <bool kClassify, bool kSplit>
   PathResult trace_impl(Ray ray, Pcg32& rng, std::uint64_t& rays, std::span<Rgb> classes) const;
   /// Emission of lamps the ray crosses before `t_end`, MIS-weighted against the
-  /// BSDF pdf that produced the ray (unweighted for camera rays).
-  Rgb lamps_crossed(const Ray& ray, float t_end, bool from_camera, float bsdf_pdf) const;
+  /// BSDF pdf that produced the ray (unweighted after the camera or a delta lobe).
+  Rgb lamps_crossed(const Ray& ray, float t_end, bool unweighted, float bsdf_pdf) const;
 
   const RenderScene& scene_;
   RenderSettings settings_;

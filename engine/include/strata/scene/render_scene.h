@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "strata/accel/embree_scene.h"
+#include "strata/bsdf/bsdf.h"
 #include "strata/camera/camera.h"
 #include "strata/light/light_sampler.h"
 #include "strata/math/transform.h"
@@ -39,9 +40,11 @@ struct RenderInstance {
 };
 
 struct RenderMaterial {
-  Rgb albedo;
+  Bsdf bsdf;
   Rgb emission;
   float pass_index = 0;
+  bool has_dielectric = false;  ///< eta depends on the side a ray arrives from
+  Rgb diffuse_color, glossy_color, transmission_color;  ///< for the Color passes
 };
 
 /// Feature bits derived once at commit, so the kernel pays only for what a scene uses.

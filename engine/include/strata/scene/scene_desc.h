@@ -44,10 +44,34 @@ struct InstanceDesc {
   int pass_index = 0;                    ///< Blender's object pass index (IndexOB)
 };
 
-/// Materials of the foundation: a diffuse base colour plus emitted radiance.
+/// One BSDF node of a material, after Mix and Add Shader nodes were folded into its
+/// weight. Parameters are Blender 3.4's node inputs (roughness as the user sets it).
+enum class ClosureType { Diffuse, Glossy, Glass, Refraction, Translucent, Principled };
+enum class Distribution { Sharp, Beckmann, GGX, MultiscatterGGX };
+
+struct ClosureDesc {
+  ClosureType type = ClosureType::Diffuse;
+  Color3 weight{1, 1, 1};               ///< product of the Mix factors above it
+  Color3 color{0.8f, 0.8f, 0.8f};       ///< Color input; Principled: Base Color
+  float roughness = 0.5f;
+  Distribution distribution = Distribution::GGX;
+  float ior = 1.45f;
+  float anisotropic = 0, anisotropic_rotation = 0;
+  // Principled BSDF (v1) only:
+  float metallic = 0, specular = 0.5f, specular_tint = 0;
+  float sheen = 0, sheen_tint = 0.5f;
+  float clearcoat = 0, clearcoat_roughness = 0.03f;
+  float transmission = 0, transmission_roughness = 0;
+  float subsurface = 0;
+  Color3 subsurface_color{0.8f, 0.8f, 0.8f};
+};
+
+/// A material: its BSDF nodes and its emission. Without closures the material is a
+/// Lambertian surface of `base_color` (the foundation's form, still accepted).
 struct MaterialDesc {
   std::string name;
-  Color3 base_color{0.8f, 0.8f, 0.8f};  ///< diffuse albedo
+  Color3 base_color{0.8f, 0.8f, 0.8f};  ///< diffuse albedo when `closures` is empty
+  std::vector<ClosureDesc> closures;
   Color3 emission{0, 0, 0};             ///< emitted radiance (colour x strength)
   int pass_index = 0;                   ///< Blender's material pass index (IndexMA)
 };

@@ -13,6 +13,7 @@ struct SurfacePoint {
   Vec3 ns;  ///< unit shading normal, in the same hemisphere as ng
   float area;  ///< of the hit triangle (world space)
   float u = 0, v = 0;  ///< UV map coordinates, when the mesh keeps them
+  bool front_face = true;  ///< the ray arrived on the side the face normal points to
   const RenderMaterial* material;
   const RenderInstance* instance;
 };

@@ -1,0 +1,69 @@
+// A BSDF at a shading point: a weighted sum of lobes (Cycles' closures), evaluated
+// together and sampled by picking one lobe by its sample weight, then weighting
+// with the pdf of the whole mixture (one-sample MIS over lobes). Evaluation keeps
+// diffuse, glossy-reflection and transmission light apart for path classes and for
+// the Cycles-compatible passes.
+#pragma once
+
+#include <array>
+#include <optional>
+
+#include "strata/bsdf/lobes.h"
+#include "strata/scene/scene_desc.h"
+
+namespace strata {
+
+struct BsdfEval {
+  Rgb diffuse{0.0f};       ///< D lobes, either side
+  Rgb glossy{0.0f};        ///< G lobes, reflection side
+  Rgb transmission{0.0f};  ///< G lobes, transmission side
+  float pdf = 0;           ///< of the whole mixture
+  Rgb total() const { return diffuse + glossy + transmission; }
+};
+
+struct BsdfSample {
+  Vec3 wi;
+  Rgb weight;     ///< f |cos| / pdf of the mixture (delta: the lobe's weight / its pick probability)
+  float pdf;      ///< mixture pdf (delta: pick probability)
+  Scatter scatter;
+  bool delta;
+};
+
+struct BsdfClosure {
+  AnyLobe lobe;
+  Rgb weight;           ///< colour x mix factor
+  float sample_weight;  ///< how often it is sampled: luminance of weight x albedo estimate
+  bool dielectric;      ///< its eta depends on which side the ray arrives from
+};
+
+class Bsdf {
+ public:
+  static constexpr int kMaxClosures = 8;
+
+  void add(const AnyLobe& lobe, const Rgb& weight, float albedo_estimate = 1.0f);
+  int size() const { return count_; }
+  const BsdfClosure& closure(int i) const { return closures_[i]; }
+  bool has_non_delta() const { return non_delta_weight_ > 0; }
+  /// Sum of the diffuse / glossy / transmission closure weights (Cycles' Color passes).
+  Rgb diffuse_color() const;
+  Rgb glossy_color() const;
+  Rgb transmission_color() const;
+
+  /// For a ray arriving at the back of a dielectric interface: invert eta.
+  void set_exiting(bool exiting);
+
+  BsdfEval eval(const Vec3& wo, const Vec3& wi) const;
+  float pdf(const Vec3& wo, const Vec3& wi) const;
+  std::optional<BsdfSample> sample(const Vec3& wo, float u_lobe, float u1, float u2, float uc) const;
+
+ private:
+  std::array<BsdfClosure, kMaxClosures> closures_{};
+  int count_ = 0;
+  float total_sample_weight_ = 0, non_delta_weight_ = 0;
+};
+
+/// Builds the lobes of a material's closures as Cycles 3.4 builds them (Principled v1
+/// included). Multiscatter GGX is rendered as GGX (single scattering) for now.
+Bsdf build_bsdf(const std::vector<ClosureDesc>& closures);
+
+}  // namespace strata

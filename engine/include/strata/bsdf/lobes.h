@@ -1,0 +1,116 @@
+// The BSDF lobes Strata renders, each a small struct with eval / sample / pdf side by
+// side (conventions in bsdf/lobe.h). Parameters follow Cycles 3.4's closures so that
+// the same Blender material looks the same in both engines.
+#pragma once
+
+#include <optional>
+#include <variant>
+
+#include "strata/bsdf/lobe.h"
+#include "strata/bsdf/microfacet.h"
+#include "strata/math/sampling.h"
+
+namespace strata {
+
+/// Lambertian reflection.
+struct LambertLobe final {
+  Rgb eval(const Vec3& wo, const Vec3& wi) const;
+  float pdf(const Vec3& wo, const Vec3& wi) const;
+  std::optional<LobeSample> sample(const Vec3& wo, float u1, float u2, float uc) const;
+  Scatter scatter() const { return Scatter::Diffuse; }
+};
+
+/// Oren–Nayar rough diffuse reflection, in Cycles' form (sigma = Blender's roughness).
+struct OrenNayarLobe final {
+  float a = 0, b = 0;
+  explicit OrenNayarLobe(float sigma);
+  Rgb eval(const Vec3& wo, const Vec3& wi) const;
+  float pdf(const Vec3& wo, const Vec3& wi) const;
+  std::optional<LobeSample> sample(const Vec3& wo, float u1, float u2, float uc) const;
+  Scatter scatter() const { return Scatter::Diffuse; }
+};
+
+/// The Principled BSDF's diffuse part (Disney diffuse with retro-reflection, as
+/// Cycles 3.4's principled_diffuse "full" mode).
+struct PrincipledDiffuseLobe final {
+  float roughness = 0.5f;
+  Rgb eval(const Vec3& wo, const Vec3& wi) const;
+  float pdf(const Vec3& wo, const Vec3& wi) const;
+  std::optional<LobeSample> sample(const Vec3& wo, float u1, float u2, float uc) const;
+  Scatter scatter() const { return Scatter::Diffuse; }
+};
+
+/// The Principled BSDF's sheen: (1 - l.h)^5 cos, sampled by the cosine (Cycles 3.4).
+struct SheenLobe final {
+  Rgb eval(const Vec3& wo, const Vec3& wi) const;
+  float pdf(const Vec3& wo, const Vec3& wi) const;
+  std::optional<LobeSample> sample(const Vec3& wo, float u1, float u2, float uc) const;
+  Scatter scatter() const { return Scatter::Diffuse; }
+};
+
+/// Diffuse transmission to the other side.
+struct TranslucentLobe final {
+  Rgb eval(const Vec3& wo, const Vec3& wi) const;
+  float pdf(const Vec3& wo, const Vec3& wi) const;
+  std::optional<LobeSample> sample(const Vec3& wo, float u1, float u2, float uc) const;
+  Scatter scatter() const { return Scatter::Diffuse; }
+};
+
+/// How a reflection lobe's Fresnel term is computed.
+struct Fresnel {
+  enum class Mode { One, Dielectric, Principled } mode = Mode::One;
+  float ior = 1.5f;
+  Rgb f0{1.0f};  ///< Principled: colour at normal incidence (cspec0)
+  Rgb eval(float cos_h) const;
+};
+
+/// Microfacet reflection (Glossy BSDF, Principled specular and clearcoat).
+struct MicrofacetReflectionLobe final {
+  MicrofacetDistribution dist;
+  Fresnel fresnel;
+  Rgb eval(const Vec3& wo, const Vec3& wi) const;
+  float pdf(const Vec3& wo, const Vec3& wi) const;
+  std::optional<LobeSample> sample(const Vec3& wo, float u1, float u2, float uc) const;
+  Scatter scatter() const { return Scatter::Glossy; }
+};
+
+/// Rough dielectric interface: reflection and refraction (Glass / Refraction BSDF).
+/// `eta` is the relative index across the interface seen from wo's side.
+struct MicrofacetDielectricLobe final {
+  MicrofacetDistribution dist;
+  float eta = 1.5f;
+  bool reflect = true, refract = true;  ///< Refraction BSDF: refraction only
+  Rgb eval(const Vec3& wo, const Vec3& wi) const;
+  float pdf(const Vec3& wo, const Vec3& wi) const;
+  std::optional<LobeSample> sample(const Vec3& wo, float u1, float u2, float uc) const;
+  Scatter scatter() const { return Scatter::Glossy; }
+};
+
+/// Perfect mirror.
+struct SpecularReflectionLobe final {
+  Fresnel fresnel;
+  Rgb eval(const Vec3&, const Vec3&) const { return Rgb(0.0f); }
+  float pdf(const Vec3&, const Vec3&) const { return 0.0f; }
+  std::optional<LobeSample> sample(const Vec3& wo, float u1, float u2, float uc) const;
+  Scatter scatter() const { return Scatter::Singular; }
+};
+
+/// Smooth dielectric interface (glass with roughness 0).
+struct SpecularDielectricLobe final {
+  float eta = 1.5f;
+  bool reflect = true, refract = true;
+  Rgb eval(const Vec3&, const Vec3&) const { return Rgb(0.0f); }
+  float pdf(const Vec3&, const Vec3&) const { return 0.0f; }
+  std::optional<LobeSample> sample(const Vec3& wo, float u1, float u2, float uc) const;
+  Scatter scatter() const { return Scatter::Singular; }
+};
+
+static_assert(Lobe<LambertLobe> && Lobe<OrenNayarLobe> && Lobe<PrincipledDiffuseLobe> && Lobe<SheenLobe> &&
+              Lobe<TranslucentLobe> && Lobe<MicrofacetReflectionLobe> && Lobe<MicrofacetDielectricLobe> &&
+              Lobe<SpecularReflectionLobe> && Lobe<SpecularDielectricLobe>);
+
+using AnyLobe = std::variant<LambertLobe, OrenNayarLobe, PrincipledDiffuseLobe, SheenLobe, TranslucentLobe,
+                             MicrofacetReflectionLobe, MicrofacetDielectricLobe, SpecularReflectionLobe,
+                             SpecularDielectricLobe>;
+
+}  // namespace strata

@@ -1,0 +1,234 @@
+// Lobe mixtures and their construction from Blender's BSDF nodes (see bsdf/bsdf.h).
+#include "strata/bsdf/bsdf.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "strata/scene/scene_desc.h"
+
+namespace strata {
+
+namespace {
+
+bool is_delta_lobe(const AnyLobe& l) {
+  return std::holds_alternative<SpecularReflectionLobe>(l) || std::holds_alternative<SpecularDielectricLobe>(l);
+}
+
+Scatter scatter_of(const AnyLobe& l) {
+  return std::visit([](const auto& lobe) { return lobe.scatter(); }, l);
+}
+
+bool is_dielectric(const AnyLobe& l) {
+  return std::holds_alternative<MicrofacetDielectricLobe>(l) || std::holds_alternative<SpecularDielectricLobe>(l);
+}
+
+Rgb rgb(const Color3& c) { return {c.r, c.g, c.b}; }
+
+}  // namespace
+
+void Bsdf::add(const AnyLobe& lobe, const Rgb& weight, float albedo_estimate) {
+  if (count_ >= kMaxClosures || is_black(weight)) return;
+  const float sw = std::max(0.0f, luminance(weight)) * std::max(1e-3f, albedo_estimate);
+  if (!(sw > 0)) return;
+  closures_[count_++] = {lobe, weight, sw, is_dielectric(lobe)};
+  total_sample_weight_ += sw;
+  if (!is_delta_lobe(lobe)) non_delta_weight_ += sw;
+}
+
+Rgb Bsdf::diffuse_color() const {
+  Rgb c(0.0f);
+  for (int i = 0; i < count_; ++i)
+    if (scatter_of(closures_[i].lobe) == Scatter::Diffuse) c += closures_[i].weight;
+  return c;
+}
+Rgb Bsdf::glossy_color() const {
+  Rgb c(0.0f);
+  for (int i = 0; i < count_; ++i)
+    if (scatter_of(closures_[i].lobe) != Scatter::Diffuse && !closures_[i].dielectric) c += closures_[i].weight;
+  return c;
+}
+Rgb Bsdf::transmission_color() const {
+  Rgb c(0.0f);
+  for (int i = 0; i < count_; ++i)
+    if (closures_[i].dielectric) c += closures_[i].weight;
+  return c;
+}
+
+void Bsdf::set_exiting(bool exiting) {
+  if (!exiting) return;
+  for (int i = 0; i < count_; ++i) {
+    if (auto* d = std::get_if<MicrofacetDielectricLobe>(&closures_[i].lobe)) d->eta = 1.0f / d->eta;
+    if (auto* d = std::get_if<SpecularDielectricLobe>(&closures_[i].lobe)) d->eta = 1.0f / d->eta;
+  }
+}
+
+BsdfEval Bsdf::eval(const Vec3& wo, const Vec3& wi) const {
+  BsdfEval e;
+  if (non_delta_weight_ <= 0) return e;
+  float pdf = 0;
+  for (int i = 0; i < count_; ++i) {
+    const BsdfClosure& c = closures_[i];
+    if (is_delta_lobe(c.lobe)) continue;
+    const Rgb f = std::visit([&](const auto& l) { return l.eval(wo, wi); }, c.lobe) * c.weight;
+    pdf += c.sample_weight * std::visit([&](const auto& l) { return l.pdf(wo, wi); }, c.lobe);
+    if (scatter_of(c.lobe) == Scatter::Diffuse)
+      e.diffuse += f;
+    else if (wi.z < 0)
+      e.transmission += f;
+    else
+      e.glossy += f;
+  }
+  e.pdf = pdf / total_sample_weight_;
+  return e;
+}
+
+float Bsdf::pdf(const Vec3& wo, const Vec3& wi) const {
+  float pdf = 0;
+  for (int i = 0; i < count_; ++i) {
+    const BsdfClosure& c = closures_[i];
+    if (!is_delta_lobe(c.lobe)) pdf += c.sample_weight * std::visit([&](const auto& l) { return l.pdf(wo, wi); }, c.lobe);
+  }
+  return total_sample_weight_ > 0 ? pdf / total_sample_weight_ : 0.0f;
+}
+
+std::optional<BsdfSample> Bsdf::sample(const Vec3& wo, float u_lobe, float u1, float u2, float uc) const {
+  if (count_ == 0) return std::nullopt;
+  // Pick a closure in proportion to its sample weight.
+  float target = u_lobe * total_sample_weight_;
+  int pick = count_ - 1;
+  for (int i = 0; i < count_; ++i) {
+    if (target < closures_[i].sample_weight) {
+      pick = i;
+      break;
+    }
+    target -= closures_[i].sample_weight;
+  }
+  const BsdfClosure& c = closures_[pick];
+  const auto s = std::visit([&](const auto& l) { return l.sample(wo, u1, u2, uc); }, c.lobe);
+  if (!s) return std::nullopt;
+  const float pick_probability = c.sample_weight / total_sample_weight_;
+  if (s->delta) return BsdfSample{s->wi, s->weight * c.weight / pick_probability, pick_probability, s->scatter, true};
+  // A non-delta direction: the whole mixture's f and pdf (one-sample MIS over lobes).
+  const BsdfEval e = eval(wo, s->wi);
+  if (!(e.pdf > 0)) return std::nullopt;
+  return BsdfSample{s->wi, e.total() / e.pdf, e.pdf, s->scatter, false};
+}
+
+// --- From Blender's nodes ----------------------------------------------------------
+
+namespace {
+
+MicrofacetDistribution distribution(Distribution d, float roughness, float anisotropic = 0) {
+  MicrofacetDistribution m;
+  m.model = d == Distribution::Beckmann ? MicrofacetModel::Beckmann : MicrofacetModel::GGX;
+  const float r = std::clamp(roughness, 0.0f, 1.0f);
+  const float alpha = d == Distribution::Sharp ? 0.0f : r * r;
+  // Cycles' anisotropy: aspect = sqrt(1 - 0.9 anisotropic).
+  const float aspect = std::sqrt(1.0f - 0.9f * std::clamp(anisotropic, 0.0f, 1.0f));
+  m.alpha_x = alpha / aspect;
+  m.alpha_y = alpha * aspect;
+  if (anisotropic < 0) {  // negative anisotropy stretches along the other axis
+    const float a = std::sqrt(1.0f - 0.9f * std::clamp(-anisotropic, 0.0f, 1.0f));
+    m.alpha_x = alpha * a;
+    m.alpha_y = alpha / a;
+  }
+  return m;
+}
+
+void add_reflection(Bsdf& b, const MicrofacetDistribution& d, const Fresnel& f, const Rgb& weight) {
+  if (d.effectively_smooth())
+    b.add(SpecularReflectionLobe{f}, weight);
+  else
+    b.add(MicrofacetReflectionLobe{d, f}, weight);
+}
+
+void add_dielectric(Bsdf& b, const MicrofacetDistribution& d, float ior, bool reflect, bool refract,
+                    const Rgb& weight) {
+  const float eta = std::max(ior, 1e-5f);
+  if (d.effectively_smooth())
+    b.add(SpecularDielectricLobe{eta, reflect, refract}, weight);
+  else
+    b.add(MicrofacetDielectricLobe{d, eta, reflect, refract}, weight);
+}
+
+/// Cycles 3.4's Principled BSDF (v1): diffuse with retro-reflection, sheen, specular
+/// with tint and metallic colour, glass transmission, clearcoat.
+void add_principled(Bsdf& b, const ClosureDesc& c) {
+  const Rgb w = rgb(c.weight);
+  const Rgb base = max(rgb(c.color), Rgb(0.0f));
+  const float metallic = std::clamp(c.metallic, 0.0f, 1.0f);
+  const float transmission = std::clamp(c.transmission, 0.0f, 1.0f);
+  const float diffuse_weight = (1.0f - metallic) * (1.0f - transmission);
+  const float final_transmission = transmission * (1.0f - metallic);
+  const float specular_weight = 1.0f - final_transmission;
+  const float lum = luminance(base);
+  const Rgb tint = lum > 0 ? base / lum : Rgb(1.0f);
+
+  if (diffuse_weight > 1e-5f) {
+    // Subsurface scattering is approximated by its colour on a diffuse lobe.
+    const float ss = std::clamp(c.subsurface, 0.0f, 1.0f);
+    const Rgb diffuse_colour = base * (1.0f - ss) + rgb(c.subsurface_color) * ss;
+    b.add(PrincipledDiffuseLobe{std::clamp(c.roughness, 0.0f, 1.0f)}, w * diffuse_colour * diffuse_weight,
+          luminance(diffuse_colour));
+    if (c.sheen > 1e-5f) {
+      const Rgb sheen_colour = Rgb(1.0f) * (1.0f - c.sheen_tint) + tint * c.sheen_tint;
+      b.add(SheenLobe{}, w * sheen_colour * (c.sheen * diffuse_weight), 0.1f);
+    }
+  }
+  if (specular_weight > 1e-5f && (c.specular > 1e-5f || metallic > 1e-5f)) {
+    const Rgb spec_tint = Rgb(1.0f) * (1.0f - c.specular_tint) + tint * c.specular_tint;
+    Fresnel f;
+    f.mode = Fresnel::Mode::Principled;
+    f.f0 = spec_tint * (c.specular * 0.08f) * (1.0f - metallic) + base * metallic;
+    f.ior = 2.0f / (1.0f - std::sqrt(0.08f * std::max(c.specular, 0.0f))) - 1.0f;
+    add_reflection(b, distribution(c.distribution, c.roughness, c.anisotropic), f, w * specular_weight);
+  }
+  if (final_transmission > 1e-5f) {
+    const float refraction_roughness =
+        1.0f - (1.0f - std::clamp(c.roughness, 0.0f, 1.0f)) * (1.0f - std::clamp(c.transmission_roughness, 0.0f, 1.0f));
+    add_dielectric(b, distribution(c.distribution, refraction_roughness), c.ior, true, true,
+                   w * base * final_transmission);
+  }
+  if (c.clearcoat > 1e-5f) {
+    Fresnel f;
+    f.mode = Fresnel::Mode::Principled;
+    f.f0 = Rgb(0.04f);
+    f.ior = 1.5f;
+    add_reflection(b, distribution(Distribution::GGX, c.clearcoat_roughness), f, w * (0.25f * c.clearcoat));
+  }
+}
+
+}  // namespace
+
+Bsdf build_bsdf(const std::vector<ClosureDesc>& closures) {
+  Bsdf b;
+  for (const ClosureDesc& c : closures) {
+    const Rgb weight = rgb(c.weight) * max(rgb(c.color), Rgb(0.0f));
+    switch (c.type) {
+      case ClosureType::Diffuse:
+        if (c.roughness > 0)
+          b.add(OrenNayarLobe(c.roughness), weight, luminance(weight));
+        else
+          b.add(LambertLobe{}, weight, luminance(weight));
+        break;
+      case ClosureType::Glossy:
+        add_reflection(b, distribution(c.distribution, c.roughness, c.anisotropic), Fresnel{}, weight);
+        break;
+      case ClosureType::Glass:
+        add_dielectric(b, distribution(c.distribution, c.roughness), c.ior, true, true, weight);
+        break;
+      case ClosureType::Refraction:
+        add_dielectric(b, distribution(c.distribution, c.roughness), c.ior, false, true, weight);
+        break;
+      case ClosureType::Translucent:
+        b.add(TranslucentLobe{}, weight, luminance(weight));
+        break;
+      case ClosureType::Principled:
+        add_principled(b, c);
+        break;
+    }
+  }
+  return b;
+}
+
+}  // namespace strata

@@ -1,0 +1,251 @@
+// BSDF lobes (see bsdf/lobes.h and the conventions in bsdf/lobe.h).
+#include "strata/bsdf/lobes.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace strata {
+
+namespace {
+
+float schlick_weight(float cos) {
+  const float m = std::clamp(1.0f - cos, 0.0f, 1.0f);
+  const float m2 = m * m;
+  return m2 * m2 * m;
+}
+
+/// Cosine-weighted reflection (+z side) shared by the diffuse lobes.
+std::optional<Vec3> cosine_reflection(const Vec3& wo, float u1, float u2) {
+  if (wo.z <= 0) return std::nullopt;
+  const Vec3 wi = sample_cosine_hemisphere(u1, u2);
+  if (wi.z <= 0) return std::nullopt;
+  return wi;
+}
+
+float cosine_reflection_pdf(const Vec3& wo, const Vec3& wi) {
+  return (wo.z > 0 && wi.z > 0) ? wi.z * kInvPi : 0.0f;
+}
+
+template <typename L>
+std::optional<LobeSample> sample_by_cosine(const L& lobe, const Vec3& wo, float u1, float u2) {
+  const auto wi = cosine_reflection(wo, u1, u2);
+  if (!wi) return std::nullopt;
+  const float pdf = cosine_reflection_pdf(wo, *wi);
+  if (!(pdf > 0)) return std::nullopt;
+  return LobeSample{*wi, lobe.eval(wo, *wi) / pdf, pdf, Scatter::Diffuse, false};
+}
+
+}  // namespace
+
+// --- Lambert -------------------------------------------------------------------
+
+Rgb LambertLobe::eval(const Vec3& wo, const Vec3& wi) const {
+  return Rgb((wo.z > 0 && wi.z > 0) ? wi.z * kInvPi : 0.0f);
+}
+float LambertLobe::pdf(const Vec3& wo, const Vec3& wi) const { return cosine_reflection_pdf(wo, wi); }
+std::optional<LobeSample> LambertLobe::sample(const Vec3& wo, float u1, float u2, float) const {
+  return sample_by_cosine(*this, wo, u1, u2);
+}
+
+// --- Oren–Nayar ------------------------------------------------------------------
+
+OrenNayarLobe::OrenNayarLobe(float sigma) {
+  sigma = std::clamp(sigma, 0.0f, 1.0f);
+  a = 1.0f / (kPi + (0.5f * kPi - 2.0f / 3.0f) * sigma);
+  b = sigma * a;
+}
+Rgb OrenNayarLobe::eval(const Vec3& wo, const Vec3& wi) const {
+  if (wo.z <= 0 || wi.z <= 0) return Rgb(0.0f);
+  float t = dot(wo, wi) - wo.z * wi.z;
+  if (t > 0) t /= std::max(wo.z, wi.z) + 1e-30f;
+  return Rgb(wi.z * (a + b * t));
+}
+float OrenNayarLobe::pdf(const Vec3& wo, const Vec3& wi) const { return cosine_reflection_pdf(wo, wi); }
+std::optional<LobeSample> OrenNayarLobe::sample(const Vec3& wo, float u1, float u2, float) const {
+  return sample_by_cosine(*this, wo, u1, u2);
+}
+
+// --- Principled diffuse ----------------------------------------------------------
+
+Rgb PrincipledDiffuseLobe::eval(const Vec3& wo, const Vec3& wi) const {
+  if (wo.z <= 0 || wi.z <= 0) return Rgb(0.0f);
+  const float fl = schlick_weight(wi.z), fv = schlick_weight(wo.z);
+  const float f_diffuse = (1.0f - 0.5f * fl) * (1.0f - 0.5f * fv);
+  const Vec3 h = normalize(wo + wi);
+  const float ldoth = dot(wi, h);
+  const float rr = 2.0f * roughness * ldoth * ldoth;
+  const float f_retro = rr * (fl + fv + fl * fv * (rr - 1.0f));
+  return Rgb(kInvPi * wi.z * (f_diffuse + f_retro));
+}
+float PrincipledDiffuseLobe::pdf(const Vec3& wo, const Vec3& wi) const { return cosine_reflection_pdf(wo, wi); }
+std::optional<LobeSample> PrincipledDiffuseLobe::sample(const Vec3& wo, float u1, float u2, float) const {
+  return sample_by_cosine(*this, wo, u1, u2);
+}
+
+// --- Sheen -----------------------------------------------------------------------
+
+Rgb SheenLobe::eval(const Vec3& wo, const Vec3& wi) const {
+  if (wo.z <= 0 || wi.z <= 0) return Rgb(0.0f);
+  const Vec3 h = normalize(wo + wi);
+  return Rgb(schlick_weight(dot(wi, h)) * wi.z);
+}
+float SheenLobe::pdf(const Vec3& wo, const Vec3& wi) const { return cosine_reflection_pdf(wo, wi); }
+std::optional<LobeSample> SheenLobe::sample(const Vec3& wo, float u1, float u2, float) const {
+  return sample_by_cosine(*this, wo, u1, u2);
+}
+
+// --- Translucent -----------------------------------------------------------------
+
+Rgb TranslucentLobe::eval(const Vec3& wo, const Vec3& wi) const {
+  return Rgb((wo.z > 0 && wi.z < 0) ? -wi.z * kInvPi : 0.0f);
+}
+float TranslucentLobe::pdf(const Vec3& wo, const Vec3& wi) const {
+  return (wo.z > 0 && wi.z < 0) ? -wi.z * kInvPi : 0.0f;
+}
+std::optional<LobeSample> TranslucentLobe::sample(const Vec3& wo, float u1, float u2, float) const {
+  if (wo.z <= 0) return std::nullopt;
+  Vec3 wi = sample_cosine_hemisphere(u1, u2);
+  wi.z = -wi.z;
+  const float p = pdf(wo, wi);
+  if (!(p > 0)) return std::nullopt;
+  return LobeSample{wi, Rgb(1.0f), p, Scatter::Diffuse, false};
+}
+
+// --- Fresnel -----------------------------------------------------------------------
+
+Rgb Fresnel::eval(float cos_h) const {
+  switch (mode) {
+    case Mode::One:
+      return Rgb(1.0f);
+    case Mode::Dielectric:
+      return Rgb(fresnel_dielectric(cos_h, ior));
+    case Mode::Principled: {
+      // Cycles' interpolate_fresnel_color: the dielectric curve, renormalised to run
+      // from f0 at normal incidence to 1 at grazing.
+      const float F0 = fresnel_dielectric(1.0f, ior);
+      const float fh = (fresnel_dielectric(cos_h, ior) - F0) / (1.0f - F0);
+      return f0 * (1.0f - fh) + Rgb(fh);
+    }
+  }
+  return Rgb(1.0f);
+}
+
+// --- Microfacet reflection -------------------------------------------------------
+
+Rgb MicrofacetReflectionLobe::eval(const Vec3& wo, const Vec3& wi) const {
+  if (wo.z <= 0 || wi.z <= 0) return Rgb(0.0f);
+  Vec3 h = wo + wi;
+  if (length_squared(h) == 0) return Rgb(0.0f);
+  h = normalize(h);
+  return fresnel.eval(dot(wo, h)) * (dist.D(h) * dist.G(wo, wi) / (4.0f * wo.z));
+}
+float MicrofacetReflectionLobe::pdf(const Vec3& wo, const Vec3& wi) const {
+  if (wo.z <= 0 || wi.z <= 0) return 0.0f;
+  Vec3 h = wo + wi;
+  if (length_squared(h) == 0) return 0.0f;
+  h = normalize(h);
+  const float wo_h = dot(wo, h);
+  return wo_h > 0 ? dist.normal_pdf(wo, h) / (4.0f * wo_h) : 0.0f;
+}
+std::optional<LobeSample> MicrofacetReflectionLobe::sample(const Vec3& wo, float u1, float u2, float) const {
+  if (wo.z <= 0) return std::nullopt;
+  const Vec3 h = dist.sample_normal(wo, u1, u2);
+  if (dot(wo, h) <= 0) return std::nullopt;
+  const Vec3 wi = reflect(wo, h);
+  if (wi.z <= 0) return std::nullopt;
+  const float p = pdf(wo, wi);
+  if (!(p > 0)) return std::nullopt;
+  return LobeSample{wi, eval(wo, wi) / p, p, Scatter::Glossy, false};
+}
+
+// --- Microfacet dielectric (after pbrt-v4's DielectricBxDF, wo always on +z) ------
+
+namespace {
+
+/// The generalised half vector of (wo, wi) and whether the pair is a valid
+/// reflection or refraction through it; etap is 1 for reflection.
+bool dielectric_half_vector(const Vec3& wo, const Vec3& wi, float eta, Vec3& h, float& etap) {
+  const bool reflection = wi.z > 0;
+  etap = reflection ? 1.0f : eta;
+  h = wi * etap + wo;
+  if (wi.z == 0 || length_squared(h) == 0) return false;
+  h = normalize(h);
+  if (h.z < 0) h = -h;
+  // Microfacets seen from behind by either direction contribute nothing.
+  return !(dot(h, wi) * wi.z < 0 || dot(h, wo) * wo.z < 0);
+}
+
+}  // namespace
+
+Rgb MicrofacetDielectricLobe::eval(const Vec3& wo, const Vec3& wi) const {
+  if (wo.z <= 0) return Rgb(0.0f);
+  Vec3 h;
+  float etap;
+  if (!dielectric_half_vector(wo, wi, eta, h, etap)) return Rgb(0.0f);
+  const float F = fresnel_dielectric(dot(wo, h), eta);
+  if (wi.z > 0) {
+    if (!reflect) return Rgb(0.0f);
+    return Rgb(dist.D(h) * dist.G(wo, wi) * F / (4.0f * wo.z));
+  }
+  if (!refract) return Rgb(0.0f);
+  const float denom = dot(wi, h) + dot(wo, h) / etap;
+  const float ft = dist.D(h) * (1.0f - F) * dist.G(wo, wi) *
+                   std::abs(dot(wi, h) * dot(wo, h) / (wo.z * denom * denom));
+  return Rgb(ft / (etap * etap));  // radiance is compressed entering a denser medium
+}
+
+float MicrofacetDielectricLobe::pdf(const Vec3& wo, const Vec3& wi) const {
+  if (wo.z <= 0) return 0.0f;
+  Vec3 h;
+  float etap;
+  if (!dielectric_half_vector(wo, wi, eta, h, etap)) return 0.0f;
+  const float R = fresnel_dielectric(dot(wo, h), eta), T = 1.0f - R;
+  const float pr = reflect ? R : 0.0f, pt = refract ? T : 0.0f;
+  if (!(pr + pt > 0)) return 0.0f;
+  if (wi.z > 0) return reflect ? dist.normal_pdf(wo, h) / (4.0f * std::abs(dot(wo, h))) * pr / (pr + pt) : 0.0f;
+  if (!refract) return 0.0f;
+  const float denom = dot(wi, h) + dot(wo, h) / etap;
+  return dist.normal_pdf(wo, h) * std::abs(dot(wi, h)) / (denom * denom) * pt / (pr + pt);
+}
+
+std::optional<LobeSample> MicrofacetDielectricLobe::sample(const Vec3& wo, float u1, float u2, float uc) const {
+  if (wo.z <= 0) return std::nullopt;
+  const Vec3 h = dist.sample_normal(wo, u1, u2);
+  const float R = fresnel_dielectric(dot(wo, h), eta), T = 1.0f - R;
+  const float pr = reflect ? R : 0.0f, pt = refract ? T : 0.0f;
+  if (!(pr + pt > 0)) return std::nullopt;
+  Vec3 wi;
+  if (uc < pr / (pr + pt)) {
+    wi = strata::reflect(wo, h);
+    if (wi.z <= 0) return std::nullopt;
+  } else {
+    if (!strata::refract(wo, h, eta, wi) || wi.z >= 0) return std::nullopt;
+  }
+  const float p = pdf(wo, wi);
+  if (!(p > 0)) return std::nullopt;
+  return LobeSample{wi, eval(wo, wi) / p, p, Scatter::Glossy, false};
+}
+
+// --- Delta lobes -------------------------------------------------------------------
+
+std::optional<LobeSample> SpecularReflectionLobe::sample(const Vec3& wo, float, float, float) const {
+  if (wo.z <= 0) return std::nullopt;
+  return LobeSample{{-wo.x, -wo.y, wo.z}, fresnel.eval(wo.z), 1.0f, Scatter::Singular, true};
+}
+
+std::optional<LobeSample> SpecularDielectricLobe::sample(const Vec3& wo, float, float, float uc) const {
+  if (wo.z <= 0) return std::nullopt;
+  const float R = fresnel_dielectric(wo.z, eta), T = 1.0f - R;
+  const float pr = reflect ? R : 0.0f, pt = refract ? T : 0.0f;
+  if (!(pr + pt > 0)) return std::nullopt;
+  if (uc < pr / (pr + pt)) {
+    // Weight R / P(reflect): 1 for glass, the Fresnel loss when refraction is off.
+    return LobeSample{{-wo.x, -wo.y, wo.z}, Rgb(R / (pr / (pr + pt))), pr / (pr + pt), Scatter::Singular, true};
+  }
+  Vec3 wi;
+  if (!strata::refract(wo, {0, 0, 1}, eta, wi)) return std::nullopt;
+  const float p = pt / (pr + pt);
+  return LobeSample{wi, Rgb(T / p / (eta * eta)), p, Scatter::Singular, true};
+}
+
+}  // namespace strata
