@@ -1,0 +1,258 @@
+// Every BSDF lobe at several roughnesses and incident angles (down to grazing):
+// χ² of sample() against pdf(), pdf() equal to the pdf sample() returned, sample
+// weights equal to eval / pdf, energy never above one (and equal to one where the
+// model conserves energy), reciprocity where the model is reciprocal.
+#include "strata/bsdf/lobes.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <string>
+
+#include "strata/bsdf/bsdf.h"
+#include "strata/math/rng.h"
+#include "support/chi2.h"
+
+namespace strata {
+namespace {
+
+Vec3 direction(float theta, float phi) {
+  return {std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)};
+}
+
+const float kIncidentAngles[] = {0.05f, 0.6f, 1.1f, 1.45f, 1.55f};  // 1.55 rad: 89 degrees
+
+struct LobeCase {
+  std::string name;
+  AnyLobe lobe;
+  bool reciprocal;
+  bool conserves;        ///< all energy reflected or transmitted (within a tolerance)
+  bool chi2 = true;      ///< too peaked to bin: pointwise checks only
+  double max_energy = 1.0;  ///< the model's own bound on the integral of f cos
+  float chi2_max_theta = 2.0f;  ///< above this incidence the peak is too narrow to bin
+  float transmitted_scale = 1.0f;  ///< eta^2: undoes the radiance scaling for the energy check
+};
+
+template <typename F>
+auto visit(const AnyLobe& l, F&& f) {
+  return std::visit(std::forward<F>(f), l);
+}
+
+void check_lobe(const LobeCase& c) {
+  for (const float theta_o : kIncidentAngles) {
+    const Vec3 wo = direction(theta_o, 0.3f);
+    SCOPED_TRACE(c.name + ", theta_o " + std::to_string(theta_o));
+    Pcg32 rng(17, 23);
+    int mismatched_pdf = 0, mismatched_weight = 0, samples_made = 0;
+    double energy = 0, energy2 = 0;
+    const int n = 100000, tb = 32, pb = 32;
+    std::vector<double> expected = test::integrate_sphere_bins(
+        [&](double x, double y, double z) { return visit(c.lobe, [&](const auto& l) { return double(l.pdf(wo, Vec3{float(x), float(y), float(z)})); }); },
+        tb, pb, 16);  // fine integration: the lobes are peaked near grazing
+    const auto r = test::chi2_test(
+        [&]() -> int {
+          const auto s = visit(c.lobe, [&](const auto& l) { return l.sample(wo, rng.next_float(), rng.next_float(), rng.next_float()); });
+          if (!s) return -2;
+          ++samples_made;
+          const float p = visit(c.lobe, [&](const auto& l) { return l.pdf(wo, s->wi); });
+          if (std::abs(p - s->pdf) > 1e-3f * s->pdf + 1e-6f) ++mismatched_pdf;
+          const Rgb f = visit(c.lobe, [&](const auto& l) { return l.eval(wo, s->wi); });
+          if (std::abs(f.x / s->pdf - s->weight.x) > 1e-3f * s->weight.x + 1e-6f) ++mismatched_weight;
+          const double w = s->weight.x * (s->wi.z < 0 ? c.transmitted_scale : 1.0f);
+          energy += w;
+          energy2 += w * w;
+          return test::sphere_bin(s->wi.x, s->wi.y, s->wi.z, tb, pb);
+        },
+        expected, n);
+    if (c.chi2 && theta_o <= c.chi2_max_theta) {
+      EXPECT_GT(r.p_value, 1e-4) << r.summary();
+    }
+    EXPECT_EQ(mismatched_pdf, 0);
+    EXPECT_EQ(mismatched_weight, 0);
+    // Energy: E[weight] = integral of f cos (a lost sample counts as zero).
+    const double mean = energy / n, sigma = std::sqrt(std::max(0.0, energy2 / n - mean * mean) / n);
+    EXPECT_LE(mean, c.max_energy + 4 * sigma + 1e-3);
+    if (c.conserves) {
+      EXPECT_GT(mean, 0.97);
+    }
+    // Reciprocity: f(wo, wi) = f(wi, wo), with eval including |cos wi|.
+    if (c.reciprocal) {
+      Pcg32 r2(5, 9);
+      for (int i = 0; i < 200; ++i) {
+        const Vec3 wi = direction(1.55f * r2.next_float(), 6.28f * r2.next_float());
+        const float a = visit(c.lobe, [&](const auto& l) { return l.eval(wo, wi).x; }) / std::abs(wi.z);
+        const float b = visit(c.lobe, [&](const auto& l) { return l.eval(wi, wo).x; }) / std::abs(wo.z);
+        ASSERT_NEAR(a, b, 1e-3f * std::max(a, b) + 1e-5f);
+      }
+    }
+  }
+}
+
+MicrofacetDistribution dist(MicrofacetModel m, float ax, float ay) {
+  MicrofacetDistribution d;
+  d.model = m;
+  d.alpha_x = ax;
+  d.alpha_y = ay;
+  return d;
+}
+
+TEST(Lobes, Lambert) { check_lobe({"lambert", LambertLobe{}, true, true}); }
+
+TEST(Lobes, OrenNayar) {
+  for (float s : {0.2f, 1.0f}) check_lobe({"oren-nayar " + std::to_string(s), OrenNayarLobe(s), true, false});
+}
+
+TEST(Lobes, PrincipledDiffuseAndSheen) {
+  // Disney's retro-reflection adds energy at grazing angles for rough surfaces, by
+  // design and in Cycles alike; without roughness the lobe stays below one.
+  check_lobe({"principled diffuse r0", PrincipledDiffuseLobe{0.0f}, true, false});
+  check_lobe({"principled diffuse r0.5", PrincipledDiffuseLobe{0.5f}, true, false, true, 1.1});
+  check_lobe({"principled diffuse r1", PrincipledDiffuseLobe{1.0f}, true, false, true, 1.6});
+  check_lobe({"sheen", SheenLobe{}, true, false});
+}
+
+TEST(Lobes, Translucent) { check_lobe({"translucent", TranslucentLobe{}, false, true}); }
+
+TEST(Lobes, MicrofacetReflection) {
+  for (MicrofacetModel m : {MicrofacetModel::GGX, MicrofacetModel::Beckmann})
+    for (float a : {0.1f, 0.5f, 1.0f}) {
+      const bool ggx = m == MicrofacetModel::GGX;
+      check_lobe({std::string(ggx ? "ggx " : "beckmann ") + std::to_string(a),
+                  MicrofacetReflectionLobe{dist(m, a, a), Fresnel{}}, true, false, true, 1.0, a < 0.3f ? 1.5f : 2.0f});
+    }
+  // Anisotropic, and with a Fresnel term.
+  Fresnel f;
+  f.mode = Fresnel::Mode::Dielectric;
+  f.ior = 1.5f;
+  check_lobe({"ggx aniso", MicrofacetReflectionLobe{dist(MicrofacetModel::GGX, 0.15f, 0.6f), f}, true, false});
+  // Nearly smooth: too peaked to bin, still consistent pointwise.
+  check_lobe({"ggx 0.01", MicrofacetReflectionLobe{dist(MicrofacetModel::GGX, 0.01f, 0.01f), Fresnel{}}, true, false,
+              false});
+}
+
+TEST(Lobes, MicrofacetReflectionWithoutFresnelKeepsMostEnergyWhenSmooth) {
+  // GGX with F = 1 at low roughness: single scattering loses almost nothing.
+  const MicrofacetReflectionLobe lobe{dist(MicrofacetModel::GGX, 0.1f, 0.1f), Fresnel{}};
+  Pcg32 rng(1, 1);
+  double e = 0;
+  const Vec3 wo = direction(0.5f, 0);
+  for (int i = 0; i < 100000; ++i) {
+    const auto s = lobe.sample(wo, rng.next_float(), rng.next_float(), 0);
+    if (s) e += s->weight.x;
+  }
+  EXPECT_GT(e / 100000, 0.97);
+  EXPECT_LE(e / 100000, 1.001);
+}
+
+TEST(Lobes, RoughDielectric) {
+  for (float eta : {1.5f, 1.0f / 1.5f})
+    for (float a : {0.1f, 0.4f, 0.9f}) {
+      // Transmitted radiance is scaled by 1/eta^2, so energy is checked on the
+      // importance form: compare with the expected total of R + T.
+      check_lobe({"dielectric eta " + std::to_string(eta) + " alpha " + std::to_string(a),
+                  MicrofacetDielectricLobe{dist(MicrofacetModel::GGX, a, a), eta, true, true}, false, false, true, 1.0,
+                  a < 0.3f ? 1.5f : 2.0f, eta * eta});
+    }
+}
+
+TEST(Lobes, SmoothDielectricAndMirror) {
+  Pcg32 rng(3, 3);
+  for (const float eta : {1.5f, 1.0f / 1.5f}) {
+    const SpecularDielectricLobe glass{eta, true, true};
+    for (const float theta : kIncidentAngles) {
+      const Vec3 wo = direction(theta, 1.0f);
+      double reflected = 0, transmitted = 0;
+      const int n = 20000;
+      for (int i = 0; i < n; ++i) {
+        const auto s = glass.sample(wo, 0, 0, rng.next_float());
+        ASSERT_TRUE(s);
+        ASSERT_TRUE(s->delta);
+        if (s->wi.z > 0) {
+          ASSERT_NEAR(s->wi.x, -wo.x, 1e-6f);
+          reflected += s->weight.x;
+        } else {
+          // Snell: eta sin(theta_t) = sin(theta_i)
+          const float sin_t = std::sqrt(s->wi.x * s->wi.x + s->wi.y * s->wi.y);
+          ASSERT_NEAR(eta * sin_t, std::sin(theta), 1e-4f);
+          transmitted += s->weight.x * eta * eta;  // undo the radiance scaling
+        }
+      }
+      EXPECT_NEAR((reflected + transmitted) / n, 1.0, 1e-6) << "eta " << eta << " theta " << theta;
+      EXPECT_NEAR(reflected / n, fresnel_dielectric(wo.z, eta), 0.02);
+    }
+  }
+  const SpecularReflectionLobe mirror{};
+  const auto s = mirror.sample(direction(0.7f, 0.2f), 0, 0, 0);
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->weight.x, 1.0f);
+  EXPECT_NEAR(s->wi.z, std::cos(0.7f), 1e-6f);
+}
+
+TEST(Fresnel, DielectricLimits) {
+  EXPECT_NEAR(fresnel_dielectric(1.0f, 1.5f), 0.04f, 1e-4f);
+  EXPECT_NEAR(fresnel_dielectric(0.0f, 1.5f), 1.0f, 1e-4f);
+  EXPECT_EQ(fresnel_dielectric(0.1f, 1.0f / 1.5f), 1.0f);  // total internal reflection
+  Fresnel p;
+  p.mode = Fresnel::Mode::Principled;
+  p.f0 = {0.9f, 0.5f, 0.1f};
+  p.ior = 1.5f;
+  EXPECT_NEAR(p.eval(1.0f).y, 0.5f, 1e-5f);
+  EXPECT_NEAR(p.eval(0.0f).y, 1.0f, 1e-5f);
+}
+
+// --- Mixtures --------------------------------------------------------------------
+
+TEST(Bsdf, PrincipledMixtureSamplesItsOwnPdf) {
+  ClosureDesc c;
+  c.type = ClosureType::Principled;
+  c.color = {0.8f, 0.3f, 0.2f};
+  c.roughness = 0.4f;
+  c.sheen = 0.5f;
+  c.clearcoat = 0.5f;
+  c.clearcoat_roughness = 0.2f;
+  const Bsdf b = build_bsdf({c});
+  EXPECT_EQ(b.size(), 4);  // diffuse, sheen, specular, clearcoat
+  for (const float theta : {0.3f, 1.2f, 1.5f}) {
+    const Vec3 wo = direction(theta, 0.4f);
+    Pcg32 rng(8, 8);
+    const int tb = 32, pb = 32;
+    const auto expected = test::integrate_sphere_bins(
+        [&](double x, double y, double z) { return double(b.pdf(wo, Vec3{float(x), float(y), float(z)})); }, tb, pb, 6);
+    double energy = 0;
+    const int n = 100000;
+    const auto r = test::chi2_test(
+        [&]() -> int {
+          const auto s = b.sample(wo, rng.next_float(), rng.next_float(), rng.next_float(), rng.next_float());
+          if (!s) return -2;
+          EXPECT_NEAR(b.pdf(wo, s->wi), s->pdf, 1e-3f * s->pdf);
+          energy += luminance(s->weight);
+          return test::sphere_bin(s->wi.x, s->wi.y, s->wi.z, tb, pb);
+        },
+        expected, n);
+    if (theta < 1.4f) {  // at grazing the clearcoat peak is too narrow to bin
+      EXPECT_GT(r.p_value, 1e-4) << "theta " << theta << ": " << r.summary();
+    }
+    EXPECT_LT(energy / n, 1.0);
+  }
+}
+
+TEST(Bsdf, MetallicPrincipledIsGlossyOnlyAndTransmissionIsGlass) {
+  ClosureDesc c;
+  c.type = ClosureType::Principled;
+  c.metallic = 1;
+  c.roughness = 0.3f;
+  Bsdf b = build_bsdf({c});
+  EXPECT_EQ(b.size(), 1);
+  EXPECT_TRUE(is_black(b.diffuse_color()));
+  c.metallic = 0;
+  c.transmission = 1;
+  c.roughness = 0;
+  b = build_bsdf({c});
+  ASSERT_EQ(b.size(), 1);  // full transmission: the glass lobe reflects too, no separate specular
+  EXPECT_TRUE(b.closure(0).dielectric);
+  EXPECT_FALSE(b.has_non_delta());
+}
+
+}  // namespace
+}  // namespace strata
