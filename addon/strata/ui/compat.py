@@ -35,7 +35,9 @@ def _panels():
         engines = getattr(panel, "COMPAT_ENGINES", None)
         if engines is None:
             continue
-        name = panel.__name__
+        # The node editor's copies (space_node.node_panel) share their original's
+        # COMPAT_ENGINES set, so they must follow the same decision.
+        name = panel.__name__.removeprefix("NODE_")
         if name in _INCLUDE or ('BLENDER_RENDER' in engines and name not in _EXCLUDE):
             yield panel
 

@@ -675,17 +675,20 @@ def check_render_region():
 
 
 class _PixelWriteEngine(bpy.types.RenderEngine):
-    """Renders nothing itself: measures and verifies both pixel write paths on a real
-    RenderResult of the configured size."""
+    """Renders a small core scene and writes it into its RenderResult through one
+    path ('pointer' or 'rect', from `mode`), timing the write. The caller verifies
+    what Blender ended up with by saving the Render Result."""
     bl_idname = 'STRATA_PIXEL_WRITE_CHECK'
     bl_label = "Strata pixel write check"
-    report_lines = []
+    mode = 'pointer'
+    repeats = 1
+    outcome = {}
 
     def render(self, depsgraph):
         scene = depsgraph.scene_eval
         w, h = scene.render.resolution_x, scene.render.resolution_y
         # A lit quad seen at an angle: every pixel differs, so a misplaced or
-        # flipped copy cannot pass the comparison below.
+        # flipped copy cannot pass the comparison.
         desc = core.SceneDesc()
         quad = np.array([[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]], np.float32)
         mesh = desc.add_mesh("quad", quad, np.array([0, 1, 2, 0, 2, 3], np.int32))
@@ -697,27 +700,43 @@ class _PixelWriteEngine(bpy.types.RenderEngine):
         session = core.Session(desc, core.RenderSettings(samples=1), core.FilmDesc(w, h))
         session.start()
         session.wait(120.0)
+        out = _PixelWriteEngine.outcome
+        out.clear()
+        out["expected"] = session.read_pass("Combined")
         result = self.begin_result(0, 0, w, h, layer=depsgraph.view_layer.name)
         try:
             rpass = result.layers[0].passes.find_by_name("Combined", "")
-            expected = session.read_pass("Combined")
-            # Distinct values per pixel so a wrong layout cannot pass.
-            t0 = time.perf_counter()
-            ok = session.write_render_pass("Combined", rpass.as_pointer(), w, h, 4)
-            t_fast = time.perf_counter() - t0
-            back = np.empty(w * h * 4, np.float32)
-            back[:] = np.array(rpass.rect, dtype=np.float32).ravel()
-            fast_ok = ok and np.array_equal(back, expected.ravel())
-            rpass.rect = np.zeros((w * h, 4), np.float32)
-            t0 = time.perf_counter()
-            rpass.rect = expected.reshape(-1, 4)
-            t_slow = time.perf_counter() - t0
-            back2 = np.array(rpass.rect, dtype=np.float32).ravel()
-            slow_ok = np.array_equal(back2, expected.ravel())
-            wrong = session.write_render_pass("Combined", rpass.as_pointer() + 8, w, h, 4)
-            _PixelWriteEngine.report_lines[:] = [ok, fast_ok, slow_ok, wrong, t_fast, t_slow]
+            # A header that is off by a few bytes must be refused.
+            out["shifted"] = session.write_render_pass("Combined", rpass.as_pointer() + 8, w, h, 4)
+            # The first write touches freshly allocated pages; later ones show the
+            # copy itself. Both are reported.
+            out["seconds"] = []
+            for _ in range(_PixelWriteEngine.repeats):
+                t0 = time.perf_counter()
+                if _PixelWriteEngine.mode == 'pointer':
+                    out["accepted"] = session.write_render_pass("Combined", rpass.as_pointer(), w, h, 4)
+                else:
+                    rpass.rect = session.read_pass("Combined").reshape(-1, 4)
+                    out["accepted"] = True
+                out["seconds"].append(time.perf_counter() - t0)
         finally:
             self.end_result(result)
+
+
+def _saved_render_result(scene):
+    with tempfile.TemporaryDirectory() as tmp:
+        path = os.path.join(tmp, "result.exr")
+        settings = scene.render.image_settings
+        settings.file_format, settings.color_depth, settings.color_mode = 'OPEN_EXR', '32', 'RGBA'
+        bpy.data.images["Render Result"].save_render(path, scene=scene)
+        image = bpy.data.images.load(path, check_existing=False)
+        try:
+            w, h = image.size
+            pixels = np.empty(w * h * 4, np.float32)
+            image.pixels.foreach_get(pixels)
+        finally:
+            bpy.data.images.remove(image)
+    return pixels.reshape(h, w, 4)
 
 
 def check_pixel_write(width, height, timing):
@@ -728,19 +747,118 @@ def check_pixel_write(width, height, timing):
         scene.render.engine = _PixelWriteEngine.bl_idname
         scene.render.resolution_x, scene.render.resolution_y = width, height
         add_camera(scene)
-        bpy.ops.render.render()
-        ok, fast_ok, slow_ok, wrong, t_fast, t_slow = _PixelWriteEngine.report_lines
-        check(ok, "write_render_pass must accept Blender's own RenderPass")
-        check(fast_ok, "the fast path must write exactly the session's pixels")
-        check(slow_ok, "the rect fallback must write exactly the session's pixels")
-        check(not wrong, "a shifted address must be rejected")
-        line = (f"  {width}x{height} RGBA: pointer path {t_fast * 1e3:.1f} ms, "
-                f"rect = ndarray path {t_slow * 1e3:.1f} ms")
-        print(line, flush=True)
+        times = {}
+        _PixelWriteEngine.repeats = 5 if timing else 1
+        for mode in ('pointer', 'rect'):
+            _PixelWriteEngine.mode = mode
+            bpy.ops.render.render()
+            out = _PixelWriteEngine.outcome
+            check(out.get("accepted"), f"{mode}: Blender's own RenderPass must be accepted")
+            check(out.get("shifted") is False, f"{mode}: a shifted address must be refused")
+            saved = _saved_render_result(scene)
+            check(np.array_equal(saved, out["expected"]),
+                  f"{mode}: the saved Render Result differs from the session's pixels "
+                  f"(max |diff| {np.abs(saved - out['expected']).max():.3g})")
+            times[mode] = out["seconds"]
+        def ms(t):
+            return f"first {t[0] * 1e3:.1f} ms, best {min(t) * 1e3:.1f} ms of {len(t)}"
+        line = (f"{width}x{height} RGBA Combined: pointer path {ms(times['pointer'])}; "
+                f"rect = ndarray path {ms(times['rect'])}")
+        print("  " + line, flush=True)
         if timing:
-            print("STRATA_TIMING " + line.strip(), flush=True)
+            print("STRATA_TIMING " + line, flush=True)
     finally:
         bpy.utils.unregister_class(_PixelWriteEngine)
+
+
+def check_registration():
+    section("settings, panels and COMPAT_ENGINES")
+    import addon_utils
+    scene = reset()
+    s = scene.strata
+    defaults = (s.samples, s.seed, s.time_limit, s.max_bounces, s.diffuse_bounces,
+                s.glossy_bounces, s.transmission_bounces, s.pixel_filter_type)
+    check(defaults == (128, 0, 0.0, 12, 4, 4, 12, 'BLACKMAN_HARRIS') and
+          math.isclose(s.filter_width, 1.5), f"scene.strata defaults {defaults}, {s.filter_width}")
+    r = scene.render
+    r.threads_mode = 'FIXED'
+    r.threads = 3
+    s.pixel_filter_type, s.filter_width, s.samples, s.seed = 'GAUSSIAN', 2.5, 9, 4
+    settings = strata_engine.render_settings(scene)
+    check((settings.threads, settings.filter, settings.filter_width, settings.samples, settings.seed)
+          == (3, 'GAUSSIAN', 2.5, 9, 4), f"render settings from the scene: {settings!r}")
+    r.threads_mode = 'AUTO'
+    check(strata_engine.render_settings(scene).threads == 0, "AUTO threads must map to 0")
+    for name in ("STRATA_RENDER_PT_sampling", "STRATA_RENDER_PT_light_paths_max_bounces",
+                 "STRATA_RENDER_PT_film", "STRATA_LIGHT_PT_light", "STRATA_LIGHT_PT_spot",
+                 "STRATA_MATERIAL_PT_surface", "STRATA_WORLD_PT_surface"):
+        check(hasattr(bpy.types, name), f"panel {name} not registered")
+    shown = ("DATA_PT_lens", "DATA_PT_camera_dof", "DATA_PT_camera_dof_aperture",
+             "EEVEE_MATERIAL_PT_context_material", "DATA_PT_context_light", "WORLD_PT_context_world",
+             "RENDER_PT_format", "RENDER_PT_output", "DATA_PT_normals",
+             "DATA_PT_uv_texture", "RENDER_PT_color_management")
+    for name in shown:
+        panel = getattr(bpy.types, name, None)
+        check("STRATA" in getattr(panel, "COMPAT_ENGINES", ()), f"{name} must be shown for Strata")
+    for name in ("DATA_PT_light", "NODE_DATA_PT_light", "DATA_PT_preview", "DATA_PT_EEVEE_light"):
+        check('STRATA' not in getattr(bpy.types, name).COMPAT_ENGINES, f"{name} must not be shown")
+    addon_utils.disable("strata")
+    check('STRATA' not in bpy.types.DATA_PT_lens.COMPAT_ENGINES, "unregister must remove STRATA")
+    check(not hasattr(bpy.types.Scene, "strata"), "unregister must remove scene.strata")
+    addon_utils.enable("strata")
+    check('STRATA' in bpy.types.DATA_PT_lens.COMPAT_ENGINES and hasattr(bpy.types.Scene, "strata"),
+          "re-enabling must register again")
+
+
+def check_cancel():
+    section("Esc keeps the partial image and ends the result")
+    # The add-on was re-enabled above: use the registered class and its module.
+    engine_class = next(c for c in bpy.types.RenderEngine.__subclasses__()
+                        if getattr(c, "bl_idname", "") == 'STRATA' and c.is_registered)
+    live_engine = sys.modules[engine_class.__module__.rsplit(".", 1)[0] + ".engine"]
+    scene = reset()
+    add_camera(scene)
+    bpy.ops.mesh.primitive_cube_add()
+    scene.strata.samples = 1 << 20
+    scene.strata.time_limit = 30.0  # a broken cancel fails the check instead of hanging
+    scene.render.resolution_x, scene.render.resolution_y = 64, 48
+    started = time.monotonic()
+
+    class EscAfterOneSecond:
+        """Stands in for the RenderEngine (RNA methods cannot be patched): Esc
+        is 'pressed' one second into the render."""
+
+        def __init__(self, engine):
+            self._engine = engine
+
+        def test_break(self):
+            return time.monotonic() - started > 1.0
+
+        def __getattr__(self, name):
+            return getattr(self._engine, name)
+
+    written = []
+    original_run, original_write = live_engine._run, live_engine.write_passes
+
+    def run(engine, depsgraph, region, result):
+        original_run(EscAfterOneSecond(engine), depsgraph, region, result)
+
+    def write(session, result, region):
+        written.append(session.progress())
+        return original_write(session, result, region)
+
+    live_engine._run, live_engine.write_passes = run, write
+    try:
+        result = bpy.ops.render.render()
+    finally:
+        live_engine._run, live_engine.write_passes = original_run, original_write
+    elapsed = time.monotonic() - started
+    if written:
+        print(f"  stopped {elapsed - 1.0:.2f} s after Esc with {written[-1].samples_done} samples")
+    check(result == {'FINISHED'}, f"a cancelled render must finish normally, got {result}")
+    check(elapsed < 10.0, f"Esc must stop the render quickly (took {elapsed:.1f} s)")
+    check(written and written[-1].cancelled and 0 < written[-1].samples_done < (1 << 20),
+          f"the partial image must be written: {written[-1] if written else None}")
 
 
 def main():
@@ -755,6 +873,8 @@ def main():
     check_world()
     check_materials()
     check_render_region()
+    check_registration()
+    check_cancel()
     check_pixel_write(1920 if timing else 320, 1080 if timing else 180, timing)
     check_broken_mesh_fails_render()
     if FAILURES:
