@@ -8,6 +8,8 @@ pybind11_add_module(_core
   scene_desc_bindings.cpp
   settings_bindings.cpp
   session_bindings.cpp
+  closure_bindings.cpp
+  pass_bindings.cpp
   render_pass_write.cpp)
 target_link_libraries(_core PRIVATE strata_engine)
 target_compile_options(_core PRIVATE ${STRATA_WARNINGS})

@@ -21,4 +21,5 @@ PYBIND11_MODULE(_core, m) {
   sb::bind_scene_desc(m);
   sb::bind_settings(m);
   sb::bind_session(m);
+  sb::bind_passes(m);
 }

@@ -12,6 +12,7 @@
 
 #include "bindings.h"
 #include "buffer_views.h"
+#include "closure_bindings.h"
 #include "strata/scene/scene_desc.h"
 
 namespace strata::bindings {
@@ -105,7 +106,7 @@ std::size_t add_mesh(SceneDesc& scene, const std::string& name, py::handle posit
 }
 
 std::size_t add_instance(SceneDesc& scene, const std::string& name, std::int64_t mesh,
-                         py::handle matrix, py::handle materials) {
+                         py::handle matrix, py::handle materials, int pass_index) {
   check_name(name, "object");
   if (mesh < 0 || static_cast<std::size_t>(mesh) >= scene.meshes.size()) {
     throw py::value_error("object '" + name + "': mesh index " + std::to_string(mesh) +
@@ -120,17 +121,20 @@ std::size_t add_instance(SceneDesc& scene, const std::string& name, std::int64_t
     inst.materials = to_index_list(materials, {"object", name, "materials"},
                                    scene.materials.size());
   }
+  inst.pass_index = pass_index;
   scene.instances.push_back(std::move(inst));
   return scene.instances.size() - 1;
 }
 
 std::size_t add_material(SceneDesc& scene, const std::string& name, py::handle base_color,
-                         py::handle emission) {
+                         py::handle emission, py::handle closures, int pass_index) {
   check_name(name, "material");
   MaterialDesc mat;
   mat.name = name;
   mat.base_color = to_color(base_color, {"material", name, "base_color"}, false);
   mat.emission = to_color(emission, {"material", name, "emission"}, false);
+  mat.closures = to_closures(closures, name);
+  mat.pass_index = pass_index;
   scene.materials.push_back(std::move(mat));
   return scene.materials.size() - 1;
 }
@@ -290,13 +294,14 @@ void bind_scene_desc(py::module_& m) {
            "corner_normals: float32 (T, 3, 3), (3T, 3) or (9T,); corner_uvs: float32\n"
            "(T, 3, 2), (3T, 2) or (6T,); material_slots: int32/uint32 (T,).")
       .def("add_instance", &add_instance, "name"_a, "mesh"_a, "matrix"_a,
-           "materials"_a = py::tuple(),
+           "materials"_a = py::tuple(), "pass_index"_a = 0,
            "Places mesh `mesh` with the row-major 4x4 object-to-world `matrix`;\n"
            "materials[slot] are material indices (empty: the default material).")
       .def("add_material", &add_material, "name"_a,
            "base_color"_a = py::make_tuple(0.8, 0.8, 0.8),
-           "emission"_a = py::make_tuple(0.0, 0.0, 0.0),
-           "Adds a diffuse material with emitted radiance; returns its index.")
+           "emission"_a = py::make_tuple(0.0, 0.0, 0.0), "closures"_a = py::none(), "pass_index"_a = 0,
+           "Adds a material: its BSDF nodes as closure dicts (see closure_bindings.h; none: a\n"
+           "Lambertian surface of base_color) and its emitted radiance; returns its index.")
       .def("add_light", &add_light, "name"_a, "type"_a, "matrix"_a, "power"_a,
            "radius"_a = 0.0, "spot_size"_a = static_cast<double>(light_default.spot_size),
            "spot_blend"_a = static_cast<double>(light_default.spot_blend), "angle"_a = 0.0,

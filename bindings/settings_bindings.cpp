@@ -38,8 +38,30 @@ int bounces(int v, const char* field) {
 RenderSettings make_settings(std::int64_t samples, std::int64_t seed, int max_bounces,
                              int diffuse_bounces, int glossy_bounces, int transmission_bounces,
                              const std::string& filter, double filter_width, int threads,
-                             double time_limit, bool film_transparent) {
+                             double time_limit, bool film_transparent, py::handle passes) {
   RenderSettings s;
+  // passes: (name, kind, expression) with kind 'PATH' (a light path expression) or the
+  // Blender name of a Cycles-compatible light or data pass ('DiffDir', 'Depth', ...).
+  if (!passes.is_none()) {
+    for (py::handle item : passes) {
+      const auto t = py::reinterpret_borrow<py::sequence>(item);
+      if (py::isinstance<py::str>(item) || t.size() != 3)
+        throw py::value_error("render settings: each pass must be (name, kind, expression)");
+      PassRequest p;
+      p.name = py::str(t[0]);
+      const std::string kind = py::str(t[1]);
+      p.expression = py::str(t[2]);
+      if (kind == "PATH") {
+        p.type = PassType::PathClass;
+      } else if (const auto type = pass_type_from_blender_name(kind)) {
+        p.type = *type;
+      } else {
+        throw py::value_error("render settings: pass '" + p.name + "' has unknown kind '" + kind +
+                              "' (expected 'PATH' or a Cycles pass name such as 'DiffDir')");
+      }
+      s.passes.push_back(std::move(p));
+    }
+  }
   if (samples < 1 || samples > 0xffffffffll) {
     throw py::value_error("render settings: samples must be in [1, 2^32), got " +
                           std::to_string(samples));
@@ -117,7 +139,8 @@ void bind_settings(py::module_& m) {
            "glossy_bounces"_a = d.glossy_bounces,
            "transmission_bounces"_a = d.transmission_bounces, "filter"_a = "BLACKMAN_HARRIS",
            "filter_width"_a = static_cast<double>(d.filter_width), "threads"_a = d.threads,
-           "time_limit"_a = d.time_limit, "film_transparent"_a = d.film_transparent)
+           "time_limit"_a = d.time_limit, "film_transparent"_a = d.film_transparent,
+           "passes"_a = py::none())
       .def_readonly("samples", &RenderSettings::samples)
       .def_readonly("seed", &RenderSettings::seed)
       .def_readonly("max_bounces", &RenderSettings::max_bounces)
@@ -129,6 +152,16 @@ void bind_settings(py::module_& m) {
       .def_readonly("threads", &RenderSettings::threads)
       .def_readonly("time_limit", &RenderSettings::time_limit)
       .def_readonly("film_transparent", &RenderSettings::film_transparent)
+      .def_property_readonly("passes",
+                             [](const RenderSettings& s) {
+                               py::list out;
+                               for (const PassRequest& p : s.passes)
+                                 out.append(py::make_tuple(p.name, p.type == PassType::PathClass
+                                                                       ? std::string("PATH")
+                                                                       : std::string(blender_pass_name(p.type)),
+                                                           p.expression));
+                               return out;
+                             })
       .def("__repr__", [](const RenderSettings& s) {
         return "<strata.RenderSettings samples=" + std::to_string(s.samples) +
                " seed=" + std::to_string(s.seed) + " max_bounces=" + std::to_string(s.max_bounces) +
