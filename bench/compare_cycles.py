@@ -2,7 +2,7 @@
 
     blender -b --factory-startup --addons strata --python bench/compare_cycles.py -- \
         [--quick] [--scenes cornell,...] [--resolution 256] [--samples 16,64,256,1024] \
-        [--ref-samples 8192] [--threads 2] [--out bench/results]
+        [--ref-samples 8192] [--threads 2] [--filter TYPE[:WIDTH]] [--out bench/results]
 
 (bench/run.sh sets BLENDER_USER_SCRIPTS for a build tree and runs this.)
 
@@ -30,6 +30,10 @@ relMSE at Cycles' time, the time ratio to reach equal error (both interpolated o
 log-log curves), the fitted slope of log relMSE against log samples (-1 for an
 unbiased estimator; flatter means bias or a noisy reference) and the error floor at
 the top rung against the reference floor.
+
+--filter BOX:1 (or GAUSSIAN:1.5, ...) overrides every scene's pixel filter in both
+engines; the outputs are then named compare_cycles_<type>*.md/png and the reference
+is cached separately (the filter is part of its key).
 
 --quick (for CI, ctest bench_quick): 32 x 32 pixels, samples 4 and 16, reference
 256 samples. It checks that the harness runs end to end and writes its outputs; it
@@ -69,6 +73,7 @@ def parse_args():
     p.add_argument("--samples", help="comma-separated ladder")
     p.add_argument("--ref-samples", type=int)
     p.add_argument("--threads", type=int, default=2)
+    p.add_argument("--filter", help="TYPE[:WIDTH], e.g. BOX:1 (default: each scene's own)")
     p.add_argument("--out", default=os.path.join(HERE, "results"))
     p.add_argument("--cache", default=os.path.join(HERE, "cache"))
     a = p.parse_args(argv)
@@ -78,6 +83,10 @@ def parse_args():
         if getattr(a, k) is None:
             setattr(a, k, v)
     a.samples = [int(s) for s in a.samples.split(",")]
+    a.filter_type = a.filter_width = None
+    if a.filter:
+        kind, _, width = a.filter.partition(":")
+        a.filter_type, a.filter_width = kind.upper(), float(width or 1.0)
     a.command = "blender -b --factory-startup --addons strata --python bench/compare_cycles.py -- " \
         + " ".join(shlex.quote(x) for x in argv)
     return a
@@ -107,7 +116,8 @@ def prepare(scene_path, args, samples, seed):
     scene = bpy.context.scene
     U.matched_settings.apply(scene, samples=samples, seed=seed,
                              resolution=(args.resolution, args.resolution),
-                             threads=args.threads)
+                             threads=args.threads, filter_type=args.filter_type,
+                             filter_width=args.filter_width)
     return scene
 
 
@@ -262,11 +272,15 @@ def main():
         scenes = [p for p in scenes if os.path.splitext(os.path.basename(p))[0] in wanted]
     U.check(scenes, f"no scenes matched {wanted or 'blend_scenes/*.blend'}")
     os.makedirs(args.out, exist_ok=True)
-    suffix = "_quick" if args.quick else ""
+    suffix = (f"_{args.filter_type.lower()}" if args.filter_type else "") \
+        + ("_quick" if args.quick else "")
     lines = ["## Strata against Cycles: speed and error", "",
              f"Command: `{args.command}`", "", f"Machine: {machine()}.", "",
              f"Settings: {args.resolution}x{args.resolution} px, {args.threads} threads, "
-             "bounces and pixel filter from each scene file, matched in both engines "
+             "bounces " + ("" if args.filter_type else "and pixel filter ")
+             + "from each scene file"
+             + (f", pixel filter {args.filter_type} {args.filter_width:g} px" if args.filter_type else "")
+             + ", matched in both engines "
              "(blend_scenes/matched_settings.py). Time: wall time of one "
              "bpy.ops.render.render() (sync, BVH, render, result), after a warm-up "
              "render; Blender's start-up excluded.", ""]
