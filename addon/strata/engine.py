@@ -142,6 +142,12 @@ def _fail(engine, message):
     engine.error_set(message)
 
 
+def _show_previews():
+    """Intermediate results only where someone can see them (not under `-b`, where
+    each update costs time and the first one allocates the whole result)."""
+    return not bpy.app.background
+
+
 def _camera_object(engine, depsgraph):
     camera = engine.camera_override or depsgraph.scene_eval.camera
     if camera is not None and not camera.is_evaluated:
@@ -172,7 +178,7 @@ def _run(engine, depsgraph, region, result):
         print(f"Strata: export {t_export * 1e3:.1f} ms, session {t_build * 1e3:.1f} ms",
               flush=True)
 
-    interactive = not bpy.app.background
+    interactive = _show_previews()
     session.start()
     cancelled = False
     cancel_time = None
