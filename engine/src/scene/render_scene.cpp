@@ -7,6 +7,7 @@
 #include <string>
 
 #include "strata/core/error.h"
+#include "strata/math/packed_normal.h"
 
 namespace strata {
 
@@ -81,10 +82,7 @@ RenderMesh convert_mesh(const MeshDesc& d, bool keep_uvs, std::vector<std::strin
       for (int k = 0; k < 3; ++k) {
         const float* n = &d.corner_normals[9 * t + 3 * k];
         const Vec3 cn{n[0], n[1], n[2]};
-        if (!is_finite(cn)) {
-          ++bad;
-          continue;
-        }
+        if (!is_finite(cn)) continue;  // counted below if the mesh keeps its normals
         if (!(len > 0) || dot(cn, c) < 0.99999f * len * length(cn)) smooth = true;
       }
     }
@@ -92,11 +90,13 @@ RenderMesh convert_mesh(const MeshDesc& d, bool keep_uvs, std::vector<std::strin
       m.corner_normals.resize(3 * nt);
       for (std::size_t i = 0; i < 3 * nt; ++i) {
         Vec3 n{d.corner_normals[3 * i], d.corner_normals[3 * i + 1], d.corner_normals[3 * i + 2]};
-        if (!is_finite(n)) {
-          n = Vec3(0.0f);  // shading falls back to the geometric normal
+        if (!is_finite(n) || !(length_squared(n) > 0)) {
+          // A broken corner normal is replaced by its face's normal.
+          const auto& tri = m.triangles[i / 3];
+          n = cross(m.positions[tri[1]] - m.positions[tri[0]], m.positions[tri[2]] - m.positions[tri[0]]);
           ++bad;
         }
-        m.corner_normals[i] = n;
+        m.corner_normals[i] = pack_unit_vector(n);
       }
     }
     if (bad)
@@ -249,7 +249,7 @@ std::size_t RenderScene::memory_bytes() const {
   std::size_t bytes = accel_.memory_bytes() + lights_.memory_bytes();
   for (const RenderMesh& m : meshes_)
     bytes += m.positions.capacity() * sizeof(Vec3) + m.triangles.capacity() * sizeof(m.triangles[0]) +
-             m.corner_normals.capacity() * sizeof(Vec3) + m.material_slots.capacity() * sizeof(std::uint32_t) +
+             m.corner_normals.capacity() * sizeof(std::uint32_t) + m.material_slots.capacity() * sizeof(std::uint32_t) +
              m.corner_uvs.capacity() * sizeof(float);
   bytes += instances_.capacity() * sizeof(RenderInstance) + material_map_.capacity() * sizeof(std::uint32_t) +
            materials_.capacity() * sizeof(RenderMaterial);

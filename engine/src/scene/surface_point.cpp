@@ -1,6 +1,8 @@
 // Hit reconstruction (see scene/surface_point.h).
 #include "strata/scene/surface_point.h"
 
+#include "strata/math/packed_normal.h"
+
 namespace strata {
 
 SurfacePoint make_surface_point(const RenderScene& scene, const Ray& ray, const Hit& hit) {
@@ -21,9 +23,10 @@ SurfacePoint make_surface_point(const RenderScene& scene, const Ray& ray, const 
 
   sp.ns = sp.ng;
   if (!mesh.corner_normals.empty()) {
-    const Vec3* n = &mesh.corner_normals[3 * std::size_t(hit.primitive)];
+    const std::uint32_t* n = &mesh.corner_normals[3 * std::size_t(hit.primitive)];
     const float w = 1.0f - hit.u - hit.v;
-    const Vec3 interpolated = inst.normal_to_world.vector(n[0] * w + n[1] * hit.u + n[2] * hit.v);
+    const Vec3 interpolated = inst.normal_to_world.vector(unpack_unit_vector(n[0]) * w + unpack_unit_vector(n[1]) * hit.u +
+                                                          unpack_unit_vector(n[2]) * hit.v);
     const float len = length(interpolated);
     if (len > 0 && std::isfinite(len)) sp.ns = interpolated / len;
   }

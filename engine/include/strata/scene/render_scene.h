@@ -23,7 +23,7 @@ struct RenderMesh {
   std::string name;
   std::vector<Vec3> positions;  ///< object space, one padding element at the end (Embree)
   std::vector<std::array<std::uint32_t, 3>> triangles;
-  std::vector<Vec3> corner_normals;          ///< 3 per triangle; empty: flat shaded
+  std::vector<std::uint32_t> corner_normals; ///< 3 per triangle, packed (math/packed_normal.h); empty: flat
   std::vector<float> corner_uvs;             ///< 6 per triangle; kept only when a pass reads them
   std::vector<std::uint32_t> material_slots; ///< 1 per triangle; empty: slot 0
   std::size_t vertex_count() const { return positions.empty() ? 0 : positions.size() - 1; }
