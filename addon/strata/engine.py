@@ -159,6 +159,7 @@ def _run(engine, depsgraph, region, result):
     scene = depsgraph.scene_eval
     warn = export.Warnings()
 
+    engine.update_stats("", "Exporting scene")
     t0 = time.perf_counter()
     scene_desc = _core.SceneDesc()
     export.export_scene(scene_desc, depsgraph, _camera_object(engine, depsgraph),
@@ -167,12 +168,15 @@ def _run(engine, depsgraph, region, result):
     for message in warn.messages:
         engine.report({'WARNING'}, message)
 
+    if engine.test_break():  # Esc during the export: stop before the BVH build
+        return
     engine.update_stats("", "Building BVH")
     t0 = time.perf_counter()
     session = _core.Session(scene_desc, render_settings(scene), region.film())
     t_build = time.perf_counter() - t0
-    del scene_desc  # the session keeps what it needs
-    for message in session.warnings():
+    del scene_desc  # the session converted what it needs
+    reported = session.warnings()
+    for message in reported:
         engine.report({'WARNING'}, message)
     if _VERBOSE:
         print(f"Strata: export {t_export * 1e3:.1f} ms, session {t_build * 1e3:.1f} ms",
@@ -206,7 +210,7 @@ def _run(engine, depsgraph, region, result):
     if _VERBOSE:
         print(f"Strata: wrote {fast + slow} pass(es) of {region.width}x{region.height} in "
               f"{seconds * 1e3:.1f} ms ({fast} by pointer, {slow} by rect)", flush=True)
-    for message in session.warnings():
+    for message in session.warnings()[len(reported):]:  # raised while rendering
         engine.report({'WARNING'}, message)
 
 
@@ -216,6 +220,9 @@ def render(engine, depsgraph):
     layer_name = depsgraph.view_layer.name
     region = Region(scene.render)
     result = engine.begin_result(0, 0, region.width, region.height, layer=layer_name)
+    if result is None:  # nothing was allocated, so there is nothing to end
+        _fail(engine, f"Blender could not allocate a {region.width}x{region.height} result")
+        return
     try:
         if _core is None:
             raise export.ExportError(_IMPORT_ERROR)
