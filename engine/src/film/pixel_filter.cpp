@@ -26,8 +26,23 @@ float filter_profile(FilterType type, float width, float x) {
   return 1.0f;
 }
 
-PixelFilter::PixelFilter(FilterType type, float width) : type_(type), width_(width) {
+float filter_support(FilterType type, float width) {
+  // Cycles widens the table beyond the user's width: x2 for Blackman-Harris, x3 for
+  // Gaussian (scene/film.cpp filter_table), so "1.5 px" spans 3 px of samples.
+  switch (type) {
+    case FilterType::BlackmanHarris:
+      return 2.0f * width;
+    case FilterType::Gaussian:
+      return 3.0f * width;
+    case FilterType::Box:
+      return width;
+  }
+  return width;
+}
+
+PixelFilter::PixelFilter(FilterType type, float width) : type_(type), width_(filter_support(type, width)) {
   if (!(width > 0) || !std::isfinite(width)) throw Error("render settings: the pixel filter width must be > 0");
+  width = width_;
   cdf_.resize(kBins + 1);
   double sum = 0;
   cdf_[0] = 0;

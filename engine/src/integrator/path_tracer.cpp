@@ -232,7 +232,8 @@ PathResult PathTracer::trace_impl(Ray ray, Pcg32& rng, std::uint64_t& rays, std:
     from_camera = false;
 
     if (bounces >= kRouletteStart) {
-      const float survive = std::min(1.0f, max_component(beta));
+      // Cycles' rule: survive with sqrt(max throughput), ending paths later on average.
+      const float survive = std::min(1.0f, std::sqrt(max_component(beta)));
       if (!(rng.next_float() < survive)) break;
       beta = beta / survive;
     }

@@ -13,6 +13,7 @@ TEST(PixelFilter, SamplesFollowTheFilterProfile) {
   for (const FilterType type : {FilterType::Box, FilterType::Gaussian, FilterType::BlackmanHarris}) {
     for (const float width : {1.0f, 1.5f, 3.0f}) {
       const PixelFilter filter(type, width);
+      const float support = filter_support(type, width);
       // Expected bin probabilities from the analytic profile, normalised.
       const int bins = 50;
       std::vector<double> expected(bins);
@@ -20,8 +21,8 @@ TEST(PixelFilter, SamplesFollowTheFilterProfile) {
       for (int i = 0; i < bins; ++i) {
         double s = 0;
         for (int k = 0; k < 64; ++k) {
-          const float x = ((i + (k + 0.5f) / 64) / bins - 0.5f) * width;
-          s += filter_profile(type, width, x);
+          const float x = ((i + (k + 0.5f) / 64) / bins - 0.5f) * support;
+          s += filter_profile(type, support, x);
         }
         expected[i] = s;
         total += s;
@@ -31,15 +32,16 @@ TEST(PixelFilter, SamplesFollowTheFilterProfile) {
       const auto r = test::chi2_test(
           [&] {
             const float x = filter.sample_1d(rng.next_float());
-            EXPECT_LE(std::abs(x), 0.5f * width + 1e-5f);
-            const int b = int((x / width + 0.5f) * bins);
+            EXPECT_LE(std::abs(x), 0.5f * support + 1e-5f);
+            const int b = int((x / support + 0.5f) * bins);
             return b >= bins ? bins - 1 : b;
           },
           expected, 200000);
       EXPECT_GT(r.p_value, 1e-4) << int(type) << " width " << width << ": " << r.summary();
       // The pdf integrates to one over the support.
       double integral = 0;
-      for (int i = 0; i < 10000; ++i) integral += filter.pdf_1d(((i + 0.5f) / 10000 - 0.5f) * width) * width / 10000;
+      for (int i = 0; i < 10000; ++i)
+        integral += filter.pdf_1d(((i + 0.5f) / 10000 - 0.5f) * support) * support / 10000;
       EXPECT_NEAR(integral, 1.0, 1e-3);
     }
   }
@@ -47,7 +49,11 @@ TEST(PixelFilter, SamplesFollowTheFilterProfile) {
 
 TEST(PixelFilter, BlackmanHarrisIsPeakedAndBoxIsFlat) {
   const PixelFilter bh(FilterType::BlackmanHarris, 1.5f), box(FilterType::Box, 1.0f);
-  EXPECT_GT(bh.pdf_1d(0.0f), 3 * bh.pdf_1d(0.6f));
+  // Cycles' widths: Blackman-Harris 1.5 px spans 3 px, a Gaussian 1.5 px spans 4.5 px.
+  EXPECT_FLOAT_EQ(bh.support(), 3.0f);
+  EXPECT_FLOAT_EQ(PixelFilter(FilterType::Gaussian, 1.5f).support(), 4.5f);
+  EXPECT_GT(bh.pdf_1d(1.2f), 0.0f);
+  EXPECT_GT(bh.pdf_1d(0.0f), 3 * bh.pdf_1d(1.0f));
   EXPECT_NEAR(box.pdf_1d(-0.4f), box.pdf_1d(0.4f), 1e-4);
   EXPECT_EQ(box.pdf_1d(0.6f), 0.0f);
   EXPECT_THROW(PixelFilter(FilterType::Gaussian, 0.0f), std::exception);

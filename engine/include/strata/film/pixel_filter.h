@@ -11,8 +11,10 @@
 
 namespace strata {
 
-/// The 1D filter profile on [-width/2, width/2], as Cycles defines it.
-float filter_profile(FilterType type, float width, float x);
+/// The 1D filter profile on [-support/2, support/2], as Cycles defines it.
+float filter_profile(FilterType type, float support, float x);
+/// The support of a filter of the user's `width`, as Cycles builds its filter table.
+float filter_support(FilterType type, float width);
 
 class PixelFilter {
  public:
@@ -22,12 +24,12 @@ class PixelFilter {
   /// Density of a 1D offset produced by sample_1d (integrates to 1 over the support).
   float pdf_1d(float x) const;
   float sample_1d(float u) const;
-  float width() const { return width_; }
+  float support() const { return width_; }  ///< in pixels
 
  private:
   static constexpr int kBins = 1024;
   FilterType type_;
-  float width_;
+  float width_;  ///< the support
   std::vector<float> cdf_;  ///< kBins + 1 entries, piecewise-constant density per bin
 };
 
