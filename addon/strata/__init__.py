@@ -14,13 +14,13 @@ bl_info = {
 
 if "bpy" in locals():  # "Reload Scripts": reload the submodules too
     import importlib
-    for _name in ("engine", "properties", "ui"):
+    for _name in ("engine", "operators", "properties", "ui"):
         if _name in locals():
             importlib.reload(locals()[_name])
 
 import bpy
 
-from . import engine, properties, ui
+from . import engine, operators, properties, ui
 
 
 class StrataRenderEngine(bpy.types.RenderEngine):
@@ -38,6 +38,7 @@ class StrataRenderEngine(bpy.types.RenderEngine):
 
 def register():
     properties.register()
+    operators.register()
     ui.register()
     bpy.utils.register_class(StrataRenderEngine)
     if engine.import_error():
@@ -47,4 +48,5 @@ def register():
 def unregister():
     bpy.utils.unregister_class(StrataRenderEngine)
     ui.unregister()
+    operators.unregister()
     properties.unregister()

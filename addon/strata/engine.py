@@ -40,9 +40,111 @@ def import_error():
     return _IMPORT_ERROR
 
 
+# ---- passes ---------------------------------------------------------------------
+
+# Cycles-compatible passes behind Blender's own view layer toggles:
+# (toggle, Blender pass name, channel ids, channel type).
+_BLENDER_PASSES = (
+    ("use_pass_z", "Depth", "Z", 'VALUE'),
+    ("use_pass_normal", "Normal", "XYZ", 'VECTOR'),
+    ("use_pass_uv", "UV", "UVA", 'VECTOR'),
+    ("use_pass_object_index", "IndexOB", "X", 'VALUE'),
+    ("use_pass_material_index", "IndexMA", "X", 'VALUE'),
+    ("use_pass_diffuse_direct", "DiffDir", "RGB", 'COLOR'),
+    ("use_pass_diffuse_indirect", "DiffInd", "RGB", 'COLOR'),
+    ("use_pass_diffuse_color", "DiffCol", "RGB", 'COLOR'),
+    ("use_pass_glossy_direct", "GlossDir", "RGB", 'COLOR'),
+    ("use_pass_glossy_indirect", "GlossInd", "RGB", 'COLOR'),
+    ("use_pass_glossy_color", "GlossCol", "RGB", 'COLOR'),
+    ("use_pass_transmission_direct", "TransDir", "RGB", 'COLOR'),
+    ("use_pass_transmission_indirect", "TransInd", "RGB", 'COLOR'),
+    ("use_pass_transmission_color", "TransCol", "RGB", 'COLOR'),
+    ("use_pass_emit", "Emit", "RGB", 'COLOR'),
+    ("use_pass_environment", "Env", "RGB", 'COLOR'),
+)
+
+
+def default_path_passes():
+    """(name, expression, meaning) of the default path-class passes (none without
+    the core)."""
+    return _core.default_path_passes() if _core is not None else []
+
+
+def check_light_path_expression(expression):
+    """(ok, message, position) for a light path expression."""
+    if _core is None:
+        return True, "", -1
+    return _core.check_light_path_expression(expression)
+
+
+class PassEntry:
+    """One pass of a view layer: how the core computes it (kind 'PATH' with an
+    expression, or a Cycles pass name) and how Blender stores it."""
+
+    __slots__ = ("name", "kind", "expression", "channel_ids", "channel_type")
+
+    def __init__(self, name, kind, expression, channel_ids, channel_type):
+        self.name, self.kind, self.expression = name, kind, expression
+        self.channel_ids, self.channel_type = channel_ids, channel_type
+
+
+def list_passes(view_layer):
+    """The passes `view_layer` asks for besides Combined, with unique names;
+    returns (entries, problems) where problems name skipped duplicates."""
+    entries, problems, taken = [], [], {"Combined"}
+
+    def add(entry, origin):
+        if entry.name in taken:
+            problems.append(f"view layer '{view_layer.name}': pass '{entry.name}' ({origin}) "
+                            f"has the name of another pass; skipped")
+            return
+        taken.add(entry.name)
+        entries.append(entry)
+
+    for toggle, name, channel_ids, channel_type in _BLENDER_PASSES:
+        if getattr(view_layer, toggle, False):
+            add(PassEntry(name, name, "", channel_ids, channel_type), toggle)
+    settings = getattr(view_layer, "strata", None)
+    if settings is None:
+        return entries, problems
+    if settings.use_pass_denoising_data:
+        add(PassEntry("Denoising Normal", "Denoising Normal", "", "XYZ", 'VECTOR'), "denoising data")
+        add(PassEntry("Denoising Albedo", "Denoising Albedo", "", "RGB", 'COLOR'), "denoising data")
+    if settings.use_pass_path_classes:
+        for name, expression, _meaning in default_path_passes():
+            add(PassEntry(name, "PATH", expression, "RGB", 'COLOR'), "path classes")
+    for item in settings.light_path_passes:
+        if item.use and item.name and item.expression.strip():
+            add(PassEntry(item.name, "PATH", item.expression, "RGB", 'COLOR'),
+                "light path expression")
+    return entries, problems
+
+
 def register_passes(engine, scene, view_layer):
-    """update_render_passes: the passes every begin_result allocates."""
+    """update_render_passes: the passes every begin_result allocates; they become
+    sockets of the compositor's Render Layers node and layers of multilayer EXRs."""
+    if scene is None or view_layer is None:
+        return
     engine.register_pass(scene, view_layer, "Combined", 4, "RGBA", 'COLOR')
+    for entry in list_passes(view_layer)[0]:
+        engine.register_pass(scene, view_layer, entry.name, len(entry.channel_ids),
+                             entry.channel_ids, entry.channel_type)
+
+
+def pass_requests(view_layer, warn):
+    """RenderSettings.passes for `view_layer`; an invalid expression fails the job."""
+    entries, problems = list_passes(view_layer)
+    for message in problems:
+        warn(message)
+    requests = []
+    for entry in entries:
+        if entry.kind == "PATH":
+            ok, message, position = check_light_path_expression(entry.expression)
+            if not ok:
+                raise export.ExportError(
+                    f"view layer '{view_layer.name}': pass '{entry.name}': {message}")
+        requests.append((entry.name, entry.kind, entry.expression))
+    return requests
 
 
 # ---- settings -------------------------------------------------------------------
@@ -73,7 +175,9 @@ class Region:
                               width=self.width, height=self.height)
 
 
-def render_settings(scene):
+def render_settings(scene, passes=()):
+    """RenderSettings from `scene.strata` and Blender's render settings; `passes` as
+    pass_requests() returns them."""
     s = scene.strata
     r = scene.render
     # threads_mode reads FIXED when `blender -t N` overrides it; threads is then N.
@@ -83,7 +187,7 @@ def render_settings(scene):
         diffuse_bounces=s.diffuse_bounces, glossy_bounces=s.glossy_bounces,
         transmission_bounces=s.transmission_bounces, filter=s.pixel_filter_type,
         filter_width=s.filter_width, threads=threads, time_limit=s.time_limit,
-        film_transparent=r.film_transparent)
+        film_transparent=r.film_transparent, passes=list(passes))
 
 
 # ---- pixels ---------------------------------------------------------------------
@@ -165,14 +269,18 @@ def _run(engine, depsgraph, region, result):
     export.export_scene(scene_desc, depsgraph, _camera_object(engine, depsgraph),
                         region.full_width, region.full_height, warn)
     t_export = time.perf_counter() - t0
-    for message in warn.messages:
+    reported_export = list(warn.messages)
+    for message in reported_export:
         engine.report({'WARNING'}, message)
 
     if engine.test_break():  # Esc during the export: stop before the BVH build
         return
+    settings = render_settings(scene, pass_requests(depsgraph.view_layer, warn))
+    for message in warn.messages[len(reported_export):]:
+        engine.report({'WARNING'}, message)
     engine.update_stats("", "Building BVH")
     t0 = time.perf_counter()
-    session = _core.Session(scene_desc, render_settings(scene), region.film())
+    session = _core.Session(scene_desc, settings, region.film())
     t_build = time.perf_counter() - t0
     del scene_desc  # the session converted what it needs
     reported = session.warnings()

@@ -1,7 +1,7 @@
 """Strata's settings stored in Blender data: one module per Blender data type."""
-from . import scene
+from . import scene, view_layer
 
-_modules = (scene,)
+_modules = (scene, view_layer)
 
 
 def register():
