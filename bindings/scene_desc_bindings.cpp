@@ -234,13 +234,53 @@ py::dict instance_info(const SceneDesc& s, std::size_t i) {
   const InstanceDesc& inst = s.instances[checked_index(i, s.instances.size(), "instance")];
   return py::dict("name"_a = inst.name, "mesh"_a = inst.mesh,
                   "matrix"_a = matrix_tuple(inst.object_to_world),
-                  "materials"_a = inst.materials);
+                  "materials"_a = inst.materials, "pass_index"_a = inst.pass_index);
+}
+
+std::string closure_type_name(ClosureType t) {
+  switch (t) {
+    case ClosureType::Diffuse: return "DIFFUSE";
+    case ClosureType::Glossy: return "GLOSSY";
+    case ClosureType::Glass: return "GLASS";
+    case ClosureType::Refraction: return "REFRACTION";
+    case ClosureType::Translucent: return "TRANSLUCENT";
+    case ClosureType::Principled: return "PRINCIPLED";
+  }
+  return "?";
+}
+
+std::string distribution_name(Distribution d) {
+  switch (d) {
+    case Distribution::Sharp: return "SHARP";
+    case Distribution::Beckmann: return "BECKMANN";
+    case Distribution::GGX: return "GGX";
+    case Distribution::MultiscatterGGX: return "MULTI_GGX";
+  }
+  return "?";
+}
+
+py::dict closure_info(const ClosureDesc& c) {
+  return py::dict("type"_a = closure_type_name(c.type), "weight"_a = color_tuple(c.weight),
+                  "color"_a = color_tuple(c.color), "roughness"_a = c.roughness,
+                  "distribution"_a = distribution_name(c.distribution), "ior"_a = c.ior,
+                  "anisotropic"_a = c.anisotropic, "anisotropic_rotation"_a = c.anisotropic_rotation,
+                  "metallic"_a = c.metallic, "specular"_a = c.specular,
+                  "specular_tint"_a = c.specular_tint, "sheen"_a = c.sheen,
+                  "sheen_tint"_a = c.sheen_tint, "clearcoat"_a = c.clearcoat,
+                  "clearcoat_roughness"_a = c.clearcoat_roughness,
+                  "transmission"_a = c.transmission,
+                  "transmission_roughness"_a = c.transmission_roughness,
+                  "subsurface"_a = c.subsurface,
+                  "subsurface_color"_a = color_tuple(c.subsurface_color));
 }
 
 py::dict material_info(const SceneDesc& s, std::size_t i) {
   const MaterialDesc& m = s.materials[checked_index(i, s.materials.size(), "material")];
+  py::list closures;
+  for (const ClosureDesc& c : m.closures) closures.append(closure_info(c));
   return py::dict("name"_a = m.name, "base_color"_a = color_tuple(m.base_color),
-                  "emission"_a = color_tuple(m.emission));
+                  "emission"_a = color_tuple(m.emission), "closures"_a = closures,
+                  "pass_index"_a = m.pass_index);
 }
 
 py::dict light_info(const SceneDesc& s, std::size_t i) {

@@ -110,7 +110,8 @@ class _SceneExport:
             return  # no triangles
         materials = self._material_ids(ob, slot_count)
         try:
-            self.scene.add_instance(name, index, matrix_rows(matrix), materials)
+            self.scene.add_instance(name, index, matrix_rows(matrix), materials,
+                                    pass_index=int(ob.pass_index))
         except (TypeError, ValueError) as exc:
             raise ExportError(f"object '{name}': {exc}") from exc
         self.stats["instances" if is_instance else "objects"] += 1

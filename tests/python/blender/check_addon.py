@@ -530,28 +530,51 @@ def check_materials():
     section("materials")
     scene = reset()
     add_camera(scene)
-    cases = []
+    cases = []  # (material, expected closures (partial dicts), emission, base colour, warning)
 
     mat, tree, out = make_material("Diffuse")
     node = tree.nodes.new("ShaderNodeBsdfDiffuse")
     node.inputs["Color"].default_value = (0.2, 0.4, 0.6, 1)
+    node.inputs["Roughness"].default_value = 0.3
     tree.links.new(node.outputs[0], out.inputs["Surface"])
-    cases.append((mat, (0.2, 0.4, 0.6), (0, 0, 0), None))
+    mat.pass_index = 7
+    cases.append((mat, [dict(type="DIFFUSE", color=(0.2, 0.4, 0.6), roughness=0.3, weight=(1, 1, 1))],
+                  (0, 0, 0), (0.2, 0.4, 0.6), None))
 
     mat, tree, out = make_material("Lamp")
     node = tree.nodes.new("ShaderNodeEmission")
     node.inputs["Color"].default_value = (1.0, 0.5, 0.25, 1)
     node.inputs["Strength"].default_value = 4.0
     tree.links.new(node.outputs[0], out.inputs["Surface"])
-    cases.append((mat, (0, 0, 0), (4.0, 2.0, 1.0), None))
+    cases.append((mat, [], (4.0, 2.0, 1.0), (0, 0, 0), None))
 
     mat, tree, out = make_material("Principled")
     node = tree.nodes.new("ShaderNodeBsdfPrincipled")
     node.inputs["Base Color"].default_value = (0.7, 0.1, 0.1, 1)
+    node.inputs["Metallic"].default_value = 0.3
+    node.inputs["Roughness"].default_value = 0.2
+    node.inputs["Transmission"].default_value = 0.1
+    node.inputs["IOR"].default_value = 1.33
     node.inputs["Emission"].default_value = (0.0, 1.0, 0.0, 1)
     node.inputs["Emission Strength"].default_value = 3.0
+    node.distribution = 'MULTI_GGX'
     tree.links.new(node.outputs[0], out.inputs["Surface"])
-    cases.append((mat, (0.7, 0.1, 0.1), (0.0, 3.0, 0.0), None))
+    cases.append((mat, [dict(type="PRINCIPLED", color=(0.7, 0.1, 0.1), metallic=0.3, roughness=0.2,
+                             transmission=0.1, ior=1.33, distribution="MULTI_GGX")],
+                  (0.0, 3.0, 0.0), None, None))
+
+    mat, tree, out = make_material("Metal")
+    node = tree.nodes.new("ShaderNodeBsdfGlossy")
+    node.distribution = 'BECKMANN'
+    node.inputs["Roughness"].default_value = 0.15
+    glass = tree.nodes.new("ShaderNodeBsdfGlass")
+    glass.inputs["IOR"].default_value = 1.5
+    add = tree.nodes.new("ShaderNodeAddShader")
+    tree.links.new(node.outputs[0], add.inputs[0])
+    tree.links.new(glass.outputs[0], add.inputs[1])
+    tree.links.new(add.outputs[0], out.inputs["Surface"])
+    cases.append((mat, [dict(type="GLOSSY", distribution="BECKMANN", roughness=0.15),
+                        dict(type="GLASS", ior=1.5)], (0, 0, 0), None, None))
 
     # A group holding a Diffuse BSDF whose colour comes from the group's input, fed
     # through a muted Mix Shader (pass-through) and a reroute; an RGB node outside.
@@ -574,7 +597,7 @@ def check_materials():
     reroute = tree.nodes.new("NodeReroute")
     tree.links.new(mix.outputs[0], reroute.inputs[0])
     tree.links.new(reroute.outputs[0], out.inputs["Surface"])
-    cases.append((mat, (0.3, 0.6, 0.9), (0, 0, 0), None))
+    cases.append((mat, [dict(type="DIFFUSE", color=(0.3, 0.6, 0.9))], (0, 0, 0), (0.3, 0.6, 0.9), None))
 
     mat, tree, out = make_material("Mixed")
     a = tree.nodes.new("ShaderNodeBsdfDiffuse")
@@ -586,7 +609,8 @@ def check_materials():
     tree.links.new(a.outputs[0], mix.inputs[1])
     tree.links.new(b.outputs[0], mix.inputs[2])
     tree.links.new(mix.outputs[0], out.inputs["Surface"])
-    cases.append((mat, (0.75, 0.0, 0.0), (0.5, 0.5, 0.5), None))
+    cases.append((mat, [dict(type="DIFFUSE", color=(1.0, 0.0, 0.0), weight=(0.75, 0.75, 0.75))],
+                  (0.5, 0.5, 0.5), (0.75, 0.0, 0.0), None))
 
     mat, tree, out = make_material("Textured")
     node = tree.nodes.new("ShaderNodeBsdfDiffuse")
@@ -594,39 +618,52 @@ def check_materials():
     tex = tree.nodes.new("ShaderNodeTexChecker")
     tree.links.new(tex.outputs[0], node.inputs["Color"])
     tree.links.new(node.outputs[0], out.inputs["Surface"])
-    cases.append((mat, (0.1, 0.2, 0.3), (0, 0, 0), "Checker Texture"))
+    cases.append((mat, [dict(type="DIFFUSE", color=(0.1, 0.2, 0.3))], (0, 0, 0), None, "Checker Texture"))
 
-    mat, tree, out = make_material("Glassy")
-    node = tree.nodes.new("ShaderNodeBsdfGlass")
-    node.name = "MyGlass"
+    mat, tree, out = make_material("Cartoon")
+    node = tree.nodes.new("ShaderNodeBsdfToon")
+    node.name = "MyToon"
     tree.links.new(node.outputs[0], out.inputs["Surface"])
-    cases.append((mat, (0.8, 0.8, 0.8), (0, 0, 0), "MyGlass"))
+    cases.append((mat, [dict(type="DIFFUSE", color=(0.8, 0.8, 0.8))], (0, 0, 0), None, "MyToon"))
 
     mat = bpy.data.materials.new("NoNodes")
     mat.use_nodes = False
     mat.diffuse_color = (0.5, 0.6, 0.7, 1)
-    cases.append((mat, (0.5, 0.6, 0.7), (0, 0, 0), None))
+    cases.append((mat, [], (0, 0, 0), (0.5, 0.6, 0.7), None))
 
-    for k, (mat, _, _, _) in enumerate(cases):
+    for k, (mat, _, _, _, _) in enumerate(cases):
         bpy.ops.mesh.primitive_plane_add(location=(k * 3, 0, 0))
         bpy.context.object.data.materials.append(mat)
         bpy.context.object.name = f"Obj{mat.name}"
+        bpy.context.object.pass_index = k + 1
     bpy.ops.mesh.primitive_plane_add(location=(0, 5, 0))
     bpy.context.object.name = "NoMaterial"
     bpy.context.view_layer.update()
     desc, warnings = exported(scene)
     mats = {desc.material_info(i)["name"]: desc.material_info(i) for i in range(desc.material_count)}
-    for mat, base, emission, warning in cases:
+    for mat, closures, emission, base, warning in cases:
         info = mats.get(mat.name)
         check(info is not None, f"material {mat.name} not exported")
         if info is None:
             continue
-        check(np.allclose(info["base_color"], base, atol=1e-6) and
-              np.allclose(info["emission"], emission, atol=1e-6),
-              f"material {mat.name}: got {info}, want base {base} emission {emission}")
+        got = info["closures"]
+        ok = len(got) == len(closures)
+        for want, have in zip(closures, got):
+            for key, value in want.items():
+                if isinstance(value, str):
+                    ok &= have[key] == value
+                else:
+                    ok &= bool(np.allclose(have[key], value, atol=1e-6))
+        check(ok, f"material {mat.name}: closures {got}, want {closures}")
+        check(np.allclose(info["emission"], emission, atol=1e-6),
+              f"material {mat.name}: emission {info['emission']}, want {emission}")
+        if base is not None:
+            check(np.allclose(info["base_color"], base, atol=1e-6),
+                  f"material {mat.name}: base colour {info['base_color']}, want {base}")
         if warning:
             check(any(warning in w and mat.name in w for w in warnings),
                   f"material {mat.name}: expected a warning naming '{warning}': {warnings}")
+    check(mats["Diffuse"]["pass_index"] == 7, "material pass index")
     default = mats.get("Strata Default")
     check(default is not None and np.allclose(default["base_color"], 0.8), "default grey material")
     for i in range(desc.instance_count):
@@ -634,6 +671,8 @@ def check_materials():
         if inst["name"] == "NoMaterial":
             check(desc.material_info(inst["materials"][0])["name"] == "Strata Default",
                   "an object without material gets the default grey")
+        if inst["name"] == "ObjDiffuse":
+            check(inst["pass_index"] == 1, f"object pass index {inst['pass_index']}")
 
 
 # ---- the render job through Blender ---------------------------------------------
