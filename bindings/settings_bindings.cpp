@@ -38,8 +38,11 @@ int bounces(int v, const char* field) {
 RenderSettings make_settings(std::int64_t samples, std::int64_t seed, int max_bounces,
                              int diffuse_bounces, int glossy_bounces, int transmission_bounces,
                              const std::string& filter, double filter_width, int threads,
-                             double time_limit, bool film_transparent, py::handle passes) {
+                             double time_limit, bool film_transparent, py::handle passes,
+                             const std::string& sampler) {
   RenderSettings s;
+  s.sampler = to_enum<SamplerType>(sampler, {"render settings", "", "sampler"},
+                                   {{"SOBOL", SamplerType::Sobol}, {"INDEPENDENT", SamplerType::Independent}});
   // passes: (name, kind, expression) with kind 'PATH' (a light path expression) or the
   // Blender name of a Cycles-compatible light or data pass ('DiffDir', 'Depth', ...).
   if (!passes.is_none()) {
@@ -140,7 +143,7 @@ void bind_settings(py::module_& m) {
            "transmission_bounces"_a = d.transmission_bounces, "filter"_a = "BLACKMAN_HARRIS",
            "filter_width"_a = static_cast<double>(d.filter_width), "threads"_a = d.threads,
            "time_limit"_a = d.time_limit, "film_transparent"_a = d.film_transparent,
-           "passes"_a = py::none())
+           "passes"_a = py::none(), "sampler"_a = "SOBOL")
       .def_readonly("samples", &RenderSettings::samples)
       .def_readonly("seed", &RenderSettings::seed)
       .def_readonly("max_bounces", &RenderSettings::max_bounces)
@@ -152,6 +155,10 @@ void bind_settings(py::module_& m) {
       .def_readonly("threads", &RenderSettings::threads)
       .def_readonly("time_limit", &RenderSettings::time_limit)
       .def_readonly("film_transparent", &RenderSettings::film_transparent)
+      .def_property_readonly("sampler",
+                             [](const RenderSettings& s) {
+                               return s.sampler == SamplerType::Sobol ? "SOBOL" : "INDEPENDENT";
+                             })
       .def_property_readonly("passes",
                              [](const RenderSettings& s) {
                                py::list out;

@@ -57,7 +57,7 @@ PathTracer::PathTracer(const RenderScene& scene, const RenderSettings& settings,
                        bool split_light)
     : scene_(scene), settings_(settings), classifier_(classifier), split_light_(split_light) {}
 
-PathResult PathTracer::trace(Ray ray, Pcg32& rng, std::uint64_t& rays, std::span<Rgb> classes) const {
+PathResult PathTracer::trace(Ray ray, SampleStream& rng, std::uint64_t& rays, std::span<Rgb> classes) const {
   const bool classify = classifier_ && !classes.empty();
   if (classify) {
     return split_light_ ? trace_impl<true, true>(ray, rng, rays, classes)
@@ -80,7 +80,7 @@ Rgb PathTracer::lamps_crossed(const Ray& ray, float t_end, bool unweighted, floa
 }
 
 template <bool kClassify, bool kSplit>
-PathResult PathTracer::trace_impl(Ray ray, Pcg32& rng, std::uint64_t& rays, std::span<Rgb> classes) const {
+PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& rays, std::span<Rgb> classes) const {
   const SceneFeatures& features = scene_.features();
   const LightSampler& lights = scene_.lights();
   PathResult result;
@@ -172,8 +172,9 @@ PathResult PathTracer::trace_impl(Ray ray, Pcg32& rng, std::uint64_t& rays, std:
 
     // Next-event estimation: one emitter sample, MIS against BSDF sampling.
     if (features.has_lights && bsdf->has_non_delta()) {
-      const float u_select = rng.next_float(), u1 = rng.next_float(), u2 = rng.next_float();
-      const auto es = lights.sample(sp.p, u_select, u1, u2);
+      const float u_select = rng.next_1d();
+      const Point2 u = rng.next_2d();
+      const auto es = lights.sample(sp.p, u_select, u.x, u.y);
       if (es && es->sample.pdf > 0 && !is_black(es->sample.radiance)) {
         const LightSample& s = es->sample;
         const Vec3 wi_local = frame.to_local(s.wi);
@@ -211,8 +212,8 @@ PathResult PathTracer::trace_impl(Ray ray, Pcg32& rng, std::uint64_t& rays, std:
     }
 
     // BSDF sampling.
-    const float u_lobe = rng.next_float(), u1 = rng.next_float(), u2 = rng.next_float(), uc = rng.next_float();
-    const auto bs = bsdf->sample(wo_local, u_lobe, u1, u2, uc);
+    const Point2 u_pick = rng.next_2d(), u_dir = rng.next_2d();  // (lobe, Fresnel choice), direction
+    const auto bs = bsdf->sample(wo_local, u_pick.x, u_dir.x, u_dir.y, u_pick.y);
     if (!bs || is_black(bs->weight)) break;
     const Vec3 wi = normalize(frame.to_world(bs->wi));
     const bool transmit = bs->wi.z < 0;
@@ -234,7 +235,7 @@ PathResult PathTracer::trace_impl(Ray ray, Pcg32& rng, std::uint64_t& rays, std:
     if (bounces >= kRouletteStart) {
       // Cycles' rule: survive with sqrt(max throughput), ending paths later on average.
       const float survive = std::min(1.0f, std::sqrt(max_component(beta)));
-      if (!(rng.next_float() < survive)) break;
+      if (!(rng.next_1d() < survive)) break;
       beta = beta / survive;
     }
     ray = Ray{offset_ray_origin(sp.p, transmit ? -sp.ng : sp.ng), wi, 0.0f, std::numeric_limits<float>::infinity()};

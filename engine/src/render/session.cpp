@@ -196,11 +196,11 @@ struct Session::Impl {
         double sum[4] = {0, 0, 0, 0}, odd[3] = {0, 0, 0};
         std::uint32_t odd_count = 0;
         for (std::uint32_t s = s0; s < s1; ++s) {
-          Pcg32 rng = Pcg32::for_sample(std::uint32_t(px), std::uint32_t(py), s, settings.seed);
-          const Point2 offset = filter.sample(rng.next_float(), rng.next_float());
-          const float lens_u = rng.next_float(), lens_v = rng.next_float();
+          SampleStream rng(settings.sampler, std::uint32_t(px), std::uint32_t(py), s, settings.seed);
+          const Point2 u_filter = rng.next_2d(), u_lens = rng.next_2d();
+          const Point2 offset = filter.sample(u_filter.x, u_filter.y);
           const Ray ray = scene->camera().generate_ray(float(px) + 0.5f + offset.x, float(py) + 0.5f + offset.y,
-                                                       lens_u, lens_v);
+                                                       u_lens.x, u_lens.y);
           std::fill_n(classes.begin(), class_count, Rgb(0.0f));
           PathResult r = tracer.trace(ray, rng, tile_rays, std::span(classes.data(), class_count));
           if (!is_finite(r.radiance)) {

@@ -14,7 +14,7 @@
 #include <span>
 
 #include "strata/lpe/lpe_automaton.h"
-#include "strata/math/rng.h"
+#include "strata/math/sample_stream.h"
 #include "strata/render/settings.h"
 #include "strata/scene/render_scene.h"
 
@@ -52,11 +52,11 @@ class PathTracer {
   /// Traces one camera path. `rays` counts every ray cast. Each contribution is also
   /// added to the `classes` entries whose expression accepts its path (the caller
   /// zeroes them).
-  PathResult trace(Ray ray, Pcg32& rng, std::uint64_t& rays, std::span<Rgb> classes) const;
+  PathResult trace(Ray ray, SampleStream& rng, std::uint64_t& rays, std::span<Rgb> classes) const;
 
  private:
   template <bool kClassify, bool kSplit>
-  PathResult trace_impl(Ray ray, Pcg32& rng, std::uint64_t& rays, std::span<Rgb> classes) const;
+  PathResult trace_impl(Ray ray, SampleStream& rng, std::uint64_t& rays, std::span<Rgb> classes) const;
   /// Emission of lamps the ray crosses before `t_end`, MIS-weighted against the
   /// BSDF pdf that produced the ray (unweighted after the camera or a delta lobe).
   Rgb lamps_crossed(const Ray& ray, float t_end, bool unweighted, float bsdf_pdf) const;

@@ -11,6 +11,8 @@
 namespace strata {
 
 enum class FilterType { Box, Gaussian, BlackmanHarris };
+/// Where a sample's random numbers come from (math/sample_stream.h).
+enum class SamplerType { Sobol, Independent };
 
 /// The image: the full frame (after resolution percentage) and the rendered region
 /// inside it, in pixels from the lower-left corner (Blender's rows go bottom-up).
@@ -32,6 +34,7 @@ struct RenderSettings {
   int threads = 0;            ///< 0: all cores
   double time_limit = 0;      ///< seconds, 0: none
   bool film_transparent = false;  ///< the world seen directly is transparent (alpha 0)
+  SamplerType sampler = SamplerType::Sobol;
   /// Passes to accumulate besides Combined (render/passes.h); none costs nothing.
   std::vector<PassRequest> passes;
 };

@@ -1,0 +1,36 @@
+// The random numbers of one camera sample, as 1D and 2D draws: Owen-scrambled Sobol
+// (the default) or independent PCG32 numbers (the baseline the bench compares with).
+// Either way a pure function of (pixel, sample index, seed).
+//
+// Even and odd samples come from two independently scrambled Sobol sequences. The
+// film's even/odd half images are then independent estimates, so their difference
+// measures the error of their mean without bias (with one sequence the halves are
+// correlated and the estimate came out 2-2.4x too high), and each half keeps its
+// stratification: on the test scene of HalfBufferErrorEstimateTracksTheTrueError the
+// true relMSE at 4/16/64 spp was 4.9e-3/8.6e-4/2.6e-4 this way, 4.9e-3/1.0e-3/2.6e-4
+// with one sequence, 7.7e-3/2.1e-3/4.6e-4 with independent numbers.
+#pragma once
+
+#include "strata/math/rng.h"
+#include "strata/math/sobol.h"
+#include "strata/render/settings.h"
+
+namespace strata {
+
+class SampleStream {
+ public:
+  SampleStream(SamplerType type, std::uint32_t px, std::uint32_t py, std::uint32_t sample, std::uint32_t seed)
+      : sobol_(type == SamplerType::Sobol),
+        ld_(px, py, sample >> 1, seed + (sample & 1u) * 0x9e3779b9u),
+        rng_(Pcg32::for_sample(px, py, sample, seed)) {}
+
+  Point2 next_2d() { return sobol_ ? ld_.next_2d() : Point2{rng_.next_float(), rng_.next_float()}; }
+  float next_1d() { return sobol_ ? ld_.next_1d() : rng_.next_float(); }
+
+ private:
+  bool sobol_;
+  SobolSampler ld_;
+  Pcg32 rng_;
+};
+
+}  // namespace strata

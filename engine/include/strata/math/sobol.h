@@ -1,0 +1,90 @@
+// Owen-scrambled Sobol points in pairs of dimensions (Burley 2020, "Practical
+// Hash-based Owen Scrambling"): the first two Sobol dimensions form a (0, 2)-sequence,
+// every 2D pair a path uses (lens, light position, BSDF direction ...) gets its own
+// hash-based nested uniform scramble and its own shuffle of the sample index, so no
+// two uses share a dimension and every pair stays stratified in 2D. A pure function
+// of (pixel, sample index, seed, pair), like the independent generator it replaces.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "strata/math/rng.h"
+#include "strata/math/sampling.h"
+
+namespace strata {
+
+namespace sobol_detail {
+
+constexpr std::uint32_t reverse_bits(std::uint32_t x) {
+  x = ((x >> 1) & 0x55555555u) | ((x & 0x55555555u) << 1);
+  x = ((x >> 2) & 0x33333333u) | ((x & 0x33333333u) << 2);
+  x = ((x >> 4) & 0x0f0f0f0fu) | ((x & 0x0f0f0f0fu) << 4);
+  x = ((x >> 8) & 0x00ff00ffu) | ((x & 0x00ff00ffu) << 8);
+  return (x >> 16) | (x << 16);
+}
+
+/// Laine & Karras' hash: a permutation that only lets lower bits affect higher ones;
+/// on reversed bits it is a nested uniform (Owen) scramble.
+constexpr std::uint32_t laine_karras(std::uint32_t x, std::uint32_t seed) {
+  x += seed;
+  x ^= x * 0x6c50b47cu;
+  x ^= x * 0xb82f1e52u;
+  x ^= x * 0xc7afe638u;
+  x ^= x * 0x8d22f6e6u;
+  return x;
+}
+
+constexpr std::uint32_t owen_scramble(std::uint32_t x, std::uint32_t seed) {
+  return reverse_bits(laine_karras(reverse_bits(x), seed));
+}
+
+/// Sobol's second dimension: direction numbers v_i = v_{i-1} ^ (v_{i-1} >> 1).
+constexpr std::array<std::uint32_t, 32> kSobolDim1 = [] {
+  std::array<std::uint32_t, 32> v{};
+  v[0] = 1u << 31;
+  for (int i = 1; i < 32; ++i) v[i] = v[i - 1] ^ (v[i - 1] >> 1);
+  return v;
+}();
+
+constexpr std::uint32_t sobol_dim1(std::uint32_t index) {
+  std::uint32_t r = 0;
+  for (int i = 0; index; ++i, index >>= 1)
+    if (index & 1u) r ^= kSobolDim1[i];
+  return r;
+}
+
+constexpr std::uint32_t hash32(std::uint32_t a, std::uint32_t b) {
+  return std::uint32_t(mix64((std::uint64_t(a) << 32) ^ b ^ 0x9e3779b97f4a7c15ull) >> 32);
+}
+
+}  // namespace sobol_detail
+
+/// The random numbers of one camera sample, handed out as 2D pairs.
+class SobolSampler {
+ public:
+  SobolSampler(std::uint32_t px, std::uint32_t py, std::uint32_t sample, std::uint32_t seed)
+      : pixel_(std::uint32_t(mix64((std::uint64_t(py) << 32 | px) ^ (std::uint64_t(seed) * 0x2545f4914f6cdd1dull)))),
+        sample_(sample) {}
+
+  /// The next pair of dimensions, both uniform in [0, 1).
+  Point2 next_2d() {
+    using namespace sobol_detail;
+    const std::uint32_t pair_seed = hash32(pixel_, pair_++);
+    // Shuffle the sample order per pair (decorrelates the pairs), then scramble.
+    const std::uint32_t index = owen_scramble(sample_, pair_seed);
+    const std::uint32_t x = owen_scramble(reverse_bits(index), hash32(pair_seed, 1));
+    const std::uint32_t y = owen_scramble(sobol_dim1(index), hash32(pair_seed, 2));
+    return {to_unit(x), to_unit(y)};
+  }
+  /// One dimension: the first of a fresh pair.
+  float next_1d() { return next_2d().x; }
+  std::uint32_t pairs_used() const { return pair_; }
+
+ private:
+  static float to_unit(std::uint32_t v) { return float(v >> 8) * 0x1p-24f; }
+  std::uint32_t pixel_, sample_;
+  std::uint32_t pair_ = 0;
+};
+
+}  // namespace strata

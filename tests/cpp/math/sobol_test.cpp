@@ -1,0 +1,82 @@
+// The low-discrepancy sampler: every 2D pair a path uses is a (0, m, 2)-net per
+// sample parity (each elementary interval holds exactly one point), far more even
+// than independent random points, and a pure function of (pixel, sample, seed).
+#include "strata/math/sobol.h"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "strata/math/sample_stream.h"
+
+namespace strata {
+namespace {
+
+std::vector<Point2> pair_points(SamplerType type, int pair, int first, int step, int count) {
+  std::vector<Point2> pts;
+  for (int i = 0; i < count; ++i) {
+    SampleStream s(type, 17, 42, std::uint32_t(first + i * step), 3);
+    Point2 p{};
+    for (int k = 0; k <= pair; ++k) p = s.next_2d();
+    pts.push_back(p);
+  }
+  return pts;
+}
+
+/// The largest count in any elementary interval of area 1/n (shapes 2^a x 2^b).
+int worst_elementary_interval(const std::vector<Point2>& pts, int log2n) {
+  int worst = 0;
+  for (int a = 0; a <= log2n; ++a) {
+    const int nx = 1 << a, ny = 1 << (log2n - a);
+    std::vector<int> cells(std::size_t(nx) * ny, 0);
+    for (const Point2& p : pts) worst = std::max(worst, ++cells[std::size_t(int(p.y * ny)) * nx + int(p.x * nx)]);
+  }
+  return worst;
+}
+
+TEST(Sobol, EveryPairIsANetPerParity) {
+  for (int pair = 0; pair < 12; ++pair) {
+    // 256 even samples: (0, 8, 2)-net, one point per elementary interval.
+    EXPECT_EQ(worst_elementary_interval(pair_points(SamplerType::Sobol, pair, 0, 2, 256), 8), 1) << "pair " << pair;
+    EXPECT_EQ(worst_elementary_interval(pair_points(SamplerType::Sobol, pair, 1, 2, 256), 8), 1) << "pair " << pair;
+    // Any power-of-two prefix is a net too (progressive rendering stays stratified).
+    EXPECT_EQ(worst_elementary_interval(pair_points(SamplerType::Sobol, pair, 0, 2, 64), 6), 1) << "pair " << pair;
+  }
+  // Independent points crowd: some interval of area 1/256 holds several.
+  EXPECT_GE(worst_elementary_interval(pair_points(SamplerType::Independent, 0, 0, 1, 256), 8), 4);
+}
+
+TEST(Sobol, PairsAreDecorrelated) {
+  // Two pairs of the same sample must not repeat each other's points.
+  const auto a = pair_points(SamplerType::Sobol, 2, 0, 1, 512), b = pair_points(SamplerType::Sobol, 3, 0, 1, 512);
+  double cov = 0, ma = 0, mb = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ma += a[i].x / a.size();
+    mb += b[i].x / b.size();
+  }
+  for (std::size_t i = 0; i < a.size(); ++i) cov += (a[i].x - ma) * (b[i].x - mb) / a.size();
+  EXPECT_LT(std::abs(cov / (1.0 / 12.0)), 0.15);
+}
+
+TEST(Sobol, DeterministicAndInRange) {
+  for (std::uint32_t s = 0; s < 1000; ++s) {
+    SampleStream a(SamplerType::Sobol, 5, 6, s, 7), b(SamplerType::Sobol, 5, 6, s, 7);
+    for (int k = 0; k < 40; ++k) {
+      const Point2 p = a.next_2d(), q = b.next_2d();
+      ASSERT_EQ(p.x, q.x);
+      ASSERT_EQ(p.y, q.y);
+      ASSERT_GE(p.x, 0.0f);
+      ASSERT_LT(p.x, 1.0f);
+      ASSERT_GE(p.y, 0.0f);
+      ASSERT_LT(p.y, 1.0f);
+    }
+  }
+  // Another pixel or seed gives another scramble.
+  SampleStream a(SamplerType::Sobol, 5, 6, 0, 7), b(SamplerType::Sobol, 6, 6, 0, 7), c(SamplerType::Sobol, 5, 6, 0, 8);
+  const Point2 pa = a.next_2d(), pb = b.next_2d(), pc = c.next_2d();
+  EXPECT_NE(pa.x, pb.x);
+  EXPECT_NE(pa.x, pc.x);
+}
+
+}  // namespace
+}  // namespace strata
