@@ -348,7 +348,7 @@ void bind_scene_desc(py::module_& m) {
            "shape"_a = "SQUARE", "size_x"_a = 1.0, "size_y"_a = 1.0,
            "Adds a lamp. type: 'POINT', 'SPOT', 'SUN', 'AREA'; shape: 'SQUARE',\n"
            "'RECTANGLE', 'DISK', 'ELLIPSE'; power: colour x energy (r, g, b).")
-      .def("set_camera", &set_camera, py::kw_only(), "projection"_a = "PERSP",
+      .def("set_camera", &set_camera, "projection"_a = "PERSP",
            "matrix"_a = matrix_tuple(cam_default.camera_to_world),
            "half_width"_a = cam_default.half_width, "half_height"_a = cam_default.half_height,
            "shift_x"_a = 0.0, "shift_y"_a = 0.0, "clip_start"_a = cam_default.clip_start,
@@ -362,7 +362,7 @@ void bind_scene_desc(py::module_& m) {
           [](SceneDesc& s, py::handle background) {
             s.world.background = to_color(background, {"world", "", "background"}, false);
           },
-          py::kw_only(), "background"_a, "Sets the world's background radiance (r, g, b).")
+          "background"_a, "Sets the world's background radiance (r, g, b).")
       .def_property_readonly("mesh_count", [](const SceneDesc& s) { return s.meshes.size(); })
       .def_property_readonly("instance_count",
                              [](const SceneDesc& s) { return s.instances.size(); })

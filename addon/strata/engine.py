@@ -29,6 +29,7 @@ except ImportError as _exc:  # the add-on still registers; rendering reports thi
 # Seconds between progress polls, and between preview updates in the UI.
 _POLL_INTERVAL = 0.1
 _PREVIEW_INTERVAL = 1.5
+_BACKGROUND_STATS_INTERVAL = 5.0
 # After Esc, how long to wait for the core to stop before giving up on it.
 _CANCEL_GRACE = 30.0
 
@@ -295,6 +296,9 @@ def _run(engine, depsgraph, region, result):
     cancelled = False
     cancel_time = None
     last_preview = time.monotonic()
+    # Under -b every stats update is a console line: only on a new sample count or
+    # every few seconds there; in the UI on every poll.
+    last_stats, last_stats_samples = 0.0, -1
     while not session.wait(_POLL_INTERVAL):
         if not cancelled and engine.test_break():
             session.cancel()
@@ -302,7 +306,11 @@ def _run(engine, depsgraph, region, result):
             cancel_time = time.monotonic()
         progress = session.progress()
         engine.update_progress(min(max(progress.fraction_done, 0.0), 1.0))
-        engine.update_stats("", stats_line(progress, cancelled))
+        now = time.monotonic()
+        if (interactive or progress.samples_done != last_stats_samples
+                or now - last_stats > _BACKGROUND_STATS_INTERVAL):
+            engine.update_stats("", stats_line(progress, cancelled))
+            last_stats, last_stats_samples = now, progress.samples_done
         if cancelled and time.monotonic() - cancel_time > _CANCEL_GRACE:
             raise RuntimeError("the core did not stop within "
                                f"{_CANCEL_GRACE:.0f} s of cancelling")
