@@ -46,6 +46,21 @@ TEST(Sobol, EveryPairIsANetPerParity) {
   EXPECT_GE(worst_elementary_interval(pair_points(SamplerType::Independent, 0, 0, 1, 256), 8), 4);
 }
 
+TEST(Sobol, FastSecondDimensionMatchesTheDirectionNumbers) {
+  // Reference: XOR of Sobol's direction numbers v_0 = 2^31, v_i = v_{i-1} ^ (v_{i-1} >> 1).
+  std::uint32_t v[32];
+  v[0] = 1u << 31;
+  for (int i = 1; i < 32; ++i) v[i] = v[i - 1] ^ (v[i - 1] >> 1);
+  Pcg32 rng(1, 2);
+  for (int k = 0; k < 100000; ++k) {
+    const std::uint32_t index = k < 4096 ? std::uint32_t(k) : rng.next_u32();
+    std::uint32_t r = 0;
+    for (int i = 0; i < 32; ++i)
+      if (index >> i & 1u) r ^= v[i];
+    ASSERT_EQ(sobol_detail::reverse_bits(sobol_detail::sobol_dim1_reversed(index)), r) << index;
+  }
+}
+
 TEST(Sobol, PairsAreDecorrelated) {
   // Two pairs of the same sample must not repeat each other's points.
   const auto a = pair_points(SamplerType::Sobol, 2, 0, 1, 512), b = pair_points(SamplerType::Sobol, 3, 0, 1, 512);

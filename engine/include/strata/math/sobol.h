@@ -39,19 +39,16 @@ constexpr std::uint32_t owen_scramble(std::uint32_t x, std::uint32_t seed) {
   return reverse_bits(laine_karras(reverse_bits(x), seed));
 }
 
-/// Sobol's second dimension: direction numbers v_i = v_{i-1} ^ (v_{i-1} >> 1).
-constexpr std::array<std::uint32_t, 32> kSobolDim1 = [] {
-  std::array<std::uint32_t, 32> v{};
-  v[0] = 1u << 31;
-  for (int i = 1; i < 32; ++i) v[i] = v[i - 1] ^ (v[i - 1] >> 1);
-  return v;
-}();
-
-constexpr std::uint32_t sobol_dim1(std::uint32_t index) {
-  std::uint32_t r = 0;
-  for (int i = 0; index; ++i, index >>= 1)
-    if (index & 1u) r ^= kSobolDim1[i];
-  return r;
+/// Sobol's second dimension with its bits reversed. Its generator matrix is Pascal's
+/// triangle mod 2, so bit j of the reversed result is the XOR of the index bits i
+/// with j a bit-subset of i (Lucas' theorem): a superset-sum transform, 5 steps.
+constexpr std::uint32_t sobol_dim1_reversed(std::uint32_t x) {
+  x ^= (x & 0xaaaaaaaau) >> 1;
+  x ^= (x & 0xccccccccu) >> 2;
+  x ^= (x & 0xf0f0f0f0u) >> 4;
+  x ^= (x & 0xff00ff00u) >> 8;
+  x ^= (x & 0xffff0000u) >> 16;
+  return x;
 }
 
 constexpr std::uint32_t hash32(std::uint32_t a, std::uint32_t b) {
@@ -71,10 +68,12 @@ class SobolSampler {
   Point2 next_2d() {
     using namespace sobol_detail;
     const std::uint32_t pair_seed = hash32(pixel_, pair_++);
-    // Shuffle the sample order per pair (decorrelates the pairs), then scramble.
+    // Shuffle the sample order per pair (decorrelates the pairs), then scramble each
+    // dimension: x = owen(reverse(index)), y = owen(sobol_1(index)); an Owen scramble
+    // is reverse(laine_karras(reverse(v))), so the inner reversals cancel.
     const std::uint32_t index = owen_scramble(sample_, pair_seed);
-    const std::uint32_t x = owen_scramble(reverse_bits(index), hash32(pair_seed, 1));
-    const std::uint32_t y = owen_scramble(sobol_dim1(index), hash32(pair_seed, 2));
+    const std::uint32_t x = reverse_bits(laine_karras(index, pair_seed ^ 0x68bc21ebu));
+    const std::uint32_t y = reverse_bits(laine_karras(sobol_dim1_reversed(index), pair_seed ^ 0x02e5be93u));
     return {to_unit(x), to_unit(y)};
   }
   /// One dimension: the first of a fresh pair.
