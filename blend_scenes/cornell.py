@@ -114,16 +114,41 @@ def set_engine_strata(scene):
         bpy.utils.unregister_class(StandIn)
 
 
+def room_materials():
+    return {"White": diffuse_material("White", WHITE), "Red": diffuse_material("Red", RED),
+            "Green": diffuse_material("Green", GREEN)}
+
+
+def build_walls(mats):
+    """The five walls of the box (open towards the camera), faces pointing inwards."""
+    room_centre = to_blender((278.0, 274.4, 279.6))
+    for name, (mat, quad) in WALLS.items():
+        mesh_object(name, [quad], mats[mat], inward_to=room_centre)
+
+
+def build_camera(scene):
+    """The measured pinhole camera: 35 mm lens, 25 mm film, looking along +Y."""
+    cam = bpy.data.cameras.new("Camera")
+    cam.type = 'PERSP'
+    cam.lens = 35.0
+    cam.sensor_fit = 'AUTO'
+    cam.sensor_width = 25.0
+    cam.clip_start = 0.1
+    cam.clip_end = 100.0
+    cam_ob = bpy.data.objects.new("Camera", cam)
+    cam_ob.location = to_blender(CAMERA_MM)
+    cam_ob.rotation_euler = (math.pi / 2, 0.0, 0.0)   # looks along +Y, Z up
+    scene.collection.objects.link(cam_ob)
+    scene.camera = cam_ob
+    return cam_ob
+
+
 def build():
     clear_file()
     scene = bpy.context.scene
     scene.name = "Cornell"
-    mats = {"White": diffuse_material("White", WHITE), "Red": diffuse_material("Red", RED),
-            "Green": diffuse_material("Green", GREEN)}
-
-    room_centre = to_blender((278.0, 274.4, 279.6))
-    for name, (mat, quad) in WALLS.items():
-        mesh_object(name, [quad], mats[mat], inward_to=room_centre)
+    mats = room_materials()
+    build_walls(mats)
     for name, quads in BLOCKS.items():
         mesh_object(name, quads, mats["White"])
 
@@ -139,18 +164,7 @@ def build():
     light_ob.visible_camera = True   # Blender's default for lights is False; show the lamp
     scene.collection.objects.link(light_ob)
 
-    cam = bpy.data.cameras.new("Camera")
-    cam.type = 'PERSP'
-    cam.lens = 35.0
-    cam.sensor_fit = 'AUTO'
-    cam.sensor_width = 25.0
-    cam.clip_start = 0.1
-    cam.clip_end = 100.0
-    cam_ob = bpy.data.objects.new("Camera", cam)
-    cam_ob.location = to_blender(CAMERA_MM)
-    cam_ob.rotation_euler = (math.pi / 2, 0.0, 0.0)   # looks along +Y, Z up
-    scene.collection.objects.link(cam_ob)
-    scene.camera = cam_ob
+    build_camera(scene)
 
     world(scene, (0.0, 0.0, 0.0), name="Black")
 

@@ -19,6 +19,7 @@ import subprocess
 import sys
 import tempfile
 import time
+import zlib
 
 import bmesh
 import bpy
@@ -125,6 +126,121 @@ def exr_strings(path):
     """The string attributes of an OpenEXR file (Blender's and Cycles' metadata)."""
     return {k: v.decode(errors="replace") for k, (t, v) in exr_header(path).items()
             if t == "string"}
+
+
+_EXR_PIXEL_TYPES = {0: np.uint32, 1: np.float16, 2: np.float32}
+_EXR_LINES_PER_CHUNK = {0: 1, 2: 1, 3: 16}   # NONE, ZIPS, ZIP
+
+
+def _unzip_exr_chunk(raw, size):
+    """OpenEXR's ZIP/ZIPS chunk: zlib, then a byte predictor, then two interleaved
+    halves (ImfZip.cpp)."""
+    t = np.frombuffer(zlib.decompress(raw), dtype=np.uint8).astype(np.int64)
+    check(t.size == size, f"EXR chunk inflated to {t.size} bytes, expected {size}")
+    t[1:] -= 128
+    t = (np.cumsum(t) & 0xFF).astype(np.uint8)
+    out = np.empty(size, dtype=np.uint8)
+    half = (size + 1) // 2
+    out[0::2], out[1::2] = t[:half], t[half:]
+    return out.tobytes()
+
+
+def read_exr(path):
+    """Every channel of a scanline OpenEXR file (single part; compression NONE, ZIPS
+    or ZIP, which is what Blender writes with those codecs), as {channel name: float32
+    array (h, w)}, rows bottom-up like Blender's pixels. Multilayer files name their
+    channels <ViewLayer>.<Pass>.<Channel>."""
+    attrs = exr_header(path)
+    channels = exr_channels(path)   # sorted by name, as stored
+    compression = attrs["compression"][1][0]
+    check(compression in _EXR_LINES_PER_CHUNK,
+          f"{path}: EXR compression {compression} is not read here (use NONE, ZIPS or ZIP)")
+    x0, y0, x1, y1 = struct.unpack("<4i", attrs["dataWindow"][1])
+    w, h = x1 - x0 + 1, y1 - y0 + 1
+    with open(path, "rb") as f:
+        data = f.read()
+    # The header ends with a 0 byte after its last attribute; the offset table follows.
+    pos = 8
+    while data[pos] != 0:
+        end = data.index(b"\0", data.index(b"\0", pos) + 1)
+        size, = struct.unpack_from("<i", data, end + 1)
+        pos = end + 5 + size
+    pos += 1
+    lines = _EXR_LINES_PER_CHUNK[compression]
+    chunks = (h + lines - 1) // lines
+    offsets = struct.unpack_from(f"<{chunks}Q", data, pos)
+    names = list(channels)
+    dtypes = [np.dtype(_EXR_PIXEL_TYPES[channels[n]]) for n in names]
+    line_bytes = sum(d.itemsize for d in dtypes) * w
+    out = {n: np.empty((h, w), dtype=np.float32) for n in names}
+    for offset in offsets:
+        y, size = struct.unpack_from("<ii", data, offset)
+        raw = data[offset + 8:offset + 8 + size]
+        n_lines = min(lines, y1 - y + 1)
+        expected = line_bytes * n_lines
+        if compression != 0 and size < expected:
+            raw = _unzip_exr_chunk(raw, expected)
+        check(len(raw) == expected, f"{path}: chunk at y={y} has {len(raw)} bytes, "
+              f"expected {expected}")
+        p = 0
+        for k in range(n_lines):
+            row = y - y0 + k
+            for n, d in zip(names, dtypes):
+                out[n][row] = np.frombuffer(raw, dtype=d, count=w, offset=p)
+                p += d.itemsize * w
+    return {n: a[::-1].copy() for n, a in out.items()}   # EXR is top-down
+
+
+_CHANNEL_ORDER = ("R", "G", "B", "A", "X", "Y", "Z", "U", "V", "W")
+
+
+def exr_layers(path):
+    """A multilayer EXR's passes: {view layer: {pass: float32 array (h, w, channels)}},
+    channels in Blender's order (RGBA, XYZ, UVA, Z ...)."""
+    layers = {}
+    for name, a in read_exr(path).items():
+        layer, _, rest = name.partition(".")
+        pass_name, _, chan = rest.rpartition(".")
+        layers.setdefault(layer, {}).setdefault(pass_name, {})[chan] = a
+    out = {}
+    for layer, passes in layers.items():
+        out[layer] = {}
+        for pass_name, chans in passes.items():
+            order = sorted(chans, key=lambda c: (_CHANNEL_ORDER.index(c)
+                                                  if c in _CHANNEL_ORDER else 99, c))
+            if pass_name == "Vector" or (set(order) == {"U", "V", "A"}):
+                order = [c for c in ("U", "V", "A") if c in chans] or order
+            out[layer][pass_name] = np.stack([chans[c] for c in order], axis=-1)
+    return out
+
+
+def render_multilayer(scene, engine=None, codec='ZIP'):
+    """Renders `scene` (its active view layer's passes) through the render operator
+    with write_still into a 32-bit multilayer EXR, as a user's F12 + save or a farm's
+    `-f` does. Returns ({pass name: (h, w, C) float32}, seconds, exr path). Every pass
+    Blender allocated for the layer is there, under the name it has in the
+    compositor and in the file."""
+    global _render_count
+    if engine is not None:
+        scene.render.engine = engine
+    _render_count += 1
+    base = tmp_path(f"multilayer_{_render_count:03d}")
+    settings = scene.render.image_settings
+    settings.file_format = 'OPEN_EXR_MULTILAYER'
+    settings.color_depth = '32'
+    settings.exr_codec = codec
+    scene.render.filepath = base
+    scene.render.use_file_extension = True
+    t0 = time.perf_counter()
+    result = bpy.ops.render.render(write_still=True, scene=scene.name)
+    seconds = time.perf_counter() - t0
+    check(result == {'FINISHED'}, f"render with {scene.render.engine} returned {result}")
+    path = base + ".exr"
+    check(os.path.exists(path), f"the render wrote no {path}")
+    layers = exr_layers(path)
+    layer = bpy.context.view_layer.name if scene == bpy.context.scene else scene.view_layers[0].name
+    check(layer in layers, f"{path} has layers {sorted(layers)}, not '{layer}'")
+    return layers[layer], seconds, path
 
 
 def _exr_settings(scene):
