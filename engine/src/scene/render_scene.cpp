@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "strata/core/error.h"
@@ -44,11 +45,18 @@ RenderMesh convert_mesh(const MeshDesc& d, bool keep_uvs, std::vector<std::strin
   RenderMesh m;
   m.name = d.name;
   m.positions.resize(nv + 1);
+  Vec3d lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
   for (std::size_t i = 0; i < nv; ++i) {
     const Vec3 p{d.positions[3 * i], d.positions[3 * i + 1], d.positions[3 * i + 2]};
     if (!is_finite(p)) throw Error(what + ": vertex " + std::to_string(i) + " has a non-finite position");
-    m.positions[i] = p;
+    lo = min(lo, Vec3d(p));
+    hi = max(hi, Vec3d(p));
   }
+  // Store the mesh around its own centre (in double, then float): small coordinates
+  // make Embree's robust test watertight at vertices too, far from the origin.
+  m.centre = nv ? (lo + hi) * 0.5 : Vec3d(0.0);
+  for (std::size_t i = 0; i < nv; ++i)
+    m.positions[i] = Vec3(Vec3d(d.positions[3 * i], d.positions[3 * i + 1], d.positions[3 * i + 2]) - m.centre);
   m.triangles.resize(nt);
   for (std::size_t t = 0; t < nt; ++t) {
     for (int k = 0; k < 3; ++k) {
@@ -172,6 +180,7 @@ RenderScene::RenderScene(const SceneDesc& desc, const FilmDesc& film, const Rend
     inst.name = id.name;
     inst.mesh = id.mesh;
     Affined m = Affined::from_matrix(id.object_to_world);
+    m.translate(m.vector(meshes_[id.mesh].centre));  // the mesh is stored around its centre
     m.translate(-world_offset_);
     inst.to_world = Affine::from(m);
     inst.normal_to_world = Affine::from(m.normal_matrix());

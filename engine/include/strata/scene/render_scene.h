@@ -21,7 +21,8 @@ namespace strata {
 
 struct RenderMesh {
   std::string name;
-  std::vector<Vec3> positions;  ///< object space, one padding element at the end (Embree)
+  std::vector<Vec3> positions;  ///< object space minus `centre`, one padding element at the end (Embree)
+  Vec3d centre;                 ///< of the mesh's bounding box, folded into its instances' transforms
   std::vector<std::array<std::uint32_t, 3>> triangles;
   std::vector<std::uint32_t> corner_normals; ///< 3 per triangle, packed (math/packed_normal.h); empty: flat
   std::vector<float> corner_uvs;             ///< 6 per triangle; kept only when a pass reads them

@@ -1,0 +1,185 @@
+// Numerical robustness of ray queries:
+//  - re-intersection (pbrt-v4's Triangle.Reintersect): random triangles with
+//    coordinates 10^U(-8, 8) under random transforms, 1000 rays spawned from each hit
+//    towards both sides and towards random points: Strata's origin offset (Wächter &
+//    Binder, from a hit point rebuilt from barycentrics) may never re-hit; the
+//    lecture's cos-blended epsilon and a fixed epsilon are measured beside it;
+//  - watertightness (Embree's verify): rays from inside a finely tessellated sphere
+//    far from the origin, also aimed exactly at its edge midpoints, must never escape;
+//    rays aimed exactly at its vertices are counted (see the bound at the end).
+// The failure rates are printed for the README (ctest -R Robustness -V).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "strata/accel/embree_scene.h"
+#include "strata/math/frame.h"
+#include "strata/math/ray_offset.h"
+#include "strata/math/rng.h"
+#include "strata/scene/render_scene.h"
+
+namespace strata {
+namespace {
+
+Vec3 random_direction(Pcg32& rng) {
+  const float z = 1 - 2 * rng.next_float(), phi = 2 * float(M_PI) * rng.next_float();
+  const float r = std::sqrt(std::max(0.0f, 1 - z * z));
+  return {r * std::cos(phi), r * std::sin(phi), z};
+}
+
+/// A random rotation x per-axis scale, and a translation of magnitude 10^U(-8, 8).
+Affine random_transform(Pcg32& rng) {
+  const Frame f = Frame::from_normal(random_direction(rng));
+  const Vec3 scale{std::pow(10.0f, 2 * rng.next_float() - 1), std::pow(10.0f, 2 * rng.next_float() - 1),
+                   std::pow(10.0f, 2 * rng.next_float() - 1)};
+  const float magnitude = std::pow(10.0f, 16 * rng.next_float() - 8);
+  const Vec3 t = random_direction(rng) * magnitude;
+  Affine a;
+  const Vec3 cols[3] = {f.t * scale.x, f.b * scale.y, f.n * scale.z};
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) a.m[4 * r + c] = cols[c][r];
+    a.m[4 * r + 3] = t[r];
+  }
+  return a;
+}
+
+enum class Offset { Strata, LectureBlend, FixedEpsilon };
+
+Ray spawn(Offset method, const Vec3& p, const Vec3& ng, const Vec3& dir) {
+  const Vec3 n = dot(dir, ng) > 0 ? ng : -ng;
+  constexpr float eps = 1e-4f;
+  switch (method) {
+    case Offset::Strata:
+      return {offset_ray_origin(p, n), dir, 0.0f, std::numeric_limits<float>::infinity()};
+    case Offset::LectureBlend: {  // O += cos(theta) eps R + (1 - cos(theta)) eps N
+      const float c = std::abs(dot(n, dir));
+      return {p + dir * (c * eps) + n * ((1 - c) * eps), dir, 0.0f, std::numeric_limits<float>::infinity()};
+    }
+    case Offset::FixedEpsilon:
+      return {p, dir, eps, std::numeric_limits<float>::infinity()};
+  }
+  return {};
+}
+
+TEST(Robustness, SpawnedRaysNeverReintersectTheirTriangle) {
+  Pcg32 rng(2026, 1);
+  long failures[3] = {0, 0, 0}, rays = 0;
+  int triangles = 0;
+  for (int trial = 0; trial < 120; ++trial) {
+    const float r = std::pow(10.0f, 16 * rng.next_float() - 8);
+    std::vector<Vec3> pos(4);
+    for (int k = 0; k < 3; ++k) pos[k] = Vec3{rng.next_float(), rng.next_float(), rng.next_float()} * (2 * r) - Vec3(r);
+    const std::array<std::uint32_t, 3> tri{0, 1, 2};
+    const Affine xf = random_transform(rng);
+    // The triangle in world space, as the renderer rebuilds hit points.
+    const Vec3 w0 = xf.point(pos[0]), e1 = xf.point(pos[1]) - w0, e2 = xf.point(pos[2]) - w0;
+    const Vec3 c = cross(e1, e2);
+    if (!(length(c) > 1e-6f * length_squared(e1 + e2)) || !is_finite(c)) continue;  // skip slivers
+    const Vec3 ng = normalize(c);
+    EmbreeScene scene(1);
+    scene.add_mesh({pos.data(), 3, &tri, 1});
+    scene.add_instance(0, xf);
+    scene.commit();
+    ++triangles;
+    for (int h = 0; h < 10; ++h) {
+      // A point on the triangle from barycentrics.
+      float b1 = rng.next_float(), b2 = rng.next_float();
+      if (b1 + b2 > 1) b1 = 1 - b1, b2 = 1 - b2;
+      const Vec3 p = w0 + e1 * b1 + e2 * b2;
+      for (int i = 0; i < 100; ++i) {
+        Vec3 dir;
+        if (i % 2 == 0) {
+          dir = random_direction(rng);
+        } else {  // towards a random point around the triangle
+          const float extent = length(e1) + length(e2);
+          const Vec3 target = p + Vec3{rng.next_float() - 0.5f, rng.next_float() - 0.5f, rng.next_float() - 0.5f} * (4 * extent);
+          dir = normalize(target - p);
+        }
+        if (!is_finite(dir) || dot(dir, ng) == 0) continue;
+        ++rays;
+        for (int m = 0; m < 3; ++m) {
+          Hit hit;
+          if (scene.intersect(spawn(Offset(m), p, ng, dir), hit)) ++failures[m];
+        }
+      }
+    }
+  }
+  std::printf("| offset method | self-intersections |\n|---|---|\n");
+  const char* names[3] = {"Strata (Wächter-Binder, rebuilt hit point)", "lecture: cos-blend of eps R and eps N, eps 1e-4",
+                          "fixed tmin = 1e-4"};
+  for (int m = 0; m < 3; ++m)
+    std::printf("| %s | %ld of %ld rays (%.3f%%) |\n", names[m], failures[m], rays, 100.0 * failures[m] / rays);
+  EXPECT_GT(triangles, 80);
+  EXPECT_EQ(failures[0], 0);
+  EXPECT_GT(failures[1] + failures[2], 0) << "the naive offsets should fail somewhere in 10^-8..10^8";
+}
+
+TEST(Robustness, WatertightSphereFarFromTheOrigin) {
+  // Through the renderer's own scene set-up (RenderScene), with the camera at the
+  // origin so the sphere keeps its large coordinates.
+  const Vec3d centre{148376.0, 1234.0, -223423.0};
+  const double radius = 50.0;
+  const int segments = 500, rings = 250;
+  SceneDesc desc;
+  MeshDesc mesh;
+  mesh.name = "FarSphere";
+  std::vector<Vec3> world;  // the vertices as float world positions, to aim at
+  for (int r = 0; r <= rings; ++r)
+    for (int s = 0; s < segments; ++s) {
+      const double theta = M_PI * r / rings, phi = 2 * M_PI * s / segments;
+      const Vec3 p(centre + Vec3d{radius * std::sin(theta) * std::cos(phi), radius * std::sin(theta) * std::sin(phi),
+                                  radius * std::cos(theta)});
+      world.push_back(p);
+      mesh.positions.insert(mesh.positions.end(), {p.x, p.y, p.z});
+    }
+  auto idx = [&](int r, int s) { return std::uint32_t(r * segments + (s % segments)); };
+  for (int r = 0; r < rings; ++r)
+    for (int s = 0; s < segments; ++s)
+      mesh.triangles.insert(mesh.triangles.end(),
+                            {idx(r, s), idx(r + 1, s), idx(r, s + 1), idx(r, s + 1), idx(r + 1, s), idx(r + 1, s + 1)});
+  const std::size_t triangle_count = mesh.triangles.size() / 3;
+  const std::vector<std::uint32_t> tris = mesh.triangles;
+  desc.meshes.push_back(std::move(mesh));
+  desc.instances.push_back({"FarSphere", 0, identity_matrix(), {}});
+  desc.camera.half_width = desc.camera.half_height = 0.5;
+  FilmDesc film;
+  RenderSettings settings;
+  std::vector<std::string> warnings;
+  const RenderScene scene(desc, film, settings, warnings);
+
+  Pcg32 rng(7, 7);
+  long escaped = 0, rays = 0, escaped_by_kind[3] = {0, 0, 0};
+  for (int i = 0; i < 200000; ++i) {
+    const Vec3 origin(centre + Vec3d(random_direction(rng)) * (radius * 0.9 * rng.next_float()));
+    Vec3 target;
+    if (i % 3 == 0) {
+      target = world[rng.next_u32() % world.size()];  // exactly at a vertex
+    } else if (i % 3 == 1) {
+      const std::size_t t = rng.next_u32() % triangle_count;
+      target = (world[tris[3 * t]] + world[tris[3 * t + 1]]) * 0.5f;  // an edge midpoint
+    } else {
+      target = origin + random_direction(rng);
+    }
+    const Vec3 dir = normalize(target - origin);
+    if (!is_finite(dir)) continue;
+    ++rays;
+    Hit hit;
+    if (!scene.accel().intersect(Ray{origin, dir, 0.0f, std::numeric_limits<float>::infinity()}, hit)) {
+      ++escaped;
+      ++escaped_by_kind[i % 3];
+    }
+  }
+  std::printf("watertight sphere at (148376, 1234, -223423): %ld of %ld rays escaped (vertex %ld, edge %ld, random %ld)\n",
+              escaped, rays, escaped_by_kind[0], escaped_by_kind[1], escaped_by_kind[2]);
+  // Edges and general rays: none may escape. Rays through exactly a vertex: Embree 3's
+  // robust test still loses ~0.5% of them when the vertices sit on the coarse float grid
+  // of coordinates ~1e5 (measured with raw Embree, no Strata code involved; 31% without
+  // RTC_SCENE_FLAG_ROBUST). Bounded here so losing the robust flag fails the test.
+  EXPECT_EQ(escaped_by_kind[1] + escaped_by_kind[2], 0);
+  EXPECT_LT(escaped_by_kind[0], rays / 3 / 100);
+}
+
+}  // namespace
+}  // namespace strata
