@@ -6,6 +6,7 @@ Blender's Python thread: progress bar, stats line, Esc, periodic previews, and
 finally the pixels into the RenderResult. `begin_result` is always paired with
 `end_result` (an unpaired one crashes Blender 3.4 when it writes EXR), and errors go
 through `report` + `error_set` so `blender -b` exits non-zero."""
+import math
 import os
 import sys
 import time
@@ -235,9 +236,29 @@ def stats_line(progress, cancelled=False):
     mem = progress.memory_bytes / (1024.0 * 1024.0)
     text = (f"Sample {progress.samples_done}/{progress.samples_total} | "
             f"Time {_format_time(progress.elapsed_seconds)} | Mem {mem:.1f}M")
+    if progress.samples_done >= 2 and math.isfinite(progress.relmse_estimate):
+        text += f" | relMSE\u2248{progress.relmse_estimate:.1e}"
     if cancelled:
         text += " | Cancelled"
     return text
+
+
+def render_metadata(progress, width, height, layer_name):
+    """(field, value) pairs for the Render Result's stamp data, which Blender writes
+    into the headers of saved EXRs; named as Cycles names its own
+    ("cycles.<view layer>.samples"): "strata.<view layer>.<field>"."""
+    seconds = max(progress.elapsed_seconds, 1e-9)
+    samples = progress.samples_done
+    prefix = f"strata.{layer_name}."
+    return [(prefix + field, value) for field, value in (
+        ("render_time", f"{progress.elapsed_seconds:.3f}"),  # seconds
+        ("samples", str(samples)),
+        ("samples_per_second", f"{width * height * samples / seconds:.6g}"),
+        ("rays_traced", str(progress.rays_traced)),
+        ("rays_per_second", f"{progress.rays_traced / seconds:.6g}"),
+        ("memory_bytes", str(progress.memory_bytes)),
+        ("relmse_estimate", f"{progress.relmse_estimate:.6g}"),
+    )]
 
 
 # ---- the render job -------------------------------------------------------------
@@ -323,6 +344,13 @@ def _run(engine, depsgraph, region, result):
     engine.update_progress(1.0)
     engine.update_stats("", stats_line(progress, cancelled or progress.cancelled))
     seconds, fast, slow = write_passes(session, result, region)
+    # The stamp data of the engine's own result is dropped when it is merged: write
+    # into the render's result, as Cycles does (RenderEngine.get_result()).
+    full_result = engine.get_result()
+    if full_result is not None:
+        for field, value in render_metadata(progress, region.width, region.height,
+                                            depsgraph.view_layer.name):
+            full_result.stamp_data_add_field(field, value)
     if _VERBOSE:
         print(f"Strata: wrote {fast + slow} pass(es) of {region.width}x{region.height} in "
               f"{seconds * 1e3:.1f} ms ({fast} by pointer, {slow} by rect)", flush=True)

@@ -778,6 +778,57 @@ def _saved_render_result(scene):
     return pixels.reshape(h, w, 4)
 
 
+def check_render_metadata():
+    section("render metadata in the multilayer EXR header; relMSE in the stats line")
+    scene = reset()
+    scene.strata.samples = 8
+    add_camera(scene)
+    scene.world.color = (0.5, 0.5, 0.5)
+    bpy.ops.mesh.primitive_plane_add(size=4.0, location=(0, 0, 0))
+    stats = []
+
+    original = strata_engine.stats_line
+
+    def spy(progress, cancelled=False):
+        text = original(progress, cancelled)
+        stats.append(text)
+        return text
+
+    strata_engine.stats_line = spy
+    try:
+        result = bpy.ops.render.render()
+    finally:
+        strata_engine.stats_line = original
+    check(result == {'FINISHED'}, f"render returned {result}")
+    check(any("relMSE\u2248" in t for t in stats),
+          f"no relMSE estimate in the stats lines {stats[-2:]}")
+    with tempfile.TemporaryDirectory() as tmp:
+        path = os.path.join(tmp, "multilayer.exr")
+        settings = scene.render.image_settings
+        settings.file_format, settings.color_depth = 'OPEN_EXR_MULTILAYER', '32'
+        bpy.data.images["Render Result"].save_render(path, scene=scene)
+        info = subprocess.run(["oiiotool", "--info", "-v", path], capture_output=True,
+                              text=True, check=True).stdout
+    fields = {}
+    for line in info.splitlines():
+        key, _, value = line.strip().partition(": ")
+        if key.startswith("strata."):
+            fields[key] = value.strip('"')
+    prefix = f"strata.{scene.view_layers[0].name}."
+    for name in ("render_time", "samples", "samples_per_second", "rays_traced",
+                 "rays_per_second", "memory_bytes", "relmse_estimate"):
+        check(prefix + name in fields, f"EXR header lacks {prefix + name}: {sorted(fields)}")
+    if prefix + "samples" in fields:
+        check(fields[prefix + "samples"] == "8", f"samples in the header: {fields[prefix + 'samples']}")
+    if prefix + "relmse_estimate" in fields:
+        rel = float(fields[prefix + "relmse_estimate"])
+        check(math.isfinite(rel) and rel > 0, f"relMSE estimate in the header: {rel}")
+    if prefix + "rays_traced" in fields:
+        check(int(fields[prefix + "rays_traced"]) >= 64 * 48 * 8,
+              f"rays traced {fields[prefix + 'rays_traced']} < one per sample")
+    print(f"  {len(fields)} strata.* header fields: {sorted(fields)}")
+
+
 def check_pixel_write(width, height, timing):
     section(f"pixel write into a real {width}x{height} RenderPass")
     bpy.utils.register_class(_PixelWriteEngine)
@@ -1054,6 +1105,7 @@ def main():
     check_panels_draw()
     check_cancel()
     check_passes()
+    check_render_metadata()
     check_pixel_write(1920 if timing else 320, 1080 if timing else 180, timing)
     check_broken_mesh_fails_render()
     if FAILURES:
