@@ -16,7 +16,11 @@ set(strata_blender_tests
   broken_scene 300
   plain_render 300
   camera 300
-  write_outputs 300)
+  write_outputs 300
+  pass_sum 300
+  caustic 600
+  custom_passes 300
+  compositing 300)
 
 while(strata_blender_tests)
   list(POP_FRONT strata_blender_tests name timeout)

@@ -342,6 +342,53 @@ def open_cornell():
     return scene
 
 
+def camera_rays(scene, width, height):
+    """World-space rays through the pixel centres of the scene's camera (perspective):
+    (origin (3,), unit directions (height, width, 3)), rows bottom-up like pixels.
+    Built from Camera.view_frame (sensor fit and aspect as Blender renders them); the
+    inverse of bpy_extras.object_utils.world_to_camera_view."""
+    cam_ob = scene.camera
+    check(cam_ob.data.type == 'PERSP', "camera_rays needs a perspective camera")
+    tr, br, bl, tl = (np.array(v) for v in cam_ob.data.view_frame(scene=scene))
+    u = (np.arange(width) + 0.5) / width
+    v = (np.arange(height) + 0.5) / height
+    local = (bl[None, None, :] + u[None, :, None] * (br - bl)[None, None, :]
+             + v[:, None, None] * (tl - bl)[None, None, :])
+    m = cam_ob.matrix_world
+    rot = np.array(m.to_3x3().normalized())
+    d = local @ rot.T
+    d /= np.linalg.norm(d, axis=-1, keepdims=True)
+    return np.array(m.translation), d
+
+
+def ray_sphere_distance(origin, dirs, centre):
+    """Distance from `centre` to each ray (rays as from camera_rays)."""
+    oc = np.asarray(centre, dtype=np.float64) - origin
+    t = np.maximum(dirs @ oc, 0.0)
+    return np.linalg.norm(oc[None, None, :] - t[..., None] * dirs, axis=-1)
+
+
+def ray_plane_hit(origin, dirs, axis, value):
+    """Where each ray meets the plane coordinate[axis] = value: (points, t) with
+    t = inf where the ray does not reach it."""
+    dz = dirs[..., axis]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = (value - origin[axis]) / dz
+    t = np.where(np.isfinite(t) & (t > 0), t, np.inf)
+    return origin + np.where(np.isfinite(t), t, 0.0)[..., None] * dirs, t
+
+
+def erode(mask, pixels):
+    """`mask` shrunk by `pixels` in every direction (8-neighbourhood), so a region keeps
+    clear of what a pixel filter of that radius blends into it."""
+    m = mask.copy()
+    for _ in range(pixels):
+        p = np.pad(m, 1, constant_values=False)
+        m = np.logical_and.reduce([p[1 + dy:p.shape[0] - 1 + dy, 1 + dx:p.shape[1] - 1 + dx]
+                                   for dy in (-1, 0, 1) for dx in (-1, 0, 1)])
+    return m
+
+
 def empty_scene():
     """The current scene emptied of objects, lights, cameras, materials and worlds."""
     clear_file()
