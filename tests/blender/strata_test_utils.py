@@ -288,7 +288,25 @@ def render(scene, engine=None):
     _render_count += 1
     path = tmp_path(f"render_{_render_count:03d}.exr")
     save_render_result(scene, path)
+    global last_render_path
+    last_render_path = path
     return read_image(path), seconds
+
+
+# The EXR the last render() saved (its header holds the render's metadata, e.g.
+# Strata's strata.<view layer>.* and Cycles' cycles.<view layer>.* fields).
+last_render_path = None
+
+
+def render_metadata(path=None, prefix="strata."):
+    """{field: string} of the metadata fields starting with `prefix` (view layer part
+    dropped: "strata.ViewLayer.relmse_estimate" -> "relmse_estimate") in an EXR's
+    header (default: the last render's)."""
+    out = {}
+    for key, value in exr_strings(path or last_render_path).items():
+        if key.startswith(prefix):
+            out[key.rsplit(".", 1)[-1]] = value
+    return out
 
 
 # ---------------------------------------------------------------------------------

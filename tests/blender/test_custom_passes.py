@@ -22,7 +22,8 @@ Checks (tolerances as in test_pass_sum.py: 1e-6 relative + 1e-7, float rounding)
   mirror sphere, and nowhere above Glossy Direct + Glossy Indirect (it is a subset);
 - "Through Glass" is > 0 on the glass sphere and on the caustic spot.
 A malformed expression, 'C D (L' in a pass named "Broken":
-- bpy.ops.render.render raises, with "Broken" and "position 6" in the message;
+- bpy.ops.render.render raises, with "Broken" and "position 6" in the message (run
+  in a fresh Blender: a failed render sets Blender's exit status to 1);
 - a fresh `blender -b broken.blend -o ... -f 1` (a farm's command) exits non-zero,
   prints the same message and writes no image.
 Checked by hand with wrong cases: `-- --wrong` swaps the expressions of "All Light"
@@ -149,16 +150,22 @@ if not (tg > 0.0 and ts > 0.0):
 scene, layer = open_scene()
 add_pass(layer, BROKEN_NAME, BROKEN_EXPRESSION)
 expected = re.compile(rf"pass '{BROKEN_NAME}'.*position {BROKEN_POSITION}")
-try:
-    bpy.ops.render.render(scene=scene.name)
-    failures.append(f"the render with pass {BROKEN_NAME!r} = {BROKEN_EXPRESSION!r} succeeded")
-except RuntimeError as exc:
-    U.log(f"render operator: {exc}")
-    if not expected.search(str(exc)):
-        failures.append(f"the render failed without naming the pass and position: {exc}")
-
 blend = U.tmp_path("broken.blend")
 U.save_blend(blend)
+# The render operator, in a fresh Blender (a failed render leaves Blender's exit status
+# at 1, which would fail this test's own process).
+probe = ("import bpy\ntry:\n    bpy.ops.render.render()\n    print('OPERATOR: FINISHED')\n"
+         "except RuntimeError as exc:\n    print('OPERATOR: RuntimeError:', exc)\n")
+status, output = U.blender_subprocess(["--factory-startup", "--addons", "strata", blend,
+                                       "--python-expr", probe])
+line = next((l for l in output.splitlines() if l.startswith("OPERATOR:")), "OPERATOR: (nothing)")
+U.log(f"render operator: {line}")
+if "RuntimeError" not in line:
+    failures.append(f"the render operator with pass {BROKEN_NAME!r} = {BROKEN_EXPRESSION!r} "
+                    f"did not raise: {line}")
+elif not expected.search(line):
+    failures.append(f"the render failed without naming the pass and position: {line}")
+
 out = U.tmp_path("broken_out_")
 status, output = U.blender_subprocess(
     ["--factory-startup", "--addons", "strata", blend, "-o", out, "-F", "PNG", "-f", "1"])
