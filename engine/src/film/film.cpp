@@ -2,6 +2,7 @@
 #include "strata/film/film.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "strata/core/error.h"
@@ -88,6 +89,45 @@ double Film::estimate_relmse() const {
     n += 3;
   }
   return n ? sum / double(n) : std::numeric_limits<double>::quiet_NaN();
+}
+
+std::size_t Film::update_active_pixels(float threshold, std::vector<std::uint8_t>& active) const {
+  std::lock_guard lock(mutex_);
+  const std::size_t n = counts_.size();
+  std::vector<std::uint8_t> converged(n, 0);
+  const std::vector<double>& combined = sums_[0];
+  const int c = passes_[0].channels;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t odd = odd_counts_[i];
+    if (odd == 0 || counts_[i] == odd) continue;
+    double diff = 0, sum = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double full = combined[i * c + k] / counts_[i], half = odd_half_[3 * i + k] / odd;
+      diff += std::abs(full - half);
+      sum += full;
+    }
+    converged[i] = diff / (1e-4 + std::sqrt(std::max(0.0, sum))) < threshold;
+  }
+  // A pixel stops only when its whole 3x3 neighbourhood has converged (as Cycles'
+  // filter pass does), so isolated lucky estimates do not freeze noise in place.
+  std::size_t still_active = 0;
+  for (int y = 0; y < height_; ++y)
+    for (int x = 0; x < width_; ++x) {
+      const std::size_t i = std::size_t(y) * width_ + x;
+      if (!active[i]) continue;
+      bool done = true;
+      for (int dy = -1; dy <= 1 && done; ++dy)
+        for (int dx = -1; dx <= 1 && done; ++dx) {
+          const int nx = x + dx, ny = y + dy;
+          if (nx < 0 || ny < 0 || nx >= width_ || ny >= height_) continue;
+          done = converged[std::size_t(ny) * width_ + nx] != 0;
+        }
+      if (done)
+        active[i] = 0;
+      else
+        ++still_active;
+    }
+  return still_active;
 }
 
 std::size_t Film::memory_bytes() const {

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -127,6 +128,8 @@ void validate(const RenderSettings& s, const FilmDesc& f) {
   if (s.max_bounces < 0 || s.diffuse_bounces < 0 || s.glossy_bounces < 0 || s.transmission_bounces < 0)
     throw Error("render settings: bounce limits must not be negative");
   if (!(s.time_limit >= 0)) throw Error("render settings: the time limit must not be negative");
+  if (s.use_adaptive_sampling && !(s.adaptive_threshold > 0))
+    throw Error("render settings: the adaptive threshold must be greater than 0");
   if (f.full_width <= 0 || f.full_height <= 0) throw Error("film: the image size must be positive");
   if (f.width <= 0 || f.height <= 0) throw Error("film: the render region is empty");
   if (f.x0 < 0 || f.y0 < 0 || f.x0 + f.width > f.full_width || f.y0 + f.height > f.full_height)
@@ -157,6 +160,7 @@ struct Session::Impl {
   std::atomic<std::uint64_t> rays{0};
   std::atomic<std::uint64_t> dropped_samples{0};
   std::atomic<double> relmse_estimate{std::numeric_limits<double>::quiet_NaN()};
+  std::vector<std::uint8_t> active;  ///< adaptive sampling: pixels still sampled (region order)
 
   mutable std::mutex mutex;
   std::condition_variable finished_cv;
@@ -188,11 +192,22 @@ struct Session::Impl {
     std::uint64_t tile_rays = 0, dropped = 0;
     std::vector<double>& combined = tile.passes[0];
     const std::size_t class_count = classifier ? classifier->rule_count() : 0;
+    // Adaptive sampling: skip the tile when none of its pixels is still active.
+    if (settings.use_adaptive_sampling) {
+      bool any = false;
+      for (int y = 0; y < h && !any; ++y)
+        for (int x = 0; x < w && !any; ++x) any = active[std::size_t(ty + y) * film_desc.width + tx + x] != 0;
+      if (!any) {
+        pixel_samples_done += std::uint64_t(w) * h * (s1 - s0);
+        return;
+      }
+    }
     std::array<Rgb, LpeAutomaton::kMaxRules> classes;
     for (int y = 0; y < h; ++y) {
       for (int x = 0; x < w; ++x) {
         // Full-frame pixel coordinates: a region renders the same pixels as a full frame.
         const int px = film_desc.x0 + tx + x, py = film_desc.y0 + ty + y;
+        if (settings.use_adaptive_sampling && !active[std::size_t(ty + y) * film_desc.width + tx + x]) continue;
         double sum[4] = {0, 0, 0, 0}, odd[3] = {0, 0, 0};
         std::uint32_t odd_count = 0;
         for (std::uint32_t s = s0; s < s1; ++s) {
@@ -247,6 +262,10 @@ struct Session::Impl {
     tbb::task_arena arena(settings.threads > 0 ? settings.threads : tbb::task_arena::automatic);
     tbb::enumerable_thread_specific<TileBuffer> buffers;
 
+    std::uint32_t min_samples = settings.adaptive_min_samples;
+    if (min_samples == 0)  // automatic, as Cycles: more for stricter thresholds
+      min_samples = std::max(16u, std::uint32_t(std::ceil(2.0f / std::sqrt(settings.adaptive_threshold))));
+    if (settings.use_adaptive_sampling) active.assign(std::size_t(film_desc.width) * film_desc.height, 1);
     std::uint32_t s0 = 0;
     for (int round = 0; s0 < settings.samples && !should_stop(); ++round) {
       const std::uint32_t s1 = std::min(settings.samples, s0 + round_size(round));
@@ -262,6 +281,10 @@ struct Session::Impl {
       relmse_estimate = film.estimate_relmse();
       samples_done = s1;
       s0 = s1;
+      // Between rounds only: the decision depends on the image, never on timing.
+      if (settings.use_adaptive_sampling && s1 >= min_samples &&
+          film.update_active_pixels(settings.adaptive_threshold, active) == 0)
+        break;
     }
     relmse_estimate = film.estimate_relmse();  // also after a cancelled or timed-out round
     if (dropped_samples > 0) {

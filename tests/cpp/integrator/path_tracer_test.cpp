@@ -489,3 +489,87 @@ TEST(DataPasses, TheWorldHasCyclesDepth) {
 
 }  // namespace
 }  // namespace strata
+
+namespace strata {
+namespace {
+
+/// A ball on a floor under a small area lamp: flat, quickly converged floor far from
+/// the lamp and noisy penumbrae.
+SceneDesc ball_on_floor() {
+  SceneDesc s;
+  s.meshes.push_back(test::plane_mesh("Floor", 20.0f));
+  s.meshes.push_back(test::sphere_mesh("Ball", 1.0f, 24, 12));
+  MaterialDesc m;
+  m.name = "Grey";
+  m.base_color = {0.7f, 0.6f, 0.5f};
+  s.materials.push_back(m);
+  s.instances.push_back({"Floor", 0, identity_matrix(), {0}});
+  s.instances.push_back({"Ball", 1, test::translation(0, 0, 1), {0}});
+  LightDesc l;
+  l.name = "Panel";
+  l.type = LightType::Area;
+  l.size_x = 1.0f;
+  l.light_to_world = test::translation(1, 1, 4);
+  l.power = {300, 300, 300};
+  s.lights.push_back(l);
+  s.camera = test::camera_looking_down(0, 0, 8, Projection::Perspective, 0.5);
+  s.world.background = {0.3f, 0.3f, 0.3f};
+  return s;
+}
+
+double rel_mse(const std::vector<float>& a, const std::vector<float>& ref) {
+  double e = 0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (i % 4 == 3) continue;
+    const double d = a[i] - ref[i];
+    e += d * d / (double(ref[i]) * ref[i] + 0.01);
+    ++n;
+  }
+  return e / double(n);
+}
+
+TEST(AdaptiveSampling, SpendsSamplesWhereTheNoiseIs) {
+  const SceneDesc s = ball_on_floor();
+  const FilmDesc f = test::film(32, 32);
+  RenderSettings rs;
+  rs.samples = 4096;
+  rs.seed = 5;
+  const auto reference = render(s, rs, f);
+  rs.seed = 0;
+  rs.samples = 512;
+  const auto rays_of = [&](const RenderSettings& settings, std::vector<float>& px) {
+    Session session(s, settings, f);
+    session.start();
+    while (!session.wait(1.0)) {
+    }
+    px.resize(std::size_t(f.width) * f.height * 4);
+    session.read_pass("Combined", px.data(), px.size());
+    return session.progress().rays_traced;
+  };
+  std::vector<float> uniform, adaptive, adaptive_1thread;
+  const auto uniform_rays = rays_of(rs, uniform);
+  rs.use_adaptive_sampling = true;
+  rs.adaptive_threshold = 0.005f;
+  const auto adaptive_rays = rays_of(rs, adaptive);
+  const double ray_ratio = double(adaptive_rays) / double(uniform_rays);
+  EXPECT_LT(ray_ratio, 0.7) << "adaptive sampling saved nothing";
+  // At equal cost (the same number of rays), adaptive sampling must not lose to
+  // spreading the samples uniformly.
+  RenderSettings equal_cost = rs;
+  equal_cost.use_adaptive_sampling = false;
+  equal_cost.samples = std::uint32_t(std::lround(512 * ray_ratio));
+  const double e_uniform = rel_mse(render(s, equal_cost, f), reference), e_adaptive = rel_mse(adaptive, reference);
+  EXPECT_LT(e_adaptive, 1.1 * e_uniform) << "adaptive " << e_adaptive << ", uniform at equal cost ("
+                                          << equal_cost.samples << " spp) " << e_uniform;
+  std::printf("adaptive: %.0f%% of the rays, relMSE %.3g against %.3g uniform at equal cost\n", 100 * ray_ratio,
+              e_adaptive, e_uniform);
+  rs.threads = 1;
+  rays_of(rs, adaptive_1thread);
+  EXPECT_EQ(adaptive, adaptive_1thread);  // the stopping decisions never depend on timing
+  rs.adaptive_threshold = 0;
+  EXPECT_THROW(Session(s, rs, f), std::exception);
+}
+
+}  // namespace
+}  // namespace strata

@@ -48,6 +48,11 @@ class Film {
   /// (even samples) and B (odd samples): the variance of their mean is (A - B)^2 / 4
   /// per pixel, divided by (mean^2 + 0.01) as relMSE is. NaN before two samples.
   double estimate_relmse() const;
+  /// Adaptive sampling: clears `active[i]` for every pixel whose own error, and that
+  /// of its 8 neighbours, is below `threshold` (Cycles' measure: the difference of the
+  /// full and the odd-sample image, summed over RGB, over the square root of the sum
+  /// of the full image). Returns the number of pixels still active.
+  std::size_t update_active_pixels(float threshold, std::vector<std::uint8_t>& active) const;
   std::size_t memory_bytes() const;
 
  private:

@@ -35,6 +35,11 @@ struct RenderSettings {
   double time_limit = 0;      ///< seconds, 0: none
   bool film_transparent = false;  ///< the world seen directly is transparent (alpha 0)
   SamplerType sampler = SamplerType::Sobol;
+  /// Adaptive sampling, as Cycles names it: a pixel stops once the error estimated
+  /// from its two half images falls below the threshold (and its neighbours' too).
+  bool use_adaptive_sampling = false;
+  float adaptive_threshold = 0.01f;
+  std::uint32_t adaptive_min_samples = 0;  ///< 0: automatic, from the threshold
   /// Passes to accumulate besides Combined (render/passes.h); none costs nothing.
   std::vector<PassRequest> passes;
 };
