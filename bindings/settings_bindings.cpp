@@ -39,8 +39,19 @@ RenderSettings make_settings(std::int64_t samples, std::int64_t seed, int max_bo
                              int diffuse_bounces, int glossy_bounces, int transmission_bounces,
                              const std::string& filter, double filter_width, int threads,
                              double time_limit, bool film_transparent, py::handle passes,
-                             const std::string& sampler) {
+                             const std::string& sampler, bool use_adaptive_sampling,
+                             double adaptive_threshold, std::int64_t adaptive_min_samples) {
   RenderSettings s;
+  s.use_adaptive_sampling = use_adaptive_sampling;
+  if (!std::isfinite(adaptive_threshold) || adaptive_threshold <= 0 || adaptive_threshold > 1) {
+    throw py::value_error("render settings: adaptive_threshold must be in (0, 1], got " +
+                          std::to_string(adaptive_threshold));
+  }
+  s.adaptive_threshold = static_cast<float>(adaptive_threshold);
+  if (adaptive_min_samples < 0 || adaptive_min_samples > 0xffffffffll) {
+    throw py::value_error("render settings: adaptive_min_samples must be >= 0 (0: automatic)");
+  }
+  s.adaptive_min_samples = static_cast<std::uint32_t>(adaptive_min_samples);
   s.sampler = to_enum<SamplerType>(sampler, {"render settings", "", "sampler"},
                                    {{"SOBOL", SamplerType::Sobol}, {"INDEPENDENT", SamplerType::Independent}});
   // passes: (name, kind, expression) with kind 'PATH' (a light path expression) or the
@@ -143,7 +154,10 @@ void bind_settings(py::module_& m) {
            "transmission_bounces"_a = d.transmission_bounces, "filter"_a = "BLACKMAN_HARRIS",
            "filter_width"_a = static_cast<double>(d.filter_width), "threads"_a = d.threads,
            "time_limit"_a = d.time_limit, "film_transparent"_a = d.film_transparent,
-           "passes"_a = py::none(), "sampler"_a = "SOBOL")
+           "passes"_a = py::none(), "sampler"_a = "SOBOL",
+           "use_adaptive_sampling"_a = d.use_adaptive_sampling,
+           "adaptive_threshold"_a = static_cast<double>(d.adaptive_threshold),
+           "adaptive_min_samples"_a = d.adaptive_min_samples)
       .def_readonly("samples", &RenderSettings::samples)
       .def_readonly("seed", &RenderSettings::seed)
       .def_readonly("max_bounces", &RenderSettings::max_bounces)
@@ -155,6 +169,9 @@ void bind_settings(py::module_& m) {
       .def_readonly("threads", &RenderSettings::threads)
       .def_readonly("time_limit", &RenderSettings::time_limit)
       .def_readonly("film_transparent", &RenderSettings::film_transparent)
+      .def_readonly("use_adaptive_sampling", &RenderSettings::use_adaptive_sampling)
+      .def_readonly("adaptive_threshold", &RenderSettings::adaptive_threshold)
+      .def_readonly("adaptive_min_samples", &RenderSettings::adaptive_min_samples)
       .def_property_readonly("sampler",
                              [](const RenderSettings& s) {
                                return s.sampler == SamplerType::Sobol ? "SOBOL" : "INDEPENDENT";

@@ -189,7 +189,10 @@ def render_settings(scene, passes=()):
         diffuse_bounces=s.diffuse_bounces, glossy_bounces=s.glossy_bounces,
         transmission_bounces=s.transmission_bounces, filter=s.pixel_filter_type,
         filter_width=s.filter_width, threads=threads, time_limit=s.time_limit,
-        film_transparent=r.film_transparent, passes=list(passes))
+        film_transparent=r.film_transparent, passes=list(passes),
+        use_adaptive_sampling=s.use_adaptive_sampling,
+        adaptive_threshold=s.adaptive_threshold,
+        adaptive_min_samples=s.adaptive_min_samples)
 
 
 # ---- pixels ---------------------------------------------------------------------

@@ -2,7 +2,7 @@
 named and defaulted as Cycles names them (so scripts and users find them where they
 expect). Threads are not here: they follow Blender's own render threads setting."""
 import bpy
-from bpy.props import EnumProperty, FloatProperty, IntProperty, PointerProperty
+from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty, PointerProperty
 
 
 class StrataSceneSettings(bpy.types.PropertyGroup):
@@ -16,6 +16,24 @@ class StrataSceneSettings(bpy.types.PropertyGroup):
         description="Seed of the random numbers; the same seed, samples and scene give "
                     "the same image whatever the thread count",
         default=0, min=0,
+    )
+    use_adaptive_sampling: BoolProperty(
+        name="Adaptive Sampling",
+        description="Automatically reduce the number of samples per pixel based on estimated "
+                    "noise level",
+        default=False,
+    )
+    adaptive_threshold: FloatProperty(
+        name="Noise Threshold",
+        description="Noise level step to stop sampling at, lower values reduce noise at the "
+                    "cost of render time",
+        default=0.01, min=0.0001, max=1.0, soft_min=0.001, precision=4,
+    )
+    adaptive_min_samples: IntProperty(
+        name="Min Samples",
+        description="Minimum number of samples a pixel receives before adaptive sampling "
+                    "may stop it (0: automatic, from the threshold)",
+        default=0, min=0, max=4096,
     )
     time_limit: FloatProperty(
         name="Time Limit",

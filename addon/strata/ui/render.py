@@ -20,6 +20,12 @@ class STRATA_RENDER_PT_sampling(StrataRenderPanel, bpy.types.Panel):
         col.prop(settings, "samples")
         col.prop(settings, "time_limit")
         col.prop(settings, "seed")
+        col = layout.column(heading="Adaptive Sampling")
+        col.prop(settings, "use_adaptive_sampling", text="")
+        sub = col.column()
+        sub.active = settings.use_adaptive_sampling
+        sub.prop(settings, "adaptive_threshold")
+        sub.prop(settings, "adaptive_min_samples")
 
 
 class STRATA_RENDER_PT_light_paths(StrataRenderPanel, bpy.types.Panel):
