@@ -13,7 +13,70 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 }  // namespace
 
-std::vector<ClosureDesc> to_closures(py::handle closures, const std::string& material) {
+namespace {
+
+const std::initializer_list<std::pair<std::string_view, ClosureInput>> kTextureInputs = {
+    {"color", ClosureInput::Color},
+    {"subsurface_color", ClosureInput::SubsurfaceColor},
+    {"roughness", ClosureInput::Roughness},
+    {"metallic", ClosureInput::Metallic},
+    {"specular", ClosureInput::Specular},
+    {"specular_tint", ClosureInput::SpecularTint},
+    {"sheen", ClosureInput::Sheen},
+    {"clearcoat", ClosureInput::Clearcoat},
+    {"clearcoat_roughness", ClosureInput::ClearcoatRoughness},
+    {"transmission", ClosureInput::Transmission},
+    {"transmission_roughness", ClosureInput::TransmissionRoughness},
+    {"subsurface", ClosureInput::Subsurface}};
+
+std::uint32_t texture_index(py::handle value, const std::string& what, std::size_t texture_count) {
+  if (!py::isinstance<py::int_>(value) || py::isinstance<py::bool_>(value))
+    throw py::type_error(what + ": texture must be an int index");
+  const auto index = value.cast<long long>();
+  if (index < 0 || static_cast<std::size_t>(index) >= texture_count)
+    throw py::value_error(what + ": texture index " + std::to_string(index) + " out of range (" +
+                          std::to_string(texture_count) + " textures defined)");
+  return static_cast<std::uint32_t>(index);
+}
+
+/// "textures": {input: texture index | {"texture": index, "output": "COLOR" | "ALPHA"}}.
+std::vector<TextureBinding> to_texture_bindings(py::handle value, const std::string& material,
+                                                std::size_t texture_count) {
+  const std::string where = "material '" + material + "': closure field 'textures'";
+  if (!py::isinstance<py::dict>(value))
+    throw py::type_error(where + " must be a dict {input name: texture index or {'texture', 'output'}}");
+  std::vector<TextureBinding> out;
+  for (auto [key_obj, spec] : py::reinterpret_borrow<py::dict>(value)) {
+    const std::string input = py::str(key_obj);
+    const std::string what = where + " '" + input + "'";
+    TextureBinding b;
+    b.input = to_enum<ClosureInput>(input, {"material", material, "textures"}, kTextureInputs);
+    if (py::isinstance<py::dict>(spec)) {
+      const auto d = py::reinterpret_borrow<py::dict>(spec);
+      for (auto [k, v] : d) {
+        const std::string field = py::str(k);
+        if (field == "texture") {
+          b.texture = texture_index(v, what, texture_count);
+        } else if (field == "output") {
+          b.output = to_enum<TextureOutput>(py::str(v), {"material", material, "textures output"},
+                                            {{"COLOR", TextureOutput::Color}, {"ALPHA", TextureOutput::Alpha}});
+        } else {
+          throw py::value_error(what + ": unknown field '" + field + "' (texture, output)");
+        }
+      }
+      if (!d.contains("texture")) throw py::value_error(what + ": needs a 'texture' index");
+    } else {
+      b.texture = texture_index(spec, what, texture_count);
+    }
+    out.push_back(b);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<ClosureDesc> to_closures(py::handle closures, const std::string& material,
+                                     std::size_t texture_count) {
   std::vector<ClosureDesc> out;
   if (closures.is_none()) return out;
   if (!py::isinstance<py::sequence>(closures) || py::isinstance<py::str>(closures))
@@ -76,6 +139,8 @@ std::vector<ClosureDesc> to_closures(py::handle closures, const std::string& mat
         c.transmission_roughness = number(0, 1);
       } else if (key == "subsurface") {
         c.subsurface = number(0, 1);
+      } else if (key == "textures") {
+        c.textures = to_texture_bindings(value, material, texture_count);
       } else {
         throw py::value_error(name.str() + ": unknown closure field");
       }

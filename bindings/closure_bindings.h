@@ -18,7 +18,11 @@ namespace py = pybind11;
 /// "distribution": "SHARP"|"BECKMANN"|"GGX"|"MULTI_GGX", "ior": f, ...}; the other keys
 /// are ClosureDesc's field names (metallic, specular, specular_tint, sheen, sheen_tint,
 /// clearcoat, clearcoat_roughness, transmission, transmission_roughness, subsurface,
-/// subsurface_color, anisotropic, anisotropic_rotation).
-std::vector<ClosureDesc> to_closures(py::handle closures, const std::string& material);
+/// subsurface_color, anisotropic, anisotropic_rotation). "textures": {input: index or
+/// {"texture": index, "output": "COLOR"|"ALPHA"}} binds inputs (color, subsurface_color,
+/// roughness, metallic, specular, specular_tint, sheen, clearcoat, clearcoat_roughness,
+/// transmission, transmission_roughness, subsurface) to one of `texture_count` textures.
+std::vector<ClosureDesc> to_closures(py::handle closures, const std::string& material,
+                                     std::size_t texture_count);
 
 }  // namespace strata::bindings

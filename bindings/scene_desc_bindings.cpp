@@ -76,7 +76,7 @@ std::size_t checked_index(std::size_t index, std::size_t size, const char* what)
 
 std::size_t add_mesh(SceneDesc& scene, const std::string& name, py::handle positions,
                      py::handle triangles, py::handle corner_normals, py::handle corner_uvs,
-                     py::handle material_slots) {
+                     py::handle material_slots, py::handle corner_tangents) {
   check_name(name, "mesh");
   MeshDesc mesh;
   mesh.name = name;
@@ -96,6 +96,10 @@ std::size_t add_mesh(SceneDesc& scene, const std::string& name, py::handle posit
   }
   if (!corner_uvs.is_none()) {
     copy_float_buffer(corner_uvs, {"mesh", name, "corner_uvs"}, {3, 2}, count, mesh.corner_uvs);
+  }
+  if (!corner_tangents.is_none()) {
+    copy_float_buffer(corner_tangents, {"mesh", name, "corner_tangents"}, {3, 4}, count,
+                      mesh.corner_tangents);
   }
   if (!material_slots.is_none()) {
     copy_index_buffer(material_slots, {"mesh", name, "material_slots"}, {}, count, 0,
@@ -127,16 +131,103 @@ std::size_t add_instance(SceneDesc& scene, const std::string& name, std::int64_t
 }
 
 std::size_t add_material(SceneDesc& scene, const std::string& name, py::handle base_color,
-                         py::handle emission, py::handle closures, int pass_index) {
+                         py::handle emission, py::handle closures, int pass_index,
+                         py::handle normal_map) {
   check_name(name, "material");
   MaterialDesc mat;
   mat.name = name;
   mat.base_color = to_color(base_color, {"material", name, "base_color"}, false);
   mat.emission = to_color(emission, {"material", name, "emission"}, false);
-  mat.closures = to_closures(closures, name);
+  mat.closures = to_closures(closures, name, scene.textures.size());
   mat.pass_index = pass_index;
+  if (!normal_map.is_none()) {
+    if (!py::isinstance<py::dict>(normal_map))
+      throw py::type_error("material '" + name + "': normal_map must be a dict {texture, space, strength}");
+    const auto d = py::reinterpret_borrow<py::dict>(normal_map);
+    if (!d.contains("texture")) throw py::value_error("material '" + name + "': normal_map needs a 'texture'");
+    for (auto [k, v] : d) {
+      const std::string key = py::str(k);
+      const std::string field_name = "normal_map " + key;
+      const FieldName field{"material", name, field_name};
+      if (key == "texture") {
+        if (!py::isinstance<py::int_>(v) || py::isinstance<py::bool_>(v))
+          throw py::type_error(field.str() + ": must be an int index");
+        const auto index = v.cast<long long>();
+        if (index < 0 || static_cast<std::size_t>(index) >= scene.textures.size())
+          throw py::value_error(field.str() + ": texture index " + std::to_string(index) + " out of range (" +
+                                std::to_string(scene.textures.size()) + " textures defined)");
+        mat.normal_map.texture = static_cast<std::int32_t>(index);
+      } else if (key == "space") {
+        mat.normal_map.space = to_enum<NormalMapSpace>(py::str(v), field,
+                                                       {{"TANGENT", NormalMapSpace::Tangent},
+                                                        {"OBJECT", NormalMapSpace::Object},
+                                                        {"WORLD", NormalMapSpace::World}});
+      } else if (key == "strength") {
+        mat.normal_map.strength = static_cast<float>(to_finite(v, field, 0, kInf));
+      } else {
+        throw py::value_error(field.str() + ": unknown field (texture, space, strength)");
+      }
+    }
+  }
   scene.materials.push_back(std::move(mat));
   return scene.materials.size() - 1;
+}
+
+std::size_t add_texture(SceneDesc& scene, const std::string& name, const std::string& path,
+                        py::handle data, const std::string& colorspace, const std::string& extension,
+                        const std::string& interpolation) {
+  check_name(name, "image");
+  TextureDesc t;
+  t.name = name;
+  t.path = path;
+  if (!data.is_none()) {
+    if (!PyObject_CheckBuffer(data.ptr()) || py::isinstance<py::str>(data))
+      throw py::type_error("image '" + name + "': data must be bytes-like (the packed file)");
+    const py::buffer_info info = py::reinterpret_borrow<py::buffer>(data).request();
+    const auto* bytes = static_cast<const std::uint8_t*>(info.ptr);
+    t.data.assign(bytes, bytes + info.size * info.itemsize);
+    if (t.data.empty()) throw py::value_error("image '" + name + "': data (packed file) is empty");
+  } else if (path.empty()) {
+    throw py::value_error("image '" + name + "': needs a path or packed data");
+  }
+  if (colorspace.empty()) throw py::value_error("image '" + name + "': colorspace must not be empty");
+  t.colorspace = colorspace;
+  t.extension = to_enum<TextureExtension>(extension, {"image", name, "extension"},
+                                          {{"REPEAT", TextureExtension::Repeat},
+                                           {"EXTEND", TextureExtension::Extend},
+                                           {"CLIP", TextureExtension::Clip}});
+  t.interpolation = to_enum<TextureInterpolation>(interpolation, {"image", name, "interpolation"},
+                                                  {{"Linear", TextureInterpolation::Linear},
+                                                   {"Closest", TextureInterpolation::Closest},
+                                                   {"Cubic", TextureInterpolation::Cubic},
+                                                   {"Smart", TextureInterpolation::Cubic}});
+  scene.textures.push_back(std::move(t));
+  return scene.textures.size() - 1;
+}
+
+std::string extension_name(TextureExtension e) {
+  switch (e) {
+    case TextureExtension::Repeat: return "REPEAT";
+    case TextureExtension::Extend: return "EXTEND";
+    case TextureExtension::Clip: return "CLIP";
+  }
+  return "?";
+}
+
+std::string interpolation_name(TextureInterpolation i) {
+  switch (i) {
+    case TextureInterpolation::Linear: return "Linear";
+    case TextureInterpolation::Closest: return "Closest";
+    case TextureInterpolation::Cubic: return "Cubic";
+  }
+  return "?";
+}
+
+py::dict texture_info(const SceneDesc& s, std::size_t i) {
+  const TextureDesc& t = s.textures[checked_index(i, s.textures.size(), "texture")];
+  return py::dict("name"_a = t.name, "path"_a = t.path, "packed_bytes"_a = t.data.size(),
+                  "colorspace"_a = t.colorspace, "extension"_a = extension_name(t.extension),
+                  "interpolation"_a = interpolation_name(t.interpolation));
 }
 
 std::size_t add_light(SceneDesc& scene, const std::string& name, const std::string& type,
@@ -224,6 +315,9 @@ py::dict mesh_info(const SceneDesc& s, std::size_t i) {
                                                  : py::object(array_copy(m.corner_normals, {nt, 3, 3}));
   d["corner_uvs"] = m.corner_uvs.empty() ? py::object(py::none())
                                          : py::object(array_copy(m.corner_uvs, {nt, 3, 2}));
+  d["corner_tangents"] = m.corner_tangents.empty()
+                             ? py::object(py::none())
+                             : py::object(array_copy(m.corner_tangents, {nt, 3, 4}));
   d["material_slots"] = m.material_slots.empty()
                             ? py::object(py::none())
                             : py::object(array_copy(m.material_slots, {nt}));
@@ -259,8 +353,30 @@ std::string distribution_name(Distribution d) {
   return "?";
 }
 
+const char* closure_input_name(ClosureInput i) {
+  switch (i) {
+    case ClosureInput::Color: return "color";
+    case ClosureInput::SubsurfaceColor: return "subsurface_color";
+    case ClosureInput::Roughness: return "roughness";
+    case ClosureInput::Metallic: return "metallic";
+    case ClosureInput::Specular: return "specular";
+    case ClosureInput::SpecularTint: return "specular_tint";
+    case ClosureInput::Sheen: return "sheen";
+    case ClosureInput::Clearcoat: return "clearcoat";
+    case ClosureInput::ClearcoatRoughness: return "clearcoat_roughness";
+    case ClosureInput::Transmission: return "transmission";
+    case ClosureInput::TransmissionRoughness: return "transmission_roughness";
+    case ClosureInput::Subsurface: return "subsurface";
+  }
+  return "?";
+}
+
 py::dict closure_info(const ClosureDesc& c) {
-  return py::dict("type"_a = closure_type_name(c.type), "weight"_a = color_tuple(c.weight),
+  py::dict textures;
+  for (const TextureBinding& b : c.textures)
+    textures[closure_input_name(b.input)] =
+        py::dict("texture"_a = b.texture, "output"_a = b.output == TextureOutput::Alpha ? "ALPHA" : "COLOR");
+  return py::dict("textures"_a = textures, "type"_a = closure_type_name(c.type), "weight"_a = color_tuple(c.weight),
                   "color"_a = color_tuple(c.color), "roughness"_a = c.roughness,
                   "distribution"_a = distribution_name(c.distribution), "ior"_a = c.ior,
                   "anisotropic"_a = c.anisotropic, "anisotropic_rotation"_a = c.anisotropic_rotation,
@@ -280,7 +396,15 @@ py::dict material_info(const SceneDesc& s, std::size_t i) {
   for (const ClosureDesc& c : m.closures) closures.append(closure_info(c));
   return py::dict("name"_a = m.name, "base_color"_a = color_tuple(m.base_color),
                   "emission"_a = color_tuple(m.emission), "closures"_a = closures,
-                  "pass_index"_a = m.pass_index);
+                  "pass_index"_a = m.pass_index,
+                  "normal_map"_a = m.normal_map.texture < 0
+                                       ? py::object(py::none())
+                                       : py::object(py::dict(
+                                             "texture"_a = m.normal_map.texture,
+                                             "space"_a = m.normal_map.space == NormalMapSpace::Tangent  ? "TANGENT"
+                                                         : m.normal_map.space == NormalMapSpace::Object ? "OBJECT"
+                                                                                                        : "WORLD",
+                                             "strength"_a = m.normal_map.strength)));
 }
 
 py::dict light_info(const SceneDesc& s, std::size_t i) {
@@ -328,11 +452,13 @@ void bind_scene_desc(py::module_& m) {
       .def(py::init<>())
       .def("add_mesh", &add_mesh, "name"_a, "positions"_a, "triangles"_a,
            "corner_normals"_a = py::none(), "corner_uvs"_a = py::none(),
-           "material_slots"_a = py::none(),
+           "material_slots"_a = py::none(), "corner_tangents"_a = py::none(),
            "Adds a mesh in object space and returns its index.\n"
            "positions: float32 (N, 3) or (3N,); triangles: int32/uint32 (T, 3) or (3T,);\n"
            "corner_normals: float32 (T, 3, 3), (3T, 3) or (9T,); corner_uvs: float32\n"
-           "(T, 3, 2), (3T, 2) or (6T,); material_slots: int32/uint32 (T,).")
+           "(T, 3, 2), (3T, 2) or (6T,); material_slots: int32/uint32 (T,);\n"
+           "corner_tangents: float32 (T, 3, 4), (3T, 4) or (12T,): MikkTSpace tangent xyz and\n"
+           "bitangent sign per corner (for tangent-space normal maps).")
       .def("add_instance", &add_instance, "name"_a, "mesh"_a, "matrix"_a,
            "materials"_a = py::tuple(), "pass_index"_a = 0,
            "Places mesh `mesh` with the row-major 4x4 object-to-world `matrix`;\n"
@@ -340,8 +466,22 @@ void bind_scene_desc(py::module_& m) {
       .def("add_material", &add_material, "name"_a,
            "base_color"_a = py::make_tuple(0.8, 0.8, 0.8),
            "emission"_a = py::make_tuple(0.0, 0.0, 0.0), "closures"_a = py::none(), "pass_index"_a = 0,
+           "normal_map"_a = py::none(),
            "Adds a material: its BSDF nodes as closure dicts (see closure_bindings.h; none: a\n"
-           "Lambertian surface of base_color) and its emitted radiance; returns its index.")
+           "Lambertian surface of base_color), its emitted radiance and an optional normal map\n"
+           "{'texture': index, 'space': 'TANGENT'|'OBJECT'|'WORLD', 'strength': f}; returns its index.")
+      .def("add_texture", &add_texture, "name"_a, "path"_a = "", "data"_a = py::none(),
+           "colorspace"_a = "sRGB", "extension"_a = "REPEAT", "interpolation"_a = "Linear",
+           "Adds an image texture: read from `path`, or from `data` (the bytes of a packed\n"
+           "file, decoded in memory); colorspace: an OCIO colour space of color_config;\n"
+           "extension: 'REPEAT', 'EXTEND', 'CLIP'; interpolation: 'Linear', 'Closest',\n"
+           "'Cubic', 'Smart' (as Cubic). Returns its index for closure and normal-map bindings.")
+      .def("texture_info", &texture_info, "index"_a)
+      .def_property_readonly("texture_count", [](const SceneDesc& s) { return s.textures.size(); })
+      .def_property(
+          "color_config", [](const SceneDesc& s) { return s.color_config; },
+          [](SceneDesc& s, const std::string& path) { s.color_config = path; },
+          "Path of the OCIO config naming the textures' colour spaces (Blender's own).")
       .def("add_light", &add_light, "name"_a, "type"_a, "matrix"_a, "power"_a,
            "radius"_a = 0.0, "spot_size"_a = static_cast<double>(light_default.spot_size),
            "spot_blend"_a = static_cast<double>(light_default.spot_blend), "angle"_a = 0.0,

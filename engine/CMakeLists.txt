@@ -4,7 +4,9 @@ add_library(strata_engine STATIC ${STRATA_ENGINE_SOURCES})
 target_include_directories(strata_engine
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(strata_engine PUBLIC embree TBB::tbb)
+target_link_libraries(strata_engine PUBLIC embree TBB::tbb PRIVATE OpenImageIO OpenImageIO_Util OpenColorIO)
+# By library name: Debian's imported targets list include paths that do not exist
+# (OpenImageIO: /usr/include/opencv4, OpenColorIO: /include) and CMake rejects them.
 target_compile_options(strata_engine PRIVATE ${STRATA_WARNINGS})
 # Kernel code: fast math is not used (NaN checks and robust offsets rely on IEEE).
 target_compile_options(strata_engine PRIVATE -O3)

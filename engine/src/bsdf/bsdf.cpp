@@ -200,9 +200,10 @@ void add_principled(Bsdf& b, const ClosureDesc& c) {
 
 }  // namespace
 
-Bsdf build_bsdf(const std::vector<ClosureDesc>& closures) {
+Bsdf build_bsdf(const ClosureDesc* closures, std::size_t count) {
   Bsdf b;
-  for (const ClosureDesc& c : closures) {
+  for (std::size_t i = 0; i < count; ++i) {
+    const ClosureDesc& c = closures[i];
     const Rgb weight = rgb(c.weight) * max(rgb(c.color), Rgb(0.0f));
     switch (c.type) {
       case ClosureType::Diffuse:

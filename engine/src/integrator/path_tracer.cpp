@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "strata/math/frame.h"
+#include "strata/scene/shading.h"
 #include "strata/math/ray_offset.h"
 #include "strata/math/sampling.h"
 #include "strata/scene/surface_point.h"
@@ -123,6 +124,13 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     const SurfacePoint sp = make_surface_point(scene_, ray, hit);
     const RenderMaterial& mat = *sp.material;
     const Vec3 wo = -ray.direction;
+    // Textured materials build their BSDF here; the others use the prebuilt one.
+    Bsdf textured;
+    const Bsdf* material_bsdf = &mat.bsdf;
+    if (mat.textured()) {
+      textured = material_bsdf_at(scene_.textures(), mat, sp.u, sp.v);
+      material_bsdf = &textured;
+    }
     if (from_camera) {
       FirstHit& f = result.first;
       f.depth = scene_.camera().view_depth(sp.p);
@@ -132,10 +140,16 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
       f.uv_valid = 1;
       f.object_index = sp.instance->pass_index;
       f.material_index = mat.pass_index;
-      f.diffuse_color = mat.diffuse_color;
-      f.glossy_color = mat.glossy_color;
-      f.transmission_color = mat.transmission_color;
-      L.first_colors = {mat.diffuse_color, mat.glossy_color, mat.transmission_color};
+      if (mat.textured()) {
+        f.diffuse_color = textured.diffuse_color();
+        f.glossy_color = textured.glossy_color();
+        f.transmission_color = textured.transmission_color();
+      } else {
+        f.diffuse_color = mat.diffuse_color;
+        f.glossy_color = mat.glossy_color;
+        f.transmission_color = mat.transmission_color;
+      }
+      L.first_colors = {f.diffuse_color, f.glossy_color, f.transmission_color};
     }
 
     // Emission of the surface hit, weighted against next-event estimation.
@@ -155,13 +169,13 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     if (bounces > settings_.max_bounces || diffuse_bounces > settings_.diffuse_bounces ||
         glossy_bounces > settings_.glossy_bounces || transmission_bounces > settings_.transmission_bounces)
       break;
-    if (mat.bsdf.size() == 0) break;
+    if (material_bsdf->size() == 0) break;
 
     // The BSDF, with eta inverted when the ray leaves a dielectric from inside.
     Bsdf exiting;
-    const Bsdf* bsdf = &mat.bsdf;
+    const Bsdf* bsdf = material_bsdf;
     if (!sp.front_face && mat.has_dielectric) {
-      exiting = mat.bsdf;
+      exiting = *material_bsdf;
       exiting.set_exiting(true);
       bsdf = &exiting;
     }

@@ -24,7 +24,7 @@ bool is_finite_matrix(const Matrix4d& m) {
   return true;
 }
 
-RenderMesh convert_mesh(const MeshDesc& d, bool keep_uvs, std::vector<std::string>& warnings) {
+RenderMesh convert_mesh(const MeshDesc& d, bool keep_uvs, bool keep_tangents, std::vector<std::string>& warnings) {
   const std::string what = "mesh " + quoted(d.name);
   if (d.positions.size() % 3 != 0)
     throw Error(what + ": positions hold " + std::to_string(d.positions.size()) + " floats, not a multiple of 3");
@@ -38,6 +38,9 @@ RenderMesh convert_mesh(const MeshDesc& d, bool keep_uvs, std::vector<std::strin
   if (!d.corner_uvs.empty() && d.corner_uvs.size() != 6 * nt)
     throw Error(what + ": corner UVs hold " + std::to_string(d.corner_uvs.size()) + " floats, expected " +
                 std::to_string(6 * nt) + " (6 per triangle)");
+  if (!d.corner_tangents.empty() && d.corner_tangents.size() != 12 * nt)
+    throw Error(what + ": corner tangents hold " + std::to_string(d.corner_tangents.size()) + " floats, expected " +
+                std::to_string(12 * nt) + " (12 per triangle: 3 corners x tangent and sign)");
   if (!d.material_slots.empty() && d.material_slots.size() != nt)
     throw Error(what + ": material slots hold " + std::to_string(d.material_slots.size()) + " entries, expected " +
                 std::to_string(nt) + " (1 per triangle)");
@@ -71,6 +74,23 @@ RenderMesh convert_mesh(const MeshDesc& d, bool keep_uvs, std::vector<std::strin
     m.corner_uvs = d.corner_uvs;
     for (float& v : m.corner_uvs)
       if (!std::isfinite(v)) v = 0;
+  }
+  if (keep_tangents) {
+    if (d.corner_tangents.empty() || d.corner_uvs.empty()) {
+      warnings.push_back(what + ": a tangent-space normal map needs UVs and tangents; it has " +
+                         std::string(d.corner_uvs.empty() ? "no UV map" : "no tangents") +
+                         ", so the map is ignored there");
+    } else {
+      m.corner_tangents.resize(3 * nt);
+      m.tangent_signs.assign(nt, 0);
+      for (std::size_t i = 0; i < 3 * nt; ++i) {
+        const float* t = &d.corner_tangents[4 * i];
+        Vec3 tv{t[0], t[1], t[2]};
+        if (!is_finite(tv) || !(length_squared(tv) > 0)) tv = Vec3(1.0f, 0.0f, 0.0f);
+        m.corner_tangents[i] = pack_unit_vector(tv);
+        if (t[3] < 0) m.tangent_signs[i / 3] |= std::uint8_t(1u << (i % 3));
+      }
+    }
   }
   if (!d.material_slots.empty()) {
     bool any_nonzero = false;
@@ -128,6 +148,12 @@ RenderScene::RenderScene(const SceneDesc& desc, const FilmDesc& film, const Rend
   // Materials: [0] is the default grey diffuse, as Blender uses for objects without one.
   const auto make_material = [](const std::vector<ClosureDesc>& closures, const Rgb& emission, float pass_index) {
     RenderMaterial m;
+    for (std::uint32_t i = 0; i < closures.size(); ++i)
+      for (const TextureBinding& b : closures[i].textures) m.textures.push_back({i, b});
+    if (m.textured()) {
+      m.closures = closures;
+      for (ClosureDesc& c : m.closures) c.textures.clear();
+    }
     m.bsdf = build_bsdf(closures);
     m.emission = emission;
     m.pass_index = pass_index;
@@ -157,14 +183,47 @@ RenderScene::RenderScene(const SceneDesc& desc, const FilmDesc& film, const Rend
       for (float v : values)
         if (!std::isfinite(v)) throw Error("material " + quoted(md.name) + ": a BSDF input is not finite");
     }
-    materials_.push_back(make_material(md.closures.empty() ? lambert(md.base_color) : md.closures,
-                                       max(emission, Rgb(0.0f)), float(md.pass_index)));
+    for (const ClosureDesc& c : md.closures)
+      for (const TextureBinding& b : c.textures)
+        if (b.texture >= desc.textures.size())
+          throw Error("material " + quoted(md.name) + ": a BSDF input uses texture " + std::to_string(b.texture) +
+                      " but the scene has " + std::to_string(desc.textures.size()) + " textures");
+    const NormalMapDesc& nm = md.normal_map;
+    if (nm.texture >= 0 && std::size_t(nm.texture) >= desc.textures.size())
+      throw Error("material " + quoted(md.name) + ": its normal map uses texture " + std::to_string(nm.texture) +
+                  " but the scene has " + std::to_string(desc.textures.size()) + " textures");
+    if (!std::isfinite(nm.strength)) throw Error("material " + quoted(md.name) + ": normal map strength is not finite");
+    if (md.closures.size() > kMaxTexturedClosures && !md.closures.empty() &&
+        std::any_of(md.closures.begin(), md.closures.end(), [](const ClosureDesc& c) { return !c.textures.empty(); }))
+      throw Error("material " + quoted(md.name) + ": a textured material may have at most " +
+                  std::to_string(kMaxTexturedClosures) + " BSDF nodes");
+    RenderMaterial m = make_material(md.closures.empty() ? lambert(md.base_color) : md.closures,
+                                     max(emission, Rgb(0.0f)), float(md.pass_index));
+    m.normal_map = nm;
+    m.normal_map.strength = std::max(nm.strength, 0.0f);
+    if (nm.texture >= 0 && !m.textured()) m.closures = md.closures.empty() ? lambert(md.base_color) : md.closures;
+    materials_.push_back(std::move(m));
   }
 
+  // Per-mesh data only where a material on one of its instances reads it.
   bool uv_pass = false;
   for (const PassRequest& p : settings.passes) uv_pass |= p.type == PassType::UV;
+  std::vector<char> mesh_uvs(desc.meshes.size(), uv_pass), mesh_tangents(desc.meshes.size(), 0);
+  bool any_texture_use = false;
+  for (const InstanceDesc& id : desc.instances) {
+    if (id.mesh >= desc.meshes.size()) continue;  // reported below
+    for (std::uint32_t mat : id.materials) {
+      if (mat >= desc.materials.size()) continue;
+      const RenderMaterial& m = materials_[mat + 1];
+      mesh_uvs[id.mesh] |= m.needs_uvs();
+      mesh_tangents[id.mesh] |= m.needs_tangents();
+      any_texture_use |= m.needs_uvs();
+    }
+  }
   meshes_.reserve(desc.meshes.size());
-  for (const MeshDesc& md : desc.meshes) meshes_.push_back(convert_mesh(md, uv_pass, warnings));
+  for (std::size_t i = 0; i < desc.meshes.size(); ++i)
+    meshes_.push_back(convert_mesh(desc.meshes[i], mesh_uvs[i], mesh_tangents[i], warnings));
+  if (any_texture_use) textures_ = TextureSet(desc.textures, desc.color_config, warnings);
 
   // Instances: camera-relative transforms (translate in double, then round to float).
   std::vector<EmissiveTriangle> emitters;
@@ -255,11 +314,12 @@ const RenderMaterial& RenderScene::material_of(const RenderInstance& inst, std::
 }
 
 std::size_t RenderScene::memory_bytes() const {
-  std::size_t bytes = accel_.memory_bytes() + lights_.memory_bytes();
+  std::size_t bytes = accel_.memory_bytes() + lights_.memory_bytes() + textures_.memory_bytes();
   for (const RenderMesh& m : meshes_)
     bytes += m.positions.capacity() * sizeof(Vec3) + m.triangles.capacity() * sizeof(m.triangles[0]) +
              m.corner_normals.capacity() * sizeof(std::uint32_t) + m.material_slots.capacity() * sizeof(std::uint32_t) +
-             m.corner_uvs.capacity() * sizeof(float);
+             m.corner_uvs.capacity() * sizeof(float) + m.corner_tangents.capacity() * sizeof(std::uint32_t) +
+             m.tangent_signs.capacity();
   bytes += instances_.capacity() * sizeof(RenderInstance) + material_map_.capacity() * sizeof(std::uint32_t) +
            materials_.capacity() * sizeof(RenderMaterial);
   return bytes;

@@ -1,7 +1,11 @@
 // Hit reconstruction (see scene/surface_point.h).
 #include "strata/scene/surface_point.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "strata/math/packed_normal.h"
+#include "strata/scene/shading.h"
 
 namespace strata {
 
@@ -22,28 +26,67 @@ SurfacePoint make_surface_point(const RenderScene& scene, const Ray& ray, const 
   if (inst.negative_scale) sp.ng = -sp.ng;  // a mirrored object reverses the winding
 
   sp.ns = sp.ng;
+  const float w = 1.0f - hit.u - hit.v;
+  Vec3 n_object(0.0f);  // unnormalized interpolated normal, object space (normal maps)
   if (!mesh.corner_normals.empty()) {
     const std::uint32_t* n = &mesh.corner_normals[3 * std::size_t(hit.primitive)];
-    const float w = 1.0f - hit.u - hit.v;
-    const Vec3 interpolated = inst.normal_to_world.vector(unpack_unit_vector(n[0]) * w + unpack_unit_vector(n[1]) * hit.u +
-                                                          unpack_unit_vector(n[2]) * hit.v);
+    n_object = unpack_unit_vector(n[0]) * w + unpack_unit_vector(n[1]) * hit.u + unpack_unit_vector(n[2]) * hit.v;
+    const Vec3 interpolated = inst.normal_to_world.vector(n_object);
     const float len = length(interpolated);
     if (len > 0 && std::isfinite(len)) sp.ns = interpolated / len;
   }
+  if (!mesh.corner_uvs.empty()) {
+    const float* uv = &mesh.corner_uvs[6 * std::size_t(hit.primitive)];
+    sp.u = uv[0] * w + uv[2] * hit.u + uv[4] * hit.v;
+    sp.v = uv[1] * w + uv[3] * hit.u + uv[5] * hit.v;
+  }
+  sp.material = &scene.material_of(inst, hit.primitive);
+
+  // Normal map (the map's normal replaces the smooth one, before facing the ray).
+  const NormalMapDesc& nm = sp.material->normal_map;
+  bool mapped = false;
+  if (nm.texture >= 0 && !mesh.corner_uvs.empty()) {
+    const Rgb c = scene.textures().lookup(std::uint32_t(nm.texture), sp.u, sp.v).color;
+    Vec3 n_world(0.0f);
+    if (nm.space == NormalMapSpace::Tangent) {
+      if (!mesh.corner_tangents.empty()) {
+        if (mesh.corner_normals.empty()) {  // flat: the face normal, in object space
+          const Vec3 q0 = mesh.positions[tri[0]];
+          n_object = cross(mesh.positions[tri[1]] - q0, mesh.positions[tri[2]] - q0);
+          n_object = n_object / std::max(length(n_object), 1e-30f);
+        }
+        const std::uint32_t* t = &mesh.corner_tangents[3 * std::size_t(hit.primitive)];
+        const Vec3 t_object =
+            unpack_unit_vector(t[0]) * w + unpack_unit_vector(t[1]) * hit.u + unpack_unit_vector(t[2]) * hit.v;
+        const std::uint8_t signs = mesh.tangent_signs[hit.primitive];
+        // The sign is constant over a face in practice; take the dominant corner's.
+        const int k = w >= hit.u && w >= hit.v ? 0 : hit.u >= hit.v ? 1 : 2;
+        const float sign = (signs >> k) & 1u ? -1.0f : 1.0f;
+        n_world = inst.normal_to_world.vector(tangent_space_normal(n_object, t_object, sign, c, nm.strength));
+      }
+    } else {
+      Vec3 mapped_n(2.0f * c.x - 1.0f, 2.0f * c.y - 1.0f, 2.0f * c.z - 1.0f);
+      if (nm.space == NormalMapSpace::Object) mapped_n = inst.normal_to_world.vector(mapped_n);
+      const float len = length(mapped_n);
+      if (len > 0 && std::isfinite(len)) n_world = sp.ns + (mapped_n / len - sp.ns) * nm.strength;
+    }
+    const float len = length(n_world);
+    if (len > 0 && std::isfinite(len)) {
+      sp.ns = n_world / len;
+      mapped = true;
+    }
+  }
+
   // Both sides of a surface are shaded: face the normals towards the ray.
   sp.front_face = dot(sp.ng, ray.direction) <= 0;
   if (!sp.front_face) {
     sp.ng = -sp.ng;
     sp.ns = -sp.ns;
   }
-  if (dot(sp.ns, sp.ng) < 0) sp.ns = sp.ng;  // interpolation turned it inside the surface
-  if (!mesh.corner_uvs.empty()) {
-    const float* uv = &mesh.corner_uvs[6 * std::size_t(hit.primitive)];
-    const float w = 1.0f - hit.u - hit.v;
-    sp.u = uv[0] * w + uv[2] * hit.u + uv[4] * hit.v;
-    sp.v = uv[1] * w + uv[3] * hit.u + uv[5] * hit.v;
-  }
-  sp.material = &scene.material_of(inst, hit.primitive);
+  if (mapped)  // a perturbed normal must not send reflections below the surface
+    sp.ns = ensure_valid_reflection(sp.ng, -ray.direction, sp.ns);
+  else if (dot(sp.ns, sp.ng) < 0)
+    sp.ns = sp.ng;  // interpolation turned it inside the surface
   sp.instance = &inst;
   return sp;
 }

@@ -16,6 +16,7 @@
 #include "strata/math/transform.h"
 #include "strata/render/settings.h"
 #include "strata/scene/scene_desc.h"
+#include "strata/texture/image_texture.h"
 
 namespace strata {
 
@@ -25,7 +26,11 @@ struct RenderMesh {
   Vec3d centre;                 ///< of the mesh's bounding box, folded into its instances' transforms
   std::vector<std::array<std::uint32_t, 3>> triangles;
   std::vector<std::uint32_t> corner_normals; ///< 3 per triangle, packed (math/packed_normal.h); empty: flat
-  std::vector<float> corner_uvs;             ///< 6 per triangle; kept only when a pass reads them
+  std::vector<float> corner_uvs;             ///< 6 per triangle; kept only when a pass or a texture reads them
+  /// 3 per triangle, packed unit tangents (object space), with `tangent_signs` (bit k
+  /// set: corner k's bitangent sign is -1); only for meshes with a tangent-space normal map.
+  std::vector<std::uint32_t> corner_tangents;
+  std::vector<std::uint8_t> tangent_signs;
   std::vector<std::uint32_t> material_slots; ///< 1 per triangle; empty: slot 0
   std::size_t vertex_count() const { return positions.empty() ? 0 : positions.size() - 1; }
 };
@@ -40,12 +45,28 @@ struct RenderInstance {
   float pass_index = 0;
 };
 
+/// BSDF nodes a material with texture-bound inputs may have (built per hit on the stack).
+inline constexpr std::size_t kMaxTexturedClosures = 8;
+
+/// A closure input bound to a texture, for the per-hit BSDF build.
+struct MaterialTexture {
+  std::uint32_t closure = 0;  ///< index into RenderMaterial::closures
+  TextureBinding binding;
+};
+
 struct RenderMaterial {
-  Bsdf bsdf;
+  Bsdf bsdf;  ///< prebuilt from the constant inputs (textured inputs at their defaults)
   Rgb emission;
   float pass_index = 0;
   bool has_dielectric = false;  ///< eta depends on the side a ray arrives from
   Rgb diffuse_color, glossy_color, transmission_color;  ///< for the Color passes
+  // Only for materials whose BSDF varies over the surface (built per hit):
+  std::vector<ClosureDesc> closures;  ///< without their texture bindings
+  std::vector<MaterialTexture> textures;
+  NormalMapDesc normal_map;
+  bool textured() const { return !textures.empty(); }
+  bool needs_uvs() const { return !textures.empty() || normal_map.texture >= 0; }
+  bool needs_tangents() const { return normal_map.texture >= 0 && normal_map.space == NormalMapSpace::Tangent; }
 };
 
 /// Feature bits derived once at commit, so the kernel pays only for what a scene uses.
@@ -68,6 +89,7 @@ class RenderScene {
   const LightSampler& lights() const { return lights_; }
   const SceneFeatures& features() const { return features_; }
   const Rgb& background() const { return background_; }
+  const TextureSet& textures() const { return textures_; }
 
   const RenderInstance& instance(std::uint32_t i) const { return instances_[i]; }
   const RenderMesh& mesh(std::uint32_t i) const { return meshes_[i]; }
@@ -84,6 +106,7 @@ class RenderScene {
   LightSampler lights_;
   Rgb background_;
   SceneFeatures features_;
+  TextureSet textures_;
   EmbreeScene accel_;
 };
 

@@ -32,6 +32,9 @@ struct MeshDesc {
   std::vector<std::uint32_t> triangles; ///< 3 vertex indices per triangle
   std::vector<float> corner_normals;    ///< 9 per triangle (3 corners x xyz); empty: flat
   std::vector<float> corner_uvs;        ///< 6 per triangle (3 corners x uv); may be empty
+  /// 12 per triangle (3 corners x tangent xyz + bitangent sign), MikkTSpace as Blender's
+  /// calc_tangents() gives them; only for meshes with a tangent-space normal map.
+  std::vector<float> corner_tangents;
   std::vector<std::uint32_t> material_slots;  ///< 1 per triangle; empty: slot 0 everywhere
 };
 
@@ -49,6 +52,23 @@ struct InstanceDesc {
 enum class ClosureType { Diffuse, Glossy, Glass, Refraction, Translucent, Principled };
 enum class Distribution { Sharp, Beckmann, GGX, MultiscatterGGX };
 
+/// ClosureDesc inputs that may be bound to an image texture.
+enum class ClosureInput : std::uint8_t {
+  Color, SubsurfaceColor, Roughness, Metallic, Specular, SpecularTint, Sheen, Clearcoat,
+  ClearcoatRoughness, Transmission, TransmissionRoughness, Subsurface
+};
+/// Which output of an Image Texture node drives the input: its colour (a float input
+/// takes its luminance, as Blender converts colour to float) or its alpha.
+enum class TextureOutput : std::uint8_t { Color, Alpha };
+
+/// A ClosureDesc input read per shading point from SceneDesc::textures[texture]
+/// (at the mesh's UV map) instead of its constant value.
+struct TextureBinding {
+  ClosureInput input = ClosureInput::Color;
+  std::uint32_t texture = 0;
+  TextureOutput output = TextureOutput::Color;
+};
+
 struct ClosureDesc {
   ClosureType type = ClosureType::Diffuse;
   Color3 weight{1, 1, 1};               ///< product of the Mix factors above it
@@ -64,6 +84,30 @@ struct ClosureDesc {
   float transmission = 0, transmission_roughness = 0;
   float subsurface = 0;
   Color3 subsurface_color{0.8f, 0.8f, 0.8f};
+  std::vector<TextureBinding> textures;  ///< inputs read from image textures
+};
+
+enum class TextureExtension { Repeat, Extend, Clip };
+enum class TextureInterpolation { Linear, Closest, Cubic };
+
+/// An Image Texture node's image and sampling. Pixels come from `path`, or from
+/// `data` (the bytes of a packed file, decoded in memory) when it is not empty.
+struct TextureDesc {
+  std::string name;          ///< Blender image name, for messages
+  std::string path;          ///< absolute file path
+  std::vector<std::uint8_t> data;  ///< packed file bytes; empty: read `path`
+  std::string colorspace = "sRGB"; ///< OCIO colour space of the stored values ("Non-Color": none)
+  TextureExtension extension = TextureExtension::Repeat;
+  TextureInterpolation interpolation = TextureInterpolation::Linear;
+};
+
+enum class NormalMapSpace { Tangent, Object, World };
+
+/// A Normal Map node feeding the material's BSDFs (all closures share it).
+struct NormalMapDesc {
+  std::int32_t texture = -1;  ///< into SceneDesc::textures; -1: no normal map
+  NormalMapSpace space = NormalMapSpace::Tangent;
+  float strength = 1;
 };
 
 /// A material: its BSDF nodes and its emission. Without closures the material is a
@@ -74,6 +118,7 @@ struct MaterialDesc {
   std::vector<ClosureDesc> closures;
   Color3 emission{0, 0, 0};             ///< emitted radiance (colour x strength)
   int pass_index = 0;                   ///< Blender's material pass index (IndexMA)
+  NormalMapDesc normal_map;
 };
 
 enum class LightType { Point, Spot, Sun, Area };
@@ -121,8 +166,12 @@ struct SceneDesc {
   std::vector<InstanceDesc> instances;
   std::vector<MaterialDesc> materials;
   std::vector<LightDesc> lights;
+  std::vector<TextureDesc> textures;
   CameraDesc camera;
   WorldDesc world;
+  /// OCIO config that names the textures' colour spaces (Blender's own); its
+  /// scene_linear role is the render's space. Empty: $OCIO.
+  std::string color_config;
 };
 
 }  // namespace strata

@@ -1,0 +1,49 @@
+// Image textures for shading: every TextureDesc of a scene loaded once per render,
+// converted to scene-linear with OpenColorIO (baked per image at load: an 8-bit
+// image is read as its stored values, then converted from its colour space, as
+// Blender does), MIP-mapped into a tiled float file the set owns in a private temp
+// directory (deleted with the set), and looked up through one OpenImageIO
+// TextureSystem (cached, filtered). A file that cannot be read renders Blender's
+// pink (1, 0, 1) and leaves a warning naming the image.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "strata/math/vec.h"
+#include "strata/scene/scene_desc.h"
+
+namespace strata {
+
+struct TextureSample {
+  Rgb color;
+  float alpha = 1;
+};
+
+class TextureSet {
+ public:
+  TextureSet();
+  /// Loads every texture; problems become warnings ("image 'name': ..."), never errors.
+  TextureSet(const std::vector<TextureDesc>& textures, const std::string& color_config,
+             std::vector<std::string>& warnings);
+  ~TextureSet();
+  TextureSet(TextureSet&&) noexcept;
+  TextureSet& operator=(TextureSet&&) noexcept;
+
+  std::size_t size() const;
+  bool empty() const { return size() == 0; }
+  /// Filtered lookup at Blender UV (u, v) (v up, image row 0 at the top), with the
+  /// texture's extension and interpolation. Thread-safe, allocates nothing.
+  TextureSample lookup(std::uint32_t texture, float u, float v) const;
+  /// Whether texture i could not be read (it renders pink).
+  bool missing(std::uint32_t texture) const;
+  std::size_t memory_bytes() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace strata

@@ -1,0 +1,205 @@
+// Image textures through OpenImageIO and OpenColorIO (see texture/image_texture.h).
+#include "strata/texture/image_texture.h"
+
+#include <OpenColorIO/OpenColorIO.h>
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/texture.h>
+
+#include <stdlib.h>
+
+#include <cstdlib>
+
+#include <filesystem>
+#include <sstream>
+#include <stdexcept>
+#include <system_error>
+
+namespace strata {
+
+namespace OCIO = OCIO_NAMESPACE;
+
+namespace {
+
+std::string quoted(const std::string& s) { return "'" + s + "'"; }
+
+OIIO::TextureOpt::Wrap wrap_of(TextureExtension e) {
+  switch (e) {
+    case TextureExtension::Extend: return OIIO::TextureOpt::WrapClamp;
+    case TextureExtension::Clip: return OIIO::TextureOpt::WrapBlack;
+    case TextureExtension::Repeat: break;
+  }
+  return OIIO::TextureOpt::WrapPeriodic;
+}
+
+OIIO::TextureOpt::InterpMode interp_of(TextureInterpolation i) {
+  switch (i) {
+    case TextureInterpolation::Closest: return OIIO::TextureOpt::InterpClosest;
+    case TextureInterpolation::Cubic: return OIIO::TextureOpt::InterpBicubic;
+    case TextureInterpolation::Linear: break;
+  }
+  return OIIO::TextureOpt::InterpBilinear;
+}
+
+}  // namespace
+
+struct TextureSet::Impl {
+  struct Entry {
+    OIIO::TextureSystem::TextureHandle* handle = nullptr;
+    OIIO::TextureOpt options;
+    bool missing = true;
+    std::size_t bytes = 0;
+  };
+  std::vector<Entry> entries;
+  OIIO::TextureSystem* system = nullptr;
+  std::filesystem::path temp_dir;
+
+  ~Impl() {
+    if (system) OIIO::TextureSystem::destroy(system);
+    if (!temp_dir.empty()) {
+      std::error_code ec;
+      std::filesystem::remove_all(temp_dir, ec);
+    }
+  }
+
+  void make_temp_dir() {
+    std::string templ = (std::filesystem::temp_directory_path() / "strata-textures-XXXXXX").string();
+    if (!mkdtemp(templ.data())) throw std::runtime_error("cannot create a temporary directory for textures");
+    temp_dir = templ;
+  }
+};
+
+TextureSet::TextureSet() = default;
+TextureSet::~TextureSet() = default;
+TextureSet::TextureSet(TextureSet&&) noexcept = default;
+TextureSet& TextureSet::operator=(TextureSet&&) noexcept = default;
+
+TextureSet::TextureSet(const std::vector<TextureDesc>& textures, const std::string& color_config,
+                       std::vector<std::string>& warnings)
+    : impl_(std::make_unique<Impl>()) {
+  if (textures.empty()) return;
+  Impl& impl = *impl_;
+  impl.make_temp_dir();
+  impl.system = OIIO::TextureSystem::create(false);
+  impl.system->attribute("max_memory_MB", 1024.0f);
+  impl.system->attribute("autotile", 64);
+
+  OCIO::ConstConfigRcPtr config;
+  std::string config_problem;
+  const char* env = std::getenv("OCIO");
+  try {
+    if (!color_config.empty())
+      config = OCIO::Config::CreateFromFile(color_config.c_str());
+    else if (env && *env)
+      config = OCIO::GetCurrentConfig();
+    else
+      config_problem = "none given and $OCIO is not set";
+  } catch (const OCIO::Exception& e) {
+    config_problem = e.what();
+  }
+  if (!config)
+    warnings.push_back("colour management: cannot load the OCIO config " + quoted(color_config) + " (" +
+                       config_problem + "); textures are used as stored");
+
+  impl.entries.resize(textures.size());
+  for (std::size_t i = 0; i < textures.size(); ++i) {
+    const TextureDesc& d = textures[i];
+    Impl::Entry& e = impl.entries[i];
+    e.options.swrap = e.options.twrap = wrap_of(d.extension);
+    e.options.interpmode = interp_of(d.interpolation);
+    e.options.mipmode = OIIO::TextureOpt::MipModeTrilinear;
+    const std::string what = "image " + quoted(d.name);
+
+    // ---- decode: from the file, or from the packed bytes in memory (IOProxy)
+    OIIO::ImageSpec read_config;
+    read_config.attribute("oiio:UnassociatedAlpha", 1);  // Blender's straight alpha
+    std::unique_ptr<OIIO::Filesystem::IOMemReader> proxy;
+    if (!d.data.empty()) proxy = std::make_unique<OIIO::Filesystem::IOMemReader>(d.data.data(), d.data.size());
+    const std::string source = d.path.empty() ? d.name : d.path;
+    OIIO::ImageBuf buf(source, 0, 0, nullptr, &read_config, proxy.get());
+    if (!buf.read(0, 0, true, OIIO::TypeDesc::FLOAT) || buf.spec().width <= 0 || buf.spec().height <= 0) {
+      std::string err = buf.geterror();
+      if (err.empty()) err = "unreadable";
+      warnings.push_back(what + ": cannot read " + (d.data.empty() ? quoted(d.path) : "its packed data") + " (" +
+                         err + "); rendering it pink");
+      continue;
+    }
+
+    // ---- four channels, straight alpha
+    const int nch = buf.spec().nchannels;
+    OIIO::ImageBuf rgba;
+    {
+      const int gray_alpha[] = {0, 0, 0, 1}, gray[] = {0, 0, 0, -1}, rgb[] = {0, 1, 2, -1}, full[] = {0, 1, 2, 3};
+      const float fill[] = {0, 0, 0, 1};
+      const int* order = nch == 1 ? gray : nch == 2 ? gray_alpha : nch == 3 ? rgb : full;
+      OIIO::ImageBufAlgo::channels(rgba, buf, 4, OIIO::cspan<int>(order, 4), OIIO::cspan<float>(fill, 4));
+    }
+
+    // ---- colour space: stored values -> scene linear, baked once per image
+    if (config) {
+      try {
+        OCIO::ConstColorSpaceRcPtr space = config->getColorSpace(d.colorspace.c_str());
+        if (!space) {
+          warnings.push_back(what + ": unknown colour space " + quoted(d.colorspace) + "; using it as stored");
+        } else if (!space->isData()) {
+          OCIO::ConstColorSpaceRcPtr linear = config->getColorSpace(OCIO::ROLE_SCENE_LINEAR);
+          if (!linear || std::string(linear->getName()) != space->getName()) {
+            auto processor = config->getProcessor(space->getName(), OCIO::ROLE_SCENE_LINEAR);
+            auto cpu = processor->getDefaultCPUProcessor();
+            const OIIO::ROI roi = rgba.roi();
+            OCIO::PackedImageDesc image(rgba.localpixels(), roi.width(), roi.height(), 4);
+            cpu->apply(image);
+          }
+        }
+      } catch (const OCIO::Exception& ex) {
+        warnings.push_back(what + ": colour conversion from " + quoted(d.colorspace) + " failed (" + ex.what() +
+                           "); using it as stored");
+      }
+    }
+
+    // ---- MIP map into the set's own temp file, opened by the texture system
+    const std::string file = (impl.temp_dir / ("texture" + std::to_string(i) + ".exr")).string();
+    OIIO::ImageSpec tx_config;
+    tx_config.format = OIIO::TypeDesc::FLOAT;
+    tx_config.attribute("maketx:highlightcomp", 0);
+    tx_config.attribute("maketx:filtername", "box");
+    tx_config.attribute("compression", "zip");
+    std::stringstream log;
+    if (!OIIO::ImageBufAlgo::make_texture(OIIO::ImageBufAlgo::MakeTxTexture, rgba, file, tx_config, &log)) {
+      warnings.push_back(what + ": cannot build its MIP map (" + OIIO::geterror() + "); rendering it pink");
+      continue;
+    }
+    e.handle = impl.system->get_texture_handle(OIIO::ustring(file));
+    if (!e.handle) {
+      warnings.push_back(what + ": the texture system cannot open it; rendering it pink");
+      continue;
+    }
+    e.missing = false;
+    e.bytes = std::size_t(rgba.spec().width) * rgba.spec().height * 4 * sizeof(float) * 4 / 3;
+  }
+}
+
+std::size_t TextureSet::size() const { return impl_ ? impl_->entries.size() : 0; }
+
+bool TextureSet::missing(std::uint32_t texture) const { return impl_->entries[texture].missing; }
+
+TextureSample TextureSet::lookup(std::uint32_t texture, float u, float v) const {
+  const Impl::Entry& e = impl_->entries[texture];
+  if (e.missing) return {Rgb(1.0f, 0.0f, 1.0f), 1.0f};
+  float result[4] = {1.0f, 0.0f, 1.0f, 1.0f};
+  OIIO::TextureOpt options = e.options;  // the system may write into it
+  // No ray differentials yet: the finest level, filtered by the interpolation mode.
+  if (!impl_->system->texture(e.handle, nullptr, options, u, 1.0f - v, 0, 0, 0, 0, 4, result))
+    return {Rgb(1.0f, 0.0f, 1.0f), 1.0f};
+  return {Rgb(result[0], result[1], result[2]), result[3]};
+}
+
+std::size_t TextureSet::memory_bytes() const {
+  std::size_t bytes = 0;
+  if (impl_)
+    for (const auto& e : impl_->entries) bytes += e.bytes;
+  return bytes;
+}
+
+}  // namespace strata
