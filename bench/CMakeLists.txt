@@ -1,5 +1,7 @@
 # Benchmarks against Cycles. bench/run.sh runs them in full; nothing is timed in
-# CI. These tests check that the harnesses run end to end at a tiny size (--quick);
+# CI. These tests check that the harnesses run end to end at a tiny size (--quick),
+# and bench_quick also that Strata's relMSE estimate is within a factor 2 of the
+# true relMSE at every rung;
 # their tables, plots and reference cache go to this build folder, not the source
 # tree.
 find_program(BLENDER_EXECUTABLE blender REQUIRED)
@@ -10,7 +12,10 @@ add_test(NAME bench_quick
 add_test(NAME bench_export_quick
   COMMAND ${bench_blender} --python ${CMAKE_CURRENT_SOURCE_DIR}/export_bvh.py --
           --quick --out ${CMAKE_CURRENT_BINARY_DIR}/results)
-set_tests_properties(bench_quick bench_export_quick PROPERTIES
+add_test(NAME bench_pass_cost_quick
+  COMMAND ${bench_blender} --python ${CMAKE_CURRENT_SOURCE_DIR}/pass_cost.py --
+          --quick --out ${CMAKE_CURRENT_BINARY_DIR}/results)
+set_tests_properties(bench_quick bench_export_quick bench_pass_cost_quick PROPERTIES
   ENVIRONMENT "BLENDER_USER_SCRIPTS=${CMAKE_BINARY_DIR}/blender_user_scripts;STRATA_VERBOSE=1"
   TIMEOUT 600 LABELS bench RUN_SERIAL TRUE)
 

@@ -35,9 +35,18 @@ the top rung against the reference floor.
 engines; the outputs are then named compare_cycles_<type>*.md/png and the reference
 is cached separately (the filter is part of its key).
 
+Strata's rows also carry the render's own metadata (strata.<layer>.* fields the
+add-on writes into the EXR header): its reference-free relMSE estimate, shown as
+"estimated / true relMSE" (issue 3 wants it within a factor 2 at every rung), and
+its rays per second, shown against the Embree limit when --embree-limit PATH names
+the strata_embree_limit binary, which then runs first in the same process tree.
+Scenes in SKIP (compositing: caustic's render plus a compositor tree) are not
+benched.
+
 --quick (for CI, ctest bench_quick): 32 x 32 pixels, samples 4 and 16, reference
-256 samples. It checks that the harness runs end to end and writes its outputs; it
-asserts nothing about speed (no timing is asserted anywhere).
+256 samples. It checks that the harness runs end to end and writes its outputs, and
+fails if Strata's relMSE estimate is outside a factor 2 of the true relMSE at any
+rung; it asserts nothing about speed (no timing is asserted anywhere).
 """
 import argparse
 import glob
@@ -46,6 +55,7 @@ import json
 import math
 import os
 import platform
+import re
 import shlex
 import subprocess
 import sys
@@ -60,6 +70,9 @@ sys.path.insert(0, os.path.join(REPO, "tests", "blender"))
 import strata_test_utils as U  # noqa: E402  (rendering, pixel reading, metrics)
 
 ENGINES = ("STRATA", "CYCLES")
+# Scenes in blend_scenes/ that render the same image as another one (not benched).
+SKIP = {"compositing": "caustic.blend plus a compositor tree; the render is caustic's"}
+ESTIMATE_FACTOR = 2.0   # issue 3: the estimate within a factor 2 of the true relMSE
 LABEL = {"STRATA": "Strata", "CYCLES": "Cycles"}
 REF_SEEDS = (1_000_003, 2_000_003)   # far from the ladder's seed 0
 
@@ -76,6 +89,9 @@ def parse_args():
     p.add_argument("--filter", help="TYPE[:WIDTH], e.g. BOX:1 (default: each scene's own)")
     p.add_argument("--out", default=os.path.join(HERE, "results"))
     p.add_argument("--cache", default=os.path.join(HERE, "cache"))
+    p.add_argument("--embree-limit", metavar="PATH",
+                   help="strata_embree_limit binary: run it first and report Strata's rays "
+                        "per second as a fraction of its intersect/occluded rates")
     a = p.parse_args(argv)
     quick = dict(resolution=32, samples="4,16", ref_samples=256)
     full = dict(resolution=256, samples="16,64,256,1024", ref_samples=8192)
@@ -118,6 +134,8 @@ def prepare(scene_path, args, samples, seed):
                              resolution=(args.resolution, args.resolution),
                              threads=args.threads, filter_type=args.filter_type,
                              filter_width=args.filter_width)
+    # The render layer is what is measured, not a scene's composite.
+    scene.render.use_compositing = False
     return scene
 
 
@@ -168,10 +186,18 @@ def run_ladder(scene_path, args, ref):
             row = dict(engine=engine, spp=spp, seconds=seconds,
                        msps=pixels.shape[0] * pixels.shape[1] * spp / seconds / 1e6,
                        relmse=U.rel_mse(pixels, ref), rmse=U.rmse(pixels, ref),
-                       mean_ratio=mean_ratio)
+                       mean_ratio=mean_ratio, estimate=None, rays_per_second=None)
+            if engine == "STRATA":
+                meta = U.render_metadata()
+                if "relmse_estimate" in meta:
+                    row["estimate"] = float(meta["relmse_estimate"])
+                if "rays_per_second" in meta:
+                    row["rays_per_second"] = float(meta["rays_per_second"])
+            est = (f" estimate/true {row['estimate'] / row['relmse']:.3f}"
+                   if row["estimate"] is not None else "")
             print(f"bench: {LABEL[engine]:6s} {spp:6d} spp {seconds:8.3f} s "
                   f"{row['msps']:8.3f} Msamples/s relMSE {row['relmse']:.4e} "
-                  f"RMSE {row['rmse']:.4e} mean ratio {mean_ratio:.4f}", flush=True)
+                  f"RMSE {row['rmse']:.4e} mean ratio {mean_ratio:.4f}{est}", flush=True)
             rows.append(row)
     return rows
 
@@ -215,16 +241,24 @@ def fmt(x, spec):
     return "n/a" if x is None or (isinstance(x, float) and math.isnan(x)) else format(x, spec)
 
 
-def table(name, args, rows, floor, ref_seconds, d):
+def table(name, args, rows, floor, ref_seconds, d, limit):
     lines = [f"### {name}", "",
              f"Reference: Cycles, {args.ref_samples} samples ({ref_seconds:.1f} s when rendered); "
              f"its own remaining relMSE (reference floor) {floor:.2e}.", "",
-             "| engine | samples | time (s) | Msamples/s | relMSE | RMSE | mean / ref |",
-             "|---|---:|---:|---:|---:|---:|---:|"]
+             "| engine | samples | time (s) | Msamples/s | relMSE | RMSE | mean / ref | "
+             "estimated / true relMSE | Mrays/s (of the Embree limit) |",
+             "|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for r in rows:
+        est = fmt(r["estimate"] / r["relmse"] if r["estimate"] is not None else None, ".3f")
+        rays = "n/a"
+        if r["rays_per_second"] is not None:
+            rays = f"{r['rays_per_second'] / 1e6:.2f}"
+            if limit:
+                rays += f" ({r['rays_per_second'] / limit['intersect']:.0%} / " \
+                        f"{r['rays_per_second'] / limit['occluded']:.0%})"
         lines.append(f"| {LABEL[r['engine']]} | {r['spp']} | {r['seconds']:.3f} | "
                      f"{r['msps']:.3f} | {r['relmse']:.3e} | {r['rmse']:.3e} | "
-                     f"{r['mean_ratio']:.4f} |")
+                     f"{r['mean_ratio']:.4f} | {est} | {rays} |")
     lines += ["", "| samples | Strata/Cycles samples per second | Cycles time (s) | "
               "Cycles relMSE | Strata relMSE at that time | Strata time to that relMSE (s) | "
               "time ratio Strata/Cycles |", "|---:|---:|---:|---:|---:|---:|---:|"]
@@ -263,13 +297,47 @@ def plot(name, rows, floor, path):
     plt.close(fig)
 
 
+def embree_limit(path, threads):
+    """Runs strata_embree_limit; {'intersect': rays/s, 'occluded': rays/s, 'line': ...}."""
+    cmd = [path, "--threads", str(threads)]
+    print("bench: " + " ".join(cmd), flush=True)
+    out = subprocess.run(cmd, capture_output=True, text=True, check=True).stdout
+    print(out, end="", flush=True)
+    limit = {"output": out.strip().replace("\n", "; ")}
+    for kind in ("intersect", "occluded"):
+        m = re.search(rf"^{kind} ([0-9.]+) Mrays/s", out, re.M)
+        U.check(m is not None, f"no '{kind} ... Mrays/s' in the output of {path}")
+        limit[kind] = float(m.group(1)) * 1e6
+    return limit
+
+
+def check_estimates(rows_by_scene):
+    """Issue 3: Strata's own relMSE estimate within a factor 2 of the true relMSE
+    against the reference at every rung of every scene."""
+    bad = []
+    for name, rows in rows_by_scene.items():
+        for r in rows:
+            if r["engine"] != "STRATA":
+                continue
+            if r["estimate"] is None:
+                bad.append(f"{name} {r['spp']} spp: no strata.*.relmse_estimate in the EXR")
+                continue
+            q = r["estimate"] / r["relmse"]
+            if not (1.0 / ESTIMATE_FACTOR <= q <= ESTIMATE_FACTOR):
+                bad.append(f"{name} {r['spp']} spp: estimated / true relMSE = {q:.3f} "
+                           f"({r['estimate']:.3e} / {r['relmse']:.3e})")
+    return bad
+
+
 def main():
     args = parse_args()
     U.require_strata()
+    limit = embree_limit(args.embree_limit, args.threads) if args.embree_limit else None
     wanted = [s for s in args.scenes.split(",") if s]
     scenes = sorted(glob.glob(os.path.join(REPO, "blend_scenes", "*.blend")))
     if wanted:
         scenes = [p for p in scenes if os.path.splitext(os.path.basename(p))[0] in wanted]
+    scenes = [p for p in scenes if os.path.splitext(os.path.basename(p))[0] not in SKIP]
     U.check(scenes, f"no scenes matched {wanted or 'blend_scenes/*.blend'}")
     os.makedirs(args.out, exist_ok=True)
     suffix = (f"_{args.filter_type.lower()}" if args.filter_type else "") \
@@ -284,13 +352,23 @@ def main():
              "(blend_scenes/matched_settings.py). Time: wall time of one "
              "bpy.ops.render.render() (sync, BVH, render, result), after a warm-up "
              "render; Blender's start-up excluded.", ""]
+    lines += ["Estimated / true relMSE: Strata's own reference-free estimate (from its "
+              "even/odd half buffers, the EXR field strata.<layer>.relmse_estimate) over "
+              "the relMSE against the reference; issue 3 asks for 0.5-2. Mrays/s: "
+              "strata.<layer>.rays_per_second (rays traced / the core's render time)"
+              + (f", and in brackets its fraction of the Embree limit measured at the "
+                 f"start of this run (incoherent rays on 1M triangles, {args.threads} "
+                 f"threads: {limit['output']}), intersect / occluded" if limit else "")
+              + ".", ""]
+    rows_by_scene = {}
     t0 = time.perf_counter()
     for path in scenes:
         name = os.path.splitext(os.path.basename(path))[0]
         ref, floor, ref_seconds = reference(path, args)
         rows = run_ladder(path, args, ref)
+        rows_by_scene[name] = rows
         d = derived(rows)
-        lines += table(name, args, rows, floor, ref_seconds, d)
+        lines += table(name, args, rows, floor, ref_seconds, d, limit)
         png = os.path.join(args.out, f"{name}_error_vs_time{suffix}.png")
         plot(name, rows, floor, png)
         lines += [f"Plot: `{os.path.relpath(png, REPO)}`", ""]
@@ -298,8 +376,17 @@ def main():
     md = os.path.join(args.out, f"compare_cycles{suffix}.md")
     with open(md, "w") as f:
         f.write("\n".join(lines) + "\n")
+    bad = check_estimates(rows_by_scene)
+    with open(md, "a") as f:
+        f.write("\nError estimate check (factor %g): %s\n"
+                % (ESTIMATE_FACTOR, "; ".join(bad) if bad else "every rung within"))
     print("\n".join(lines))
     print(f"bench: wrote {md}")
+    if bad:
+        print("bench: error estimate outside a factor %g of the true relMSE: %s"
+              % (ESTIMATE_FACTOR, "; ".join(bad)), flush=True)
+        # The CI check (ctest bench_quick); the full run only reports.
+        U.check(not args.quick, "error estimate check failed (see above)")
 
 
 main()

@@ -98,6 +98,8 @@ def apply(scene, *, samples=None, seed=None, resolution=None, percentage=100,
         strata.filter_width = filter_width
         for k, v in limits.items():
             setattr(strata, k, v)
+        if hasattr(strata, "use_adaptive_sampling"):   # as Cycles' above: every pixel
+            strata.use_adaptive_sampling = False        # gets all its samples
 
 
 def describe(scene):
