@@ -22,6 +22,12 @@ closest Cycles has to "export + BVH"). With STRATA_VERBOSE=1 in the environment
 times, shown likewise for Strata.
 The ratio reported is Strata / Cycles (below 1: Strata is faster).
 
+Peak memory (unless --no-memory): three fresh Blenders build the same scene; one
+stops there (baseline), one renders it with Strata, one with Cycles. Reported: each
+process's peak RSS (wait4), the RSS above the baseline, Strata's own accounting
+(strata.<layer>.memory_bytes in the EXR header) and Cycles' own peak (its status
+line's "Peak:").
+
 --quick: 20,000 triangles and 1 repeat, to check the script runs.
 """
 import argparse
@@ -30,6 +36,7 @@ import io
 import os
 import re
 import shlex
+import subprocess
 import sys
 
 import bpy
@@ -49,6 +56,8 @@ def parse_args():
     p.add_argument("--repeats", type=int)
     p.add_argument("--threads", type=int, default=2)
     p.add_argument("--out", default=os.path.join(HERE, "results"))
+    p.add_argument("--no-memory", action="store_true", help="skip the peak memory runs")
+    p.add_argument("--memory-child", help=argparse.SUPPRESS)
     a = p.parse_args(argv)
     if a.triangles is None:
         a.triangles = 20_000 if a.quick else 1_000_000
@@ -94,9 +103,7 @@ def seconds_of(stamp):
     return total
 
 
-def main():
-    args = parse_args()
-    U.require_strata()
+def build_scene(args):
     scene = U.empty_scene()
     U.world(scene, (0.0, 0.0, 0.0))
     mesh_ob, tris = heightfield("Heightfield", args.triangles)
@@ -108,6 +115,96 @@ def main():
     U.camera(scene, (0.0, -3.0, 2.0), (np.radians(56), 0.0, 0.0), lens=35.0)
     U.matched_settings.apply(scene, samples=1, seed=0, resolution=(16, 16),
                              threads=args.threads, filter_type='BOX', filter_width=1.0)
+    return scene, mesh_ob, tris
+
+
+# ---- peak memory (issue 3) ---------------------------------------------------------------
+
+MEMORY_TAG = "bench-memory:"
+
+
+def memory_child(args):
+    """In a fresh Blender: build the scene and render it once with args.memory_child
+    (NONE: build only, the baseline). Prints the engine's own figures."""
+    scene, _, tris = build_scene(args)
+    engine = args.memory_child
+    if engine == "NONE":
+        print(f"{MEMORY_TAG} triangles {tris}", flush=True)
+        return
+    _, seconds = U.render(scene, engine)
+    meta = U.render_metadata(prefix="strata." if engine == "STRATA" else "cycles.")
+    print(f"{MEMORY_TAG} triangles {tris} seconds {seconds:.3f} " +
+          " ".join(f"{k} {v}" for k, v in meta.items()), flush=True)
+
+
+def memory_runs(args):
+    """Peak resident memory of a fresh Blender that builds the 1M-triangle scene and
+    renders it once, per engine, against one that only builds it; plus each
+    engine's own figure: Strata's memory_bytes (its accounting of scene, BVH and
+    film, EXR field strata.<layer>.memory_bytes), Cycles' "Peak:" from its status
+    line (its own device-memory accounting) and Blender's guarded-allocator peak
+    "(Peak ...)" of the same lines."""
+    out = {}
+    for engine in ("NONE", "STRATA", "CYCLES"):
+        cmd = [bpy.app.binary_path, "-b", "--factory-startup", "--addons", "strata",
+               "--python-exit-code", "1", "--python", os.path.abspath(__file__), "--",
+               "--memory-child", engine, "--triangles", str(args.triangles),
+               "--threads", str(args.threads)]
+        proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                text=True, env=dict(os.environ))
+        text = proc.stdout.read()
+        _, status, usage = os.wait4(proc.pid, 0)
+        proc.returncode = os.waitstatus_to_exitcode(status)
+        U.check(proc.returncode == 0, f"memory run {engine} failed:\n{text[-3000:]}")
+        line = next((l for l in text.splitlines() if l.startswith(MEMORY_TAG)), "")
+        fields = line[len(MEMORY_TAG):].split()
+        own = dict(zip(fields[0::2], fields[1::2]))
+        cycles_peaks = [float(m) for m in re.findall(r"Peak:\s*([0-9.]+)M", text)]
+        blender_peaks = [float(m) for m in re.findall(r"\(Peak ([0-9.]+)M\)", text)]
+        out[engine] = dict(rss_mib=usage.ru_maxrss / 1024.0, own=own,
+                           cycles_peak_mib=max(cycles_peaks) if cycles_peaks else None,
+                           blender_peak_mib=max(blender_peaks) if blender_peaks else None)
+        print(f"bench: memory {engine}: peak RSS {out[engine]['rss_mib']:.1f} MiB, {own}, "
+              f"Cycles Peak {out[engine]['cycles_peak_mib']}, Blender peak "
+              f"{out[engine]['blender_peak_mib']}", flush=True)
+    base = out["NONE"]["rss_mib"]
+    s, c = out["STRATA"], out["CYCLES"]
+    strata_own = float(s["own"].get("memory_bytes", "nan")) / 2**20
+    tris = int(s["own"].get("triangles", args.triangles))
+    lines = ["", "### Peak memory of one render of the scene above", "",
+             "Each in a fresh `blender -b` that builds the scene (and, but for the baseline, "
+             "renders it once at 16 x 16 px, 1 sample); peak RSS from wait4(2).", "",
+             "| | peak RSS (MiB) | RSS above the baseline (MiB) | engine's own figure (MiB) |",
+             "|---|---:|---:|---:|",
+             f"| baseline (scene built, no render) | {base:.1f} | | |",
+             f"| Strata | {s['rss_mib']:.1f} | {s['rss_mib'] - base:.1f} | {strata_own:.1f} "
+             f"(memory_bytes; {strata_own * 2**20 / tris:.0f} B per triangle) |",
+             f"| Cycles | {c['rss_mib']:.1f} | {c['rss_mib'] - base:.1f} | "
+             f"{fmt_mib(c['cycles_peak_mib'])} (its status line's Peak) |", "",
+             f"Strata's own figure / its RSS above the baseline: "
+             f"{ratio_or_na(strata_own, s['rss_mib'] - base)}; Strata / Cycles, RSS above "
+             f"the baseline: {ratio_or_na(s['rss_mib'] - base, c['rss_mib'] - base)}"
+             + (f", own figures: {strata_own / c['cycles_peak_mib']:.2f}"
+                if c['cycles_peak_mib'] else "") + ".", ""]
+    return lines
+
+
+def ratio_or_na(a, b):
+    """a / b, or n/a when b is within RSS noise (below 1 MiB)."""
+    return f"{a / b:.2f}" if b >= 1.0 else "n/a (below 1 MiB)"
+
+
+def fmt_mib(x):
+    return "n/a" if x is None else f"{x:.1f}"
+
+
+def main():
+    args = parse_args()
+    U.require_strata()
+    if args.memory_child:
+        memory_child(args)
+        return
+    scene, mesh_ob, tris = build_scene(args)
 
     results = {}
     for engine in ("STRATA", "CYCLES"):
@@ -160,6 +257,8 @@ def main():
                      f"{r['export_bvh']:.3f} | {own} |")
     ratio = s["export_bvh"] / c["export_bvh"] if c["export_bvh"] > 0 else float("nan")
     lines += ["", f"Ratio Strata / Cycles (export + BVH): {ratio:.3f}", ""]
+    if not args.no_memory:
+        lines += memory_runs(args)
     os.makedirs(args.out, exist_ok=True)
     md = os.path.join(args.out, "export_bvh_quick.md" if args.quick else "export_bvh.md")
     with open(md, "w") as f:

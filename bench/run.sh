@@ -4,8 +4,12 @@
 # 1. bench/compare_cycles.py: speed against error on every scene in blend_scenes/
 #    (options are passed on; see its docstring);
 # 2. bench/export_bvh.py: scene export + BVH build of a 1M-triangle mesh;
-# 3. strata_embree_limit (bench/embree_limit.cpp): raw Embree rays per second on
-#    a 1M-triangle scene, the limit Strata's own ray rate is measured against.
+#    and peak memory of one render of it (Strata's own figure, peak RSS, Cycles' peak);
+# 3. bench/pass_cost.py: time per sample with 7 default + 4 custom path passes
+#    against Combined alone, caustic scene.
+# strata_embree_limit (bench/embree_limit.cpp: raw Embree rays per second on a
+# 1M-triangle scene) runs first inside compare_cycles.py, which reports Strata's
+# own ray rate against it.
 # Tables go to bench/results/*.md (and stdout), plots to bench/results/*.png,
 # the cached Cycles references to bench/cache/. Build first (scripts/setup.sh or
 # cmake); STRATA_BUILD_DIR selects the build tree (default: build/).
@@ -18,19 +22,21 @@ build="${STRATA_BUILD_DIR:-$root/build}"
 }
 export BLENDER_USER_SCRIPTS="$build/blender_user_scripts"
 quick=()
-limit_args=(--threads 2)
 for a in "$@"; do
-  [ "$a" = "--quick" ] && { quick=(--quick); limit_args+=(--triangles 20000 --rays 100000); }
+  [ "$a" = "--quick" ] && quick=(--quick)
 done
 cd "$root"
+limit="$build/bench/strata_embree_limit"
+limit_opt=()
+if [ -x "$limit" ]; then
+  # compare_cycles.py runs it first and reports Strata's rays/s as a fraction of it.
+  limit_opt=(--embree-limit "$limit")
+else
+  echo "bench: $limit not built; no Embree limit" >&2
+fi
 blender -b --factory-startup --addons strata --python-exit-code 1 \
-  --python bench/compare_cycles.py -- "$@"
+  --python bench/compare_cycles.py -- "${limit_opt[@]}" "$@"
+blender -b --factory-startup --addons strata --python-exit-code 1 \
+  --python bench/pass_cost.py -- "${quick[@]}"
 STRATA_VERBOSE=1 blender -b --factory-startup --addons strata --python-exit-code 1 \
   --python bench/export_bvh.py -- "${quick[@]}"
-limit="$build/bench/strata_embree_limit"
-if [ -x "$limit" ]; then
-  echo "bench: $limit ${limit_args[*]}"
-  "$limit" "${limit_args[@]}"
-else
-  echo "bench: $limit not built; skipping the Embree limit" >&2
-fi
