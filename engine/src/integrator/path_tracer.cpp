@@ -197,7 +197,7 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
         if (wi_local.z != 0 && above == (wi_local.z > 0)) {
           const BsdfEval e = bsdf->eval(wo_local, wi_local);
           if (!is_black(e.total())) {
-            const Vec3 shadow_origin = offset_ray_origin(sp.p, above ? sp.ng : -sp.ng);
+            const Vec3 shadow_origin = offset_ray_origin(sp.p, sp.p_error, above ? sp.ng : -sp.ng);
             // Stop just short of the light's point, so the emitter itself never occludes.
             Ray shadow{shadow_origin, s.wi, 0.0f, std::numeric_limits<float>::infinity()};
             if (std::isfinite(s.distance)) shadow.tmax = length(s.point - shadow_origin) * 0.9999f;
@@ -252,7 +252,7 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
       if (!(rng.next_1d() < survive)) break;
       beta = beta / survive;
     }
-    ray = Ray{offset_ray_origin(sp.p, transmit ? -sp.ng : sp.ng), wi, 0.0f, std::numeric_limits<float>::infinity()};
+    ray = Ray{offset_ray_origin(sp.p, sp.p_error, transmit ? -sp.ng : sp.ng), wi, 0.0f, std::numeric_limits<float>::infinity()};
   }
   result.radiance = L.combined;
   return result;

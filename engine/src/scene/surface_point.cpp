@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "strata/math/packed_normal.h"
+#include "strata/math/ray_offset.h"
 #include "strata/scene/shading.h"
 
 namespace strata {
@@ -19,6 +20,7 @@ SurfacePoint make_surface_point(const RenderScene& scene, const Ray& ray, const 
 
   SurfacePoint sp;
   sp.p = p0 + e1 * hit.u + e2 * hit.v;
+  sp.p_error = triangle_point_error(inst.to_world, mesh.positions[tri[0]], mesh.positions[tri[1]], mesh.positions[tri[2]]);
   Vec3 c = cross(e1, e2);
   const float c_len = length(c);
   sp.area = 0.5f * c_len;

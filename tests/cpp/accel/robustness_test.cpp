@@ -1,8 +1,8 @@
 // Numerical robustness of ray queries:
 //  - re-intersection (pbrt-v4's Triangle.Reintersect): random triangles with
 //    coordinates 10^U(-8, 8) under random transforms, 1000 rays spawned from each hit
-//    towards both sides and towards random points: Strata's origin offset (Wächter &
-//    Binder, from a hit point rebuilt from barycentrics) may never re-hit; the
+//    towards both sides and towards random points: Strata's origin offset (past the
+//    hit point's error bound, the point rebuilt from barycentrics) may never re-hit; the
 //    lecture's cos-blended epsilon and a fixed epsilon are measured beside it;
 //  - watertightness (Embree's verify): rays from inside a finely tessellated sphere
 //    far from the origin, also aimed exactly at its edge midpoints, must never escape;
@@ -47,12 +47,12 @@ Affine random_transform(Pcg32& rng) {
 
 enum class Offset { Strata, LectureBlend, FixedEpsilon };
 
-Ray spawn(Offset method, const Vec3& p, const Vec3& ng, const Vec3& dir) {
+Ray spawn(Offset method, const Vec3& p, const Vec3& p_error, const Vec3& ng, const Vec3& dir) {
   const Vec3 n = dot(dir, ng) > 0 ? ng : -ng;
   constexpr float eps = 1e-4f;
   switch (method) {
     case Offset::Strata:
-      return {offset_ray_origin(p, n), dir, 0.0f, std::numeric_limits<float>::infinity()};
+      return {offset_ray_origin(p, p_error, n), dir, 0.0f, std::numeric_limits<float>::infinity()};
     case Offset::LectureBlend: {  // O += cos(theta) eps R + (1 - cos(theta)) eps N
       const float c = std::abs(dot(n, dir));
       return {p + dir * (c * eps) + n * ((1 - c) * eps), dir, 0.0f, std::numeric_limits<float>::infinity()};
@@ -88,6 +88,7 @@ TEST(Robustness, SpawnedRaysNeverReintersectTheirTriangle) {
       float b1 = rng.next_float(), b2 = rng.next_float();
       if (b1 + b2 > 1) b1 = 1 - b1, b2 = 1 - b2;
       const Vec3 p = w0 + e1 * b1 + e2 * b2;
+      const Vec3 p_error = triangle_point_error(xf, pos[0], pos[1], pos[2]);
       for (int i = 0; i < 100; ++i) {
         Vec3 dir;
         if (i % 2 == 0) {
@@ -101,13 +102,13 @@ TEST(Robustness, SpawnedRaysNeverReintersectTheirTriangle) {
         ++rays;
         for (int m = 0; m < 3; ++m) {
           Hit hit;
-          if (scene.intersect(spawn(Offset(m), p, ng, dir), hit)) ++failures[m];
+          if (scene.intersect(spawn(Offset(m), p, p_error, ng, dir), hit)) ++failures[m];
         }
       }
     }
   }
   std::printf("| offset method | self-intersections |\n|---|---|\n");
-  const char* names[3] = {"Strata (Wächter-Binder, rebuilt hit point)", "lecture: cos-blend of eps R and eps N, eps 1e-4",
+  const char* names[3] = {"Strata (error-bounded offset, rebuilt hit point)", "lecture: cos-blend of eps R and eps N, eps 1e-4",
                           "fixed tmin = 1e-4"};
   for (int m = 0; m < 3; ++m)
     std::printf("| %s | %ld of %ld rays (%.3f%%) |\n", names[m], failures[m], rays, 100.0 * failures[m] / rays);

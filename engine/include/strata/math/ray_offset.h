@@ -1,28 +1,46 @@
-// Secondary-ray origins that do not re-hit the surface they leave: Wächter & Binder
-// (Ray Tracing Gems, ch. 6) move the point along the geometric normal by a number of
-// float ULPs that scales with its coordinates, and by a tiny absolute step near the
-// origin. The point must be rebuilt from barycentrics, not from o + t d.
+// Secondary-ray origins that never re-hit the surface they leave, at any scale: the
+// hit point is rebuilt from barycentrics and carries a conservative bound on its
+// floating-point error (per axis, from the magnitudes that went into it, as pbrt-v4
+// does); the origin moves along the geometric normal just past that error box and
+// one more float step away. Offsets scale with the scene: 1e-4-sized scenes get
+// 1e-4-sized offsets, not the fixed 2^-16 of Wächter & Binder's near-origin rule.
 #pragma once
 
-#include <bit>
 #include <cmath>
-#include <cstdint>
+#include <limits>
 
+#include "strata/math/transform.h"
 #include "strata/math/vec.h"
 
 namespace strata {
 
+/// gamma(n) = n u / (1 - n u), u = 2^-24: the bound on n rounded float operations.
+constexpr float error_gamma(int n) {
+  constexpr float u = std::numeric_limits<float>::epsilon() * 0.5f;
+  return (float(n) * u) / (1.0f - float(n) * u);
+}
+
+/// Error bound of p = w0 + (w1 - w0) b1 + (w2 - w0) b2 where w_i = to_world(q_i) were
+/// computed in float: transform (3 multiply-adds per axis) then interpolation.
+inline Vec3 triangle_point_error(const Affine& to_world, const Vec3& q0, const Vec3& q1, const Vec3& q2) {
+  Vec3 sum(0.0f);
+  for (const Vec3* q : {&q0, &q1, &q2})
+    for (int k = 0; k < 3; ++k)
+      sum[k] += std::abs(to_world.m[4 * k]) * std::abs(q->x) + std::abs(to_world.m[4 * k + 1]) * std::abs(q->y) +
+                std::abs(to_world.m[4 * k + 2]) * std::abs(q->z) + std::abs(to_world.m[4 * k + 3]);
+  return sum * error_gamma(12);
+}
+
 /// `n` is the geometric normal on the side the new ray leaves to (need not be unit).
-inline Vec3 offset_ray_origin(const Vec3& p, const Vec3& n) {
-  constexpr float kOrigin = 1.0f / 32.0f, kFloatScale = 1.0f / 65536.0f, kIntScale = 256.0f;
-  Vec3 out;
-  for (int k = 0; k < 3; ++k) {
-    const auto offset = std::int32_t(kIntScale * n[k]);
-    const auto bits = std::bit_cast<std::int32_t>(p[k]);
-    const float moved = std::bit_cast<float>(bits + (p[k] < 0 ? -offset : offset));
-    out[k] = std::abs(p[k]) < kOrigin ? p[k] + kFloatScale * n[k] : moved;
+inline Vec3 offset_ray_origin(const Vec3& p, const Vec3& p_error, const Vec3& n) {
+  const float d = std::abs(n.x) * p_error.x + std::abs(n.y) * p_error.y + std::abs(n.z) * p_error.z;
+  const Vec3 offset = n * d;
+  Vec3 po = p + offset;
+  for (int k = 0; k < 3; ++k) {  // round away from the surface
+    if (offset[k] > 0) po[k] = std::nextafter(po[k], std::numeric_limits<float>::infinity());
+    else if (offset[k] < 0) po[k] = std::nextafter(po[k], -std::numeric_limits<float>::infinity());
   }
-  return out;
+  return po;
 }
 
 }  // namespace strata

@@ -9,6 +9,7 @@ namespace strata {
 
 struct SurfacePoint {
   Vec3 p;
+  Vec3 p_error;  ///< per-axis bound on the rounding error of p (math/ray_offset.h)
   Vec3 ng;  ///< unit geometric normal, on the side the ray came from
   Vec3 ns;  ///< unit shading normal, in the same hemisphere as ng
   float area;  ///< of the hit triangle (world space)
