@@ -65,6 +65,11 @@ void Film::read(int index, float* dst, std::size_t float_count) const {
                 " floats, the destination holds " + std::to_string(float_count));
   std::lock_guard lock(mutex_);
   const double* src = sums_[index].data();
+  if (const int d = passes_[index].divide_by; d >= 0) {
+    const double* den = sums_[d].data();
+    for (std::size_t i = 0; i < pixels * c; ++i) dst[i] = den[i] != 0 ? float(src[i] / den[i]) : 0.0f;
+    return;
+  }
   for (std::size_t i = 0; i < pixels; ++i) {
     const double inv = passes_[index].first_sample_only ? 1.0 : (counts_[i] ? 1.0 / double(counts_[i]) : 0.0);
     for (int k = 0; k < c; ++k) dst[i * c + k] = float(src[i * c + k] * inv);

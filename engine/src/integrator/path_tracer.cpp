@@ -23,7 +23,6 @@ struct Contributions {
   const LpeAutomaton* lpe;
   std::span<Rgb> classes;
   std::array<Rgb, kCyclesLightCount>* light;
-  std::array<Rgb, 3> first_colors{};  ///< diffuse, glossy, transmission colour of the first hit
 
   /// `scatters`: scattering events before the light's event; `lobe`: the first
   /// vertex's lobe type (kDiffuseDirect, kGlossyDirect or kTransmissionDirect).
@@ -39,9 +38,9 @@ struct Contributions {
         (*light)[terminal == kSymbolBackground ? kEnvironment : kEmit] += value;
         return;
       }
-      const Rgb& c = first_colors[std::size_t(lobe / 2)];
-      const auto divide = [](float a, float b) { return b != 0 ? a / b : 0.0f; };
-      (*light)[lobe + (scatters == 1 ? 0 : 1)] += Rgb{divide(value.x, c.x), divide(value.y, c.y), divide(value.z, c.z)};
+      // The film divides the pixel's sum by the pixel's sum of the lobe's Color, as
+      // Cycles does, so (Direct + Indirect) x Color gives the light back exactly.
+      (*light)[lobe + (scatters == 1 ? 0 : 1)] += value;
     }
   }
 };
@@ -149,7 +148,6 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
         f.glossy_color = mat.glossy_color;
         f.transmission_color = mat.transmission_color;
       }
-      L.first_colors = {f.diffuse_color, f.glossy_color, f.transmission_color};
     }
 
     // Emission of the surface hit, weighted against next-event estimation.

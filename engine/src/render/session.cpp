@@ -14,6 +14,7 @@
 #include <condition_variable>
 #include <exception>
 #include <limits>
+#include <optional>
 #include <mutex>
 #include <thread>
 
@@ -30,13 +31,43 @@ namespace {
 constexpr int kTileSize = 32;
 using Clock = std::chrono::steady_clock;
 
-std::vector<PassSpec> film_passes(const RenderSettings& s) {
-  std::vector<PassSpec> passes{{"Combined", 4}};
+/// The Color pass a Cycles-compatible Direct/Indirect pass is divided by, if any.
+std::optional<PassType> color_of(PassType t) {
+  switch (t) {
+    case PassType::DiffuseDirect: case PassType::DiffuseIndirect: return PassType::DiffuseColor;
+    case PassType::GlossyDirect: case PassType::GlossyIndirect: return PassType::GlossyColor;
+    case PassType::TransmissionDirect: case PassType::TransmissionIndirect: return PassType::TransmissionColor;
+    default: return std::nullopt;
+  }
+}
+
+/// The requested passes, then hidden Color accumulators that requested Direct /
+/// Indirect passes divide by when their Color pass itself was not requested.
+std::vector<PassRequest> expand_passes(const RenderSettings& s) {
+  std::vector<PassRequest> all = s.passes;
   for (const PassRequest& p : s.passes) {
+    const auto color = color_of(p.type);
+    if (!color) continue;
+    const bool present = std::any_of(all.begin(), all.end(), [&](const PassRequest& q) { return q.type == *color; });
+    if (!present) all.push_back({"__" + std::string(blender_pass_name(*color)), *color, ""});
+  }
+  return all;
+}
+
+std::vector<PassSpec> film_passes(const RenderSettings& s) {
+  const std::vector<PassRequest> all = expand_passes(s);
+  std::vector<PassSpec> passes{{"Combined", 4}};
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    const PassRequest& p = all[k];
     if (p.name.empty()) throw Error("passes: a pass needs a name");
     for (const PassSpec& q : passes)
       if (q.name == p.name) throw Error("pass '" + p.name + "': the name is used twice");
-    passes.push_back({p.name, pass_channels(p.type), pass_is_first_sample_only(p.type)});
+    PassSpec spec{p.name, pass_channels(p.type), pass_is_first_sample_only(p.type)};
+    spec.hidden = k >= s.passes.size();
+    if (const auto color = color_of(p.type))
+      for (std::size_t j = 0; j < all.size(); ++j)
+        if (all[j].type == *color) spec.divide_by = int(j) + 1;  // film index: Combined is 0
+    passes.push_back(spec);
   }
   return passes;
 }
@@ -68,7 +99,7 @@ struct PassSource {
 std::vector<PassSource> pass_sources(const RenderSettings& s) {
   std::vector<PassSource> out;
   int rule = 0;
-  for (const PassRequest& p : s.passes) {
+  for (const PassRequest& p : expand_passes(s)) {
     int index = 0;
     switch (p.type) {
       case PassType::PathClass: index = rule++; break;
@@ -370,19 +401,20 @@ std::vector<std::string> Session::warnings() const {
 
 std::vector<std::string> Session::pass_names() const {
   std::vector<std::string> names;
-  for (const PassSpec& p : impl_->film.passes()) names.push_back(p.name);
+  for (const PassSpec& p : impl_->film.passes())
+    if (!p.hidden) names.push_back(p.name);
   return names;
 }
 
 int Session::pass_channels(const std::string& name) const {
   const int i = impl_->film.pass_index(name);
-  if (i < 0) throw Error("session: no pass named '" + name + "'");
+  if (i < 0 || impl_->film.passes()[i].hidden) throw Error("session: no pass named '" + name + "'");
   return impl_->film.passes()[i].channels;
 }
 
 void Session::read_pass(const std::string& name, float* dst, std::size_t float_count) const {
   const int i = impl_->film.pass_index(name);
-  if (i < 0) throw Error("session: no pass named '" + name + "'");
+  if (i < 0 || impl_->film.passes()[i].hidden) throw Error("session: no pass named '" + name + "'");
   impl_->film.read(i, dst, float_count);
 }
 

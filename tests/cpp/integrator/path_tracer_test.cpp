@@ -573,3 +573,44 @@ TEST(AdaptiveSampling, SpendsSamplesWhereTheNoiseIs) {
 
 }  // namespace
 }  // namespace strata
+
+namespace strata {
+namespace {
+
+TEST(CyclesPasses, DirectAndIndirectAreTheSumOverTheSumOfColor) {
+  // Pixels that see two materials (a sphere's outline): Cycles writes Direct as the
+  // pixel's light over the pixel's Color, so (DiffDir + DiffInd) x DiffCol is exactly
+  // the diffuse light; dividing sample by sample would fall short at every outline.
+  SceneDesc s = ball_on_floor();
+  MaterialDesc red;
+  red.name = "Red";
+  red.base_color = {0.9f, 0.1f, 0.1f};
+  s.materials.push_back(red);
+  s.instances[1].materials = {1};
+  RenderSettings rs;
+  rs.samples = 32;
+  for (PassType t : {PassType::DiffuseDirect, PassType::DiffuseIndirect, PassType::DiffuseColor, PassType::Emission,
+                     PassType::Environment})
+    rs.passes.push_back({std::string(blender_pass_name(t)), t, ""});
+  rs.passes.push_back({"Glossy", PassType::GlossyDirect, ""});  // its Color pass is not requested: hidden
+  Session session(s, rs, test::film(32, 32));
+  session.start();
+  while (!session.wait(1.0)) {
+  }
+  const int n = 32 * 32;
+  const auto combined = read(session, "Combined", n), dd = read(session, "DiffDir", n),
+             di = read(session, "DiffInd", n), dc = read(session, "DiffCol", n), emit = read(session, "Emit", n),
+             env = read(session, "Env", n);
+  for (int i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c) {
+      const int k = 3 * i + c;
+      ASSERT_NEAR((dd[k] + di[k]) * dc[k] + emit[k] + env[k], combined[4 * i + c], 2e-4 * combined[4 * i + c] + 1e-6)
+          << "pixel " << i;
+    }
+  const auto names = session.pass_names();
+  EXPECT_EQ(std::count(names.begin(), names.end(), std::string("__GlossCol")), 0);  // hidden
+  EXPECT_THROW(read(session, "__GlossCol", n), std::exception);
+}
+
+}  // namespace
+}  // namespace strata

@@ -18,6 +18,8 @@ struct PassSpec {
   std::string name;
   int channels = 4;
   bool first_sample_only = false;  ///< holds sample 0's value: read without averaging
+  int divide_by = -1;   ///< read as this pass's sum over that pass's sum (Cycles' light passes)
+  bool hidden = false;  ///< an accumulator other passes need, not offered to users
 };
 
 /// One tile's samples of one round, before they are merged into the film.
