@@ -17,7 +17,9 @@ For each scene, in one Blender process:
    (blend_scenes/matched_settings.py: resolution, bounces, pixel filter, threads;
    Cycles without denoising, adaptive sampling, filter glossy, clamping or light
    threshold). Each engine first renders one 1-sample warm-up frame (not counted:
-   it pays one-off costs such as loading kernels and modules).
+   it pays one-off costs such as loading kernels and modules); then the rungs run
+   in order, Strata and Cycles in turn at each, so that on a shared machine both
+   engines see the same load.
 3. Per render: wall time of bpy.ops.render.render() (scene sync, BVH build, render
    and result write; Blender's start-up excluded), samples per second (pixels x
    samples / time), and relMSE, RMSE and mean-brightness ratio against the
@@ -42,6 +44,10 @@ its rays per second, shown against the Embree limit when --embree-limit PATH nam
 the strata_embree_limit binary, which then runs first in the same process tree.
 Scenes in SKIP (compositing: caustic's render plus a compositor tree) are not
 benched.
+
+--strata-sampler INDEPENDENT (or SOBOL) picks Strata's sampler, which the add-on
+does not expose yet (it wraps the add-on's RenderSettings call in this process);
+outputs get a _<sampler> suffix. It compares the samplers on the same machine load.
 
 --quick (for CI, ctest bench_quick): 32 x 32 pixels, samples 4 and 16, reference
 256 samples. It checks that the harness runs end to end and writes its outputs, and
@@ -89,6 +95,9 @@ def parse_args():
     p.add_argument("--filter", help="TYPE[:WIDTH], e.g. BOX:1 (default: each scene's own)")
     p.add_argument("--out", default=os.path.join(HERE, "results"))
     p.add_argument("--cache", default=os.path.join(HERE, "cache"))
+    p.add_argument("--strata-sampler", choices=("SOBOL", "INDEPENDENT"),
+                   help="Strata's sampler (the core's RenderSettings.sampler, which the "
+                        "add-on does not expose yet: set by wrapping the add-on's call)")
     p.add_argument("--embree-limit", metavar="PATH",
                    help="strata_embree_limit binary: run it first and report Strata's rays "
                         "per second as a fraction of its intersect/occluded rates")
@@ -178,7 +187,9 @@ def run_ladder(scene_path, args, ref):
     for engine in ENGINES:
         scene = prepare(scene_path, args, 1, 0)
         U.render(scene, engine)   # warm-up, not counted
-        for spp in args.samples:
+    # Rung by rung, both engines in turn: on a shared machine both see the same load.
+    for spp in args.samples:
+        for engine in ENGINES:
             scene = prepare(scene_path, args, spp, 0)
             pixels, seconds = U.render(scene, engine)
             U.check_finite(pixels, f"{engine} {spp} spp")
@@ -248,7 +259,7 @@ def table(name, args, rows, floor, ref_seconds, d, limit):
              "| engine | samples | time (s) | Msamples/s | relMSE | RMSE | mean / ref | "
              "estimated / true relMSE | Mrays/s (of the Embree limit) |",
              "|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
-    for r in rows:
+    for r in sorted(rows, key=lambda r: (ENGINES.index(r["engine"]), r["spp"])):
         est = fmt(r["estimate"] / r["relmse"] if r["estimate"] is not None else None, ".3f")
         rays = "n/a"
         if r["rays_per_second"] is not None:
@@ -329,9 +340,31 @@ def check_estimates(rows_by_scene):
     return bad
 
 
+def force_strata_sampler(sampler):
+    """Makes every Strata render of this process use `sampler`: the add-on builds its
+    RenderSettings through strata.engine._core.RenderSettings, which is wrapped."""
+    import strata.engine as engine
+    core = engine._core
+    original = core.RenderSettings
+
+    class _Core:
+        def __getattr__(self, name):
+            return getattr(core, name)
+
+        @staticmethod
+        def RenderSettings(*a, **kw):
+            kw["sampler"] = sampler
+            return original(*a, **kw)
+
+    engine._core = _Core()
+    print(f"bench: Strata's sampler forced to {sampler}", flush=True)
+
+
 def main():
     args = parse_args()
     U.require_strata()
+    if args.strata_sampler:
+        force_strata_sampler(args.strata_sampler)
     limit = embree_limit(args.embree_limit, args.threads) if args.embree_limit else None
     wanted = [s for s in args.scenes.split(",") if s]
     scenes = sorted(glob.glob(os.path.join(REPO, "blend_scenes", "*.blend")))
@@ -341,6 +374,7 @@ def main():
     U.check(scenes, f"no scenes matched {wanted or 'blend_scenes/*.blend'}")
     os.makedirs(args.out, exist_ok=True)
     suffix = (f"_{args.filter_type.lower()}" if args.filter_type else "") \
+        + (f"_{args.strata_sampler.lower()}" if args.strata_sampler else "") \
         + ("_quick" if args.quick else "")
     lines = ["## Strata against Cycles: speed and error", "",
              f"Command: `{args.command}`", "", f"Machine: {machine()}.", "",
@@ -355,7 +389,9 @@ def main():
     lines += ["Estimated / true relMSE: Strata's own reference-free estimate (from its "
               "even/odd half buffers, the EXR field strata.<layer>.relmse_estimate) over "
               "the relMSE against the reference; issue 3 asks for 0.5-2. Mrays/s: "
-              "strata.<layer>.rays_per_second (rays traced / the core's render time)"
+              "strata.<layer>.rays_per_second (rays traced / the core's render time; "
+              "the limit is measured on 1M triangles, a bench scene may have far fewer, "
+              "so above 100 % is possible)"
               + (f", and in brackets its fraction of the Embree limit measured at the "
                  f"start of this run (incoherent rays on 1M triangles, {args.threads} "
                  f"threads: {limit['output']}), intersect / occluded" if limit else "")
