@@ -23,8 +23,10 @@ times, shown likewise for Strata.
 The ratio reported is Strata / Cycles (below 1: Strata is faster).
 
 Peak memory (unless --no-memory): three fresh Blenders build the same scene; one
-stops there (baseline), one renders it with Strata, one with Cycles. Reported: each
-process's peak RSS (wait4), the RSS above the baseline, Strata's own accounting
+stops there (baseline), one renders it with Strata, one with Cycles. Reported: the
+render's peak RSS above the RSS before it (VmHWM reset through /proc/self/clear_refs
+once the scene is built, so the build's temporaries do not hide it), each
+process's peak RSS (wait4), Strata's own accounting
 (strata.<layer>.memory_bytes in the EXR header) and Cycles' own peak (its status
 line's "Peak:").
 
@@ -128,13 +130,30 @@ def memory_child(args):
     (NONE: build only, the baseline). Prints the engine's own figures."""
     scene, _, tris = build_scene(args)
     engine = args.memory_child
+    import gc
+    gc.collect()
+    # Reset the process's peak RSS (VmHWM) to its current RSS (Linux >= 4.0), so the
+    # peak read after the render is the render's, not the scene build's.
+    with open("/proc/self/clear_refs", "w") as f:
+        f.write("5")
+    before = proc_status_kib("VmRSS")
     if engine == "NONE":
-        print(f"{MEMORY_TAG} triangles {tris}", flush=True)
+        print(f"{MEMORY_TAG} triangles {tris} rss_before_kib {before} "
+              f"hwm_after_kib {proc_status_kib('VmHWM')}", flush=True)
         return
     _, seconds = U.render(scene, engine)
+    peak = proc_status_kib("VmHWM")
     meta = U.render_metadata(prefix="strata." if engine == "STRATA" else "cycles.")
-    print(f"{MEMORY_TAG} triangles {tris} seconds {seconds:.3f} " +
-          " ".join(f"{k} {v}" for k, v in meta.items()), flush=True)
+    print(f"{MEMORY_TAG} triangles {tris} seconds {seconds:.3f} rss_before_kib {before} "
+          f"hwm_after_kib {peak} " + " ".join(f"{k} {v}" for k, v in meta.items()), flush=True)
+
+
+def proc_status_kib(field):
+    with open("/proc/self/status") as f:
+        for line in f:
+            if line.startswith(field + ":"):
+                return int(line.split()[1])
+    raise RuntimeError(f"no {field} in /proc/self/status")
 
 
 def memory_runs(args):
@@ -167,23 +186,30 @@ def memory_runs(args):
         print(f"bench: memory {engine}: peak RSS {out[engine]['rss_mib']:.1f} MiB, {own}, "
               f"Cycles Peak {out[engine]['cycles_peak_mib']}, Blender peak "
               f"{out[engine]['blender_peak_mib']}", flush=True)
-    base = out["NONE"]["rss_mib"]
-    s, c = out["STRATA"], out["CYCLES"]
+    for r in out.values():
+        r["render_peak_mib"] = (int(r["own"]["hwm_after_kib"]) -
+                                int(r["own"]["rss_before_kib"])) / 1024.0
+    s, c, n = out["STRATA"], out["CYCLES"], out["NONE"]
     strata_own = float(s["own"].get("memory_bytes", "nan")) / 2**20
     tris = int(s["own"].get("triangles", args.triangles))
     lines = ["", "### Peak memory of one render of the scene above", "",
-             "Each in a fresh `blender -b` that builds the scene (and, but for the baseline, "
-             "renders it once at 16 x 16 px, 1 sample); peak RSS from wait4(2).", "",
-             "| | peak RSS (MiB) | RSS above the baseline (MiB) | engine's own figure (MiB) |",
+             "Each in a fresh `blender -b` that builds the scene and, but for the baseline, "
+             "renders it once (16 x 16 px, 1 sample). Render peak = the process's peak RSS "
+             "during the render (VmHWM, reset with /proc/self/clear_refs after the scene was "
+             "built) - its RSS before the render. Process peak RSS (wait4) includes the "
+             "scene build's temporaries.", "",
+             "| | render peak above RSS before (MiB) | process peak RSS (MiB) | "
+             "engine's own figure (MiB) |",
              "|---|---:|---:|---:|",
-             f"| baseline (scene built, no render) | {base:.1f} | | |",
-             f"| Strata | {s['rss_mib']:.1f} | {s['rss_mib'] - base:.1f} | {strata_own:.1f} "
+             f"| baseline (scene built, no render) | {n['render_peak_mib']:.1f} | "
+             f"{n['rss_mib']:.1f} | |",
+             f"| Strata | {s['render_peak_mib']:.1f} | {s['rss_mib']:.1f} | {strata_own:.1f} "
              f"(memory_bytes; {strata_own * 2**20 / tris:.0f} B per triangle) |",
-             f"| Cycles | {c['rss_mib']:.1f} | {c['rss_mib'] - base:.1f} | "
+             f"| Cycles | {c['render_peak_mib']:.1f} | {c['rss_mib']:.1f} | "
              f"{fmt_mib(c['cycles_peak_mib'])} (its status line's Peak) |", "",
-             f"Strata's own figure / its RSS above the baseline: "
-             f"{ratio_or_na(strata_own, s['rss_mib'] - base)}; Strata / Cycles, RSS above "
-             f"the baseline: {ratio_or_na(s['rss_mib'] - base, c['rss_mib'] - base)}"
+             f"Strata's own figure / its render peak: "
+             f"{ratio_or_na(strata_own, s['render_peak_mib'])}; Strata / Cycles, render peak: "
+             f"{ratio_or_na(s['render_peak_mib'], c['render_peak_mib'])}"
              + (f", own figures: {strata_own / c['cycles_peak_mib']:.2f}"
                 if c['cycles_peak_mib'] else "") + ".", ""]
     return lines
