@@ -42,23 +42,23 @@ Checks and tolerances:
    of the same render to 1e-4 relative (Cycles writes Direct and Indirect as the
    pixel's sum of light divided by the pixel's sum of Color, so the product gives the
    light back exactly).
-The glossy and transmission passes of both engines are compared in the log
-(means), not asserted.
-
 Wrong cases checked by hand (1024 samples): `-- --wrong-ior=1.3` renders Strata's
 glass with IOR 1.3 (Cycles keeps 1.5): the spot's diffuse light drops to 0.58 x
 Cycles', blocks 3.6e-2: fails 3; `-- --without-caustic` leaves Caustic out of
 Strata's sum: image mean 0.77-0.80 x, fails 3; `-- --caustic-pass="Diffuse Direct"`
 takes the wrong pass for the caustic: fails 2 (0.0 on the spot, 1.29 on the control).
 
-Status: 5 fails with the core as of commit a465584: Strata's Direct/Indirect passes
-are not the pixel's light divided by the pixel's Color. Where a pixel's samples hit
-more than one material (a sphere's outline, the pixel filter blending neighbours),
-(DiffDir + DiffInd) x DiffCol falls short by the pixel's diffuse coverage (665 of
-6400 pixels, down to 0.1 % of the light); as if each sample were divided by its own
-colour. The glossy/transmission passes show the same: recombined they give 0.1395
-against Cycles' 0.1670 (red mean) while Strata's own Glossy Direct + Indirect gives
-0.1673.
+6. Likewise (GlossDir + GlossInd) x GlossCol + (TransDir + TransInd) x TransCol
+   equals Glossy Direct + Glossy Indirect per pixel (all light whose first vertex is
+   glossy or specular, reflected or transmitted), to 1e-4 relative.
+The glossy and transmission passes are compared with Cycles' in the log (means),
+not asserted.
+
+Status with the core at e160477: 1-5 pass (5 failed before e160477, which made
+Direct/Indirect the pixel's light over the pixel's Color); 6 fails: recombined,
+Strata's glossy + transmission light passes give a red mean of 0.143 where its own
+Glossy Direct + Indirect give 0.168 and Cycles' recombined passes 0.167 (its
+GlossCol / TransCol means are 0.061 / 0.110 against Cycles' 0.071 / 0.099).
 
     blender -b --factory-startup --addons strata --python-exit-code 1 \
         --python test_caustic.py [-- --samples 1024] [--cycles-seed-check]
@@ -237,7 +237,23 @@ if not opts.cycles_seed_check:
             f"DiffCol {test['DiffCol'][y, x, c]:.4g}); worst ratio "
             f"{float(np.nanmin((recombined / np.where(exact > 1e-3, exact, np.nan))[bad])):.3f}")
 
-    # ---- glossy and transmission: logged only ------------------------------------------
+    # ---- 6. the glossy and transmission passes recombine likewise -------------------------
+    recombined = sum((test[a].astype(np.float64) + test[b]) * test[col] for a, b, col in (
+        ("GlossDir", "GlossInd", "GlossCol"), ("TransDir", "TransInd", "TransCol")))
+    exact = test["Glossy Direct"].astype(np.float64) + test["Glossy Indirect"]
+    bad = np.abs(recombined - exact) > RECOMBINE_REL_TOL * np.abs(exact) + 1e-6
+    U.log(f"6: (GlossDir + GlossInd) x GlossCol + (TransDir + TransInd) x TransCol against "
+          f"Glossy Direct + Glossy Indirect: means {mean(recombined).round(4)} / "
+          f"{mean(exact).round(4)}, {int(bad.any(axis=-1).sum())} of {RES * RES} pixels differ")
+    if bad.any():
+        y, x, c = (int(i) for i in np.argwhere(bad)[0])
+        failures.append(
+            f"6: Strata's glossy + transmission light passes x their Color differ from its "
+            f"Glossy Direct + Glossy Indirect at {int(bad.any(axis=-1).sum())} of {RES * RES} "
+            f"pixels (first x={x} y={y}: {recombined[y, x, c]:.5g} against {exact[y, x, c]:.5g}); "
+            f"means {mean(recombined).round(4)} against {mean(exact).round(4)}")
+
+    # ---- glossy and transmission against Cycles: logged only --------------------------
     for pass_name in ("GlossDir", "GlossInd", "GlossCol", "TransDir", "TransInd", "TransCol",
                       "Emit", "Env"):
         U.log(f"   {pass_name}: mean Strata {mean(test[pass_name]).round(4)}, Cycles "
