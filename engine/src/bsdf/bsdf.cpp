@@ -54,6 +54,32 @@ Rgb Bsdf::transmission_color() const {
   return c;
 }
 
+void Bsdf::split_colors(float cos_o, Rgb& diffuse, Rgb& glossy, Rgb& transmission) const {
+  diffuse = glossy = transmission = Rgb(0.0f);
+  for (int i = 0; i < count_; ++i) {
+    const BsdfClosure& c = closures_[i];
+    if (scatter_of(c.lobe) == Scatter::Diffuse) {
+      diffuse += c.weight;
+      continue;
+    }
+    float eta = 0;
+    bool reflect = true, refract = true;
+    if (const auto* d = std::get_if<MicrofacetDielectricLobe>(&c.lobe)) eta = d->eta, reflect = d->reflect, refract = d->refract;
+    if (const auto* d = std::get_if<SpecularDielectricLobe>(&c.lobe)) eta = d->eta, reflect = d->reflect, refract = d->refract;
+    if (eta == 0) {
+      glossy += c.weight;
+    } else if (!refract) {
+      glossy += c.weight;
+    } else if (!reflect) {
+      transmission += c.weight;
+    } else {
+      const float F = fresnel_dielectric(cos_o, eta);
+      glossy += c.weight * F;
+      transmission += c.weight * (1.0f - F);
+    }
+  }
+}
+
 void Bsdf::set_exiting(bool exiting) {
   if (!exiting) return;
   for (int i = 0; i < count_; ++i) {

@@ -139,15 +139,6 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
       f.uv_valid = 1;
       f.object_index = sp.instance->pass_index;
       f.material_index = mat.pass_index;
-      if (mat.textured()) {
-        f.diffuse_color = textured.diffuse_color();
-        f.glossy_color = textured.glossy_color();
-        f.transmission_color = textured.transmission_color();
-      } else {
-        f.diffuse_color = mat.diffuse_color;
-        f.glossy_color = mat.glossy_color;
-        f.transmission_color = mat.transmission_color;
-      }
     }
 
     // Emission of the surface hit, weighted against next-event estimation.
@@ -181,6 +172,10 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     const Vec3 n_shade = dot(sp.ns, wo) > 0 ? sp.ns : sp.ng;
     const Frame frame = Frame::from_normal(n_shade);
     const Vec3 wo_local = frame.to_local(wo);
+    if (from_camera) {  // the Color passes, with glass split by Fresnel as Cycles splits it
+      FirstHit& f = result.first;
+      bsdf->split_colors(wo_local.z, f.diffuse_color, f.glossy_color, f.transmission_color);
+    }
 
     // Next-event estimation: one emitter sample, MIS against BSDF sampling.
     if (features.has_lights && bsdf->has_non_delta()) {

@@ -111,6 +111,13 @@ TextureSet::TextureSet(const std::vector<TextureDesc>& textures, const std::stri
     e.options.mipmode = OIIO::TextureOpt::MipModeTrilinear;
     const std::string what = "image " + quoted(d.name);
 
+    // A missing file never reaches OIIO, which would probe every format plugin for it.
+    std::error_code exists_error;
+    if (d.data.empty() && !std::filesystem::is_regular_file(d.path, exists_error)) {
+      warnings.push_back(what + ": file " + quoted(d.path) + " not found; rendering it pink");
+      continue;
+    }
+
     // ---- decode: from the file, or from the packed bytes in memory (IOProxy)
     OIIO::ImageSpec read_config;
     read_config.attribute("oiio:UnassociatedAlpha", 1);  // Blender's straight alpha
@@ -134,6 +141,12 @@ TextureSet::TextureSet(const std::vector<TextureDesc>& textures, const std::stri
       const float fill[] = {0, 0, 0, 1};
       const int* order = nch == 1 ? gray : nch == 2 ? gray_alpha : nch == 3 ? rgb : full;
       OIIO::ImageBufAlgo::channels(rgba, buf, 4, OIIO::cspan<int>(order, 4), OIIO::cspan<float>(fill, 4));
+    }
+    // OCIO below writes 4 floats per pixel in place: the buffer must hold exactly that.
+    if (rgba.spec().format != OIIO::TypeDesc::FLOAT || !rgba.localpixels()) rgba = rgba.copy(OIIO::TypeDesc::FLOAT);
+    if (rgba.spec().format != OIIO::TypeDesc::FLOAT || !rgba.localpixels() || rgba.spec().nchannels != 4) {
+      warnings.push_back(what + ": cannot convert its pixels to float RGBA; rendering it pink");
+      continue;
     }
 
     // ---- colour space: stored values -> scene linear, baked once per image

@@ -48,6 +48,9 @@ class Bsdf {
   Rgb diffuse_color() const;
   Rgb glossy_color() const;
   Rgb transmission_color() const;
+  /// The Color passes seen from a viewer at cos_o (local frame), as Cycles splits a
+  /// dielectric: its weight times Fresnel is glossy, the rest transmission.
+  void split_colors(float cos_o, Rgb& diffuse, Rgb& glossy, Rgb& transmission) const;
 
   /// For a ray arriving at the back of a dielectric interface: invert eta.
   void set_exiting(bool exiting);
