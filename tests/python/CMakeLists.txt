@@ -17,3 +17,14 @@ set_tests_properties(addon_export PROPERTIES
   TIMEOUT 600
   LABELS blender
   RUN_SERIAL TRUE)
+
+# Image textures, colour spaces, packed/missing images, folded constants and normal
+# maps rendered through Blender (check_textures.py).
+add_test(NAME addon_textures
+  COMMAND ${BLENDER_EXECUTABLE} -b --factory-startup --addons strata --python-exit-code 1
+          --python ${CMAKE_CURRENT_SOURCE_DIR}/blender/check_textures.py --)
+set_tests_properties(addon_textures PROPERTIES
+  ENVIRONMENT "BLENDER_USER_SCRIPTS=${CMAKE_BINARY_DIR}/blender_user_scripts"
+  TIMEOUT 600
+  LABELS blender
+  RUN_SERIAL TRUE)

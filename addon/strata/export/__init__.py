@@ -14,7 +14,16 @@ versions) is the object converted with `to_mesh()` after the walk."""
 from . import camera, light, material, mesh, world
 from .common import ExportError, Warnings, matrix_rows
 
-__all__ = ["ExportError", "Warnings", "export_scene"]
+__all__ = ["ExportError", "Warnings", "export_scene", "color_config_path"]
+
+
+def color_config_path():
+    """Blender's own OCIO config (its scene_linear role is the render's space)."""
+    import bpy
+    import os
+    datafiles = bpy.utils.system_resource('DATAFILES') or ""
+    path = os.path.join(datafiles, "colormanagement", "config.ocio")
+    return path if os.path.isfile(path) else ""
 
 # Object types whose evaluated geometry is reached through `to_mesh()`.
 _TO_MESH_TYPES = {'CURVE', 'SURFACE', 'FONT', 'META'}
@@ -27,8 +36,8 @@ class _SceneExport:
         self.depsgraph = depsgraph
         self.warn = warn
         self.materials = material.MaterialTable(scene_desc, warn)
-        self.meshes = {}  # key -> (mesh index or None, slot count)
-        self.stats = dict(objects=0, instances=0, lights=0, skipped=0)
+        self.meshes = {}  # (data, what the materials need of it) -> mesh index or None
+        self.stats = dict(objects=0, instances=0, lights=0, skipped=0, tangent_seconds=0.0)
         self.mesh_originals = set()  # originals whose evaluated mesh was an entry
         self.deferred = []  # (object, name, matrix) of curve-like entries
 
@@ -42,19 +51,20 @@ class _SceneExport:
             ids.append(self.materials.default_id())
         return ids
 
-    def _mesh_index(self, ob):
+    def _mesh_index(self, ob, slot_count, needs):
         data = ob.data
         if ob.type == 'MESH':
-            key = ('MESH', data.as_pointer())
+            key = ('MESH', data.as_pointer(), needs)
         else:
             # to_mesh() results belong to the evaluated object, not to shared data.
-            key = (ob.type, data.as_pointer() if data is not None else 0, ob.original.name_full)
-        cached = self.meshes.get(key)
-        if cached is not None:
-            return cached
-        slot_count = max(len(ob.material_slots), 1)
+            key = (ob.type, data.as_pointer() if data is not None else 0, ob.original.name_full,
+                   needs)
+        if key in self.meshes:
+            return self.meshes[key]
+        uv_map, tangents = needs
         if ob.type == 'MESH':
-            index = mesh.export_mesh(self.scene, ob.name, data, slot_count)
+            index = mesh.export_mesh(self.scene, ob.name, data, slot_count, uv_map, tangents,
+                                     self.warn, self.stats)
         else:
             try:
                 evaluated = ob.to_mesh()
@@ -62,13 +72,14 @@ class _SceneExport:
                 self.warn(f"object '{ob.name}': could not convert to a mesh ({exc}); skipped")
                 evaluated = None
             try:
-                index = (mesh.export_mesh(self.scene, ob.name, evaluated, slot_count)
+                index = (mesh.export_mesh(self.scene, ob.name, evaluated, slot_count, uv_map,
+                                          tangents, self.warn, self.stats)
                          if evaluated is not None else None)
             finally:
                 if evaluated is not None:
                     ob.to_mesh_clear()
-        self.meshes[key] = (index, slot_count)
-        return index, slot_count
+        self.meshes[key] = index
+        return index
 
     def add_instance(self, instance):
         ob = instance.object
@@ -105,10 +116,13 @@ class _SceneExport:
         self.deferred.clear()
 
     def _place(self, ob, name, matrix, is_instance):
-        index, slot_count = self._mesh_index(ob)
+        # Materials first: they say whether the mesh must carry UVs and tangents.
+        slot_count = max(len(ob.material_slots), 1)
+        materials = self._material_ids(ob, slot_count)
+        needs = self.materials.mesh_needs(materials, f"object '{ob.name}'")
+        index = self._mesh_index(ob, slot_count, needs)
         if index is None:
             return  # no triangles
-        materials = self._material_ids(ob, slot_count)
         try:
             self.scene.add_instance(name, index, matrix_rows(matrix), materials,
                                     pass_index=int(ob.pass_index))
@@ -126,5 +140,7 @@ def export_scene(scene_desc, depsgraph, camera_object, width, height, warn):
         job.add_instance(instance)
     job.finish()
     camera.export_camera(scene_desc, depsgraph, camera_object, width, height)
+    if job.materials.textures.count:
+        scene_desc.color_config = color_config_path()
     world.export_world(scene_desc, depsgraph.scene_eval.world, warn)
     return job.stats

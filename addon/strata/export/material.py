@@ -6,12 +6,19 @@ The surface shader is read from the active Material Output (target ALL or CYCLES
 through reroutes, muted links and nodes, and node groups. Understood: Diffuse,
 Glossy, Anisotropic, Glass, Refraction, Translucent and Principled BSDF with their
 Blender 3.4 inputs, Emission, Add and Mix Shader (both linear in the closures, so
-folding them into weights is exact). An input driven by a node Strata cannot
-evaluate yet (textures, maths) uses the input's own value, with a warning; an
-unknown shader node gives a warning and grey diffuse. Normal inputs and Principled
-Alpha, subsurface radius and clearcoat normal are not used yet (a warning when
-they would change the result)."""
+folding them into weights is exact). Inputs may be constants folded at export
+(RGB, Value, Math, Mix: export/constants.py) or, for the colour and scalar inputs of
+a BSDF, an Image Texture node (a texture binding evaluated per shading point, read
+at the UV map its Vector input names). A Normal Map node (tangent, object or world
+space, strength) fed by an Image Texture on a BSDF's Normal input becomes the
+material's normal map. Anything else Strata cannot evaluate uses the input's own
+value, with a warning; an unknown shader node gives a warning and grey diffuse.
+Principled Alpha, subsurface radius, bump and clearcoat normal are not used yet (a
+warning when they would change the result)."""
+import bpy
+
 from .common import rgb
+from .constants import fold
 from .nodes import active_output, node_path, trace
 
 DEFAULT_BASE_COLOR = (0.8, 0.8, 0.8)
@@ -20,20 +27,119 @@ _BLACK = (0.0, 0.0, 0.0)
 _WHITE = (1.0, 1.0, 1.0)
 
 
+# BSDF input sockets that may be bound to an image texture -> closure field.
+TEXTURE_INPUTS = {
+    "Color": "color", "Base Color": "color", "Subsurface Color": "subsurface_color",
+    "Roughness": "roughness", "Metallic": "metallic", "Specular": "specular",
+    "Specular Tint": "specular_tint", "Sheen": "sheen", "Clearcoat": "clearcoat",
+    "Clearcoat Roughness": "clearcoat_roughness", "Transmission": "transmission",
+    "Transmission Roughness": "transmission_roughness", "Subsurface": "subsurface",
+}
+
+
+def _as_socket_value(value, socket):
+    """A folded constant in the form the socket's default_value has."""
+    if socket.type == 'RGBA':
+        if isinstance(value, tuple):
+            return (*value[:3], 1.0)
+        return (float(value),) * 3 + (1.0,)
+    if isinstance(value, tuple):
+        return 0.2126 * value[0] + 0.7152 * value[1] + 0.0722 * value[2]
+    return value
+
+
 def input_value(node, name, stack, where, warn):
-    """The value of input `name` of `node`: its own value, or a constant upstream (RGB
-    or Value node). Anything else it cannot evaluate falls back to the socket's own
-    value with a warning naming the node."""
+    """The value of input `name` of `node`: its own value, or a constant folded
+    upstream (RGB, Value, Math, Mix). Anything else it cannot evaluate falls back to
+    the socket's own value with a warning naming the node."""
     socket = node.inputs[name]
     src = trace(socket, stack)
     if src.output is None:
         return src.constant_socket.default_value
+    folded = fold(src)
+    if folded is not None:
+        return _as_socket_value(folded, socket)
     upstream = src.node
-    if upstream.bl_idname in {'ShaderNodeRGB', 'ShaderNodeValue'}:
-        return src.output.default_value
     warn(f"{where}: input '{name}' is driven by node '{node_path(src)}' ({upstream.bl_label}), "
          f"which Strata cannot evaluate yet; using the input's own value")
     return socket.default_value
+
+
+class TextureTable:
+    """Core textures, one per (image, extension, interpolation), made on first use;
+    and the UV maps the materials read them at."""
+
+    def __init__(self, scene_desc, warn):
+        self._scene = scene_desc
+        self._warn = warn
+        self._ids = {}
+
+    def id_of(self, node, where):
+        image = node.image
+        key = (image.as_pointer() if image is not None else 0, node.extension, node.interpolation)
+        index = self._ids.get(key)
+        if index is not None:
+            return index
+        extension = node.extension if node.extension in {'REPEAT', 'EXTEND', 'CLIP'} else 'REPEAT'
+        if extension != node.extension:
+            self._warn(f"{where}: extension '{node.extension}' is not supported; using REPEAT")
+        kwargs = dict(extension=extension, interpolation=node.interpolation)
+        if image is None:
+            # Cycles renders an Image Texture without an image in pink, as a missing file.
+            self._warn(f"{where}: no image; rendering it pink")
+            index = self._scene.add_texture(node.name or "Image Texture", path="<no image>", **kwargs)
+        else:
+            if image.source not in {'FILE', 'GENERATED'} or image.source == 'GENERATED' and not image.packed_file:
+                self._warn(f"image '{image.name}': source '{image.source}' is not supported "
+                           f"(files and packed images are); rendering it pink")
+            packed = image.packed_file
+            data = bytes(packed.data) if packed is not None else None
+            path = bpy.path.abspath(image.filepath, library=image.library) if image.filepath else ""
+            colorspace = image.colorspace_settings.name or "sRGB"
+            index = self._scene.add_texture(image.name, path=path or image.name, data=data,
+                                            colorspace=colorspace, **kwargs)
+        self._ids[key] = index
+        return index
+
+    @property
+    def count(self):
+        return len(self._ids)
+
+
+def _uv_map_of(tex_node, stack, where, warn):
+    """The UV map an Image Texture node reads ("" = the active render map)."""
+    vector = tex_node.inputs.get("Vector")
+    if vector is None:
+        return ""
+    src = trace(vector, stack)
+    if src.output is None:
+        return ""
+    up = src.node
+    if up.bl_idname == 'ShaderNodeUVMap':
+        return up.uv_map
+    if up.bl_idname == 'ShaderNodeTexCoord' and src.output.name == "UV":
+        return ""
+    warn(f"{where}: texture coordinates from node '{node_path(src)}' ({up.bl_label}) are not "
+         f"supported yet; using the UV map")
+    return ""
+
+
+class _Needs:
+    """What a material asks of the meshes it is on: the UV map its textures read and
+    whether it needs MikkTSpace tangents (a tangent-space normal map)."""
+
+    __slots__ = ("uv_map", "tangents")
+
+    def __init__(self):
+        self.uv_map = None  # None: no UVs needed; "": the active render UV map
+        self.tangents = False
+
+    def use_uv(self, name, where, warn):
+        if self.uv_map is not None and self.uv_map != name:
+            warn(f"{where}: several UV maps in one material are not supported yet; "
+                 f"using '{self.uv_map or 'the active render map'}'")
+            return
+        self.uv_map = name
 
 
 class _Surface:
@@ -68,12 +174,48 @@ def _closure(kind, **fields):
     return fields
 
 
+def _normal_map(node, stack, ctx, where):
+    """The normal-map dict of a BSDF node's Normal input, or None."""
+    socket = node.inputs.get("Normal")
+    if socket is None:
+        return None
+    src = trace(socket, stack)
+    if src.output is None:
+        return None
+    up = src.node
+    if up.bl_idname != 'ShaderNodeNormalMap':
+        ctx.warn(f"{where}: normal input driven by '{node_path(src)}' ({up.bl_label}) is not "
+                 f"supported yet (Normal Map nodes are); using the surface normal")
+        return None
+    nm_where = f"material '{ctx.material.name}', node '{node_path(src)}'"
+    color = trace(up.inputs["Color"], src.stack)
+    if color.output is None or color.node.bl_idname != 'ShaderNodeTexImage':
+        ctx.warn(f"{nm_where}: a Normal Map needs an Image Texture on its Color input; "
+                 f"using the surface normal")
+        return None
+    space = {'TANGENT': 'TANGENT', 'OBJECT': 'OBJECT', 'WORLD': 'WORLD',
+             'BLENDER_OBJECT': 'OBJECT', 'BLENDER_WORLD': 'WORLD'}[up.space]
+    if up.space.startswith('BLENDER_'):
+        ctx.warn(f"{nm_where}: space '{up.space}' is rendered as '{space}'")
+    strength = input_value(up, "Strength", src.stack, nm_where, ctx.warn)
+    tex_where = f"material '{ctx.material.name}', node '{node_path(color)}'"
+    texture = ctx.textures.id_of(color.node, tex_where)
+    if color.node.image is not None and color.node.image.colorspace_settings.name != 'Non-Color':
+        ctx.warn(f"image '{color.node.image.name}': a normal map should be Non-Color "
+                 f"(it is '{color.node.image.colorspace_settings.name}'), as Cycles expects")
+    if space == 'TANGENT':
+        uv = up.uv_map
+        ctx.needs.use_uv(uv, nm_where, ctx.warn)
+        ctx.needs.tangents = True
+    else:
+        ctx.needs.use_uv(_uv_map_of(color.node, color.stack, tex_where, ctx.warn), tex_where, ctx.warn)
+    return dict(texture=texture, space=space, strength=max(float(strength), 0.0))
+
+
 def _bsdf(node, value, where, warn):
     """The closure dict of a BSDF node, or None when the node is not a BSDF Strata
     knows."""
     kind = node.bl_idname
-    if node.inputs.get("Normal") is not None and node.inputs["Normal"].is_linked:
-        warn(f"{where}: normal and bump inputs are not supported yet; using the surface normal")
     if kind == 'ShaderNodeBsdfDiffuse':
         return _closure("DIFFUSE", color=rgb(value("Color")),
                         roughness=_clamp(value("Roughness"), 0.0, 1.0))
@@ -117,15 +259,40 @@ def _bsdf(node, value, where, warn):
     return None
 
 
-def _surface(socket, stack, material, warn, depth=0):
+class _Context:
+    """Per-material export state: the textures, what the meshes must provide, the
+    normal map found so far."""
+
+    def __init__(self, material, warn, textures):
+        self.material = material
+        self.warn = warn
+        self.textures = textures
+        self.needs = _Needs()
+        self.normal_map = None
+        self.normal_map_nodes = 0
+        self.bsdf_nodes = 0
+
+
+def _surface(socket, stack, material, warn, depth=0, ctx=None):
     src = trace(socket, stack)
     if src.output is None:
         return _Surface()  # nothing plugged in: black, as in Cycles
     node = src.node
     kind = node.bl_idname
     where = f"material '{material.name}', node '{node_path(src)}'"
+    bindings = {}
+    is_bsdf = kind.startswith('ShaderNodeBsdf')
 
     def value(name):
+        if is_bsdf and ctx is not None and name in TEXTURE_INPUTS:
+            tsrc = trace(node.inputs[name], src.stack)
+            if tsrc.output is not None and tsrc.node.bl_idname == 'ShaderNodeTexImage':
+                tex_where = f"material '{material.name}', node '{node_path(tsrc)}'"
+                texture = ctx.textures.id_of(tsrc.node, tex_where)
+                bindings[TEXTURE_INPUTS[name]] = dict(
+                    texture=texture, output="ALPHA" if tsrc.output.name == "Alpha" else "COLOR")
+                ctx.needs.use_uv(_uv_map_of(tsrc.node, tsrc.stack, tex_where, warn), tex_where, warn)
+                return node.inputs[name].default_value
         return input_value(node, name, src.stack, where, warn)
 
     if depth > 64:
@@ -135,15 +302,26 @@ def _surface(socket, stack, material, warn, depth=0):
         strength = float(value("Strength"))
         return _Surface((), [c * strength for c in rgb(value("Color"))])
     if kind == 'ShaderNodeAddShader':
-        return (_surface(node.inputs[0], src.stack, material, warn, depth + 1) +
-                _surface(node.inputs[1], src.stack, material, warn, depth + 1))
+        return (_surface(node.inputs[0], src.stack, material, warn, depth + 1, ctx) +
+                _surface(node.inputs[1], src.stack, material, warn, depth + 1, ctx))
     if kind == 'ShaderNodeMixShader':
         fac = _clamp(value("Fac"), 0.0, 1.0)
-        a = _surface(node.inputs[1], src.stack, material, warn, depth + 1)
-        b = _surface(node.inputs[2], src.stack, material, warn, depth + 1)
+        a = _surface(node.inputs[1], src.stack, material, warn, depth + 1, ctx)
+        b = _surface(node.inputs[2], src.stack, material, warn, depth + 1, ctx)
         return a.scaled(1.0 - fac) + b.scaled(fac)
     closure = _bsdf(node, value, where, warn)
     if closure is not None:
+        if bindings:
+            closure["textures"] = bindings
+        if ctx is not None:
+            ctx.bsdf_nodes += 1
+            nm = _normal_map(node, src.stack, ctx, where)
+            if nm is not None:
+                ctx.normal_map_nodes += 1
+                if ctx.normal_map is None:
+                    ctx.normal_map = nm
+                elif nm != ctx.normal_map:
+                    warn(f"{where}: one normal map per material is supported; using the first")
         emission = _BLACK
         if kind == 'ShaderNodeBsdfPrincipled':
             strength = float(value("Emission Strength"))
@@ -163,17 +341,35 @@ def _approximate_base_color(closures):
     return tuple(max(t, 0.0) for t in total)
 
 
-def translate(material, warn):
-    """(closures, emission, base_color) of a Blender material; None: default grey."""
+class Translated:
+    """A Blender material as the core takes it, plus what meshes must provide."""
+
+    __slots__ = ("closures", "emission", "base_color", "normal_map", "needs")
+
+    def __init__(self, closures, emission, base_color, normal_map=None, needs=None):
+        self.closures = closures
+        self.emission = emission
+        self.base_color = base_color
+        self.normal_map = normal_map
+        self.needs = needs or _Needs()
+
+    def __iter__(self):  # (closures, emission, base_color), as before textures
+        return iter((self.closures, self.emission, self.base_color))
+
+
+def translate(material, warn, textures=None):
+    """A Translated of a Blender material (None: default grey). `textures` is the
+    TextureTable image textures go to; without one, textures are not translated."""
     if material is None:
-        return None, _BLACK, DEFAULT_BASE_COLOR
+        return Translated(None, _BLACK, DEFAULT_BASE_COLOR)
     if not material.use_nodes or material.node_tree is None:
-        return None, _BLACK, rgb(material.diffuse_color)
+        return Translated(None, _BLACK, rgb(material.diffuse_color))
     output = active_output(material.node_tree, 'ShaderNodeOutputMaterial')
     if output is None:
         warn(f"material '{material.name}': no active Material Output node; using grey diffuse")
-        return None, _BLACK, DEFAULT_BASE_COLOR
-    surface = _surface(output.inputs["Surface"], (), material, warn)
+        return Translated(None, _BLACK, DEFAULT_BASE_COLOR)
+    ctx = _Context(material, warn, textures) if textures is not None else None
+    surface = _surface(output.inputs["Surface"], (), material, warn, 0, ctx)
     closures = surface.closures
     emission = surface.emission
     negative = min(emission) < 0.0 or any(
@@ -191,7 +387,11 @@ def translate(material, warn):
     base = _approximate_base_color(closures) if closures else _BLACK
     # An empty closure list means "Lambertian of base_color" to the core, so a
     # surface without BSDFs (pure emission, or nothing plugged in) is black diffuse.
-    return closures or None, emission, base
+    if ctx is None:
+        return Translated(closures or None, emission, base)
+    if ctx.normal_map is not None and ctx.normal_map_nodes < ctx.bsdf_nodes:
+        warn(f"material '{material.name}': its normal map applies to all its BSDFs in Strata")
+    return Translated(closures or None, emission, base, ctx.normal_map, ctx.needs)
 
 
 class MaterialTable:
@@ -203,6 +403,8 @@ class MaterialTable:
         self._warn = warn
         self._ids = {}
         self._default = None
+        self.textures = TextureTable(scene_desc, warn)
+        self.needs = {}  # core material index -> _Needs
 
     def default_id(self):
         if self._default is None:
@@ -215,13 +417,31 @@ class MaterialTable:
         key = material.as_pointer()
         index = self._ids.get(key)
         if index is None:
-            closures, emission, base = translate(material, self._warn)
+            t = translate(material, self._warn, self.textures)
             try:
-                index = self._scene.add_material(material.name, base_color=base, emission=emission,
-                                                 closures=closures,
-                                                 pass_index=int(material.pass_index))
+                index = self._scene.add_material(material.name, base_color=t.base_color,
+                                                 emission=t.emission, closures=t.closures,
+                                                 pass_index=int(material.pass_index),
+                                                 normal_map=t.normal_map)
+                self.needs[index] = t.needs
             except (TypeError, ValueError) as exc:
                 self._warn(f"{exc}; using the default material")
                 index = self.default_id()
             self._ids[key] = index
         return index
+
+    def mesh_needs(self, material_ids, where):
+        """(uv_map, tangents) the materials `material_ids` of an object need of its
+        mesh: uv_map None (no UVs needed) or a name ("" = active render map)."""
+        uv_map, tangents = None, False
+        for index in material_ids:
+            needs = self.needs.get(index)
+            if needs is None or needs.uv_map is None:
+                continue
+            if uv_map is not None and needs.uv_map != uv_map:
+                self._warn(f"{where}: its materials read different UV maps; using "
+                           f"'{uv_map or 'the active render map'}'")
+                continue
+            uv_map = needs.uv_map
+            tangents |= needs.tangents
+        return uv_map, tangents

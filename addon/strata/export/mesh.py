@@ -4,10 +4,14 @@ into numpy (no Python loop per vertex or face), handed to `SceneDesc.add_mesh`.
 Per triangle corner: normals (none for a fully flat mesh; vertex normals where
 every face is smooth; split normals, honouring auto smooth, sharp edges and custom
 normals, when auto smooth is on; a per-triangle mix when flat and smooth faces
-share a mesh) and the active render UV map; per triangle: the material slot.
+share a mesh), the UV map the materials' textures read (the active render map by
+default) and, only for tangent-space normal maps, MikkTSpace tangents with their
+bitangent signs; per triangle: the material slot.
 
 Blender-version specifics live here: 3.5 moves positions to
 `attributes['position']`, 4.1 removes auto smooth and `calc_normals_split`."""
+import time
+
 import numpy as np
 
 from .common import ExportError
@@ -40,10 +44,44 @@ def _render_uv_layer(mesh):
     return next((uv for uv in mesh.uv_layers if uv.active_render), None)
 
 
-def mesh_arrays(mesh, slot_count):
+def _uv_layer(mesh, name, warn):
+    """The UV map `name` ("" or None: the active render map)."""
+    if name:
+        layer = mesh.uv_layers.get(name)
+        if layer is not None:
+            return layer
+        if warn is not None:
+            warn(f"mesh '{mesh.name}': has no UV map '{name}'; using the active render map")
+    return _render_uv_layer(mesh)
+
+
+def _corner_tangents(mesh, uv_layer, loops, nt, warn):
+    """MikkTSpace tangents and bitangent signs per triangle corner, as Blender bakes
+    normal maps (Mesh.calc_tangents on the UV map), shaped (T, 3, 4); None when
+    Blender cannot compute them."""
+    try:
+        mesh.calc_tangents(uvmap=uv_layer.name)
+    except RuntimeError as exc:
+        if warn is not None:
+            warn(f"mesh '{mesh.name}': no tangents for its normal map ({exc})")
+        return None
+    nl = len(mesh.loops)
+    tangents = _get(mesh.loops, "tangent", nl * 3, np.float32).reshape(-1, 3)
+    signs = _get(mesh.loops, "bitangent_sign", nl, np.float32)
+    out = np.empty((nt, 3, 4), np.float32)
+    out[..., :3] = tangents[loops].reshape(nt, 3, 3)
+    out[..., 3] = signs[loops].reshape(nt, 3)
+    mesh.free_tangents()
+    return out
+
+
+def mesh_arrays(mesh, slot_count, uv_map="", tangents=False, warn=None, stats=None):
     """The arrays of `mesh` (evaluated) as add_mesh takes them, or None when it has no
     triangles. `slot_count` is the number of material slots of its object: material
-    indices are clamped to it, as Blender does for indices past the last slot."""
+    indices are clamped to it, as Blender does for indices past the last slot.
+    `uv_map`: the UV map its textures read ("" the active render map); `tangents`:
+    also MikkTSpace tangents (only for tangent-space normal maps: ~1 s per million
+    triangles)."""
     mesh.calc_loop_triangles()
     tris = mesh.loop_triangles
     nt = len(tris)
@@ -51,8 +89,9 @@ def mesh_arrays(mesh, slot_count):
     if nt == 0 or nv == 0:
         return None
     positions = _get(mesh.vertices, "co", nv * 3, np.float32)
-    uv_layer = _render_uv_layer(mesh)
+    uv_layer = _uv_layer(mesh, uv_map, warn)
     uvs = None
+    corner_tangents = None
     if uv_layer is None:
         triangles = _get(tris, "vertices", nt * 3, np.int32)
     else:
@@ -61,9 +100,14 @@ def mesh_arrays(mesh, slot_count):
         loops = _get(tris, "loops", nt * 3, np.int32)
         triangles = _get(mesh.loops, "vertex_index", len(mesh.loops), np.int32)[loops]
         uvs = _get(uv_layer.data, "uv", len(mesh.loops) * 2, np.float32).reshape(-1, 2)[loops]
+        if tangents:
+            t0 = time.perf_counter()
+            corner_tangents = _corner_tangents(mesh, uv_layer, loops, nt, warn)
+            if stats is not None:
+                stats["tangent_seconds"] = stats.get("tangent_seconds", 0.0) + time.perf_counter() - t0
     normals = _corner_normals(mesh, triangles, tris, nt, nv)
     # Degenerate faces can give NaN normals or UVs; they must not fail the render.
-    for array in (normals, uvs):
+    for array in (normals, uvs, corner_tangents):
         if array is not None:
             np.nan_to_num(array, copy=False, nan=0.0, posinf=0.0, neginf=0.0)
     slots = None
@@ -71,13 +115,14 @@ def mesh_arrays(mesh, slot_count):
         slots = _get(tris, "material_index", nt, np.int32)
         np.clip(slots, 0, slot_count - 1, out=slots)
     return dict(positions=positions, triangles=triangles, corner_normals=normals,
-                corner_uvs=uvs, material_slots=slots)
+                corner_uvs=uvs, material_slots=slots, corner_tangents=corner_tangents)
 
 
-def export_mesh(scene_desc, object_name, mesh, slot_count):
+def export_mesh(scene_desc, object_name, mesh, slot_count, uv_map="", tangents=False, warn=None,
+                stats=None):
     """Adds the evaluated `mesh` of object `object_name` to the scene; returns its
     index, or None when it has no triangles. Errors name the object and the mesh."""
-    arrays = mesh_arrays(mesh, slot_count)
+    arrays = mesh_arrays(mesh, slot_count, uv_map, tangents, warn, stats)
     if arrays is None:
         return None
     try:

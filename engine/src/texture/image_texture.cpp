@@ -42,6 +42,21 @@ OIIO::TextureOpt::InterpMode interp_of(TextureInterpolation i) {
   return OIIO::TextureOpt::InterpBilinear;
 }
 
+/// One private texture system for the process, never destroyed: destroying one
+/// while the render threads (TBB workers) live on left per-thread cache state behind
+/// that crashed Blender later (seen in `blender -b` after a few textured renders).
+/// Each TextureSet's files live in its own temp directory and are invalidated when
+/// the set goes away.
+OIIO::TextureSystem* process_texture_system() {
+  static OIIO::TextureSystem* system = [] {
+    OIIO::TextureSystem* ts = OIIO::TextureSystem::create(false);
+    ts->attribute("max_memory_MB", 1024.0f);
+    ts->attribute("autotile", 64);
+    return ts;
+  }();
+  return system;
+}
+
 }  // namespace
 
 struct TextureSet::Impl {
@@ -52,11 +67,13 @@ struct TextureSet::Impl {
     std::size_t bytes = 0;
   };
   std::vector<Entry> entries;
+  std::vector<std::string> files;
   OIIO::TextureSystem* system = nullptr;
   std::filesystem::path temp_dir;
 
   ~Impl() {
-    if (system) OIIO::TextureSystem::destroy(system);
+    if (system)
+      for (const std::string& f : files) system->invalidate(OIIO::ustring(f), true);
     if (!temp_dir.empty()) {
       std::error_code ec;
       std::filesystem::remove_all(temp_dir, ec);
@@ -81,9 +98,7 @@ TextureSet::TextureSet(const std::vector<TextureDesc>& textures, const std::stri
   if (textures.empty()) return;
   Impl& impl = *impl_;
   impl.make_temp_dir();
-  impl.system = OIIO::TextureSystem::create(false);
-  impl.system->attribute("max_memory_MB", 1024.0f);
-  impl.system->attribute("autotile", 64);
+  impl.system = process_texture_system();
 
   OCIO::ConstConfigRcPtr config;
   std::string config_problem;
@@ -183,6 +198,7 @@ TextureSet::TextureSet(const std::vector<TextureDesc>& textures, const std::stri
       warnings.push_back(what + ": cannot build its MIP map (" + OIIO::geterror() + "); rendering it pink");
       continue;
     }
+    impl.files.push_back(file);
     e.handle = impl.system->get_texture_handle(OIIO::ustring(file));
     if (!e.handle) {
       warnings.push_back(what + ": the texture system cannot open it; rendering it pink");
