@@ -1,0 +1,87 @@
+// Texture lookups through TextureSet on a generated 2x2 8-bit PNG: texel values,
+// sRGB linearised with Blender's OCIO config and Non-Color not, extension modes,
+// a missing file pink with a warning naming the image.
+#include "strata/texture/image_texture.h"
+
+#include <gtest/gtest.h>
+
+#include <OpenImageIO/imageio.h>
+
+#include <cmath>
+#include <filesystem>
+
+namespace strata {
+namespace {
+
+const char* kBlenderOcio = "/usr/share/blender/datafiles/colormanagement/config.ocio";
+
+std::string write_png() {
+  const auto path = std::filesystem::temp_directory_path() / "strata_texture_test.png";
+  // Row 0 at the top: red, green / blue, grey 128.
+  const unsigned char pixels[] = {255, 0, 0, 0, 255, 0, 0, 0, 255, 128, 128, 128};
+  auto out = OIIO::ImageOutput::create(path.string());
+  OIIO::ImageSpec spec(2, 2, 3, OIIO::TypeDesc::UINT8);
+  EXPECT_TRUE(out && out->open(path.string(), spec) && out->write_image(OIIO::TypeDesc::UINT8, pixels));
+  out->close();
+  return path.string();
+}
+
+float srgb_to_linear(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); }
+
+TextureDesc desc(const std::string& path, const char* colorspace, TextureExtension ext) {
+  TextureDesc d;
+  d.name = "Checker";
+  d.path = path;
+  d.colorspace = colorspace;
+  d.extension = ext;
+  d.interpolation = TextureInterpolation::Closest;
+  return d;
+}
+
+TEST(ImageTexture, TexelsAndColourSpaces) {
+  if (!std::filesystem::exists(kBlenderOcio)) GTEST_SKIP() << "no Blender OCIO config";
+  const std::string png = write_png();
+  std::vector<std::string> warnings;
+  TextureSet set({desc(png, "sRGB", TextureExtension::Repeat), desc(png, "Non-Color", TextureExtension::Repeat)},
+                 kBlenderOcio, warnings);
+  EXPECT_TRUE(warnings.empty()) << warnings.front();
+  // Blender UV: v up, so the top-left texel (red) is at (0.25, 0.75).
+  const TextureSample red = set.lookup(1, 0.25f, 0.75f), grey_raw = set.lookup(1, 0.75f, 0.25f);
+  EXPECT_NEAR(red.color.x, 1.0f, 1e-4f);
+  EXPECT_NEAR(red.color.y, 0.0f, 1e-4f);
+  EXPECT_NEAR(grey_raw.color.x, 128.0f / 255.0f, 1e-4f);  // Non-Color: stored values
+  const TextureSample grey_lin = set.lookup(0, 0.75f, 0.25f);
+  EXPECT_NEAR(grey_lin.color.x, srgb_to_linear(128.0f / 255.0f), 2e-3f);  // sRGB: linearised
+  EXPECT_NEAR(set.lookup(0, 0.25f, 0.25f).color.z, 1.0f, 1e-3f);  // blue, bottom-left
+  // REPEAT wraps: u + 1 gives the same texel.
+  EXPECT_NEAR(set.lookup(1, 1.25f, 0.75f).color.x, 1.0f, 1e-4f);
+  EXPECT_EQ(set.lookup(1, 0.25f, 0.75f).alpha, 1.0f);
+}
+
+TEST(ImageTexture, ExtensionModes) {
+  const std::string png = write_png();
+  std::vector<std::string> warnings;
+  TextureSet set({desc(png, "Non-Color", TextureExtension::Clip), desc(png, "Non-Color", TextureExtension::Extend)},
+                 "", warnings);
+  const TextureSample clipped = set.lookup(0, 1.25f, 0.75f);
+  EXPECT_EQ(clipped.color.x, 0.0f);
+  EXPECT_EQ(clipped.alpha, 0.0f);
+  EXPECT_NEAR(set.lookup(1, 1.25f, 0.75f).color.y, 1.0f, 1e-4f);  // EXTEND: the edge texel (green)
+}
+
+TEST(ImageTexture, MissingFileIsPinkWithAWarning) {
+  std::vector<std::string> warnings;
+  TextureSet set({desc("/nonexistent/strata/none.png", "sRGB", TextureExtension::Repeat)}, "", warnings);
+  ASSERT_FALSE(warnings.empty());
+  bool named = false;
+  for (const auto& w : warnings) named |= w.find("'Checker'") != std::string::npos && w.find("pink") != std::string::npos;
+  EXPECT_TRUE(named);
+  EXPECT_TRUE(set.missing(0));
+  const TextureSample s = set.lookup(0, 0.3f, 0.3f);
+  EXPECT_EQ(s.color.x, 1.0f);
+  EXPECT_EQ(s.color.y, 0.0f);
+  EXPECT_EQ(s.color.z, 1.0f);
+}
+
+}  // namespace
+}  // namespace strata
