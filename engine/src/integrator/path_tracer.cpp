@@ -188,7 +188,8 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
         const bool above = dot(sp.ng, s.wi) > 0;
         // The shading and geometric normals must agree on the side of wi (no leaks).
         if (wi_local.z != 0 && above == (wi_local.z > 0)) {
-          const BsdfEval e = bsdf->eval(wo_local, wi_local);
+          BsdfEval e = bsdf->eval(wo_local, wi_local);
+          if (sp.normal_mapped) e.diffuse *= bump_shadowing_term(sp.ng, n_shade, s.wi);
           if (!is_black(e.total())) {
             const Vec3 shadow_origin = offset_ray_origin(sp.p, sp.p_error, above ? sp.ng : -sp.ng);
             // Stop just short of the light's point, so the emitter itself never occludes.
@@ -225,7 +226,15 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     const Vec3 wi = normalize(frame.to_world(bs->wi));
     const bool transmit = bs->wi.z < 0;
     if ((dot(sp.ng, wi) > 0) == transmit) break;  // the geometry disagrees with the shading frame
-    beta *= bs->weight;
+    if (sp.normal_mapped && !bs->delta) {
+      // Cycles' bump shadowing scales the diffuse lobes' value, not the pdf.
+      const BsdfEval e = bsdf->eval(wo_local, bs->wi);
+      const Rgb f = e.diffuse * bump_shadowing_term(sp.ng, n_shade, wi) + e.glossy + e.transmission;
+      if (!(e.pdf > 0) || is_black(f)) break;
+      beta *= f / e.pdf;
+    } else {
+      beta *= bs->weight;
+    }
     bsdf_pdf = bs->pdf;
     skip_mis = bs->delta;
     ++bounces;

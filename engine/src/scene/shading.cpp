@@ -98,6 +98,17 @@ Vec3 ensure_valid_reflection(const Vec3& ng, const Vec3& wo, const Vec3& n) {
   return normalize(x * nx + ng * nz);
 }
 
+float bump_shadowing_term(Vec3 ng, const Vec3& n, const Vec3& wi) {
+  const float cos_ni = dot(n, wi);
+  if (cos_ni < 0) ng = -ng;
+  const float denom = cos_ni * dot(ng, n);
+  const float g = denom != 0 ? dot(ng, wi) / denom : 0.0f;
+  if (g >= 1.0f) return 1.0f;
+  if (g < 0.0f) return 0.0f;
+  const float g2 = g * g;
+  return -g2 * g + g2 + g;
+}
+
 Vec3 tangent_space_normal(const Vec3& n, const Vec3& t, float sign, const Rgb& color, float strength) {
   const float s = std::max(strength, 0.0f);
   const float x = (2.0f * color.x - 1.0f) * s, y = (2.0f * color.y - 1.0f) * s;

@@ -76,6 +76,7 @@ SurfacePoint make_surface_point(const RenderScene& scene, const Ray& ray, const 
     if (len > 0 && std::isfinite(len)) {
       sp.ns = n_world / len;
       mapped = true;
+      sp.normal_mapped = true;
     }
   }
 

@@ -77,5 +77,19 @@ TEST(EnsureValidReflection, ReflectionsStayAboveTheSurface) {
               short_of_threshold);
 }
 
+TEST(BumpShadowing, CyclesTerm) {
+  const Vec3 ng{0, 0, 1};
+  // Mapped normal equal to ng: no shadowing at any light direction above.
+  EXPECT_EQ(bump_shadowing_term(ng, ng, normalize(Vec3(1, 0, 0.2f))), 1.0f);
+  // A normal tilted towards a grazing light: g = (ng.wi) / ((n.wi)(ng.n)) < 1 darkens it.
+  const Vec3 n = normalize(Vec3(0.5f, 0, 1)), wi = normalize(Vec3(1, 0, 0.1f));
+  const float g = dot(ng, wi) / (dot(n, wi) * dot(ng, n));
+  ASSERT_LT(g, 1.0f);
+  EXPECT_NEAR(bump_shadowing_term(ng, n, wi), -g * g * g + g * g + g, 1e-6f);
+  EXPECT_LT(bump_shadowing_term(ng, n, wi), 1.0f);
+  // Tilted away from the light: unshadowed side, 1.
+  EXPECT_EQ(bump_shadowing_term(ng, normalize(Vec3(-0.5f, 0, 1)), wi), 1.0f);
+}
+
 }  // namespace
 }  // namespace strata

@@ -17,6 +17,11 @@ Bsdf material_bsdf_at(const TextureSet& textures, const RenderMaterial& material
 /// surface (dot(ng, R) >= min(0.9 dot(ng, wo), 0.01)); `n` unchanged when it already does.
 Vec3 ensure_valid_reflection(const Vec3& ng, const Vec3& wo, const Vec3& n);
 
+/// Cycles' bump shadowing term for diffuse lobes on a mapped normal `n` (Chiang, Li,
+/// Burley 2019, "Taming the Shadow Terminator"): g = (ng.wi) / ((n.wi)(ng.n)),
+/// 1 for g >= 1, 0 for g < 0, else -g^3 + g^2 + g. ng flips with the side of wi.
+float bump_shadowing_term(Vec3 ng, const Vec3& n, const Vec3& wi);
+
 /// Tangent-space normal map (Blender/MikkTSpace convention): from the unnormalized
 /// interpolated normal `n` and tangent `t` (same space), bitangent sign * cross(n, t),
 /// perturbed normal normalize(x t + y b + z n) with (x, y, z) = 2 colour - 1, and

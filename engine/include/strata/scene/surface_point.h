@@ -15,6 +15,7 @@ struct SurfacePoint {
   float area;  ///< of the hit triangle (world space)
   float u = 0, v = 0;  ///< UV map coordinates, when the mesh keeps them
   bool front_face = true;  ///< the ray arrived on the side the face normal points to
+  bool normal_mapped = false;  ///< ns comes from a normal map (diffuse lobes get Cycles' bump shadowing)
   const RenderMaterial* material;
   const RenderInstance* instance;
 };
