@@ -87,8 +87,10 @@ TEST(BumpShadowing, CyclesTerm) {
   ASSERT_LT(g, 1.0f);
   EXPECT_NEAR(bump_shadowing_term(ng, n, wi), -g * g * g + g * g + g, 1e-6f);
   EXPECT_LT(bump_shadowing_term(ng, n, wi), 1.0f);
-  // Tilted away from the light: unshadowed side, 1.
-  EXPECT_EQ(bump_shadowing_term(ng, normalize(Vec3(-0.5f, 0, 1)), wi), 1.0f);
+  // Tilted away from a light that still lights it: the unshadowed side, 1.
+  EXPECT_EQ(bump_shadowing_term(ng, normalize(Vec3(-0.1f, 0, 1)), normalize(Vec3(1, 0, 0.5f))), 1.0f);
+  // Light behind the mapped normal: 0 (the lobe is black there anyway).
+  EXPECT_EQ(bump_shadowing_term(ng, normalize(Vec3(-0.5f, 0, 1)), wi), 0.0f);
 }
 
 }  // namespace
