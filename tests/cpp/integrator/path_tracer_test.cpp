@@ -266,8 +266,9 @@ TEST(Session, BadSceneErrorsNameTheObject) {
 namespace strata {
 namespace {
 
-TEST(Session, HalfBufferErrorEstimateTracksTheTrueError) {
-  // A ball on a floor under a small area lamp: noisy soft shadows and indirect light.
+/// A ball on a floor under a small area lamp: a flat, quickly converged floor far
+/// from the lamp, noisy penumbrae and indirect light.
+SceneDesc ball_on_floor(float lamp_size, float background) {
   SceneDesc s;
   s.meshes.push_back(test::plane_mesh("Floor", 20.0f));
   s.meshes.push_back(test::sphere_mesh("Ball", 1.0f, 24, 12));
@@ -280,12 +281,17 @@ TEST(Session, HalfBufferErrorEstimateTracksTheTrueError) {
   LightDesc l;
   l.name = "Panel";
   l.type = LightType::Area;
-  l.size_x = 0.5f;
+  l.size_x = lamp_size;
   l.light_to_world = test::translation(1, 1, 4);
   l.power = {300, 300, 300};
   s.lights.push_back(l);
   s.camera = test::camera_looking_down(0, 0, 8, Projection::Perspective, 0.5);
-  s.world.background = {0.1f, 0.1f, 0.1f};
+  s.world.background = {background, background, background};
+  return s;
+}
+
+TEST(Session, HalfBufferErrorEstimateTracksTheTrueError) {
+  const SceneDesc s = ball_on_floor(0.5f, 0.1f);
   const FilmDesc f = test::film(32, 32);
   RenderSettings rs;
   rs.samples = 2048;
@@ -493,30 +499,6 @@ TEST(DataPasses, TheWorldHasCyclesDepth) {
 namespace strata {
 namespace {
 
-/// A ball on a floor under a small area lamp: flat, quickly converged floor far from
-/// the lamp and noisy penumbrae.
-SceneDesc ball_on_floor() {
-  SceneDesc s;
-  s.meshes.push_back(test::plane_mesh("Floor", 20.0f));
-  s.meshes.push_back(test::sphere_mesh("Ball", 1.0f, 24, 12));
-  MaterialDesc m;
-  m.name = "Grey";
-  m.base_color = {0.7f, 0.6f, 0.5f};
-  s.materials.push_back(m);
-  s.instances.push_back({"Floor", 0, identity_matrix(), {0}});
-  s.instances.push_back({"Ball", 1, test::translation(0, 0, 1), {0}});
-  LightDesc l;
-  l.name = "Panel";
-  l.type = LightType::Area;
-  l.size_x = 1.0f;
-  l.light_to_world = test::translation(1, 1, 4);
-  l.power = {300, 300, 300};
-  s.lights.push_back(l);
-  s.camera = test::camera_looking_down(0, 0, 8, Projection::Perspective, 0.5);
-  s.world.background = {0.3f, 0.3f, 0.3f};
-  return s;
-}
-
 double rel_mse(const std::vector<float>& a, const std::vector<float>& ref) {
   double e = 0;
   std::size_t n = 0;
@@ -530,7 +512,7 @@ double rel_mse(const std::vector<float>& a, const std::vector<float>& ref) {
 }
 
 TEST(AdaptiveSampling, SpendsSamplesWhereTheNoiseIs) {
-  const SceneDesc s = ball_on_floor();
+  const SceneDesc s = ball_on_floor(1.0f, 0.3f);
   const FilmDesc f = test::film(32, 32);
   RenderSettings rs;
   rs.samples = 4096;
@@ -581,7 +563,7 @@ TEST(CyclesPasses, DirectAndIndirectAreTheSumOverTheSumOfColor) {
   // Pixels that see two materials (a sphere's outline): Cycles writes Direct as the
   // pixel's light over the pixel's Color, so (DiffDir + DiffInd) x DiffCol is exactly
   // the diffuse light; dividing sample by sample would fall short at every outline.
-  SceneDesc s = ball_on_floor();
+  SceneDesc s = ball_on_floor(1.0f, 0.3f);
   MaterialDesc red;
   red.name = "Red";
   red.base_color = {0.9f, 0.1f, 0.1f};
