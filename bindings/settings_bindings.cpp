@@ -58,9 +58,10 @@ RenderSettings make_settings(std::int64_t samples, std::int64_t seed, int max_bo
   // Blender name of a Cycles-compatible light or data pass ('DiffDir', 'Depth', ...).
   if (!passes.is_none()) {
     for (py::handle item : passes) {
+      if (!py::isinstance<py::sequence>(item) || py::isinstance<py::str>(item) || py::len(item) != 3)
+        throw py::value_error("render settings: each pass must be a (name, kind, expression) tuple, got " +
+                              std::string(py::repr(item)));
       const auto t = py::reinterpret_borrow<py::sequence>(item);
-      if (py::isinstance<py::str>(item) || t.size() != 3)
-        throw py::value_error("render settings: each pass must be (name, kind, expression)");
       PassRequest p;
       p.name = py::str(t[0]);
       const std::string kind = py::str(t[1]);

@@ -61,6 +61,9 @@ def test_bad_passes_raise(core):
         _render(core, _scene(core), [("Broken", "PATH", "C D (L")])
     with pytest.raises(ValueError, match="unknown kind"):
         core.RenderSettings(passes=[("X", "NOPE", "")])
+    for bad in (42, "DiffDir", ("A", "PATH")):
+        with pytest.raises(ValueError, match="must be a .name, kind, expression. tuple"):
+            core.RenderSettings(passes=[bad])
     with pytest.raises(ValueError, match="used twice"):
         _render(core, _scene(core), [("A", "PATH", "C L"), ("A", "PATH", "C B")])
 
