@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <chrono>
+#include <memory>
 #include <vector>
 
 #include "strata/math/vec.h"
@@ -14,13 +15,20 @@
 namespace strata {
 namespace {
 
-std::vector<float> render(const SceneDesc& scene, const RenderSettings& settings, const FilmDesc& film) {
-  Session session(scene, settings, film);
-  session.start();
-  while (!session.wait(1.0)) {
+/// A session rendered to the end.
+std::unique_ptr<Session> finished_session(const SceneDesc& scene, const RenderSettings& settings,
+                                          const FilmDesc& film) {
+  auto session = std::make_unique<Session>(scene, settings, film);
+  session->start();
+  while (!session->wait(1.0)) {
   }
+  return session;
+}
+
+std::vector<float> render(const SceneDesc& scene, const RenderSettings& settings, const FilmDesc& film) {
+  const auto session = finished_session(scene, settings, film);
   std::vector<float> px(std::size_t(film.width) * film.height * 4);
-  session.read_pass("Combined", px.data(), px.size());
+  session->read_pass("Combined", px.data(), px.size());
   return px;
 }
 
@@ -300,10 +308,8 @@ TEST(Session, HalfBufferErrorEstimateTracksTheTrueError) {
   rs.seed = 0;
   for (const std::uint32_t spp : {4u, 16u, 64u}) {
     rs.samples = spp;
-    Session session(s, rs, f);
-    session.start();
-    while (!session.wait(1.0)) {
-    }
+    const auto session_ptr = finished_session(s, rs, f);
+    Session& session = *session_ptr;
     std::vector<float> px(32 * 32 * 4);
     session.read_pass("Combined", px.data(), px.size());
     double truth = 0;
@@ -344,10 +350,8 @@ TEST(PathPasses, DefaultPassesSumToCombinedAndSplitTheFurnace) {
   for (const auto& p : kDefaultPathPasses)
     rs.passes.push_back({std::string(p.name), PassType::PathClass, std::string(p.expression)});
   const FilmDesc f = test::film(16, 16);
-  Session session(s, rs, f);
-  session.start();
-  while (!session.wait(1.0)) {
-  }
+  const auto session_ptr = finished_session(s, rs, f);
+  Session& session = *session_ptr;
   const std::size_t n = 16 * 16;
   std::vector<float> combined(n * 4);
   session.read_pass("Combined", combined.data(), combined.size());
@@ -428,10 +432,8 @@ TEST(CyclesPasses, LightSplitByFirstBounceRecombinesToCombined) {
   for (PassType t : {PassType::DiffuseDirect, PassType::DiffuseIndirect, PassType::DiffuseColor,
                      PassType::GlossyDirect, PassType::Emission, PassType::Environment})
     rs.passes.push_back({std::string(blender_pass_name(t)), t, ""});
-  Session session(s, rs, test::film(12, 12));
-  session.start();
-  while (!session.wait(1.0)) {
-  }
+  const auto session_ptr = finished_session(s, rs, test::film(12, 12));
+  Session& session = *session_ptr;
   const int n = 144;
   const auto combined = read(session, "Combined", n), dd = read(session, "DiffDir", n),
              di = read(session, "DiffInd", n), dc = read(session, "DiffCol", n), gd = read(session, "GlossDir", n),
@@ -458,10 +460,8 @@ TEST(DataPasses, DepthNormalUvAndIndices) {
                      PassType::MaterialIndex, PassType::DenoisingAlbedo})
     d.settings.passes.push_back({std::string(blender_pass_name(t)), t, ""});
   d.settings.samples = 4;
-  Session session(d.scene, d.settings, d.film);
-  session.start();
-  while (!session.wait(1.0)) {
-  }
+  const auto session_ptr = finished_session(d.scene, d.settings, d.film);
+  Session& session = *session_ptr;
   const int n = d.film.width * d.film.height;
   const auto depth = read(session, "Depth", n), normal = read(session, "Normal", n), uv = read(session, "UV", n),
              ob = read(session, "IndexOB", n), ma = read(session, "IndexMA", n),
@@ -486,10 +486,8 @@ TEST(DataPasses, TheWorldHasCyclesDepth) {
   RenderSettings rs;
   rs.samples = 2;
   rs.passes.push_back({"Depth", PassType::Depth, ""});
-  Session session(s, rs, test::film(4, 4));
-  session.start();
-  while (!session.wait(1.0)) {
-  }
+  const auto session_ptr = finished_session(s, rs, test::film(4, 4));
+  Session& session = *session_ptr;
   for (float v : read(session, "Depth", 16)) EXPECT_EQ(v, 1e10f);
 }
 
@@ -521,10 +519,8 @@ TEST(AdaptiveSampling, SpendsSamplesWhereTheNoiseIs) {
   rs.seed = 0;
   rs.samples = 512;
   const auto rays_of = [&](const RenderSettings& settings, std::vector<float>& px) {
-    Session session(s, settings, f);
-    session.start();
-    while (!session.wait(1.0)) {
-    }
+    const auto session_ptr = finished_session(s, settings, f);
+    Session& session = *session_ptr;
     px.resize(std::size_t(f.width) * f.height * 4);
     session.read_pass("Combined", px.data(), px.size());
     return session.progress().rays_traced;
@@ -575,10 +571,8 @@ TEST(CyclesPasses, DirectAndIndirectAreTheSumOverTheSumOfColor) {
                      PassType::Environment})
     rs.passes.push_back({std::string(blender_pass_name(t)), t, ""});
   rs.passes.push_back({"Glossy", PassType::GlossyDirect, ""});  // its Color pass is not requested: hidden
-  Session session(s, rs, test::film(32, 32));
-  session.start();
-  while (!session.wait(1.0)) {
-  }
+  const auto session_ptr = finished_session(s, rs, test::film(32, 32));
+  Session& session = *session_ptr;
   const int n = 32 * 32;
   const auto combined = read(session, "Combined", n), dd = read(session, "DiffDir", n),
              di = read(session, "DiffInd", n), dc = read(session, "DiffCol", n), emit = read(session, "Emit", n),
