@@ -78,6 +78,11 @@ import strata_test_utils as U  # noqa: E402  (rendering, pixel reading, metrics)
 ENGINES = ("STRATA", "CYCLES")
 # Scenes in blend_scenes/ that render the same image as another one (not benched).
 SKIP = {"compositing": "caustic.blend plus a compositor tree; the render is caustic's"}
+# Scenes whose own bench settings replace the defaults of a full run (an option given
+# on the command line still wins; --quick uses its own for every scene). materials:
+# a wide row of ten spheres (its own aspect), reference 4096 samples so the full
+# bench stays within 20 minutes on 2 cores with cached references.
+SCENE_SETTINGS = {"materials": dict(resolution=(512, 90), ref_samples=4096)}
 ESTIMATE_FACTOR = 2.0   # issue 3: the estimate within a factor 2 of the true relMSE
 LABEL = {"STRATA": "Strata", "CYCLES": "Cycles"}
 REF_SEEDS = (1_000_003, 2_000_003)   # far from the ladder's seed 0
@@ -102,6 +107,7 @@ def parse_args():
                    help="strata_embree_limit binary: run it first and report Strata's rays "
                         "per second as a fraction of its intersect/occluded rates")
     a = p.parse_args(argv)
+    a.given = {k for k in ("resolution", "samples", "ref_samples") if getattr(a, k) is not None}
     quick = dict(resolution=32, samples="4,16", ref_samples=256)
     full = dict(resolution=256, samples="16,64,256,1024", ref_samples=8192)
     for k, v in (quick if a.quick else full).items():
@@ -136,11 +142,23 @@ def machine():
             f"commit {commit or '?'}")
 
 
+def scene_args(name, args):
+    """args with the scene's own SCENE_SETTINGS where the command line left them."""
+    out = argparse.Namespace(**vars(args))
+    if not args.quick:
+        for k, v in SCENE_SETTINGS.get(name, {}).items():
+            if k not in args.given:
+                setattr(out, k, v)
+    if isinstance(out.resolution, int):
+        out.resolution = (out.resolution, out.resolution)
+    return out
+
+
 def prepare(scene_path, args, samples, seed):
     bpy.ops.wm.open_mainfile(filepath=scene_path)
     scene = bpy.context.scene
     U.matched_settings.apply(scene, samples=samples, seed=seed,
-                             resolution=(args.resolution, args.resolution),
+                             resolution=args.resolution,
                              threads=args.threads, filter_type=args.filter_type,
                              filter_width=args.filter_width)
     # The render layer is what is measured, not a scene's composite.
@@ -187,6 +205,9 @@ def run_ladder(scene_path, args, ref):
     for engine in ENGINES:
         scene = prepare(scene_path, args, 1, 0)
         U.render(scene, engine)   # warm-up, not counted
+    # Marked objects (blend_scenes/materials.py) measured one by one; at --quick's
+    # 32 px they are too small to keep any pixel.
+    regions = {k: m for k, m in U.sphere_regions(scene, *args.resolution).items() if m.any()}
     # Rung by rung, both engines in turn: on a shared machine both see the same load.
     for spp in args.samples:
         for engine in ENGINES:
@@ -204,6 +225,10 @@ def run_ladder(scene_path, args, ref):
                     row["estimate"] = float(meta["relmse_estimate"])
                 if "rays_per_second" in meta:
                     row["rays_per_second"] = float(meta["rays_per_second"])
+            row["regions"] = {label: dict(relmse=U.rel_mse(pixels[m], ref[m]),
+                                          mean_ratio=float(U.rgb(pixels[m]).mean()
+                                                           / U.rgb(ref[m]).mean()))
+                              for label, m in regions.items()}
             est = (f" estimate/true {row['estimate'] / row['relmse']:.3f}"
                    if row["estimate"] is not None else "")
             print(f"bench: {LABEL[engine]:6s} {spp:6d} spp {seconds:8.3f} s "
@@ -254,6 +279,7 @@ def fmt(x, spec):
 
 def table(name, args, rows, floor, ref_seconds, d, limit):
     lines = [f"### {name}", "",
+             f"{args.resolution[0]}x{args.resolution[1]} px. "
              f"Reference: Cycles, {args.ref_samples} samples ({ref_seconds:.1f} s when rendered); "
              f"its own remaining relMSE (reference floor) {floor:.2e}.", "",
              "| engine | samples | time (s) | Msamples/s | relMSE | RMSE | mean / ref | "
@@ -283,6 +309,55 @@ def table(name, args, rows, floor, ref_seconds, d, limit):
               f"Error floor at {top} samples: Strata {tops['STRATA']:.3e}, "
               f"Cycles {tops['CYCLES']:.3e}, reference floor {floor:.2e}.", ""]
     return lines
+
+
+def region_table(args, rows):
+    """Per marked object (sphere_regions): both engines' relMSE against the reference
+    and mean / reference at every rung. At the top rung Strata's relMSE near Cycles'
+    and both mean ratios near 1 mean the two differ by noise only; Cycles' own
+    deviation from 1 shows how far noise (its own and the reference's) moves a ratio."""
+    labels = list(rows[0]["regions"])
+    by = {(r["engine"], r["spp"]): r for r in rows}
+    lines = [f"Per object ({args.resolution[0]}x{args.resolution[1]} px; each sphere's "
+             "inner 85 %, 2 px in from its edge):", "",
+             "| object | samples | Strata relMSE | Cycles relMSE | Strata / Cycles relMSE | "
+             "Strata mean / ref | Cycles mean / ref |", "|---|---:|---:|---:|---:|---:|---:|"]
+    for label in labels:
+        for spp in args.samples:
+            s, c = by[("STRATA", spp)]["regions"][label], by[("CYCLES", spp)]["regions"][label]
+            lines.append(f"| {label} | {spp} | {s['relmse']:.3e} | {c['relmse']:.3e} | "
+                         f"{s['relmse'] / c['relmse']:.2f} | {s['mean_ratio']:.4f} | "
+                         f"{c['mean_ratio']:.4f} |")
+    return lines + [""]
+
+
+def region_plot(name, rows, path):
+    """relMSE against time per marked object, both engines, one panel each."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    labels = list(rows[0]["regions"])
+    cols = min(5, len(labels))
+    nrows = (len(labels) + cols - 1) // cols
+    fig, axes = plt.subplots(nrows, cols, figsize=(3.2 * cols, 2.8 * nrows), dpi=100,
+                             squeeze=False)
+    for ax, label in zip(axes.ravel(), labels):
+        for engine, style in zip(ENGINES, ("o-", "s--")):
+            rs = sorted((r for r in rows if r["engine"] == engine), key=lambda r: r["spp"])
+            ax.loglog([r["seconds"] for r in rs], [r["regions"][label]["relmse"] for r in rs],
+                      style, label=LABEL[engine], ms=3)
+        ax.set_title(label, fontsize=9)
+        ax.grid(True, which="both", lw=0.3)
+        ax.tick_params(labelsize=7)
+    for ax in axes.ravel()[len(labels):]:
+        ax.axis("off")
+    axes[0, 0].legend(fontsize=7)
+    fig.supxlabel("render wall time (s)")
+    fig.supylabel("relMSE against the Cycles reference")
+    fig.suptitle(f"{name}: error against time per object")
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
 
 
 def plot(name, rows, floor, path):
@@ -378,7 +453,9 @@ def main():
         + ("_quick" if args.quick else "")
     lines = ["## Strata against Cycles: speed and error", "",
              f"Command: `{args.command}`", "", f"Machine: {machine()}.", "",
-             f"Settings: {args.resolution}x{args.resolution} px, {args.threads} threads, "
+             f"Settings: {args.resolution}x{args.resolution} px (scenes in SCENE_SETTINGS: "
+             "their own, in their tables), "
+             f"{args.threads} threads, "
              "bounces " + ("" if args.filter_type else "and pixel filter ")
              + "from each scene file"
              + (f", pixel filter {args.filter_type} {args.filter_width:g} px" if args.filter_type else "")
@@ -400,14 +477,19 @@ def main():
     t0 = time.perf_counter()
     for path in scenes:
         name = os.path.splitext(os.path.basename(path))[0]
-        ref, floor, ref_seconds = reference(path, args)
-        rows = run_ladder(path, args, ref)
+        sargs = scene_args(name, args)
+        ref, floor, ref_seconds = reference(path, sargs)
+        rows = run_ladder(path, sargs, ref)
         rows_by_scene[name] = rows
         d = derived(rows)
-        lines += table(name, args, rows, floor, ref_seconds, d, limit)
+        lines += table(name, sargs, rows, floor, ref_seconds, d, limit)
         png = os.path.join(args.out, f"{name}_error_vs_time{suffix}.png")
         plot(name, rows, floor, png)
         lines += [f"Plot: `{os.path.relpath(png, REPO)}`", ""]
+        if rows[0]["regions"]:
+            png = os.path.join(args.out, f"{name}_regions_error_vs_time{suffix}.png")
+            lines += region_table(sargs, rows) + [f"Plot: `{os.path.relpath(png, REPO)}`", ""]
+            region_plot(name, rows, png)
     lines.append(f"Total bench time {time.perf_counter() - t0:.0f} s.")
     md = os.path.join(args.out, f"compare_cycles{suffix}.md")
     with open(md, "w") as f:

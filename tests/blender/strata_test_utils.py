@@ -407,6 +407,23 @@ def erode(mask, pixels):
     return m
 
 
+def sphere_regions(scene, width, height, inner=0.85, margin=2):
+    """{label: boolean (height, width) mask} of the pixels that see the inner part of
+    each sphere marked with a custom property "bench_region" (blend_scenes/
+    materials.py): rays passing within `inner` x its radius of its centre, shrunk by
+    `margin` pixels so the pixel filter blends in nothing else. Rows bottom-up like
+    pixels; the spheres must not hide one another."""
+    origin, dirs = camera_rays(scene, width, height)
+    regions = {}
+    for ob in sorted(scene.objects, key=lambda o: o.name):
+        if "bench_region" not in ob:
+            continue
+        radius = 0.5 * max(ob.dimensions)
+        near = ray_sphere_distance(origin, dirs, ob.matrix_world.translation) < inner * radius
+        regions[str(ob["bench_region"])] = erode(near, margin)
+    return regions
+
+
 def empty_scene():
     """The current scene emptied of objects, lights, cameras, materials and worlds."""
     clear_file()
