@@ -21,7 +21,8 @@ set(strata_blender_tests
   caustic 600
   custom_passes 300
   compositing 300
-  hard_scale 300)
+  hard_scale 300
+  hard_mirror_sphere 300)
 
 while(strata_blender_tests)
   list(POP_FRONT strata_blender_tests name timeout)

@@ -168,8 +168,9 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
       exiting.set_exiting(true);
       bsdf = &exiting;
     }
-    // Shade in the frame of the shading normal unless the viewer is behind it.
-    const Vec3 n_shade = dot(sp.ns, wo) > 0 ? sp.ns : sp.ng;
+    // Shade in the frame of the view's shading normal unless the viewer is behind it
+    // (the consistent normal of a smooth mesh always faces the viewer).
+    const Vec3 n_shade = dot(sp.n_view, wo) > 0 ? sp.n_view : sp.ng;
     const Frame frame = Frame::from_normal(n_shade);
     const Vec3 wo_local = frame.to_local(wo);
     if (from_camera) {  // the Color passes, with glass split by Fresnel as Cycles splits it

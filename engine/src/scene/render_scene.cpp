@@ -24,7 +24,8 @@ bool is_finite_matrix(const Matrix4d& m) {
   return true;
 }
 
-RenderMesh convert_mesh(const MeshDesc& d, bool keep_uvs, bool keep_tangents, std::vector<std::string>& warnings) {
+RenderMesh convert_mesh(const MeshDesc& d, bool keep_uvs, bool keep_tangents, bool consistent_normals,
+                        std::vector<std::string>& warnings) {
   const std::string what = "mesh " + quoted(d.name);
   if (d.positions.size() % 3 != 0)
     throw Error(what + ": positions hold " + std::to_string(d.positions.size()) + " floats, not a multiple of 3");
@@ -126,6 +127,8 @@ RenderMesh convert_mesh(const MeshDesc& d, bool keep_uvs, bool keep_tangents, st
         }
         m.corner_normals[i] = pack_unit_vector(n);
       }
+      if (consistent_normals)
+        m.normal_alphas = compute_consistent_normal_alphas(m.positions, nv, m.triangles, m.corner_normals);
     }
     if (bad)
       warnings.push_back(what + ": " + std::to_string(bad) +
@@ -222,7 +225,7 @@ RenderScene::RenderScene(const SceneDesc& desc, const FilmDesc& film, const Rend
   }
   meshes_.reserve(desc.meshes.size());
   for (std::size_t i = 0; i < desc.meshes.size(); ++i)
-    meshes_.push_back(convert_mesh(desc.meshes[i], mesh_uvs[i], mesh_tangents[i], warnings));
+    meshes_.push_back(convert_mesh(desc.meshes[i], mesh_uvs[i], mesh_tangents[i], settings.consistent_normals, warnings));
   if (any_texture_use) textures_ = TextureSet(desc.textures, desc.color_config, warnings);
 
   // Instances: camera-relative transforms (translate in double, then round to float).
@@ -319,7 +322,7 @@ std::size_t RenderScene::memory_bytes() const {
     bytes += m.positions.capacity() * sizeof(Vec3) + m.triangles.capacity() * sizeof(m.triangles[0]) +
              m.corner_normals.capacity() * sizeof(std::uint32_t) + m.material_slots.capacity() * sizeof(std::uint32_t) +
              m.corner_uvs.capacity() * sizeof(float) + m.corner_tangents.capacity() * sizeof(std::uint32_t) +
-             m.tangent_signs.capacity();
+             m.tangent_signs.capacity() + m.normal_alphas.alphas.capacity() * sizeof(std::uint16_t);
   bytes += instances_.capacity() * sizeof(RenderInstance) + material_map_.capacity() * sizeof(std::uint32_t) +
            materials_.capacity() * sizeof(RenderMaterial);
   return bytes;

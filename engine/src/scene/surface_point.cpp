@@ -6,6 +6,7 @@
 
 #include "strata/math/packed_normal.h"
 #include "strata/math/ray_offset.h"
+#include "strata/scene/consistent_normal.h"
 #include "strata/scene/shading.h"
 
 namespace strata {
@@ -90,6 +91,16 @@ SurfacePoint make_surface_point(const RenderScene& scene, const Ray& ray, const 
     sp.ns = ensure_valid_reflection(sp.ng, -ray.direction, sp.ns);
   else if (dot(sp.ns, sp.ng) < 0)
     sp.ns = sp.ng;  // interpolation turned it inside the surface
+  sp.n_view = sp.ns;
+  if (!mapped && !mesh.normal_alphas.empty()) {
+    const auto& alphas = mesh.normal_alphas;
+    const std::size_t base = 3 * std::size_t(hit.primitive);
+    const auto alpha_at = [&](int k) {
+      return decode_consistent_alpha(alphas.alphas[alphas.per_corner ? base + k : tri[k]]);
+    };
+    const float alpha = alpha_at(0) * w + alpha_at(1) * hit.u + alpha_at(2) * hit.v;
+    sp.n_view = consistent_normal(sp.ns, -ray.direction, sp.ng, alpha);
+  }
   sp.instance = &inst;
   return sp;
 }

@@ -38,6 +38,16 @@ MeshDesc sphere_mesh(const std::string& name, float radius, int segments, int ri
   return m;
 }
 
+MeshDesc smooth_sphere_mesh(const std::string& name, float radius, int segments, int rings) {
+  MeshDesc m = sphere_mesh(name, radius, segments, rings);
+  for (const std::uint32_t v : m.triangles) {
+    const float x = m.positions[3 * v], y = m.positions[3 * v + 1], z = m.positions[3 * v + 2];
+    const float len = std::sqrt(x * x + y * y + z * z);
+    m.corner_normals.insert(m.corner_normals.end(), {x / len, y / len, z / len});
+  }
+  return m;
+}
+
 CameraDesc camera_looking_down(double x, double y, double z, Projection projection, double half_extent) {
   CameraDesc c;
   c.projection = projection;

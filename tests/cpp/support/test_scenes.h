@@ -11,6 +11,8 @@ Matrix4d translation(double x, double y, double z);
 MeshDesc plane_mesh(const std::string& name, float size);
 /// A UV sphere of radius r around the origin (flat triangles, outward winding).
 MeshDesc sphere_mesh(const std::string& name, float radius, int segments, int rings);
+/// The same sphere shaded smooth: each corner's normal is its vertex's radial direction.
+MeshDesc smooth_sphere_mesh(const std::string& name, float radius, int segments, int rings);
 /// A camera at `position` looking down -Z (Blender's default orientation).
 CameraDesc camera_looking_down(double x, double y, double z, Projection projection, double half_extent);
 FilmDesc film(int width, int height);

@@ -35,6 +35,9 @@ struct RenderSettings {
   double time_limit = 0;      ///< seconds, 0: none
   bool film_transparent = false;  ///< the world seen directly is transparent (alpha 0)
   SamplerType sampler = SamplerType::Sobol;
+  /// Smooth meshes shade with Reshetov et al.'s consistent normal (scene/consistent_normal.h);
+  /// off: the interpolated normal, whose grazing reflections can go below the surface.
+  bool consistent_normals = true;
   /// Adaptive sampling, as Cycles names it: a pixel stops once the error estimated
   /// from its two half images falls below the threshold (and its neighbours' too).
   bool use_adaptive_sampling = false;

@@ -15,6 +15,7 @@
 #include "strata/light/light_sampler.h"
 #include "strata/math/transform.h"
 #include "strata/render/settings.h"
+#include "strata/scene/consistent_normal.h"
 #include "strata/scene/scene_desc.h"
 #include "strata/texture/image_texture.h"
 
@@ -27,6 +28,7 @@ struct RenderMesh {
   std::vector<std::array<std::uint32_t, 3>> triangles;
   std::vector<std::uint32_t> corner_normals; ///< 3 per triangle, packed (math/packed_normal.h); empty: flat
   std::vector<float> corner_uvs;             ///< 6 per triangle; kept only when a pass or a texture reads them
+  ConsistentNormalAlphas normal_alphas;      ///< only with corner_normals (scene/consistent_normal.h)
   /// 3 per triangle, packed unit tangents (object space), with `tangent_signs` (bit k
   /// set: corner k's bitangent sign is -1); only for meshes with a tangent-space normal map.
   std::vector<std::uint32_t> corner_tangents;

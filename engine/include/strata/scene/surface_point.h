@@ -11,7 +11,11 @@ struct SurfacePoint {
   Vec3 p;
   Vec3 p_error;  ///< per-axis bound on the rounding error of p (math/ray_offset.h)
   Vec3 ng;  ///< unit geometric normal, on the side the ray came from
-  Vec3 ns;  ///< unit shading normal, in the same hemisphere as ng
+  Vec3 ns;  ///< unit shading normal, in the same hemisphere as ng (the Normal pass)
+  /// The normal lobes are shaded and sampled around, for this view: on smooth meshes
+  /// the consistent normal (scene/consistent_normal.h), whose mirror reflection of the
+  /// viewer stays above the surface; otherwise ns.
+  Vec3 n_view;
   float area;  ///< of the hit triangle (world space)
   float u = 0, v = 0;  ///< UV map coordinates, when the mesh keeps them
   bool front_face = true;  ///< the ray arrived on the side the face normal points to
