@@ -227,7 +227,7 @@ std::vector<py::object> items(py::handle obj, const FieldName& name, const char*
 
 std::size_t copy_float_buffer(py::handle obj, const FieldName& name,
                               std::initializer_list<py::ssize_t> item_shape,
-                              py::ssize_t count, std::vector<float>& dst) {
+                              py::ssize_t count, std::vector<float>& dst, NonFinite non_finite) {
   const BufferView view(obj, name);
   if (!view.element().is_float32()) {
     throw py::type_error(name.str() + ": expected dtype float32, got " +
@@ -237,7 +237,7 @@ std::size_t copy_float_buffer(py::handle obj, const FieldName& name,
   const py::ssize_t per_item = item_size(item_shape);
   dst.resize(static_cast<std::size_t>(n * per_item));
   view.copy_to(dst.data());
-  for (std::size_t i = 0; i < dst.size(); ++i) {
+  for (std::size_t i = 0; i < dst.size() && non_finite == NonFinite::Reject; ++i) {
     if (!std::isfinite(dst[i])) {
       throw py::value_error(name.str() + ": value " + std::to_string(i % per_item) + " of item " +
                             std::to_string(i / per_item) + " is " +

@@ -33,11 +33,14 @@ struct FieldName {
 /// otherwise). `item_shape` is the shape of one item (e.g. {3} for a position,
 /// {3, 3} for a triangle's corner normals); accepted buffer shapes are
 /// (count, *item_shape) and every form that merges leading axes of it, down to flat.
-/// `count < 0` derives the item count from the buffer's size. Rejects NaN and Inf.
+/// `count < 0` derives the item count from the buffer's size. Rejects NaN and Inf
+/// unless `non_finite` is Keep (data the core repairs and reports, e.g. positions).
 /// Returns the item count.
+enum class NonFinite { Reject, Keep };
 std::size_t copy_float_buffer(py::handle obj, const FieldName& name,
                               std::initializer_list<py::ssize_t> item_shape,
-                              py::ssize_t count, std::vector<float>& dst);
+                              py::ssize_t count, std::vector<float>& dst,
+                              NonFinite non_finite = NonFinite::Reject);
 
 /// As copy_float_buffer, for int32 (checked non-negative) or uint32 indices. Values
 /// must be below `limit` when `limit` is non-zero.

@@ -81,7 +81,8 @@ std::size_t add_mesh(SceneDesc& scene, const std::string& name, py::handle posit
   MeshDesc mesh;
   mesh.name = name;
   const std::size_t vertices =
-      copy_float_buffer(positions, {"mesh", name, "positions"}, {3}, -1, mesh.positions);
+      copy_float_buffer(positions, {"mesh", name, "positions"}, {3}, -1, mesh.positions,
+                        NonFinite::Keep);  // the core drops their triangles (Session.mesh_defects)
   if (vertices == 0) throw py::value_error("mesh '" + name + "': positions is empty");
   if (vertices > 0xffffffffull) {
     throw py::value_error("mesh '" + name + "': more than 2^32 - 1 vertices");
@@ -92,7 +93,7 @@ std::size_t add_mesh(SceneDesc& scene, const std::string& name, py::handle posit
   const auto count = static_cast<py::ssize_t>(tris);
   if (!corner_normals.is_none()) {
     copy_float_buffer(corner_normals, {"mesh", name, "corner_normals"}, {3, 3}, count,
-                      mesh.corner_normals);
+                      mesh.corner_normals, NonFinite::Keep);  // the core uses the face normal there
   }
   if (!corner_uvs.is_none()) {
     copy_float_buffer(corner_uvs, {"mesh", name, "corner_uvs"}, {3, 2}, count, mesh.corner_uvs);

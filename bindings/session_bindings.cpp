@@ -124,6 +124,20 @@ void bind_session(py::module_& m) {
            "Waits up to `timeout` seconds (GIL released); True once the render finished.")
       .def("progress", &Session::progress)
       .def("warnings", &Session::warnings)
+      .def(
+          "mesh_defects",
+          [](const Session& s) {
+            py::list out;
+            for (const MeshDefects& d : s.mesh_defects())
+              out.append(py::dict("mesh"_a = d.mesh, "triangles"_a = d.triangles,
+                                  "non_finite_triangles"_a = d.non_finite_triangles,
+                                  "degenerate_triangles"_a = d.degenerate_triangles,
+                                  "bad_normals"_a = d.bad_normals));
+            return out;
+          },
+          "Meshes the commit repaired, as dicts: mesh (index), triangles (before), and how\n"
+          "many were dropped for a non-finite vertex or zero area, and how many corner\n"
+          "normals (zero length or not finite) were replaced by the face normal.")
       .def("pass_names", &Session::pass_names)
       .def("pass_channels", &Session::pass_channels, "name"_a)
       .def("read_pass", &read_pass, "name"_a,

@@ -291,8 +291,8 @@ def _run(engine, depsgraph, region, result):
     engine.update_stats("", "Exporting scene")
     t0 = time.perf_counter()
     scene_desc = _core.SceneDesc()
-    export.export_scene(scene_desc, depsgraph, _camera_object(engine, depsgraph),
-                        region.full_width, region.full_height, warn)
+    stats = export.export_scene(scene_desc, depsgraph, _camera_object(engine, depsgraph),
+                                region.full_width, region.full_height, warn)
     t_export = time.perf_counter() - t0
     reported_export = list(warn.messages)
     for message in reported_export:
@@ -309,7 +309,7 @@ def _run(engine, depsgraph, region, result):
     t_build = time.perf_counter() - t0
     del scene_desc  # the session converted what it needs
     reported = session.warnings()
-    for message in reported:
+    for message in reported + export.defect_warnings(session.mesh_defects(), stats["mesh_users"]):
         engine.report({'WARNING'}, message)
     if _VERBOSE:
         print(f"Strata: export {t_export * 1e3:.1f} ms, session {t_build * 1e3:.1f} ms",

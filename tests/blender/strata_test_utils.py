@@ -240,6 +240,8 @@ def render_multilayer(scene, engine=None, codec='ZIP'):
     layers = exr_layers(path)
     layer = bpy.context.view_layer.name if scene == bpy.context.scene else scene.view_layers[0].name
     check(layer in layers, f"{path} has layers {sorted(layers)}, not '{layer}'")
+    if scene.render.engine == 'STRATA':
+        check_finite_passes(layers[layer], f"Strata render {path}")
     return layers[layer], seconds, path
 
 
@@ -290,7 +292,10 @@ def render(scene, engine=None):
     save_render_result(scene, path)
     global last_render_path
     last_render_path = path
-    return read_image(path), seconds
+    pixels = read_image(path)
+    if scene.render.engine == 'STRATA':
+        check_finite(pixels, f"Strata render {path}")
+    return pixels, seconds
 
 
 # The EXR the last render() saved (its header holds the render's metadata, e.g.
@@ -307,6 +312,60 @@ def render_metadata(path=None, prefix="strata."):
         if key.startswith(prefix):
             out[key.rsplit(".", 1)[-1]] = value
     return out
+
+
+class _ReportingEngine:
+    """Stands in for the RenderEngine the add-on is given: records report() calls,
+    forwards everything to the real engine."""
+
+    def __init__(self, engine, messages):
+        self._engine, self._messages = engine, messages
+
+    def report(self, type, message):
+        self._messages.append((set(type), message))
+        return self._engine.report(type, message)
+
+    def __getattr__(self, name):
+        return getattr(self._engine, name)
+
+
+class strata_reports:
+    """Records what the Strata engine reports (engine.report) while in the `with`
+    block: `.messages` is a list of (type set, message); `.warnings()` the WARNING
+    messages. Reports still reach Blender as usual."""
+
+    def __enter__(self):
+        import strata.engine as strata_engine
+        self._module = strata_engine
+        self._render = strata_engine.render
+        self.messages = []
+        strata_engine.render = lambda engine, depsgraph: self._render(
+            _ReportingEngine(engine, self.messages), depsgraph)
+        return self
+
+    def __exit__(self, *exc):
+        self._module.render = self._render
+        return False
+
+    def warnings(self):
+        return [m for t, m in self.messages if 'WARNING' in t]
+
+
+ALL_PASS_TOGGLES = ("use_pass_z", "use_pass_normal", "use_pass_uv", "use_pass_object_index",
+                    "use_pass_material_index", "use_pass_diffuse_direct",
+                    "use_pass_diffuse_indirect", "use_pass_diffuse_color",
+                    "use_pass_glossy_direct", "use_pass_glossy_indirect",
+                    "use_pass_glossy_color", "use_pass_transmission_direct",
+                    "use_pass_transmission_indirect", "use_pass_transmission_color",
+                    "use_pass_emit", "use_pass_environment")
+
+
+def enable_all_passes(layer):
+    """Every pass Strata writes: data, Cycles light passes, path classes, denoising."""
+    for toggle in ALL_PASS_TOGGLES:
+        setattr(layer, toggle, True)
+    layer.strata.use_pass_path_classes = True
+    layer.strata.use_pass_denoising_data = True
 
 
 # ---------------------------------------------------------------------------------
@@ -336,6 +395,14 @@ def block_mean(a, k):
     h, w = a.shape[0] // k * k, a.shape[1] // k * k
     a = a[:h, :w]
     return a.reshape(h // k, k, w // k, k, a.shape[2]).mean(axis=(1, 3))
+
+
+def check_finite_passes(passes, what):
+    """Every pass of {name: array} holds only finite values. render() and
+    render_multilayer() run this on every Strata render, so each end-to-end test
+    asserts it; tests that read a file another process wrote call it themselves."""
+    for name, a in sorted(passes.items()):
+        check_finite(a, f"{what}, pass '{name}'")
 
 
 def check_finite(a, what):
@@ -509,24 +576,17 @@ def build_white_furnace():
     return scene
 
 
-def add_nan_mesh(scene, name):
-    """Adds a one-triangle mesh object `name` with a NaN vertex coordinate (set through
-    vertices.foreach_set, which Blender accepts): a scene the core must reject."""
+def add_nan_location_object(scene, name):
+    """Adds a one-triangle mesh object `name` whose location is NaN (Blender keeps it):
+    its matrix has no meaning, a scene the render must refuse, naming the object.
+    (A NaN vertex position is not fatal: its triangles are dropped with a warning.)"""
     mesh = bpy.data.meshes.new(name)
-    mesh.vertices.add(3)
-    mesh.vertices.foreach_set("co", [1.0, 2.0, 1.0, 2.0, 2.0, 1.0, 1.5, 2.0, float("nan")])
-    mesh.polygons.add(1)
-    mesh.loops.add(3)
-    mesh.loops.foreach_set("vertex_index", [0, 1, 2])
-    mesh.polygons.foreach_set("loop_start", [0])
-    mesh.polygons.foreach_set("loop_total", [3])
-    mesh.update()
+    mesh.from_pydata([(1.0, 2.0, 1.0), (2.0, 2.0, 1.0), (1.5, 2.0, 2.0)], [], [(0, 1, 2)])
     mesh.materials.append(diffuse_material(name + "Material", (0.8, 0.8, 0.8)))
     ob = bpy.data.objects.new(name, mesh)
     scene.collection.objects.link(ob)
-    co = [0.0] * 9
-    mesh.vertices.foreach_get("co", co)
-    check(co[8] != co[8], f"Blender did not keep the NaN coordinate: {co}")
+    ob.location = (float("nan"), 0.0, 0.0)
+    check(ob.location.x != ob.location.x, f"Blender did not keep the NaN location: {ob.location}")
     return ob
 
 

@@ -1,13 +1,13 @@
-"""A scene the core rejects fails the render job with a message naming the object.
+"""A scene Strata cannot render fails the render job with a message naming the object.
 
 The test builds two files in a temporary folder from the Cornell box (32 x 32,
-4 samples): broken.blend adds a mesh object "NaNVertexMesh" one of whose vertex
-coordinates is NaN (set through vertices.foreach_set, which Blender accepts), and
+4 samples): broken.blend adds a mesh object "NaNLocationObject" whose location is
+NaN (Blender keeps it; a NaN vertex is only a warning, test_hard_degenerate.py), and
 control.blend is the same without it. Each is rendered in a fresh Blender, as a user
 or farm would: `blender -b --factory-startup --addons strata FILE -E STRATA
 -o OUT -f 1`. The control must exit 0 and write its frame (so a failure of the
 broken file is caused by the NaN, not by the set-up); the broken file must exit
-non-zero, write no frame, and name "NaNVertexMesh" in its output.
+non-zero, write no frame, and name "NaNLocationObject" in its output.
 
     blender -b --factory-startup --addons strata --python-exit-code 1 \
         --python test_broken_scene.py
@@ -18,7 +18,7 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import strata_test_utils as U  # noqa: E402
 
-OBJECT_NAME = "NaNVertexMesh"
+OBJECT_NAME = "NaNLocationObject"
 
 U.require_strata()
 scene = U.open_cornell()
@@ -27,7 +27,7 @@ scene.render.image_settings.file_format = 'PNG'
 control = U.tmp_path("control.blend")
 U.save_blend(control)
 
-U.add_nan_mesh(scene, OBJECT_NAME)
+U.add_nan_location_object(scene, OBJECT_NAME)
 broken = U.tmp_path("broken.blend")
 U.save_blend(broken)
 

@@ -8,7 +8,7 @@ multilayer float EXR and a colour-managed PNG, and fails loudly.
    whose pixels are the view transform's output: not the linear values (Filmic
    lifts the dark walls: the PNG's mean over the image is more than 1.3 x the
    mean of the linear values clipped to [0, 1]).
-2. The same command on a file the core rejects (a NaN vertex) exits non-zero and
+2. The same command on a file the core rejects (an object at a NaN location) exits non-zero and
    writes neither file.
 
     blender -b --factory-startup --addons strata --python-exit-code 1 \
@@ -45,6 +45,8 @@ U.log(f"EXR channels: {channels}")
 for c in "RGBA":
     name = f"ViewLayer.Combined.{c}"
     U.check(channels.get(name) == 2, f"{name} missing or not 32-bit float: {channels}")
+for layer, passes in U.exr_layers(prefix + ".exr").items():
+    U.check_finite_passes(passes, f"{prefix}.exr layer {layer}")
 
 png = U.read_image(prefix + ".png")   # bpy loads any format; 8-bit: stored values / 255
 U.check(png.shape == (32, 32, 4), f"the PNG is {png.shape[1]}x{png.shape[0]}, not 32x32")
@@ -59,7 +61,7 @@ U.check(png_mean > 1.3 * lin_mean,
         f"the PNG does not look colour-managed: mean {png_mean:.4f} vs linear {lin_mean:.4f}")
 
 broken = U.tmp_path("broken.blend")
-U.add_nan_mesh(scene, "NaNVertexMesh")
+U.add_nan_location_object(scene, "NaNLocationObject")
 U.save_blend(broken)
 bad_prefix = U.tmp_path("out/broken")
 rc, output = run(broken, bad_prefix)

@@ -145,19 +145,26 @@ def test_negative_material_slot(scene):
 
 
 @pytest.mark.parametrize("bad", [math.nan, math.inf, -math.inf])
-def test_non_finite_positions(scene, bad):
+def test_non_finite_positions_are_kept_for_the_core(scene, bad):
+    """The core drops the triangles that use them and reports it (Session.mesh_defects)."""
     positions = QUAD_POSITIONS.copy()
     positions[2, 1] = bad
-    with pytest.raises(ValueError, match="mesh 'Cube': positions: value 1 of item 2 is (NaN|infinite)"):
-        add(scene, positions=positions)
+    add(scene, positions=positions)
+    assert np.array_equal(scene.mesh_info(0)["positions"], positions, equal_nan=True)
 
 
-@pytest.mark.parametrize("field,shape", [("corner_normals", (2, 3, 3)), ("corner_uvs", (2, 3, 2))])
-def test_non_finite_corner_data(scene, field, shape):
-    values = np.zeros(shape, np.float32)
+def test_non_finite_corner_normals_are_kept_for_the_core(scene):
+    normals = np.zeros((2, 3, 3), np.float32)
+    normals[1, 2, 0] = np.nan
+    add(scene, corner_normals=normals)
+    assert np.isnan(scene.mesh_info(0)["corner_normals"]).sum() == 1
+
+
+def test_non_finite_corner_uvs(scene):
+    values = np.zeros((2, 3, 2), np.float32)
     values[1, 2, 0] = np.nan
-    with pytest.raises(ValueError, match=f"mesh 'Cube': {field}: value .* of item 1 is NaN"):
-        add(scene, **{field: values})
+    with pytest.raises(ValueError, match="mesh 'Cube': corner_uvs: value .* of item 1 is NaN"):
+        add(scene, corner_uvs=values)
 
 
 def test_empty_mesh(scene):

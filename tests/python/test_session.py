@@ -73,6 +73,20 @@ def test_core_errors_are_value_errors(core, quad):
         session.wait(0.0)
 
 
+def test_mesh_defects_are_counted_and_the_rest_renders(core):
+    """A NaN vertex and a zero-area triangle are dropped, not fatal; the session says
+    which mesh and how many (the add-on names the objects)."""
+    scene = quad_scene(core)
+    positions = np.array([[0, 0, 0.1], [1, 0, 0.1], [0, 1, 0.1], [np.nan, 0, 0]], np.float32)
+    bad = scene.add_mesh("bad", positions, np.array([[0, 1, 3], [0, 1, 1], [0, 1, 2]], np.int32))
+    scene.add_instance("Bad", bad, IDENTITY, [])
+    session = render(core, scene)
+    assert np.isfinite(session.read_pass("Combined")).all()
+    assert session.mesh_defects() == [dict(mesh=bad, triangles=3, non_finite_triangles=1,
+                                           degenerate_triangles=1, bad_normals=0)]
+    assert render(core, quad_scene(core)).mesh_defects() == []
+
+
 def test_unknown_pass(core, quad):
     session = render(core, quad)
     with pytest.raises(ValueError):

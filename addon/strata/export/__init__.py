@@ -14,7 +14,9 @@ versions) is the object converted with `to_mesh()` after the walk."""
 from . import camera, light, material, mesh, world
 from .common import ExportError, Warnings, matrix_rows
 
-__all__ = ["ExportError", "Warnings", "export_scene", "color_config_path"]
+from .mesh import defect_warnings
+
+__all__ = ["ExportError", "Warnings", "export_scene", "color_config_path", "defect_warnings"]
 
 
 def color_config_path():
@@ -37,7 +39,10 @@ class _SceneExport:
         self.warn = warn
         self.materials = material.MaterialTable(scene_desc, warn)
         self.meshes = {}  # (data, what the materials need of it) -> mesh index or None
-        self.stats = dict(objects=0, instances=0, lights=0, skipped=0, tangent_seconds=0.0)
+        # mesh_users: core mesh index -> the objects showing it (for the core's mesh
+        # defect counts, which the warnings attribute to objects).
+        self.stats = dict(objects=0, instances=0, lights=0, skipped=0, tangent_seconds=0.0,
+                          mesh_users={})
         self.mesh_originals = set()  # originals whose evaluated mesh was an entry
         self.deferred = []  # (object, name, matrix) of curve-like entries
 
@@ -129,6 +134,7 @@ class _SceneExport:
         except (TypeError, ValueError) as exc:
             raise ExportError(f"object '{name}': {exc}") from exc
         self.stats["instances" if is_instance else "objects"] += 1
+        self.stats["mesh_users"].setdefault(index, []).append(name)
 
 
 def export_scene(scene_desc, depsgraph, camera_object, width, height, warn):

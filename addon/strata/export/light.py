@@ -11,8 +11,6 @@ def export_light(scene_desc, name, light, matrix, warn):
     if energy < 0.0:
         warn(f"light '{name}': negative power is not supported; light skipped")
         return
-    if energy == 0.0:
-        return
     if light.use_nodes:
         warn(f"light '{name}': light node trees are not supported yet; using colour x power")
     power = tuple(c * energy for c in rgb(light.color))

@@ -129,3 +129,34 @@ def export_mesh(scene_desc, object_name, mesh, slot_count, uv_map="", tangents=F
         return scene_desc.add_mesh(mesh.name, **arrays)
     except (TypeError, ValueError) as exc:
         raise ExportError(f"object '{object_name}': {exc}") from exc
+
+
+def _objects_phrase(names):
+    shown = ", ".join(f"'{n}'" for n in names[:3])
+    more = f" and {len(names) - 3} more" if len(names) > 3 else ""
+    return ("object " if len(names) == 1 else "objects ") + shown + more
+
+
+def defect_warnings(defects, mesh_users):
+    """Warnings naming the objects for the core's mesh repairs (Session.mesh_defects():
+    triangles dropped for a NaN/Inf vertex or zero area, corner normals replaced by
+    the face normal); `mesh_users` maps a mesh index to the objects showing it."""
+    out = []
+    for d in defects:
+        names = mesh_users.get(d["mesh"])
+        if not names:
+            continue  # no object shows the mesh
+        what = _objects_phrase(names)
+        reasons = []
+        if d["non_finite_triangles"]:
+            reasons.append(f"{d['non_finite_triangles']} with a NaN or infinite vertex position")
+        if d["degenerate_triangles"]:
+            reasons.append(f"{d['degenerate_triangles']} degenerate (zero area)")
+        if reasons:
+            dropped = d["non_finite_triangles"] + d["degenerate_triangles"]
+            out.append(f"{what}: dropped {dropped} of {d['triangles']} triangles "
+                       f"({', '.join(reasons)}); the rest renders")
+        if d["bad_normals"]:
+            out.append(f"{what}: {d['bad_normals']} corner normals are zero-length or not "
+                       "finite; those corners use the face normal")
+    return out

@@ -16,6 +16,10 @@ namespace {
 
 float smoothstep01(float x) { return x * x * (3.0f - 2.0f * x); }
 
+/// Below this disk area (m^2, radius 5.6e-16 m) a sphere light's radiance P / (4 pi^2 r^2)
+/// nears float overflow: it is rendered as the point light it looks like.
+constexpr float kMinSphereLightArea = 1e-30f;
+
 }  // namespace
 
 Light make_light(const LightDesc& d, const Vec3d& world_offset) {
@@ -34,14 +38,21 @@ Light make_light(const LightDesc& d, const Vec3d& world_offset) {
   l.position = Vec3(m.translation() - world_offset);
   const Vec3d minus_z = -m.column(2);
   const double mz = length(minus_z);
-  if (d.type != LightType::Point && !(mz > 0))
-    throw Error("light '" + d.name + "': its matrix has zero scale along Z");
   if (mz > 0) l.direction = Vec3(minus_z / mz);
+  // Squashed to nothing along Z: no direction to emit in, so it emits nothing (the
+  // scene skips it with a warning naming it) rather than failing the render.
+  if (d.type != LightType::Point && !(mz > 0)) return l;
 
   switch (d.type) {
     case LightType::Point:
     case LightType::Spot: {
       l.radius = std::max(0.0f, d.radius);
+      // A sphere too small for float (its radiance or sampling pdf would overflow to
+      // inf, inf / inf = NaN) is the point light it looks like; radius 0 is one too,
+      // as in Cycles.
+      if (!(kPi * l.radius * l.radius >= kMinSphereLightArea) ||
+          !is_finite(light_units::point_radiance(power, l.radius)))
+        l.radius = 0;
       l.emission = l.radius > 0 ? light_units::point_radiance(power, l.radius) : light_units::point_intensity(power);
       if (d.type == LightType::Spot) {
         l.cos_spot = std::cos(0.5f * std::clamp(d.spot_size, 0.0f, kPi));
@@ -65,6 +76,9 @@ Light make_light(const LightDesc& d, const Vec3d& world_offset) {
       const float parallelogram = length(cross(l.axis_u, l.axis_v));
       l.area = l.ellipse ? 0.25f * kPi * parallelogram : parallelogram;
       l.emission = l.area > 0 ? light_units::area_radiance(power, l.area) : Rgb(0.0f);
+      // Zero area, or so small that its radiance overflows: it emits nothing the
+      // renderer can represent (the scene skips it with a warning naming it).
+      if (!is_finite(l.emission)) l.emission = Rgb(0.0f), l.area = 0;
       // Solid-angle sampling needs a true rectangle (a sheared parent makes a parallelogram).
       l.solid_angle_sampling = !l.ellipse && parallelogram > 0 &&
                                std::abs(dot(l.axis_u, l.axis_v)) <= 1e-4f * length(l.axis_u) * length(l.axis_v);
@@ -146,6 +160,10 @@ std::optional<LightSample> Light::sample(const Vec3& p, float u1, float u2) cons
       const float att = spot_attenuation(-wi);
       if (att <= 0) return std::nullopt;
       const float pdf = dist * dist / (kPi * radius * radius * cos_l);
+      // Seen from so far that its solid angle is below float resolution: sample it as
+      // the point it is from here (intensity = radiance x disk area), not as 0 / inf.
+      if (!std::isfinite(pdf))
+        return LightSample{-n, d, position, emission * (kPi * radius * radius) * (att / d2), 1.0f, true};
       return LightSample{wi, dist, q, emission * att, pdf, false};
     }
     case LightType::Sun: {

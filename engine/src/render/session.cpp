@@ -394,6 +394,8 @@ Progress Session::progress() const {
   return p;
 }
 
+std::vector<MeshDefects> Session::mesh_defects() const { return impl_->scene->mesh_defects(); }
+
 std::vector<std::string> Session::warnings() const {
   std::lock_guard lock(impl_->mutex);
   return impl_->warnings;

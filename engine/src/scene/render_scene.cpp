@@ -9,6 +9,7 @@
 
 #include "strata/core/error.h"
 #include "strata/math/packed_normal.h"
+#include "strata/scene/mesh_repair.h"
 
 namespace strata {
 
@@ -224,8 +225,14 @@ RenderScene::RenderScene(const SceneDesc& desc, const FilmDesc& film, const Rend
     }
   }
   meshes_.reserve(desc.meshes.size());
-  for (std::size_t i = 0; i < desc.meshes.size(); ++i)
-    meshes_.push_back(convert_mesh(desc.meshes[i], mesh_uvs[i], mesh_tangents[i], settings.consistent_normals, warnings));
+  for (std::size_t i = 0; i < desc.meshes.size(); ++i) {
+    MeshDefects defects;
+    defects.mesh = std::uint32_t(i);
+    const std::optional<MeshDesc> repaired = repair_mesh(desc.meshes[i], defects);
+    if (defects.any()) mesh_defects_.push_back(defects);
+    meshes_.push_back(convert_mesh(repaired ? *repaired : desc.meshes[i], mesh_uvs[i], mesh_tangents[i],
+                                   settings.consistent_normals, warnings));
+  }
   if (any_texture_use) textures_ = TextureSet(desc.textures, desc.color_config, warnings);
 
   // Instances: camera-relative transforms (translate in double, then round to float).

@@ -54,6 +54,35 @@ TEST(LightUnits, PointLightWithRadiusKeepsItsIntensity) {
   EXPECT_NEAR(irradiance_at_origin(l), 100.0 / (4 * M_PI) / 25.0, 2e-3 * 100.0 / (4 * M_PI) / 25.0 + 1e-4);
 }
 
+TEST(LightUnits, SphereLightsTooSmallForFloatAreThePointLightTheyLookLike) {
+  // Radius 1e-20: P / (4 pi^2 r^2) overflows float; rendered as a point light.
+  LightDesc d = lamp(LightType::Point, 2.0, float(4 * M_PI));
+  d.radius = 1e-20f;
+  const Light tiny = make_light(d, {});
+  EXPECT_TRUE(tiny.is_delta());
+  EXPECT_NEAR(irradiance_at_origin(tiny, 100), 0.25, 1e-6);
+  // Radius 1e-15 seen from 1e5: the sphere's solid-angle pdf overflows there, so the
+  // sample falls back to the point it looks like instead of radiance / inf.
+  d = lamp(LightType::Point, 1e5, float(4 * M_PI));
+  d.radius = 1e-15f;
+  const Light far = make_light(d, {});
+  EXPECT_FALSE(far.is_delta());
+  const double e = irradiance_at_origin(far, 1000);
+  EXPECT_TRUE(std::isfinite(e));
+  EXPECT_NEAR(e, 1e-10, 1e-15);
+}
+
+TEST(LightUnits, DegenerateLampsEmitNothingInsteadOfFailing) {
+  LightDesc area = lamp(LightType::Area, 2.0, 50.0f);
+  area.size_x = area.size_y = 0;
+  EXPECT_EQ(luminance(make_light(area, {}).emission), 0.0f);
+  area.size_x = area.size_y = 1e-25f;  // radiance overflows float
+  EXPECT_EQ(luminance(make_light(area, {}).emission), 0.0f);
+  LightDesc spot = lamp(LightType::Spot, 2.0, 50.0f);
+  spot.light_to_world[2] = spot.light_to_world[6] = spot.light_to_world[10] = 0;  // no Z axis
+  EXPECT_EQ(luminance(make_light(spot, {}).emission), 0.0f);
+}
+
 TEST(LightUnits, AreaLightRadianceIsPowerOverFourTimesArea) {
   LightDesc d = lamp(LightType::Area, 10.0, 80.0f);
   d.shape = AreaShape::Rectangle;

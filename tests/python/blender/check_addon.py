@@ -399,8 +399,9 @@ def check_instancing():
     check(desc.triangle_count > 0 and not warnings, f"unexpected warnings {warnings}")
 
 
-def check_broken_mesh_fails_render():
-    section("a broken mesh fails `blender -b` with a message naming the object")
+def check_nan_vertex_renders_with_a_warning():
+    section("a mesh with a NaN vertex renders under `blender -b`, its bad triangles dropped "
+            "with a warning naming the object")
     scene = reset()
     add_camera(scene)
     bpy.ops.mesh.primitive_cube_add()
@@ -419,10 +420,10 @@ def check_broken_mesh_fails_render():
              "-E", "STRATA", "-o", os.path.join(tmp, "out_"), "-F", "OPEN_EXR", "-f", "1"],
             capture_output=True, text=True, timeout=300)
         output = proc.stdout + proc.stderr
-        check(proc.returncode != 0, f"blender -b must exit non-zero, got {proc.returncode}")
-        check("BrokenThing" in output and "NaN" in output,
-              "the error must name the object and the problem:\n" + output[-2000:])
-        check(not os.path.exists(os.path.join(tmp, "out_0001.exr")), "nothing may be written")
+        check(proc.returncode == 0, f"blender -b must exit 0, got {proc.returncode}:\n" + output[-2000:])
+        check("object 'BrokenThing': dropped" in output and "NaN" in output,
+              "the warning must name the object and the problem:\n" + output[-2000:])
+        check(os.path.exists(os.path.join(tmp, "out_0001.exr")), "the frame must be written")
         check("Segmentation" not in output, "Blender crashed:\n" + output[-2000:])
 
 
@@ -1107,7 +1108,7 @@ def main():
     check_passes()
     check_render_metadata()
     check_pixel_write(1920 if timing else 320, 1080 if timing else 180, timing)
-    check_broken_mesh_fails_render()
+    check_nan_vertex_renders_with_a_warning()
     if FAILURES:
         print(f"{len(FAILURES)} check(s) failed:")
         for f in FAILURES:

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "strata/render/settings.h"
+#include "strata/scene/mesh_repair.h"
 #include "strata/scene/scene_desc.h"
 
 namespace strata {
@@ -47,6 +48,9 @@ class Session {
   Progress progress() const;
   /// Problems that did not stop the render (e.g. degenerate triangles skipped).
   std::vector<std::string> warnings() const;
+  /// Meshes the commit repaired (triangles dropped, normals replaced), by mesh index;
+  /// the caller names the objects that use them.
+  std::vector<MeshDefects> mesh_defects() const;
 
   /// Names of the passes this session accumulates ("Combined" first).
   std::vector<std::string> pass_names() const;

@@ -16,6 +16,7 @@
 #include "strata/math/transform.h"
 #include "strata/render/settings.h"
 #include "strata/scene/consistent_normal.h"
+#include "strata/scene/mesh_repair.h"
 #include "strata/scene/scene_desc.h"
 #include "strata/texture/image_texture.h"
 
@@ -97,6 +98,8 @@ class RenderScene {
   const RenderMesh& mesh(std::uint32_t i) const { return meshes_[i]; }
   const RenderMaterial& material_of(const RenderInstance& inst, std::uint32_t primitive) const;
   std::size_t memory_bytes() const;
+  /// Meshes that had triangles dropped or corner normals replaced (scene/mesh_repair.h).
+  const std::vector<MeshDefects>& mesh_defects() const { return mesh_defects_; }
 
  private:
   Vec3d world_offset_;
@@ -110,6 +113,7 @@ class RenderScene {
   SceneFeatures features_;
   TextureSet textures_;
   EmbreeScene accel_;
+  std::vector<MeshDefects> mesh_defects_;
 };
 
 }  // namespace strata
