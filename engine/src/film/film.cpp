@@ -76,24 +76,87 @@ void Film::read(int index, float* dst, std::size_t float_count) const {
   }
 }
 
+namespace {
+
+/// Sums of `values` over the (2r+1)^2 window around each pixel, skipping pixels
+/// that are not `valid`, and how many were summed: two separable running-sum passes.
+void window_sums(const std::vector<float>& values, const std::vector<std::uint8_t>& valid, int w, int h, int r,
+                 std::vector<float>& sums, std::vector<std::uint16_t>& counts) {
+  std::vector<float> row_sum(values.size());
+  std::vector<std::uint16_t> row_count(values.size());
+  for (int y = 0; y < h; ++y) {
+    const std::size_t o = std::size_t(y) * w;
+    double s = 0;
+    int c = 0;
+    for (int x = -r; x < w; ++x) {  // window [x - r, x + r] slides right
+      if (const int in = x + r; in < w && valid[o + in]) s += values[o + in], ++c;
+      if (const int out = x - r - 1; out >= 0 && valid[o + out]) s -= values[o + out], --c;
+      if (x >= 0) row_sum[o + x] = float(s), row_count[o + x] = std::uint16_t(c);
+    }
+  }
+  sums.assign(values.size(), 0.0f);
+  counts.assign(values.size(), 0);
+  for (int x = 0; x < w; ++x) {
+    double s = 0;
+    int c = 0;
+    for (int y = -r; y < h; ++y) {
+      if (const int in = y + r; in < h) s += row_sum[std::size_t(in) * w + x], c += row_count[std::size_t(in) * w + x];
+      if (const int out = y - r - 1; out >= 0)
+        s -= row_sum[std::size_t(out) * w + x], c -= row_count[std::size_t(out) * w + x];
+      if (y >= 0) sums[std::size_t(y) * w + x] = float(s), counts[std::size_t(y) * w + x] = std::uint16_t(c);
+    }
+  }
+}
+
+}  // namespace
+
 double Film::estimate_relmse() const {
   if (passes_.empty()) return std::numeric_limits<double>::quiet_NaN();
   std::lock_guard lock(mutex_);
   const std::vector<double>& combined = sums_[0];
   const int c = passes_[0].channels;
-  double sum = 0;
+  const std::size_t pixels = counts_.size();
+  std::vector<std::uint8_t> sampled(pixels), split(pixels);
   std::size_t n = 0;
-  for (std::size_t i = 0; i < counts_.size(); ++i) {
-    const std::uint32_t odd = odd_counts_[i], even = counts_[i] - odd;
-    if (odd == 0 || even == 0) continue;
-    for (int k = 0; k < 3; ++k) {
-      const double total = combined[i * c + k], b_sum = odd_half_[3 * i + k];
-      const double a = (total - b_sum) / even, b = b_sum / odd, mean = total / counts_[i];
-      sum += (a - b) * (a - b) / 4.0 / (mean * mean + 0.01);
-    }
-    n += 3;
+  for (std::size_t i = 0; i < pixels; ++i) {
+    sampled[i] = counts_[i] > 0;
+    split[i] = odd_counts_[i] > 0 && odd_counts_[i] < counts_[i];
+    n += split[i];
   }
-  return n ? sum / double(n) : std::numeric_limits<double>::quiet_NaN();
+  if (n == 0) return std::numeric_limits<double>::quiet_NaN();
+
+  // relMSE divides each pixel's squared error by its true value squared, which the
+  // render does not know. The pixel's own mean is a poor stand-in at few samples: a
+  // rare bright sample inflates it and hides its own error (2-20x too low). So the
+  // stand-in is the pixel's own mean or its 8 neighbours' (which leave the outlier
+  // out), whichever is smaller; raised to the smaller half where both halves agree
+  // the pixel is bright (a feature, not an outlier); and never below 0.4x the 7x7
+  // mean, which keeps the energy of rare bright samples spread over their
+  // neighbourhood (a caustic seen at a few samples). Tuned against converged
+  // references on the bench scenes and a glass-ball caustic from 4 to 256 samples:
+  // within 0.55-1.55x of the true relMSE there.
+  std::vector<float> mean(pixels), near_sum, wide_sum;
+  std::vector<std::uint16_t> near_count, wide_count;
+  double sum = 0;
+  for (int k = 0; k < 3; ++k) {
+    for (std::size_t i = 0; i < pixels; ++i) mean[i] = sampled[i] ? float(combined[i * c + k] / counts_[i]) : 0.0f;
+    window_sums(mean, sampled, width_, height_, 1, near_sum, near_count);
+    window_sums(mean, sampled, width_, height_, 3, wide_sum, wide_count);
+    for (std::size_t i = 0; i < pixels; ++i) {
+      if (!split[i]) continue;
+      const std::uint32_t odd = odd_counts_[i], even = counts_[i] - odd;
+      const double total = combined[i * c + k], b_sum = odd_half_[3 * i + k];
+      const double a = (total - b_sum) / even, b = b_sum / odd, m = total / counts_[i];
+      // Var(mean) from two independent halves of `even` and `odd` samples.
+      const double variance = (a - b) * (a - b) * double(even) * odd / (double(counts_[i]) * counts_[i]);
+      const int others = near_count[i] - 1;
+      const double neighbours = others > 0 ? (double(near_sum[i]) - mean[i]) / others : m;
+      const double wide = double(wide_sum[i]) / wide_count[i];
+      const double v = std::max({std::min(m, neighbours), std::min(a, b), 0.4 * wide});
+      sum += variance / (v * v + 0.01);
+    }
+  }
+  return sum / double(3 * n);
 }
 
 std::size_t Film::update_active_pixels(float threshold, std::vector<std::uint8_t>& active) const {

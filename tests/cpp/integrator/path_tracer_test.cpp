@@ -3,6 +3,8 @@
 // closed form.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <initializer_list>
 #include <cmath>
 #include <chrono>
 #include <memory>
@@ -298,30 +300,82 @@ SceneDesc ball_on_floor(float lamp_size, float background) {
   return s;
 }
 
-TEST(Session, HalfBufferErrorEstimateTracksTheTrueError) {
-  const SceneDesc s = ball_on_floor(0.5f, 0.1f);
+/// The same ball in glass under a small bright lamp: the floor's caustic comes only
+/// from rare BSDF-sampled paths, so a few samples give isolated bright pixels.
+SceneDesc glass_ball_on_floor() {
+  SceneDesc s = ball_on_floor(1.0f, 0.05f);
+  MaterialDesc glass;
+  glass.name = "Glass";
+  ClosureDesc c;
+  c.type = ClosureType::Glass;
+  c.color = {1, 1, 1};
+  c.roughness = 0;
+  c.ior = 1.5f;
+  glass.closures.push_back(c);
+  s.materials.push_back(glass);
+  s.instances[1].materials = {1};
+  s.lights[0].light_to_world = test::translation(0, 0, 4);
+  return s;
+}
+
+/// Estimated / true relMSE of renders of `s` at each sample count of `ladder`
+/// (rows) and each of `seeds` (columns); the truth is against a 4096-sample render.
+std::vector<std::vector<double>> estimate_over_true(const SceneDesc& s, std::initializer_list<std::uint32_t> ladder,
+                                                    int seeds) {
   const FilmDesc f = test::film(32, 32);
   RenderSettings rs;
-  rs.samples = 2048;
+  rs.samples = 4096;
   rs.seed = 99;
   const auto reference = render(s, rs, f);
-  rs.seed = 0;
-  for (const std::uint32_t spp : {4u, 16u, 64u}) {
-    rs.samples = spp;
-    const auto session_ptr = finished_session(s, rs, f);
-    Session& session = *session_ptr;
-    std::vector<float> px(32 * 32 * 4);
-    session.read_pass("Combined", px.data(), px.size());
-    double truth = 0;
-    for (std::size_t i = 0; i < px.size(); ++i) {
-      if (i % 4 == 3) continue;
-      const double d = px[i] - reference[i];
-      truth += d * d / (double(reference[i]) * reference[i] + 0.01);
+  std::vector<std::vector<double>> ratios;
+  for (const std::uint32_t spp : ladder) {
+    ratios.emplace_back();
+    for (int seed = 0; seed < seeds; ++seed) {
+      rs.samples = spp;
+      rs.seed = std::uint32_t(seed);
+      const auto session_ptr = finished_session(s, rs, f);
+      std::vector<float> px(32 * 32 * 4);
+      session_ptr->read_pass("Combined", px.data(), px.size());
+      double truth = 0;
+      for (std::size_t i = 0; i < px.size(); ++i) {
+        if (i % 4 == 3) continue;
+        const double d = px[i] - reference[i];
+        truth += d * d / (double(reference[i]) * reference[i] + 0.01);
+      }
+      truth /= 32 * 32 * 3;
+      const double estimate = session_ptr->progress().relmse_estimate;
+      std::printf("%u spp, seed %d: estimated / true relMSE %.3f (%.3e / %.3e)\n", spp, seed, estimate / truth,
+                  estimate, truth);
+      ratios.back().push_back(estimate / truth);
     }
-    truth /= 32 * 32 * 3;
-    const double estimate = session.progress().relmse_estimate;
-    EXPECT_GT(estimate / truth, 0.5) << spp << " spp: estimate " << estimate << ", true " << truth;
-    EXPECT_LT(estimate / truth, 2.0) << spp << " spp: estimate " << estimate << ", true " << truth;
+  }
+  return ratios;
+}
+
+// Issue 3: the estimate within a factor 2 of the true relMSE.
+TEST(Session, HalfBufferErrorEstimateTracksTheTrueError) {
+  for (const auto& rung : estimate_over_true(ball_on_floor(0.5f, 0.1f), {4, 16, 64}, 1)) {
+    EXPECT_GT(rung[0], 0.5);
+    EXPECT_LT(rung[0], 2.0);
+  }
+}
+
+// A caustic seen through rare BSDF-sampled paths: the pixel's own mean as the
+// denominator gives 0.02-0.25x here. Over 4 seeds the typical (geometric-mean) ratio
+// is within 2x and every render within 3x, from 16 samples on; at 4 the caustic is a
+// handful of isolated samples, and whether they fell where it is bright or dim
+// changes the true error tenfold: no reference-free estimate follows that (3-30x high).
+TEST(Session, HalfBufferErrorEstimateTracksTheTrueErrorOfACaustic) {
+  for (const auto& rung : estimate_over_true(glass_ball_on_floor(), {16, 64, 256}, 4)) {
+    double log_sum = 0;
+    for (const double r : rung) {
+      EXPECT_GT(r, 1.0 / 3.0);
+      EXPECT_LT(r, 3.0);
+      log_sum += std::log(r);
+    }
+    const double typical = std::exp(log_sum / double(rung.size()));
+    EXPECT_GT(typical, 0.5);
+    EXPECT_LT(typical, 2.0);
   }
 }
 

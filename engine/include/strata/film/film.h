@@ -47,8 +47,10 @@ class Film {
   /// Pass `index` divided by each pixel's sample count; rows bottom-up.
   void read(int index, float* dst, std::size_t float_count) const;
   /// Estimated relMSE of Combined without a reference, from its two half images A
-  /// (even samples) and B (odd samples): the variance of their mean is (A - B)^2 / 4
-  /// per pixel, divided by (mean^2 + 0.01) as relMSE is. NaN before two samples.
+  /// (even samples) and B (odd samples): the variance of their mean follows from
+  /// (A - B)^2 per pixel, divided by (v^2 + 0.01) as relMSE is, where v is a stand-in
+  /// for the true value that a pixel's own rare bright sample does not inflate (see
+  /// film.cpp). NaN before two samples.
   double estimate_relmse() const;
   /// Adaptive sampling: clears `active[i]` for every pixel whose own error, and that
   /// of its 8 neighbours, is below `threshold` (Cycles' measure: the difference of the
