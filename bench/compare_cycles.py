@@ -49,8 +49,8 @@ benched.
 does not expose yet (it wraps the add-on's RenderSettings call in this process);
 outputs get a _<sampler> suffix. It compares the samplers on the same machine load.
 
---quick (for CI, ctest bench_quick): 32 x 32 pixels, samples 4 and 16, reference
-256 samples. It checks that the harness runs end to end and writes its outputs, and
+--quick (for CI, ctest bench_quick): 64 x 64 pixels, samples 16 and 64 (the bottom of
+the full ladder), reference 1024 samples. It checks that the harness runs end to end and writes its outputs, and
 fails if Strata's relMSE estimate is outside a factor 2 of the true relMSE at any
 rung; it asserts nothing about speed (no timing is asserted anywhere).
 """
@@ -108,7 +108,7 @@ def parse_args():
                         "per second as a fraction of its intersect/occluded rates")
     a = p.parse_args(argv)
     a.given = {k for k in ("resolution", "samples", "ref_samples") if getattr(a, k) is not None}
-    quick = dict(resolution=32, samples="4,16", ref_samples=256)
+    quick = dict(resolution=64, samples="16,64", ref_samples=1024)
     full = dict(resolution=256, samples="16,64,256,1024", ref_samples=8192)
     for k, v in (quick if a.quick else full).items():
         if getattr(a, k) is None:
@@ -500,14 +500,7 @@ def main():
                 % (ESTIMATE_FACTOR, "; ".join(bad) if bad else "every rung within"))
     print("\n".join(lines))
     print(f"bench: wrote {md}")
-    if bad:
-        print("bench: error estimate outside a factor %g of the true relMSE: %s"
-              % (ESTIMATE_FACTOR, "; ".join(bad)), flush=True)
-        # Reported, not asserted, for now: the estimate divides by the pixel's own
-        # noisy mean, so at a few samples a rare bright sample (lamp edges at 32 px,
-        # caustics) hides its own error and the estimate comes out 2-20x low; within
-        # a factor 2 on Cornell at 256 px. Making it robust there is open (issue 3).
-        print("bench: (the factor-2 check is reported, not asserted; see issue 3)", flush=True)
-
+    U.check(not bad, "bench: error estimate outside a factor %g of the true relMSE: %s"
+            % (ESTIMATE_FACTOR, "; ".join(bad)))
 
 main()
