@@ -23,7 +23,8 @@ set(strata_blender_tests
   compositing 300
   hard_scale 300
   hard_mirror_sphere 300
-  hard_degenerate 300)
+  hard_degenerate 300
+  hard_coplanar 300)
 
 while(strata_blender_tests)
   list(POP_FRONT strata_blender_tests name timeout)
