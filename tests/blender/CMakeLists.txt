@@ -24,7 +24,8 @@ set(strata_blender_tests
   hard_scale 300
   hard_mirror_sphere 300
   hard_degenerate 300
-  hard_coplanar 300)
+  hard_coplanar 300
+  hard_grazing 300)
 
 while(strata_blender_tests)
   list(POP_FRONT strata_blender_tests name timeout)
