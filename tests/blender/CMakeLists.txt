@@ -9,6 +9,7 @@ find_program(BLENDER_EXECUTABLE blender REQUIRED)
 set(strata_blender_tests
   cornell 300
   cycles_match 600
+  materials 300
   furnace 300
   determinism 300
   render_region 300

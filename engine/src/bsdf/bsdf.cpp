@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "strata/bsdf/ggx_albedo.h"
 #include "strata/scene/scene_desc.h"
 
 namespace strata {
@@ -147,6 +148,7 @@ namespace {
 MicrofacetDistribution distribution(Distribution d, float roughness, float anisotropic = 0) {
   MicrofacetDistribution m;
   m.model = d == Distribution::Beckmann ? MicrofacetModel::Beckmann : MicrofacetModel::GGX;
+  m.height_correlated = d == Distribution::MultiscatterGGX;  // as Cycles' random walk
   const float r = std::clamp(roughness, 0.0f, 1.0f);
   const float alpha = d == Distribution::Sharp ? 0.0f : r * r;
   // Cycles' anisotropy: aspect = sqrt(1 - 0.9 anisotropic).
@@ -161,11 +163,40 @@ MicrofacetDistribution distribution(Distribution d, float roughness, float aniso
   return m;
 }
 
-void add_reflection(Bsdf& b, const MicrofacetDistribution& d, const Fresnel& f, const Rgb& weight) {
-  if (d.effectively_smooth())
+/// Kulla-Conty's colour for the light that scatters more than once, given the
+/// lobe's average reflectance per bounce f_avg: each further bounce multiplies by it,
+/// sum over k >= 2 of f_avg^k E_avg (1 - E_avg)^(k - 2). `first_in_weight`: the
+/// closure weight already carries the first bounce's colour (Glossy BSDF: Cycles'
+/// random walk multiplies by the colour from the second bounce on).
+Rgb multiscatter_colour(const Rgb& f_avg, float alpha, bool first_in_weight) {
+  const float e_avg = ggx_average_albedo(alpha);
+  const Rgb f = min(max(f_avg, Rgb(0.0f)), Rgb(1.0f));
+  const Rgb series = f * e_avg / (Rgb(1.0f) - f * (1.0f - e_avg));
+  return first_in_weight ? series : series * f;
+}
+
+/// The Principled Fresnel averaged over the cosine-weighted hemisphere.
+Rgb average_fresnel(const Fresnel& f) {
+  constexpr int kSteps = 32;
+  Rgb sum(0.0f);
+  for (int i = 0; i < kSteps; ++i) {
+    const float mu = (i + 0.5f) / kSteps;
+    sum += f.eval(mu) * (2.0f * mu / kSteps);
+  }
+  return sum;
+}
+
+/// `multiscatter_f_avg`: for Multiscatter GGX, the average reflectance per bounce.
+void add_reflection(Bsdf& b, const MicrofacetDistribution& d, const Fresnel& f, const Rgb& weight,
+                    const Rgb* multiscatter_f_avg = nullptr, bool first_in_weight = false) {
+  if (d.effectively_smooth()) {
     b.add(SpecularReflectionLobe{f}, weight);
-  else
-    b.add(MicrofacetReflectionLobe{d, f}, weight);
+    return;
+  }
+  MicrofacetReflectionLobe lobe{d, f};
+  if (multiscatter_f_avg)
+    lobe.multiscatter = multiscatter_colour(*multiscatter_f_avg, std::sqrt(d.alpha_x * d.alpha_y), first_in_weight);
+  b.add(lobe, weight);
 }
 
 void add_dielectric(Bsdf& b, const MicrofacetDistribution& d, float ior, bool reflect, bool refract,
@@ -207,7 +238,9 @@ void add_principled(Bsdf& b, const ClosureDesc& c) {
     f.mode = Fresnel::Mode::Principled;
     f.f0 = spec_tint * (c.specular * 0.08f) * (1.0f - metallic) + base * metallic;
     f.ior = 2.0f / (1.0f - std::sqrt(0.08f * std::max(c.specular, 0.0f))) - 1.0f;
-    add_reflection(b, distribution(c.distribution, c.roughness, c.anisotropic), f, w * specular_weight);
+    const Rgb f_avg = average_fresnel(f);
+    add_reflection(b, distribution(c.distribution, c.roughness, c.anisotropic), f, w * specular_weight,
+                   c.distribution == Distribution::MultiscatterGGX ? &f_avg : nullptr);
   }
   if (final_transmission > 1e-5f) {
     const float refraction_roughness =
@@ -220,7 +253,11 @@ void add_principled(Bsdf& b, const ClosureDesc& c) {
     f.mode = Fresnel::Mode::Principled;
     f.f0 = Rgb(0.04f);
     f.ior = 1.5f;
-    add_reflection(b, distribution(Distribution::GGX, c.clearcoat_roughness), f, w * (0.25f * c.clearcoat));
+    const float r = std::clamp(c.clearcoat_roughness, 0.0f, 1.0f);
+    if (r * r < MicrofacetDistribution::kSmoothAlpha)
+      b.add(SpecularReflectionLobe{f}, w * (0.25f * c.clearcoat));
+    else
+      b.add(ClearcoatLobe{r * r, f}, w * (0.25f * c.clearcoat));
   }
 }
 
@@ -238,9 +275,12 @@ Bsdf build_bsdf(const ClosureDesc* closures, std::size_t count) {
         else
           b.add(LambertLobe{}, weight, luminance(weight));
         break;
-      case ClosureType::Glossy:
-        add_reflection(b, distribution(c.distribution, c.roughness, c.anisotropic), Fresnel{}, weight);
+      case ClosureType::Glossy: {
+        const Rgb colour = rgb(c.color);
+        add_reflection(b, distribution(c.distribution, c.roughness, c.anisotropic), Fresnel{}, weight,
+                       c.distribution == Distribution::MultiscatterGGX ? &colour : nullptr, true);
         break;
+      }
       case ClosureType::Glass:
         add_dielectric(b, distribution(c.distribution, c.roughness), c.ior, true, true, weight);
         break;

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "strata/bsdf/ggx_albedo.h"
+
 namespace strata {
 
 namespace {
@@ -132,24 +134,115 @@ Rgb Fresnel::eval(float cos_h) const {
 
 // --- Microfacet reflection -------------------------------------------------------
 
-Rgb MicrofacetReflectionLobe::eval(const Vec3& wo, const Vec3& wi) const {
-  if (wo.z <= 0 || wi.z <= 0) return Rgb(0.0f);
-  Vec3 h = wo + wi;
-  if (length_squared(h) == 0) return Rgb(0.0f);
-  h = normalize(h);
-  return fresnel.eval(dot(wo, h)) * (dist.D(h) * dist.G(wo, wi) / (4.0f * wo.z));
+namespace {
+
+/// Kulla-Conty's multiple-scattering term for a white lobe, f cos; 0 where the
+/// single-scattering lobe loses nothing.
+float multiscatter_eval(const MicrofacetDistribution& d, const Vec3& wo, const Vec3& wi) {
+  const float alpha = std::sqrt(d.alpha_x * d.alpha_y);
+  const float lost = 1.0f - ggx_average_albedo(alpha);
+  if (!(lost > 1e-6f)) return 0.0f;
+  const float eo = std::max(0.0f, 1.0f - ggx_albedo(wo.z, alpha));
+  const float ei = std::max(0.0f, 1.0f - ggx_albedo(wi.z, alpha));
+  return eo * ei / (kPi * lost) * wi.z;
 }
-float MicrofacetReflectionLobe::pdf(const Vec3& wo, const Vec3& wi) const {
-  if (wo.z <= 0 || wi.z <= 0) return 0.0f;
+
+/// How often the multiple-scattering term is sampled: the energy it holds, 1 - E(wo).
+float multiscatter_probability(const MicrofacetReflectionLobe& l, const Vec3& wo) {
+  if (is_black(l.multiscatter)) return 0.0f;
+  const float alpha = std::sqrt(l.dist.alpha_x * l.dist.alpha_y);
+  return std::clamp(1.0f - ggx_albedo(wo.z, alpha), 0.0f, 1.0f);
+}
+
+float single_scatter_pdf(const MicrofacetDistribution& d, const Vec3& wo, const Vec3& wi) {
   Vec3 h = wo + wi;
   if (length_squared(h) == 0) return 0.0f;
   h = normalize(h);
   const float wo_h = dot(wo, h);
-  return wo_h > 0 ? dist.normal_pdf(wo, h) / (4.0f * wo_h) : 0.0f;
+  return wo_h > 0 ? d.normal_pdf(wo, h) / (4.0f * wo_h) : 0.0f;
 }
-std::optional<LobeSample> MicrofacetReflectionLobe::sample(const Vec3& wo, float u1, float u2, float) const {
+
+}  // namespace
+
+Rgb MicrofacetReflectionLobe::eval(const Vec3& wo, const Vec3& wi) const {
+  if (wo.z <= 0 || wi.z <= 0) return Rgb(0.0f);
+  Rgb f(0.0f);
+  Vec3 h = wo + wi;
+  if (length_squared(h) > 0) {
+    h = normalize(h);
+    f = fresnel.eval(dot(wo, h)) * (dist.D(h) * dist.G(wo, wi) / (4.0f * wo.z));
+  }
+  if (!is_black(multiscatter)) f += multiscatter * multiscatter_eval(dist, wo, wi);
+  return f;
+}
+float MicrofacetReflectionLobe::pdf(const Vec3& wo, const Vec3& wi) const {
+  if (wo.z <= 0 || wi.z <= 0) return 0.0f;
+  const float p_ms = multiscatter_probability(*this, wo);
+  return (1.0f - p_ms) * single_scatter_pdf(dist, wo, wi) + p_ms * wi.z * kInvPi;
+}
+std::optional<LobeSample> MicrofacetReflectionLobe::sample(const Vec3& wo, float u1, float u2, float uc) const {
   if (wo.z <= 0) return std::nullopt;
-  const Vec3 h = dist.sample_normal(wo, u1, u2);
+  Vec3 wi;
+  if (uc < multiscatter_probability(*this, wo)) {
+    wi = sample_cosine_hemisphere(u1, u2);
+  } else {
+    const Vec3 h = dist.sample_normal(wo, u1, u2);
+    if (dot(wo, h) <= 0) return std::nullopt;
+    wi = reflect(wo, h);
+  }
+  if (wi.z <= 0) return std::nullopt;
+  const float p = pdf(wo, wi);
+  if (!(p > 0)) return std::nullopt;
+  return LobeSample{wi, eval(wo, wi) / p, p, Scatter::Glossy, false};
+}
+
+// --- Clearcoat ----------------------------------------------------------------------
+
+namespace {
+
+constexpr float kClearcoatMaskingAlpha = 0.25f;
+
+float ggx_g1(float cos_theta, float alpha) {
+  const float c2 = cos_theta * cos_theta;
+  return 2.0f / (1.0f + std::sqrt(1.0f + alpha * alpha * std::max(0.0f, 1.0f - c2) / c2));
+}
+
+}  // namespace
+
+float ClearcoatLobe::D(const Vec3& h) const {
+  if (h.z <= 0) return 0.0f;
+  if (alpha >= 1.0f) return kInvPi;
+  const float a2 = alpha * alpha;
+  return (a2 - 1.0f) / (kPi * std::log(a2) * (1.0f + (a2 - 1.0f) * h.z * h.z));
+}
+
+Rgb ClearcoatLobe::eval(const Vec3& wo, const Vec3& wi) const {
+  if (wo.z <= 0 || wi.z <= 0) return Rgb(0.0f);
+  Vec3 h = wo + wi;
+  if (length_squared(h) == 0) return Rgb(0.0f);
+  h = normalize(h);
+  const float G = ggx_g1(wo.z, kClearcoatMaskingAlpha) * ggx_g1(wi.z, kClearcoatMaskingAlpha);
+  return fresnel.eval(dot(wo, h)) * (D(h) * G / (4.0f * wo.z));
+}
+
+float ClearcoatLobe::pdf(const Vec3& wo, const Vec3& wi) const {
+  if (wo.z <= 0 || wi.z <= 0) return 0.0f;
+  Vec3 h = wo + wi;
+  if (length_squared(h) == 0) return 0.0f;
+  h = normalize(h);
+  if (dot(wo, h) <= 0) return 0.0f;
+  // The visible-normal pdf of GTR1 with the masking term's G1, as Cycles 3.4 states it.
+  return ggx_g1(wo.z, kClearcoatMaskingAlpha) * D(h) / (4.0f * wo.z);
+}
+
+std::optional<LobeSample> ClearcoatLobe::sample(const Vec3& wo, float u1, float u2, float) const {
+  if (wo.z <= 0) return std::nullopt;
+  // GGX's visible normals of the same alpha, weighted by GTR1's pdf above: what
+  // Cycles 3.4 does, so a converged render equals Cycles' (which, where light
+  // sampling and BSDF sampling meet, is brighter than the GTR1 lobe's integral).
+  MicrofacetDistribution ggx;
+  ggx.alpha_x = ggx.alpha_y = alpha;
+  const Vec3 h = ggx.sample_normal(wo, u1, u2);
   if (dot(wo, h) <= 0) return std::nullopt;
   const Vec3 wi = reflect(wo, h);
   if (wi.z <= 0) return std::nullopt;

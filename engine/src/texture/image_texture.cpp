@@ -11,6 +11,8 @@
 
 #include <cstdlib>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <sstream>
 #include <stdexcept>
@@ -57,6 +59,25 @@ OIIO::TextureSystem* process_texture_system() {
   return system;
 }
 
+/// Blender's sRGB transfer function (Cycles' color_srgb_to_linear).
+float srgb_to_linear(float c) {
+  if (c < 0.04045f) return c < 0.0f ? 0.0f : c * (1.0f / 12.92f);
+  return std::pow((c + 0.055f) * (1.0f / 1.055f), 2.4f);
+}
+
+/// Whether the processor maps every 8-bit value as the sRGB curve does (Cycles tests
+/// a colour space the same way to keep such images as bytes).
+bool is_srgb_curve(const OCIO::ConstCPUProcessorRcPtr& cpu) {
+  for (int i = 0; i < 256; ++i) {
+    float rgb[3] = {i / 255.0f, i / 255.0f, i / 255.0f};
+    cpu->applyRGB(rgb);
+    const float want = srgb_to_linear(i / 255.0f);
+    for (float c : rgb)
+      if (std::abs(c - want) > 1e-4f * std::max(1.0f, want)) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 struct TextureSet::Impl {
@@ -64,6 +85,9 @@ struct TextureSet::Impl {
     OIIO::TextureSystem::TextureHandle* handle = nullptr;
     OIIO::TextureOpt options;
     bool missing = true;
+    /// An 8-bit sRGB image keeps its stored values and is linearised after the
+    /// filtered lookup, as Cycles does, so it interpolates as Cycles does too.
+    bool srgb_after_lookup = false;
     std::size_t bytes = 0;
   };
   std::vector<Entry> entries;
@@ -175,9 +199,13 @@ TextureSet::TextureSet(const std::vector<TextureDesc>& textures, const std::stri
           if (!linear || std::string(linear->getName()) != space->getName()) {
             auto processor = config->getProcessor(space->getName(), OCIO::ROLE_SCENE_LINEAR);
             auto cpu = processor->getDefaultCPUProcessor();
-            const OIIO::ROI roi = rgba.roi();
-            OCIO::PackedImageDesc image(rgba.localpixels(), roi.width(), roi.height(), 4);
-            cpu->apply(image);
+            if (buf.nativespec().format == OIIO::TypeDesc::UINT8 && is_srgb_curve(cpu)) {
+              e.srgb_after_lookup = true;
+            } else {
+              const OIIO::ROI roi = rgba.roi();
+              OCIO::PackedImageDesc image(rgba.localpixels(), roi.width(), roi.height(), 4);
+              cpu->apply(image);
+            }
           }
         }
       } catch (const OCIO::Exception& ex) {
@@ -221,6 +249,8 @@ TextureSample TextureSet::lookup(std::uint32_t texture, float u, float v) const 
   // No ray differentials yet: the finest level, filtered by the interpolation mode.
   if (!impl_->system->texture(e.handle, nullptr, options, u, 1.0f - v, 0, 0, 0, 0, 4, result))
     return {Rgb(1.0f, 0.0f, 1.0f), 1.0f};
+  if (e.srgb_after_lookup)
+    for (int c = 0; c < 3; ++c) result[c] = srgb_to_linear(result[c]);
   return {Rgb(result[0], result[1], result[2]), result[3]};
 }
 

@@ -58,6 +58,22 @@ TEST(ImageTexture, TexelsAndColourSpaces) {
   EXPECT_EQ(set.lookup(1, 0.25f, 0.75f).alpha, 1.0f);
 }
 
+// Cycles keeps an 8-bit sRGB image as bytes and linearises after interpolating:
+// halfway between red (255, 0, 0) and green (0, 255, 0) red is linear(0.5) = 0.214,
+// not 0.5 (what interpolating linearised texels gives; 5 % brighter R and B on the
+// checker sphere of blend_scenes/materials.blend before this).
+TEST(ImageTexture, SrgbBytesInterpolateBeforeLinearising) {
+  if (!std::filesystem::exists(kBlenderOcio)) GTEST_SKIP() << "no Blender OCIO config";
+  const std::string png = write_png();
+  std::vector<std::string> warnings;
+  TextureDesc d = desc(png, "sRGB", TextureExtension::Repeat);
+  d.interpolation = TextureInterpolation::Linear;
+  TextureSet set({d}, kBlenderOcio, warnings);
+  const TextureSample mid = set.lookup(0, 0.5f, 0.75f);
+  EXPECT_NEAR(mid.color.x, srgb_to_linear(0.5f), 2e-3f);
+  EXPECT_NEAR(mid.color.y, srgb_to_linear(0.5f), 2e-3f);
+}
+
 TEST(ImageTexture, ExtensionModes) {
   const std::string png = write_png();
   std::vector<std::string> warnings;

@@ -66,7 +66,8 @@ class Bsdf {
 };
 
 /// Builds the lobes of a material's closures as Cycles 3.4 builds them (Principled v1
-/// included). Multiscatter GGX is rendered as GGX (single scattering) for now.
+/// included). Multiscatter GGX reflection is GGX with height-correlated masking plus
+/// Kulla-Conty energy compensation; Multiscatter GGX glass is single-scattering GGX.
 Bsdf build_bsdf(const ClosureDesc* closures, std::size_t count);
 inline Bsdf build_bsdf(const std::vector<ClosureDesc>& closures) { return build_bsdf(closures.data(), closures.size()); }
 

@@ -64,10 +64,31 @@ struct Fresnel {
   Rgb eval(float cos_h) const;
 };
 
-/// Microfacet reflection (Glossy BSDF, Principled specular and clearcoat).
+/// Microfacet reflection (Glossy BSDF, Principled specular). With a non-zero
+/// `multiscatter` colour it adds Kulla and Conty's term for light that scatters more
+/// than once between the microfacets, (1 - E(wo)) (1 - E(wi)) / (pi (1 - E_avg)) x
+/// that colour (bsdf/ggx_albedo.h): with colour 1 a white conductor reflects all
+/// light, as Cycles' Multiscatter GGX (a random walk, Heitz et al. 2016) does. The
+/// term is sampled by the cosine with probability 1 - E(wo).
 struct MicrofacetReflectionLobe final {
   MicrofacetDistribution dist;
   Fresnel fresnel;
+  Rgb multiscatter{0.0f};
+  Rgb eval(const Vec3& wo, const Vec3& wi) const;
+  float pdf(const Vec3& wo, const Vec3& wi) const;
+  std::optional<LobeSample> sample(const Vec3& wo, float u1, float u2, float uc) const;
+  Scatter scatter() const { return Scatter::Glossy; }
+};
+
+/// The Principled BSDF's clearcoat as Cycles 3.4 has it: Burley's GTR1 (Berry)
+/// distribution of roughness alpha, separable GGX masking of a fixed alpha 0.25, and
+/// the Principled Fresnel (f0 0.04, IOR 1.5). Sampled as Cycles 3.4 samples it: GGX's
+/// visible normals of the same alpha, with GTR1's visible-normal density as the pdf,
+/// so sample() does not follow pdf() (no χ² test) but converges to Cycles' image.
+struct ClearcoatLobe final {
+  float alpha = 0.1f;
+  Fresnel fresnel;
+  float D(const Vec3& h) const;
   Rgb eval(const Vec3& wo, const Vec3& wi) const;
   float pdf(const Vec3& wo, const Vec3& wi) const;
   std::optional<LobeSample> sample(const Vec3& wo, float u1, float u2, float uc) const;
@@ -106,11 +127,12 @@ struct SpecularDielectricLobe final {
 };
 
 static_assert(Lobe<LambertLobe> && Lobe<OrenNayarLobe> && Lobe<PrincipledDiffuseLobe> && Lobe<SheenLobe> &&
-              Lobe<TranslucentLobe> && Lobe<MicrofacetReflectionLobe> && Lobe<MicrofacetDielectricLobe> &&
+              Lobe<TranslucentLobe> && Lobe<MicrofacetReflectionLobe> && Lobe<ClearcoatLobe> &&
+              Lobe<MicrofacetDielectricLobe> &&
               Lobe<SpecularReflectionLobe> && Lobe<SpecularDielectricLobe>);
 
 using AnyLobe = std::variant<LambertLobe, OrenNayarLobe, PrincipledDiffuseLobe, SheenLobe, TranslucentLobe,
-                             MicrofacetReflectionLobe, MicrofacetDielectricLobe, SpecularReflectionLobe,
+                             MicrofacetReflectionLobe, ClearcoatLobe, MicrofacetDielectricLobe, SpecularReflectionLobe,
                              SpecularDielectricLobe>;
 
 }  // namespace strata

@@ -1,0 +1,76 @@
+"""Every sphere of blend_scenes/materials.blend renders as bright in Strata as in
+Cycles (same test, same process): one check per material kind (plastic smooth and
+rough, metal at three roughnesses and with Multiscatter GGX, glass, clearcoat,
+sheen, textured base colour).
+
+Both engines get the file with matched settings (blend_scenes/matched_settings.py:
+320 x 56 pixels, 256 samples, the file's bounces and pixel filter, 2 threads;
+Cycles without denoising, adaptive sampling, filter glossy, clamping or light
+threshold). Each sphere's pixels are its inner 85 % (strata_test_utils.
+sphere_regions), about 250 pixels, split into a top and a bottom half (the lamp's
+highlight and the sky's reflection are in the top half, the floor's in the bottom:
+a wrong roughness moves light between them even where it keeps the sphere's total).
+Per half and channel, mean(Strata) / mean(Cycles) must be within MEAN_TOLERANCE of 1.
+
+    blender -b --factory-startup --addons strata --python-exit-code 1 \\
+        --python test_materials.py [-- ENGINE]
+
+ENGINE (default STRATA) is the engine compared with Cycles; give CYCLES to check
+the tolerance against Cycles' own noise (a second seed).
+
+Tolerance 4 %, measured: Cycles against itself (second seed) deviates by at most
+1.7 % (glass, top half: caustic paths); Strata by at most 2.4 % (clearcoat, bottom
+half), 1.7 % on Multiscatter GGX (Kulla-Conty against Cycles' random walk), 0.2-1.7 %
+elsewhere. Shown to fail: a roughness mapped as alpha = roughness instead of
+roughness^2 (bsdf.cpp, distribution()) puts six spheres outside (metal 0.35 top
+0.74, metal 0.7 top 0.70, plastic rough 0.85, clearcoat 0.87, metal 0.1 0.95,
+textured 0.92); before Multiscatter GGX had its energy compensation its sphere gave
+0.70-0.73, clearcoat as plain GGX 0.95, and the sRGB texture interpolated after
+linearising 1.05.
+"""
+import os
+import sys
+
+import bpy
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import strata_test_utils as U  # noqa: E402
+
+MATERIALS = os.path.join(U.SCENES, "materials.blend")
+RESOLUTION = (320, 56)
+SAMPLES = 256
+MEAN_TOLERANCE = 0.04
+
+engine = (U.args() or ["STRATA"])[0]
+if engine == "STRATA":
+    U.require_strata()
+bpy.ops.wm.open_mainfile(filepath=MATERIALS)
+scene = bpy.context.scene
+U.matched_settings.apply(scene, samples=SAMPLES, seed=0, resolution=RESOLUTION, threads=2)
+U.log("settings: " + U.matched_settings.describe(scene))
+regions = U.sphere_regions(scene, *RESOLUTION)
+U.check(len(regions) == 10, f"{MATERIALS}: {len(regions)} marked spheres, expected 10")
+cycles, t_cycles = U.render(scene, 'CYCLES')
+if engine == 'CYCLES':
+    scene.cycles.seed = 1
+test, t_test = U.render(scene, engine)
+U.log(f"Cycles {t_cycles:.2f} s, {engine} {t_test:.2f} s")
+U.check_finite(test, engine)
+
+rows = np.arange(RESOLUTION[1])[:, None] * np.ones((1, RESOLUTION[0]), bool)
+failures, worst = [], 0.0
+for label, mask in regions.items():
+    centre_row = np.median(np.nonzero(mask)[0])
+    for half, part in (("top", mask & (rows >= centre_row)), ("bottom", mask & (rows < centre_row))):
+        mc = U.rgb(cycles)[part].mean(axis=0)
+        mt = U.rgb(test)[part].mean(axis=0)
+        ratio = mt / mc
+        worst = max(worst, float(np.abs(ratio - 1.0).max()))
+        U.log(f"{label:24s} {half:6s} ({int(part.sum())} px): Cycles {mc.round(4)}, "
+              f"{engine} {mt.round(4)}, ratio {ratio.round(4)}")
+        if (np.abs(ratio - 1.0) > MEAN_TOLERANCE).any():
+            failures.append(f"{label} ({half}): {engine}/Cycles = {ratio.round(4)}")
+U.log(f"largest deviation {worst:.4f} (tolerance {MEAN_TOLERANCE})")
+U.check(not failures, f"mean outside {MEAN_TOLERANCE:.0%} of Cycles': " + "; ".join(failures))
+U.log("passed")
