@@ -26,7 +26,8 @@ set(strata_blender_tests
   hard_mirror_sphere 300
   hard_degenerate 300
   hard_coplanar 300
-  hard_grazing 300)
+  hard_grazing 300
+  hard_thin_gap 300)
 
 while(strata_blender_tests)
   list(POP_FRONT strata_blender_tests name timeout)
