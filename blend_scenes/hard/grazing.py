@@ -5,15 +5,17 @@ must show no stripes or moire: both have a closed-form image.
     build("mirror")  # perfect mirror of colour 0.5 under a white world
     build(kind, telephoto=True)  # a 400 mm lens 1 degree down: only grazing rows
 
-A 20 km x 20 km plane at z = 0 (two triangles, so hit points 10 km away carry the
-error of 1e4-sized coordinates), the camera 1 m above it looking 6 degrees down, so
+A 20 km x 20 km plane (two triangles, so hit points 10 km away carry the error of
+1e4-sized coordinates), tilted by a fraction of a degree and turned by 23 degrees
+about Z at a height of -0.37 (so its hit points are not exactly representable and
+carry rounding error across it), the camera at z = 1 looking 6 degrees down, so
 the horizon crosses the upper part of the frame and the rows below it meet the plane
 at incidences from about 24 degrees down to a fraction of a degree; with the
 telephoto view (400 mm, 1 degree down) every row is within 3 degrees of grazing and
 the plane pixels lie up to several hundred metres away.
   plane:  Lambertian, albedo 0.8, under a sun of strength 3 at 10 degrees elevation
           (angle 0) and a black world: every point of it has radiance
-          0.8 * 3 * sin(10 deg) / pi, the sky 0;
+          0.8 * 3 * cos(sun, plane normal) / pi, the sky 0;
   mirror: Glossy BSDF, Sharp, colour 0.5, under a white world of strength 1: every
           point of it has radiance 0.5, the sky 1.
 Shadow acne, a re-hit of the plane by its own reflection ray, or hit points off the
@@ -23,6 +25,7 @@ Used by tests/blender/test_hard_grazing.py."""
 import math
 
 import bpy
+from mathutils import Vector
 
 from scene_parts import clear_file, diffuse_material, world
 
@@ -35,10 +38,22 @@ ALBEDO, SUN_STRENGTH = 0.8, 3.0
 MIRROR_COLOUR = 0.5
 
 
-def expected(kind):
-    """(radiance of the plane, radiance of the sky)."""
+GROUND_TILT = (math.radians(0.15), math.radians(-0.1), math.radians(23.0))
+GROUND_HEIGHT = -0.37
+
+
+def ground_plane(scene):
+    """(a point, the unit normal) of the ground plane in world space."""
+    m = scene.objects["Ground"].matrix_world
+    return m.translation.copy(), (m.to_3x3() @ Vector((0, 0, 1))).normalized()
+
+
+def expected(kind, scene):
+    """(radiance of the plane, radiance of the sky) of the scene build() made."""
     if kind == "plane":
-        return ALBEDO * SUN_STRENGTH * math.sin(SUN_ELEVATION) / math.pi, 0.0
+        to_sun = scene.objects["Sun"].matrix_world.to_3x3() @ Vector((0, 0, 1))
+        cos = ground_plane(scene)[1].dot(to_sun.normalized())
+        return ALBEDO * SUN_STRENGTH * cos / math.pi, 0.0
     return MIRROR_COLOUR, 1.0
 
 
@@ -77,6 +92,8 @@ def build(kind, telephoto=False):
         world(scene, (1.0, 1.0, 1.0))
         mesh.materials.append(_mirror_material())
     ground = bpy.data.objects.new("Ground", mesh)
+    ground.rotation_euler = GROUND_TILT
+    ground.location = (0.3, 0.2, GROUND_HEIGHT)
     scene.collection.objects.link(ground)
     cam = bpy.data.cameras.new("Camera")
     cam.lens = TELEPHOTO_LENS if telephoto else 35.0

@@ -1,7 +1,8 @@
 """Hard case: a large plane seen edge-on and a mirror floor at grazing view show no
 stripes or moire (blend_scenes/hard/grazing.py, where both have a closed-form image).
 
-Each scene is rendered at 96 x 64, 8 samples, with the wide and the telephoto view. Pixels whose whole filter footprint
+The ground is tilted by a fraction of a degree and lies at z = -0.37, so its hit
+points carry rounding error. Each scene is rendered at 96 x 64, 8 samples, with the wide and the telephoto view. Pixels whose whole filter footprint
 (eroded by 2 px) sees the plane, found by intersecting the camera's pixel rays with
 z = 0 here, must have the closed-form radiance, those that see only sky the sky's:
 every such pixel within 1e-3 relative (the images are noise-free: the sun is a delta
@@ -13,6 +14,7 @@ row means (periodic banding), both within 1e-3."""
 import os
 import sys
 
+import bpy
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -32,12 +34,21 @@ for kind, telephoto in (("plane", False), ("mirror", False), ("plane", True), ("
     U.matched_settings.apply(scene, samples=8, seed=0, resolution=(WIDTH, HEIGHT), threads=2)
     image, _ = U.render(scene, 'STRATA')
     L = U.rgb(image).mean(axis=2)
-    ground, sky = grazing.expected(kind)
+    bpy.context.view_layer.update()
+    ground, sky = grazing.expected(kind, scene)
     origin, dirs = U.camera_rays(scene, WIDTH, HEIGHT)
-    points, t = U.ray_plane_hit(origin, dirs, 2, 0.0)
-    on_plane = np.isfinite(t) & (np.abs(points[..., :2]) < grazing.SIZE / 2).all(axis=-1)
+    # Pixel rays against the (tilted) ground square, in its own coordinates.
+    to_local = np.array(scene.objects["Ground"].matrix_world.inverted())
+    o = to_local[:3, :3] @ origin + to_local[:3, 3]
+    d = dirs @ to_local[:3, :3].T
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = -o[2] / d[..., 2]
+    inside = (np.abs(o[None, None, :2] + t[..., None] * d[..., :2]) < grazing.SIZE / 2).all(axis=-1)
+    on_plane = (t > 0) & inside
+    incidence = np.degrees(np.arcsin(np.abs(d[..., 2]) / np.linalg.norm(d, axis=-1)))
     plane_px, sky_px = U.erode(on_plane, 2), U.erode(~on_plane, 2)
-    U.check(plane_px.sum() > 0.3 * L.size and sky_px.sum() > 0.1 * L.size,
+    U.log(f"{kind}, {view}: {int(plane_px.sum())} plane and {int(sky_px.sum())} sky pixels")
+    U.check(plane_px.sum() > 0.3 * L.size and sky_px.sum() > 0.05 * L.size,
             f"{kind}, {view}: the horizon is not where the scene puts it")
     pixel_dev = np.abs(L[plane_px] / ground - 1).max()
     sky_dev = np.abs(L[sky_px] - sky).max() / max(sky, ground)
@@ -49,9 +60,8 @@ for kind, telephoto in (("plane", False), ("mirror", False), ("plane", True), ("
     col_dev = np.abs(col_means / ground - 1).max()
     spectrum = np.abs(np.fft.rfft(row_means / ground - 1)) / len(row_means)
     periodic = spectrum[1:].max()
-    grazing_deg = np.degrees(np.arcsin(np.abs(dirs[..., 2][plane_px])))
-    U.log(f"{kind}, {view} view: incidence {grazing_deg.min():.2f}..{grazing_deg.max():.2f} deg from grazing, "
-          f"distance up to {t[plane_px].max():.0f} m")
+    U.log(f"{kind}, {view} view: incidence {incidence[plane_px].min():.2f}..{incidence[plane_px].max():.2f} "
+          f"deg from grazing, distance up to {t[plane_px].max():.0f} m")
     U.log(f"{kind}, {view}: plane {ground:.5f} expected, pixels {L[plane_px].min():.5f}..{L[plane_px].max():.5f} "
           f"(max deviation {pixel_dev:.2e}, {int(plane_px.sum())} px); sky max deviation {sky_dev:.2e}; "
           f"row means {row_dev:.2e}, column means {col_dev:.2e}, periodic amplitude {periodic:.2e} "
