@@ -10,6 +10,7 @@
 // The failure rates are printed for the README (ctest -R Robustness -V).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <vector>
@@ -67,6 +68,7 @@ TEST(Robustness, SpawnedRaysNeverReintersectTheirTriangle) {
   Pcg32 rng(2026, 1);
   long failures[3] = {0, 0, 0}, rays = 0;
   int triangles = 0;
+  std::vector<double> offset_ratio;  ///< Strata's |origin - p| / |p| per ray
   for (int trial = 0; trial < 120; ++trial) {
     const float r = std::pow(10.0f, 16 * rng.next_float() - 8);
     std::vector<Vec3> pos(4);
@@ -102,7 +104,9 @@ TEST(Robustness, SpawnedRaysNeverReintersectTheirTriangle) {
         ++rays;
         for (int m = 0; m < 3; ++m) {
           Hit hit;
-          if (scene.intersect(spawn(Offset(m), p, p_error, ng, dir), hit)) ++failures[m];
+          const Ray ray = spawn(Offset(m), p, p_error, ng, dir);
+          if (m == 0) offset_ratio.push_back(double(length(ray.origin - p)) / double(length(p)));
+          if (scene.intersect(ray, hit)) ++failures[m];
         }
       }
     }
@@ -112,9 +116,58 @@ TEST(Robustness, SpawnedRaysNeverReintersectTheirTriangle) {
                           "fixed tmin = 1e-4"};
   for (int m = 0; m < 3; ++m)
     std::printf("| %s | %ld of %ld rays (%.3f%%) |\n", names[m], failures[m], rays, 100.0 * failures[m] / rays);
+  // Offsets stay small: gamma(12) = 7.2e-7 times the magnitudes that went into p
+  // (three vertices, the transform); the maximum comes from points whose triangle
+  // reaches much farther from the origin than they do.
+  std::sort(offset_ratio.begin(), offset_ratio.end());
+  const double median = offset_ratio[offset_ratio.size() / 2], largest = offset_ratio.back();
+  std::printf("Strata's origin offset / |p|: median %.3g, 90th percentile %.3g, max %.3g (%zu rays)\n", median,
+              offset_ratio[offset_ratio.size() * 9 / 10], largest, offset_ratio.size());
+  EXPECT_LT(median, 1e-5);
   EXPECT_GT(triangles, 80);
   EXPECT_EQ(failures[0], 0);
   EXPECT_GT(failures[1] + failures[2], 0) << "the naive offsets should fail somewhere in 10^-8..10^8";
+}
+
+TEST(Robustness, OffsetsResolveAThinGapNearTheOrigin) {
+  // A 2 x 2 square and a 4 x 4 one 4e-5 above it near the origin, in the camera-
+  // relative placement a render gives them (camera 1.8 below): rays leaving the lower
+  // one upwards (at least 0.06 degrees up, so they meet the upper one within 1 m)
+  // from random points must all hit the upper one: no origin lands past it.
+  constexpr float gap = 4e-5f;
+  std::vector<Vec3> pos = {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0},
+                           {-2, -2, gap}, {2, -2, gap}, {2, 2, gap}, {-2, 2, gap}, {0, 0, 0}};
+  const std::array<std::uint32_t, 3> tris[4] = {{0, 1, 2}, {0, 2, 3}, {4, 5, 6}, {4, 6, 7}};
+  Affine xf;
+  xf.m = {1, 0, 0, 0.013f, 0, 1, 0, -0.021f, 0, 0, 1, 1.8f};
+  EmbreeScene scene(1);
+  scene.add_mesh({pos.data(), 8, tris, 4});
+  scene.add_instance(0, xf);
+  scene.commit();
+  Pcg32 rng(7, 3);
+  const Vec3 ng{0, 0, 1};
+  const Vec3 p_error = triangle_point_error(xf, pos[0], pos[1], pos[2]);
+  long escaped = 0, rays = 0;
+  float largest = 0;
+  for (int i = 0; i < 20000; ++i) {
+    float b1 = rng.next_float(), b2 = rng.next_float();
+    if (b1 + b2 > 1) b1 = 1 - b1, b2 = 1 - b2;
+    const Vec3 w0 = xf.point(pos[0]);
+    const Vec3 p = w0 + (xf.point(pos[1]) - w0) * b1 + (xf.point(pos[2]) - w0) * b2;
+    Vec3 dir = random_direction(rng);
+    if (dir.z < 0) dir.z = -dir.z;
+    if (!(dir.z > 1e-3f)) continue;
+    const Vec3 origin = offset_ray_origin(p, p_error, ng);
+    largest = std::max(largest, origin.z - p.z);
+    Hit hit;
+    ++rays;
+    if (!scene.intersect({origin, dir, 0.0f, std::numeric_limits<float>::infinity()}, hit) || hit.primitive < 2)
+      ++escaped;
+  }
+  std::printf("thin gap %.0e: largest offset along the normal %.3g (%.3g of the gap); %ld of %ld rays missed the "
+              "upper square\n", double(gap), double(largest), double(largest / gap), escaped, rays);
+  EXPECT_EQ(escaped, 0);
+  EXPECT_LT(largest, 0.25f * gap);
 }
 
 TEST(Robustness, WatertightSphereFarFromTheOrigin) {
