@@ -48,6 +48,7 @@ U.check("not available" not in output,
         f"Blender did not find the STRATA engine:\n{output[-3000:]}")
 U.check(os.path.exists(frame), f"the plain render wrote no {frame}:\n{output[-3000:]}")
 a = U.read_image(frame)
+U.check_finite(a, f"the plain render's frame {frame}")
 mean = float(U.rgb(a).mean())
 expected = U.furnace_point_expected(2)
 U.log(f"frame mean {mean:.5f}, analytic {expected:.5f}")
