@@ -8,7 +8,8 @@ find_program(BLENDER_EXECUTABLE blender REQUIRED)
 set(bench_blender ${BLENDER_EXECUTABLE} -b --factory-startup --addons strata --python-exit-code 1)
 add_test(NAME bench_quick
   COMMAND ${bench_blender} --python ${CMAKE_CURRENT_SOURCE_DIR}/compare_cycles.py --
-          --quick --out ${CMAKE_CURRENT_BINARY_DIR}/results --cache ${CMAKE_CURRENT_BINARY_DIR}/cache)
+          --quick --out ${CMAKE_CURRENT_BINARY_DIR}/results --cache ${CMAKE_CURRENT_BINARY_DIR}/cache
+          --embree-limit $<TARGET_FILE:strata_embree_limit>)
 add_test(NAME bench_export_quick
   COMMAND ${bench_blender} --python ${CMAKE_CURRENT_SOURCE_DIR}/export_bvh.py --
           --quick --out ${CMAKE_CURRENT_BINARY_DIR}/results)

@@ -41,7 +41,9 @@ Strata's rows also carry the render's own metadata (strata.<layer>.* fields the
 add-on writes into the EXR header): its reference-free relMSE estimate, shown as
 "estimated / true relMSE" (issue 3 wants it within a factor 2 at every rung), and
 its rays per second, shown against the Embree limit when --embree-limit PATH names
-the strata_embree_limit binary, which then runs first in the same process tree.
+the strata_embree_limit binary: it runs first on its 1M-triangle sphere, then per
+scene on that scene's own world-space triangles (written from the evaluated
+depsgraph), so the fraction compares like with like.
 Scenes in SKIP (compositing: caustic's render plus a compositor tree) are not
 benched.
 
@@ -292,7 +294,9 @@ def table(name, args, rows, floor, ref_seconds, d, limit):
             rays = f"{r['rays_per_second'] / 1e6:.2f}"
             if limit:
                 rays += f" ({r['rays_per_second'] / limit['intersect']:.0%} / " \
-                        f"{r['rays_per_second'] / limit['occluded']:.0%})"
+                        f"{r['rays_per_second'] / limit['occluded']:.0%} of this scene's; " \
+                        f"{r['rays_per_second'] / limit['sphere']['intersect']:.0%} / " \
+                        f"{r['rays_per_second'] / limit['sphere']['occluded']:.0%} of the sphere's)"
         lines.append(f"| {LABEL[r['engine']]} | {r['spp']} | {r['seconds']:.3f} | "
                      f"{r['msps']:.3f} | {r['relmse']:.3e} | {r['rmse']:.3e} | "
                      f"{r['mean_ratio']:.4f} | {est} | {rays} |")
@@ -383,9 +387,13 @@ def plot(name, rows, floor, path):
     plt.close(fig)
 
 
-def embree_limit(path, threads):
-    """Runs strata_embree_limit; {'intersect': rays/s, 'occluded': rays/s, 'line': ...}."""
-    cmd = [path, "--threads", str(threads)]
+def embree_limit(path, args, mesh=None):
+    """Runs strata_embree_limit (on its 1M-triangle sphere, or on the triangles in the
+    file `mesh`); {'intersect': rays/s, 'occluded': rays/s, 'output': its lines}.
+    --quick: 100k triangles and 1M rays, to check the path runs."""
+    cmd = [path, "--threads", str(args.threads)] + (["--mesh", mesh] if mesh else []) \
+        + (["--triangles", "100000", "--rays", "1000000"] if args.quick else
+           ["--rays", "5000000" if mesh else "20000000"])
     print("bench: " + " ".join(cmd), flush=True)
     out = subprocess.run(cmd, capture_output=True, text=True, check=True).stdout
     print(out, end="", flush=True)
@@ -394,6 +402,50 @@ def embree_limit(path, threads):
         m = re.search(rf"^{kind} ([0-9.]+) Mrays/s", out, re.M)
         U.check(m is not None, f"no '{kind} ... Mrays/s' in the output of {path}")
         limit[kind] = float(m.group(1)) * 1e6
+    m = re.search(r"^triangles ([0-9]+)", out, re.M)
+    U.check(m is not None, f"no 'triangles N' in the output of {path}")
+    limit["triangles"] = int(m.group(1))
+    return limit
+
+
+def write_scene_triangles(scene, path):
+    """The evaluated scene's mesh triangles in world space, in strata_embree_limit's
+    --mesh format, so the limit is measured on the geometry the render traces."""
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    positions, triangles, base = [], [], 0
+    for inst in depsgraph.object_instances:
+        obj = inst.object
+        if obj.type != 'MESH' or not obj.visible_camera:
+            continue
+        mesh = obj.to_mesh()
+        mesh.calc_loop_triangles()
+        co = np.empty(len(mesh.vertices) * 3, np.float32)
+        mesh.vertices.foreach_get("co", co)
+        tri = np.empty(len(mesh.loop_triangles) * 3, np.uint32)
+        mesh.loop_triangles.foreach_get("vertices", tri)
+        obj.to_mesh_clear()
+        m = np.array(inst.matrix_world, np.float64)
+        co = co.reshape(-1, 3) @ m[:3, :3].T + m[:3, 3]
+        positions.append(co.astype(np.float32))
+        triangles.append(tri.reshape(-1, 3) + base)
+        base += len(co)
+    U.check(base > 0, "no mesh to measure the Embree limit on")
+    positions, triangles = np.concatenate(positions), np.concatenate(triangles).astype(np.uint32)
+    with open(path, "wb") as f:
+        f.write(np.array([len(positions), len(triangles)], "<u8").tobytes())
+        f.write(positions.astype("<f4").tobytes())
+        f.write(triangles.astype("<u4").tobytes())
+    return len(triangles)
+
+
+def scene_limit(binary, scene_path, args):
+    """The Embree limit on this scene's own triangles (rays/s by query kind)."""
+    prepare(scene_path, args, 1, 0)
+    mesh = os.path.join(args.out, "limit_mesh.bin")
+    count = write_scene_triangles(bpy.context.scene, mesh)
+    limit = embree_limit(binary, args, mesh)
+    U.check(limit["triangles"] == count, f"the limit read {limit['triangles']} of {count} triangles")
+    os.remove(mesh)
     return limit
 
 
@@ -440,7 +492,7 @@ def main():
     U.require_strata()
     if args.strata_sampler:
         force_strata_sampler(args.strata_sampler)
-    limit = embree_limit(args.embree_limit, args.threads) if args.embree_limit else None
+    sphere_limit = embree_limit(args.embree_limit, args) if args.embree_limit else None
     wanted = [s for s in args.scenes.split(",") if s]
     scenes = sorted(glob.glob(os.path.join(REPO, "blend_scenes", "*.blend")))
     if wanted:
@@ -466,12 +518,14 @@ def main():
     lines += ["Estimated / true relMSE: Strata's own reference-free estimate (from its "
               "even/odd half buffers, the EXR field strata.<layer>.relmse_estimate) over "
               "the relMSE against the reference; issue 3 asks for 0.5-2. Mrays/s: "
-              "strata.<layer>.rays_per_second (rays traced / the core's render time; "
-              "the limit is measured on 1M triangles, a bench scene may have far fewer, "
-              "so above 100 % is possible)"
-              + (f", and in brackets its fraction of the Embree limit measured at the "
-                 f"start of this run (incoherent rays on 1M triangles, {args.threads} "
-                 f"threads: {limit['output']}), intersect / occluded" if limit else "")
+              "strata.<layer>.rays_per_second (camera, bounce and shadow rays traced / the "
+              "core's render time, so shading, sampling and film work count against it)"
+              + (f", and in brackets its fraction of the Embree limit (raw rtcIntersect1 / "
+                 f"rtcOccluded1 throughput, incoherent rays: random origins in the middle "
+                 f"half of the bounding box, random directions, {args.threads} threads) "
+                 f"measured in this run on the scene's own triangles (in each table) and "
+                 f"on a {sphere_limit['triangles']}-triangle sphere ({sphere_limit['output']})"
+                 if sphere_limit else "")
               + ".", ""]
     rows_by_scene = {}
     t0 = time.perf_counter()
@@ -479,10 +533,16 @@ def main():
         name = os.path.splitext(os.path.basename(path))[0]
         sargs = scene_args(name, args)
         ref, floor, ref_seconds = reference(path, sargs)
+        limit = None
+        if sphere_limit:
+            limit = dict(scene_limit(args.embree_limit, path, sargs), sphere=sphere_limit)
         rows = run_ladder(path, sargs, ref)
         rows_by_scene[name] = rows
         d = derived(rows)
         lines += table(name, sargs, rows, floor, ref_seconds, d, limit)
+        if limit:
+            lines += [f"Embree limit on this scene's {limit['triangles']} triangles: "
+                      f"{limit['output']}.", ""]
         png = os.path.join(args.out, f"{name}_error_vs_time{suffix}.png")
         plot(name, rows, floor, png)
         lines += [f"Plot: `{os.path.relpath(png, REPO)}`", ""]

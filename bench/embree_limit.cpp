@@ -1,19 +1,26 @@
 // The limit: raw Embree throughput on this machine for incoherent rays (random
-// origins inside the scene's box, random directions) against a 1M-triangle scene,
-// closest-hit (rtcIntersect1) and any-hit (rtcOccluded1) queries, all threads,
-// through the same EmbreeScene the renderer uses (robust flag, one instance).
-// Strata's own rays per second during a render are reported against this figure.
+// origins inside the scene's box, random directions), closest-hit (rtcIntersect1)
+// and any-hit (rtcOccluded1) queries, all threads, through the same EmbreeScene the
+// renderer uses (robust flag, one instance). The scene is a 1M-triangle sphere, or,
+// with --mesh, a bench scene's own triangles, so that Strata's rays per second in a
+// render of that scene can be set against the limit on the same geometry.
 //
-//   strata_embree_limit [--triangles N] [--rays N] [--threads N]
+//   strata_embree_limit [--triangles N] [--mesh FILE] [--rays N] [--threads N]
+// FILE: uint64 vertex count V, uint64 triangle count T, V x 3 float32 positions,
+// T x 3 uint32 vertex indices (little-endian, as the bench writes it).
 // Prints one line per query kind: "<kind> <Mrays/s>".
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "strata/accel/embree_scene.h"
@@ -43,12 +50,30 @@ void sphere(std::size_t triangles, std::vector<Vec3>& positions, std::vector<std
     }
 }
 
+/// Reads a --mesh file (see the header comment).
+void read_mesh(const std::string& path, std::vector<Vec3>& positions, std::vector<std::array<std::uint32_t, 3>>& tris) {
+  std::ifstream in(path, std::ios::binary);
+  std::uint64_t counts[2] = {0, 0};
+  if (!in.read(reinterpret_cast<char*>(counts), sizeof counts)) throw std::runtime_error("cannot read " + path);
+  positions.resize(counts[0] + 1);  // + Embree's padding element
+  tris.resize(counts[1]);
+  in.read(reinterpret_cast<char*>(positions.data()), std::streamsize(counts[0] * sizeof(Vec3)));
+  in.read(reinterpret_cast<char*>(tris.data()), std::streamsize(counts[1] * sizeof(tris[0])));
+  if (!in) throw std::runtime_error(path + " is shorter than its counts say");
+  positions.back() = {};
+  for (const auto& t : tris)
+    for (const std::uint32_t v : t)
+      if (v >= counts[0]) throw std::runtime_error(path + ": vertex index out of range");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::size_t triangles = 1'000'000, rays = 20'000'000;
   int threads = 0;
+  std::string mesh;
   for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--mesh")) mesh = argv[i + 1];
     if (!std::strcmp(argv[i], "--triangles")) triangles = std::strtoull(argv[i + 1], nullptr, 10);
     if (!std::strcmp(argv[i], "--rays")) rays = std::strtoull(argv[i + 1], nullptr, 10);
     if (!std::strcmp(argv[i], "--threads")) threads = std::atoi(argv[i + 1]);
@@ -58,7 +83,26 @@ int main(int argc, char** argv) {
 
   std::vector<Vec3> positions;
   std::vector<std::array<std::uint32_t, 3>> tris;
-  sphere(triangles, positions, tris);
+  if (mesh.empty()) {
+    sphere(triangles, positions, tris);
+  } else {
+    try {
+      read_mesh(mesh, positions, tris);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "strata_embree_limit: %s\n", e.what());
+      return 1;
+    }
+  }
+  // Ray origins fill the middle half of the scene's bounding box: inside the sphere,
+  // inside a room.
+  Vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+  for (std::size_t i = 0; i + 1 < positions.size(); ++i) {
+    lo = min(lo, positions[i]);
+    hi = max(hi, positions[i]);
+  }
+  const Vec3 centre = (lo + hi) * 0.5f, quarter = (hi - lo) * 0.25f;
+  lo = centre - quarter;
+  hi = centre + quarter;
   EmbreeScene scene(threads);
   scene.add_mesh({positions.data(), positions.size() - 1, tris.data(), tris.size()});
   scene.add_instance(0, Affine{});
@@ -76,7 +120,8 @@ int main(int argc, char** argv) {
       std::size_t local = 0;
       for (std::size_t i = 0; i < chunk; ++i) {
         Ray ray;
-        ray.origin = Vec3{rng.next_float(), rng.next_float(), rng.next_float()} * 1.0f - Vec3(0.5f);
+        const Vec3 u{rng.next_float(), rng.next_float(), rng.next_float()};
+        ray.origin = lo + (hi - lo) * u;
         const float z = 1 - 2 * rng.next_float(), phi = 2 * float(M_PI) * rng.next_float();
         const float r = std::sqrt(std::max(0.0f, 1 - z * z));
         ray.direction = {r * std::cos(phi), r * std::sin(phi), z};
