@@ -67,13 +67,14 @@ PathResult PathTracer::trace(Ray ray, SampleStream& rng, std::uint64_t& rays, st
                       : trace_impl<false, false>(ray, rng, rays, classes);
 }
 
-Rgb PathTracer::lamps_crossed(const Ray& ray, float t_end, bool unweighted, float bsdf_pdf) const {
+Rgb PathTracer::lamps_crossed(const Ray& ray, float t_end, bool unweighted, float bsdf_pdf, const Vec3& from,
+                              const Vec3& from_normal) const {
   Rgb sum(0.0f);
   const LightSampler& ls = scene_.lights();
   for (std::uint32_t index : ls.intersectable()) {
     const auto hit = ls.lights()[index].intersect(ray, t_end);
     if (!hit) continue;
-    const float w = unweighted ? 1.0f : power_heuristic(bsdf_pdf, ls.light_pmf(index) * hit->pdf);
+    const float w = unweighted ? 1.0f : power_heuristic(bsdf_pdf, ls.pmf(from, from_normal, index) * hit->pdf);
     sum += hit->radiance * w;
   }
   return sum;
@@ -90,6 +91,7 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
   bool from_camera = true;
   bool skip_mis = true;  // the ray came from the camera or a delta lobe: no light sample could make it
   float bsdf_pdf = 0;    // solid-angle pdf of the BSDF sample that made `ray`
+  Vec3 prev_p, prev_n;   // the vertex that made `ray` and its light-selection normal, as NEE saw them
   int bounces = 0, diffuse_bounces = 0, glossy_bounces = 0, transmission_bounces = 0;
   int first_lobe = kDiffuseDirect;
 
@@ -99,7 +101,8 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     const bool found = scene_.accel().intersect(ray, hit);
     const float t_end = found ? hit.t : ray.tmax;
     if (features.has_intersectable_lights)
-      L.add(beta * lamps_crossed(ray, t_end, skip_mis, bsdf_pdf), state, kSymbolLamp, bounces, first_lobe);
+      L.add(beta * lamps_crossed(ray, t_end, skip_mis, bsdf_pdf, prev_p, prev_n), state, kSymbolLamp, bounces,
+            first_lobe);
 
     if (!found) {
       if (from_camera && settings_.film_transparent) {
@@ -113,7 +116,8 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
         for (std::uint32_t index : lights.distant()) {
           const auto sun = lights.lights()[index].eval_distant(ray.direction);
           if (!sun) continue;
-          const float w = skip_mis ? 1.0f : power_heuristic(bsdf_pdf, lights.light_pmf(index) * sun->pdf);
+          const float w =
+              skip_mis ? 1.0f : power_heuristic(bsdf_pdf, lights.pmf(prev_p, prev_n, index) * sun->pdf);
           L.add(beta * sun->radiance * w, state, kSymbolLamp, bounces, first_lobe);
         }
       }
@@ -146,8 +150,9 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
       float w = 1.0f;
       if (!skip_mis) {
         const float cos_l = std::abs(dot(sp.ng, wo));
-        const float light_pdf =
-            cos_l > 0 ? lights.triangle_pmf(mat.emission, sp.area) * hit.t * hit.t / (sp.area * cos_l) : 0.0f;
+        const std::uint32_t emitter = scene_.emitter_of(hit.instance, hit.primitive);
+        const float pmf = emitter == LightTree::kNone ? 0.0f : lights.pmf(prev_p, prev_n, emitter);
+        const float light_pdf = cos_l > 0 ? pmf * hit.t * hit.t / (sp.area * cos_l) : 0.0f;
         w = power_heuristic(bsdf_pdf, light_pdf);
       }
       L.add(beta * mat.emission * w, state, kSymbolObjectEmission, bounces, first_lobe);
@@ -182,7 +187,7 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     if (features.has_lights && bsdf->has_non_delta()) {
       const float u_select = rng.next_1d();
       const Point2 u = rng.next_2d();
-      const auto es = lights.sample(sp.p, u_select, u.x, u.y);
+      const auto es = lights.sample(sp.p, n_shade, u_select, u.x, u.y);
       if (es && es->sample.pdf > 0 && !is_black(es->sample.radiance)) {
         const LightSample& s = es->sample;
         const Vec3 wi_local = frame.to_local(s.wi);
@@ -238,6 +243,8 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     }
     bsdf_pdf = bs->pdf;
     skip_mis = bs->delta;
+    prev_p = sp.p;
+    prev_n = n_shade;
     ++bounces;
     if (bs->scatter == Scatter::Diffuse)
       ++diffuse_bounces;

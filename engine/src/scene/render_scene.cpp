@@ -265,17 +265,25 @@ RenderScene::RenderScene(const SceneDesc& desc, const FilmDesc& film, const Rend
     inst.material_count = std::uint32_t(id.materials.size());
     instances_.push_back(inst);
 
-    // Emissive triangles, in world space, for next-event estimation.
+    // Emissive triangles, in world space, for next-event estimation, and the way back
+    // from a hit triangle to its emitter for the BSDF-hit side of MIS.
     const RenderMesh& mesh = meshes_[inst.mesh];
+    emitter_offset_.push_back(LightTree::kNone);
     for (std::uint32_t t = 0; t < mesh.triangles.size(); ++t) {
       const RenderMaterial& mat = material_of(inst, t);
       if (is_black(mat.emission)) continue;
+      if (emitter_offset_.back() == LightTree::kNone) {
+        emitter_offset_.back() = std::uint32_t(triangle_emitter_.size());
+        triangle_emitter_.resize(triangle_emitter_.size() + mesh.triangles.size(), LightTree::kNone);
+      }
       const auto& tri = mesh.triangles[t];
       const Vec3 p0 = inst.to_world.point(mesh.positions[tri[0]]);
       const Vec3 e1 = inst.to_world.point(mesh.positions[tri[1]]) - p0;
       const Vec3 e2 = inst.to_world.point(mesh.positions[tri[2]]) - p0;
       const float area = 0.5f * length(cross(e1, e2));
-      if (area > 0 && std::isfinite(area)) emitters.push_back({p0, e1, e2, mat.emission, area});
+      if (!(area > 0) || !std::isfinite(area)) continue;
+      triangle_emitter_[emitter_offset_.back() + t] = std::uint32_t(emitters.size());  // lamps are added below
+      emitters.push_back({p0, e1, e2, mat.emission, area});
     }
   }
 
@@ -307,7 +315,10 @@ RenderScene::RenderScene(const SceneDesc& desc, const FilmDesc& film, const Rend
       radius = std::max(radius, length(inst.to_world.point(mesh.positions[v])));
   }
 
-  lights_ = LightSampler(std::move(lights), std::move(emitters), radius);
+  // Emitter indices count the lamps first.
+  for (std::uint32_t& e : triangle_emitter_)
+    if (e != LightTree::kNone) e += std::uint32_t(lights.size());
+  lights_ = LightSampler(std::move(lights), std::move(emitters), radius, settings.light_sampling);
   features_.has_lights = !lights_.empty();
   features_.has_intersectable_lights = !lights_.intersectable().empty();
   features_.has_distant_lights = !lights_.distant().empty();
@@ -330,6 +341,7 @@ std::size_t RenderScene::memory_bytes() const {
              m.corner_normals.capacity() * sizeof(std::uint32_t) + m.material_slots.capacity() * sizeof(std::uint32_t) +
              m.corner_uvs.capacity() * sizeof(float) + m.corner_tangents.capacity() * sizeof(std::uint32_t) +
              m.tangent_signs.capacity() + m.normal_alphas.alphas.capacity() * sizeof(std::uint16_t);
+  bytes += (emitter_offset_.capacity() + triangle_emitter_.capacity()) * sizeof(std::uint32_t);
   bytes += instances_.capacity() * sizeof(RenderInstance) + material_map_.capacity() * sizeof(std::uint32_t) +
            materials_.capacity() * sizeof(RenderMaterial);
   return bytes;

@@ -263,7 +263,7 @@ TEST(LightSampling, EmissiveTriangleMatchesPdf) {
     const float dist = dot(t.e2, qv) / det;
     if (u < 0 || v < 0 || u + v > 1 || dist <= 0) return 0;
     const float cos_l = std::abs(dot(normalize(cross(t.e1, t.e2)), dir));
-    return sampler.triangle_pmf(t.radiance, t.area) * dist * dist / (t.area * cos_l);
+    return sampler.pmf(p, {}, 1) * dist * dist / (t.area * cos_l);
   };
   Pcg32 rng(41, 42);
   const int tb = 32, pb = 32;
@@ -294,7 +294,7 @@ TEST(LightSampling, EmissiveTriangleMatchesPdf) {
   const auto r = test::chi2_test(
       [&] {
         for (;;) {  // condition on choosing the triangle: skip the point lamp
-          const auto es = sampler.sample(p, rng.next_float(), rng.next_float(), rng.next_float());
+          const auto es = sampler.sample(p, {}, rng.next_float(), rng.next_float(), rng.next_float());
           if (!es || es->emitter == 0) continue;
           ++triangle_samples;
           EXPECT_NEAR(es->sample.pdf, pdf_of(es->sample.wi), 2e-3 * es->sample.pdf);
@@ -303,7 +303,7 @@ TEST(LightSampling, EmissiveTriangleMatchesPdf) {
       },
       [&] {
         auto e = expected;
-        const double pmf = sampler.triangle_pmf(t.radiance, t.area);
+        const double pmf = sampler.pmf(p, {}, 1);
         for (double& x : e) x /= pmf;  // conditioned on the triangle
         return e;
       }(),
@@ -311,8 +311,8 @@ TEST(LightSampling, EmissiveTriangleMatchesPdf) {
   EXPECT_GT(r.p_value, 1e-4) << r.summary();
   // Selection: probability proportional to power (point lamp P vs triangle 2 pi L A).
   const double wp = luminance(Rgb(5.0f)), wt = 2 * M_PI * 2.0 * t.area;
-  EXPECT_NEAR(sampler.light_pmf(0), wp / (wp + wt), 1e-5);
-  EXPECT_NEAR(sampler.triangle_pmf(t.radiance, t.area), wt / (wp + wt), 1e-5);
+  EXPECT_NEAR(sampler.pmf(p, {}, 0), wp / (wp + wt), 1e-5);
+  EXPECT_NEAR(sampler.pmf(p, {}, 1), wt / (wp + wt), 1e-5);
 }
 
 }  // namespace

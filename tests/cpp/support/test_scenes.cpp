@@ -3,6 +3,9 @@
 
 #include <cmath>
 
+#include "strata/math/frame.h"
+#include "strata/math/rng.h"
+
 namespace strata::test {
 
 Matrix4d translation(double x, double y, double z) { return {1, 0, 0, x, 0, 1, 0, y, 0, 0, 1, z, 0, 0, 0, 1}; }
@@ -63,6 +66,49 @@ FilmDesc film(int width, int height) {
   f.full_width = f.width = width;
   f.full_height = f.height = height;
   return f;
+}
+
+Matrix4d lamp_pointing(const Vec3d& position, const Vec3d& direction) {
+  const Frame f = Frame::from_normal(Vec3(-normalize(direction)));  // columns: X, Y, -direction
+  return {f.t.x, f.b.x, f.n.x, position.x, f.t.y, f.b.y, f.n.y, position.y,
+          f.t.z, f.b.z, f.n.z, position.z, 0, 0, 0, 1};
+}
+
+std::vector<LightDesc> random_lamps(std::uint64_t seed, int count, double extent, double height) {
+  Pcg32 rng(seed, 7);
+  std::vector<LightDesc> lamps;
+  for (int i = 0; i < count; ++i) {
+    LightDesc d;
+    d.name = "Lamp" + std::to_string(i);
+    const Vec3d pos{(2 * rng.next_float() - 1) * extent, (2 * rng.next_float() - 1) * extent,
+                    height * (1 + rng.next_float())};
+    // Mostly downwards, some sideways or up.
+    const Vec3d dir{2 * rng.next_float() - 1, 2 * rng.next_float() - 1, -2 * rng.next_float() + 0.4};
+    d.light_to_world = lamp_pointing(pos, dir);
+    const float power = 10.0f * std::pow(10.0f, 3.0f * rng.next_float());
+    d.power = {power * (0.5f + rng.next_float()), power, power * (0.5f + rng.next_float())};
+    if (i % 25 == 24) {
+      d.type = LightType::Sun;
+      d.power = {0.5f, 0.5f, 0.4f};
+      d.angle = i % 50 == 49 ? 0.0f : 0.1f;
+    } else {
+      switch (i % 6) {
+        case 0: d.type = LightType::Point; break;
+        case 1: d.type = LightType::Point; d.radius = 0.05f + 0.3f * rng.next_float(); break;
+        case 2: d.type = LightType::Spot; d.spot_size = 0.3f + 1.5f * rng.next_float(); break;
+        case 3:
+          d.type = LightType::Spot;
+          d.radius = 0.1f;
+          d.spot_size = 0.5f + rng.next_float();
+          d.spot_blend = 0.5f;
+          break;
+        case 4: d.type = LightType::Area; d.shape = AreaShape::Rectangle; d.size_y = 0.3f; break;
+        default: d.type = LightType::Area; d.shape = AreaShape::Disk; d.size_x = 0.5f; break;
+      }
+    }
+    lamps.push_back(d);
+  }
+  return lamps;
 }
 
 }  // namespace strata::test

@@ -1,6 +1,10 @@
 // Small scene descriptions for analytic tests: planes, spheres, cameras.
 #pragma once
 
+#include <cstdint>
+#include <vector>
+
+#include "strata/math/vec.h"
 #include "strata/render/settings.h"
 #include "strata/scene/scene_desc.h"
 
@@ -16,5 +20,11 @@ MeshDesc smooth_sphere_mesh(const std::string& name, float radius, int segments,
 /// A camera at `position` looking down -Z (Blender's default orientation).
 CameraDesc camera_looking_down(double x, double y, double z, Projection projection, double half_extent);
 FilmDesc film(int width, int height);
+/// A transform placing a lamp at `position` with its -Z (emitting) axis along `direction`.
+Matrix4d lamp_pointing(const Vec3d& position, const Vec3d& direction);
+/// `count` lamps of every type (points with and without a radius, spots, areas of each
+/// shape, and one sun per 25), random but reproducible from `seed`, with positions in
+/// [-extent, extent]^2 x [height, 2 height] and powers over three decades.
+std::vector<LightDesc> random_lamps(std::uint64_t seed, int count, double extent, double height);
 
 }  // namespace strata::test

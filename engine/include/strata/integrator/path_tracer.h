@@ -58,8 +58,10 @@ class PathTracer {
   template <bool kClassify, bool kSplit>
   PathResult trace_impl(Ray ray, SampleStream& rng, std::uint64_t& rays, std::span<Rgb> classes) const;
   /// Emission of lamps the ray crosses before `t_end`, MIS-weighted against the
-  /// BSDF pdf that produced the ray (unweighted after the camera or a delta lobe).
-  Rgb lamps_crossed(const Ray& ray, float t_end, bool unweighted, float bsdf_pdf) const;
+  /// BSDF pdf that produced the ray (unweighted after the camera or a delta lobe) and
+  /// the light-selection probability from the vertex `from` (normal `from_normal`).
+  Rgb lamps_crossed(const Ray& ray, float t_end, bool unweighted, float bsdf_pdf, const Vec3& from,
+                    const Vec3& from_normal) const;
 
   const RenderScene& scene_;
   RenderSettings settings_;

@@ -1,7 +1,10 @@
-// Everything next-event estimation can aim at, lamps and emissive triangles, chosen
-// with probability proportional to an estimate of their power. The pdf of choosing
-// an emitter is exposed for the BSDF-hit side of multiple importance sampling, so
-// both sides use the same probability.
+// Everything next-event estimation can aim at, lamps and emissive triangles, and how
+// one is chosen from a shading point: by a light tree (light_tree.h) over lamps and
+// triangles, with suns chosen beside it (as Cycles 3.5 does: a sun has no position to
+// put in a box); or, in POWER mode and for scenes with only a handful of emitters, in
+// proportion to power alone. pmf() gives the probability of choosing an emitter from
+// a shading point for the BSDF-hit side of multiple importance sampling, so both
+// sides use the same probability.
 #pragma once
 
 #include <cstdint>
@@ -9,7 +12,9 @@
 #include <vector>
 
 #include "strata/light/light.h"
+#include "strata/light/light_tree.h"
 #include "strata/math/sampling.h"
+#include "strata/render/settings.h"
 
 namespace strata {
 
@@ -28,30 +33,43 @@ struct EmitterSample {
 
 class LightSampler {
  public:
-  LightSampler() = default;
-  LightSampler(std::vector<Light> lights, std::vector<EmissiveTriangle> triangles, float scene_radius);
+  /// With fewer emitters than this (suns not counted), a tree buys nothing over power.
+  static constexpr std::size_t kTreeMinEmitters = 5;
 
-  bool empty() const { return distribution_.empty(); }
+  LightSampler() = default;
+  LightSampler(std::vector<Light> lights, std::vector<EmissiveTriangle> triangles, float scene_radius,
+               LightSampling mode = LightSampling::Tree);
+
+  bool empty() const { return !(total_power_ > 0); }
+  bool uses_tree() const { return !tree_.empty(); }
   const std::vector<Light>& lights() const { return lights_; }
   const std::vector<EmissiveTriangle>& triangles() const { return triangles_; }
+  std::uint32_t emitter_count() const { return std::uint32_t(lights_.size() + triangles_.size()); }
   /// Lamps a ray can hit (area, point/spot with a radius): tested on every bounce.
   const std::vector<std::uint32_t>& intersectable() const { return intersectable_; }
   /// Suns with an angle: seen by rays that escape to the world.
   const std::vector<std::uint32_t>& distant() const { return distant_; }
 
-  /// Picks an emitter with u_select and samples a point on it seen from p.
-  std::optional<EmitterSample> sample(const Vec3& p, float u_select, float u1, float u2) const;
-  float light_pmf(std::uint32_t light) const { return distribution_.pmf(light); }
-  /// Probability of choosing an emissive triangle of this radiance and area: the
-  /// same formula the distribution was built from.
-  float triangle_pmf(const Rgb& radiance, float area) const;
+  /// Picks an emitter for the shading point p with normal n (zero: none) with
+  /// u_select and samples a point on it seen from p.
+  std::optional<EmitterSample> sample(const Vec3& p, const Vec3& n, float u_select, float u1, float u2) const;
+  /// The emitter sample() picks with u_select, and the probability of picking it.
+  std::optional<EmitterChoice> choose(const Vec3& p, const Vec3& n, float u_select) const;
+  /// The probability that sample(p, n, ...) picks `emitter`.
+  float pmf(const Vec3& p, const Vec3& n, std::uint32_t emitter) const;
   std::size_t memory_bytes() const;
 
  private:
+  /// Tree mode: importance of the tree and of each sun, from (p, n); returns their sum.
+  float top_importances(const Vec3& p, const Vec3& n, float* suns) const;
+
   std::vector<Light> lights_;
   std::vector<EmissiveTriangle> triangles_;
   std::vector<std::uint32_t> intersectable_, distant_;
-  DiscreteDistribution distribution_;
+  double total_power_ = 0;
+  DiscreteDistribution distribution_;  ///< power mode: over all emitters
+  LightTree tree_;                     ///< tree mode: lamps other than suns, and triangles
+  std::vector<std::uint32_t> suns_;    ///< tree mode: chosen beside the tree
 };
 
 /// Selection weight of an emissive triangle: its flux (two-sided Lambertian emitter).

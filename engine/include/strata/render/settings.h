@@ -13,6 +13,9 @@ namespace strata {
 enum class FilterType { Box, Gaussian, BlackmanHarris };
 /// Where a sample's random numbers come from (math/sample_stream.h).
 enum class SamplerType { Sobol, Independent };
+/// How next-event estimation picks an emitter (light/light_sampler.h): by a light tree
+/// that weighs distance and orientation from the shading point, or by power alone.
+enum class LightSampling { Tree, Power };
 
 /// The image: the full frame (after resolution percentage) and the rendered region
 /// inside it, in pixels from the lower-left corner (Blender's rows go bottom-up).
@@ -38,6 +41,7 @@ struct RenderSettings {
   /// Smooth meshes shade with Reshetov et al.'s consistent normal (scene/consistent_normal.h);
   /// off: the interpolated normal, whose grazing reflections can go below the surface.
   bool consistent_normals = true;
+  LightSampling light_sampling = LightSampling::Tree;
   /// Adaptive sampling, as Cycles names it: a pixel stops once the error estimated
   /// from its two half images falls below the threshold (and its neighbours' too).
   bool use_adaptive_sampling = false;

@@ -97,6 +97,12 @@ class RenderScene {
   const RenderInstance& instance(std::uint32_t i) const { return instances_[i]; }
   const RenderMesh& mesh(std::uint32_t i) const { return meshes_[i]; }
   const RenderMaterial& material_of(const RenderInstance& inst, std::uint32_t primitive) const;
+  /// The light sampler's emitter index of an emissive triangle hit by a ray;
+  /// LightTree::kNone for a triangle next-event estimation cannot pick (no area).
+  std::uint32_t emitter_of(std::uint32_t instance, std::uint32_t primitive) const {
+    const std::uint32_t first = emitter_offset_[instance];
+    return first == LightTree::kNone ? LightTree::kNone : triangle_emitter_[first + primitive];
+  }
   std::size_t memory_bytes() const;
   /// Meshes that had triangles dropped or corner normals replaced (scene/mesh_repair.h).
   const std::vector<MeshDefects>& mesh_defects() const { return mesh_defects_; }
@@ -109,6 +115,9 @@ class RenderScene {
   std::vector<RenderMaterial> materials_;     ///< [0] is the default material
   std::vector<std::uint32_t> material_map_;   ///< per instance slot -> materials_ index
   LightSampler lights_;
+  /// Per instance, where its triangles start in triangle_emitter_ (kNone: no emissive ones).
+  std::vector<std::uint32_t> emitter_offset_;
+  std::vector<std::uint32_t> triangle_emitter_;
   Rgb background_;
   SceneFeatures features_;
   TextureSet textures_;
