@@ -191,6 +191,7 @@ def memory_runs(args):
                                 int(r["own"]["rss_before_kib"])) / 1024.0
     s, c, n = out["STRATA"], out["CYCLES"], out["NONE"]
     strata_own = float(s["own"].get("memory_bytes", "nan")) / 2**20
+    strata_peak = float(s["own"].get("peak_memory_bytes", "nan")) / 2**20
     tris = int(s["own"].get("triangles", args.triangles))
     lines = ["", "### Peak memory of one render of the scene above", "",
              "Each in a fresh `blender -b` that builds the scene and, but for the baseline, "
@@ -203,14 +204,18 @@ def memory_runs(args):
              "|---|---:|---:|---:|",
              f"| baseline (scene built, no render) | {n['render_peak_mib']:.1f} | "
              f"{n['rss_mib']:.1f} | |",
-             f"| Strata | {s['render_peak_mib']:.1f} | {s['rss_mib']:.1f} | {strata_own:.1f} "
-             f"(memory_bytes; {strata_own * 2**20 / tris:.0f} B per triangle) |",
+             f"| Strata | {s['render_peak_mib']:.1f} | {s['rss_mib']:.1f} | {strata_peak:.1f} peak "
+             f"(peak_memory_bytes: scene description, scene with the BVH at its build peak, "
+             f"film), {strata_own:.1f} while rendering (memory_bytes; "
+             f"{strata_own * 2**20 / tris:.0f} B per triangle) |",
              f"| Cycles | {c['render_peak_mib']:.1f} | {c['rss_mib']:.1f} | "
              f"{fmt_mib(c['cycles_peak_mib'])} (its status line's Peak) |", "",
-             f"Strata's own figure / its render peak: "
-             f"{ratio_or_na(strata_own, s['render_peak_mib'])}; Strata / Cycles, render peak: "
+             f"Strata's own peak / its render peak: "
+             f"{ratio_or_na(strata_peak, s['render_peak_mib'])} (the rest is Blender's side of "
+             f"the export: evaluated meshes, loop triangles, numpy arrays); "
+             f"Strata / Cycles, render peak: "
              f"{ratio_or_na(s['render_peak_mib'], c['render_peak_mib'])}"
-             + (f", own figures: {strata_own / c['cycles_peak_mib']:.2f}"
+             + (f", own peaks: {strata_peak / c['cycles_peak_mib']:.2f}"
                 if c['cycles_peak_mib'] else "") + ".", ""]
     return lines
 

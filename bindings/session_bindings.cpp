@@ -95,6 +95,7 @@ void bind_session(py::module_& m) {
       .def_readonly("elapsed_seconds", &Progress::elapsed_seconds)
       .def_readonly("rays_traced", &Progress::rays_traced)
       .def_readonly("memory_bytes", &Progress::memory_bytes)
+      .def_readonly("peak_memory_bytes", &Progress::peak_memory_bytes)
       .def_readonly("relmse_estimate", &Progress::relmse_estimate)
       .def_readonly("finished", &Progress::finished)
       .def_readonly("cancelled", &Progress::cancelled)
@@ -105,6 +106,7 @@ void bind_session(py::module_& m) {
                              "fraction_done"_a = p.fraction_done,
                              "elapsed_seconds"_a = p.elapsed_seconds,
                              "rays_traced"_a = p.rays_traced, "memory_bytes"_a = p.memory_bytes,
+                             "peak_memory_bytes"_a = p.peak_memory_bytes,
                              "relmse_estimate"_a = p.relmse_estimate,
                              "finished"_a = p.finished, "cancelled"_a = p.cancelled);
            })

@@ -237,8 +237,9 @@ def _format_time(seconds):
 
 def stats_line(progress, cancelled=False):
     mem = progress.memory_bytes / (1024.0 * 1024.0)
+    peak = progress.peak_memory_bytes / (1024.0 * 1024.0)
     text = (f"Sample {progress.samples_done}/{progress.samples_total} | "
-            f"Time {_format_time(progress.elapsed_seconds)} | Mem {mem:.1f}M")
+            f"Time {_format_time(progress.elapsed_seconds)} | Mem {mem:.1f}M, Peak {peak:.1f}M")
     if progress.samples_done >= 2 and math.isfinite(progress.relmse_estimate):
         text += f" | relMSE\u2248{progress.relmse_estimate:.1e}"
     if cancelled:
@@ -260,6 +261,7 @@ def render_metadata(progress, width, height, layer_name):
         ("rays_traced", str(progress.rays_traced)),
         ("rays_per_second", f"{progress.rays_traced / seconds:.6g}"),
         ("memory_bytes", str(progress.memory_bytes)),
+        ("peak_memory_bytes", str(progress.peak_memory_bytes)),
         ("relmse_estimate", f"{progress.relmse_estimate:.6g}"),
     )]
 

@@ -17,7 +17,11 @@ void EmbreeScene::on_error(void* self, int code, const char* message) {
 }
 
 bool EmbreeScene::on_memory(void* self, std::ptrdiff_t bytes, bool) {
-  static_cast<EmbreeScene*>(self)->memory_ += bytes;
+  auto* s = static_cast<EmbreeScene*>(self);
+  const long long now = s->memory_ += bytes;
+  long long peak = s->peak_.load();
+  while (now > peak && !s->peak_.compare_exchange_weak(peak, now)) {
+  }
   return true;
 }
 

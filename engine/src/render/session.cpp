@@ -174,6 +174,7 @@ std::uint32_t round_size(int round) { return std::min<std::uint32_t>(16u, 1u << 
 }  // namespace
 
 struct Session::Impl {
+  std::size_t desc_bytes;  ///< the SceneDesc this session was built from (see Progress)
   RenderSettings settings;
   FilmDesc film_desc;
   std::vector<std::string> warnings;
@@ -201,7 +202,8 @@ struct Session::Impl {
   double end_seconds = 0;
 
   Impl(const SceneDesc& desc, const RenderSettings& s, const FilmDesc& f)
-      : settings(s),
+      : desc_bytes(memory_bytes(desc)),
+        settings(s),
         film_desc((validate(s, f), f)),
         scene(std::make_unique<RenderScene>(desc, f, s, warnings)),
         filter(s.filter, s.filter == FilterType::Box ? std::max(s.filter_width, 1e-3f) : s.filter_width),
@@ -387,6 +389,7 @@ Progress Session::progress() const {
   p.rays_traced = s.rays.load();
   p.relmse_estimate = s.relmse_estimate.load();
   p.memory_bytes = s.scene->memory_bytes() + s.film.memory_bytes();
+  p.peak_memory_bytes = s.desc_bytes + s.scene->peak_memory_bytes() + s.film.memory_bytes();
   std::lock_guard lock(s.mutex);
   p.finished = s.finished;
   p.cancelled = s.cancelled;

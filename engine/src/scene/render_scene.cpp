@@ -347,4 +347,8 @@ std::size_t RenderScene::memory_bytes() const {
   return bytes;
 }
 
+std::size_t RenderScene::peak_memory_bytes() const {
+  return memory_bytes() - accel_.memory_bytes() + accel_.peak_memory_bytes();
+}
+
 }  // namespace strata

@@ -48,12 +48,14 @@ class EmbreeScene {
   bool intersect(const Ray& ray, Hit& hit) const;
   bool occluded(const Ray& ray) const;
   std::size_t memory_bytes() const { return std::size_t(std::max<long long>(0, memory_.load())); }
+  /// The most Embree held at once, build temporaries included.
+  std::size_t peak_memory_bytes() const { return std::size_t(std::max<long long>(0, peak_.load())); }
 
  private:
   RTCDeviceTy* device_ = nullptr;
   RTCSceneTy* top_ = nullptr;
   std::vector<RTCSceneTy*> meshes_;
-  std::atomic<long long> memory_{0};
+  std::atomic<long long> memory_{0}, peak_{0};
   mutable std::mutex error_mutex_;
   std::string error_;
 

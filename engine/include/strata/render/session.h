@@ -24,6 +24,9 @@ struct Progress {
   double elapsed_seconds = 0;       ///< since start()
   std::uint64_t rays_traced = 0;    ///< camera, bounce and shadow rays
   std::size_t memory_bytes = 0;     ///< the engine's own accounting: scene, BVH, film
+  /// The most the engine held at once: while the session is built, the SceneDesc it
+  /// was given, the scene with the BVH at its build peak, and the film.
+  std::size_t peak_memory_bytes = 0;
   /// Remaining relMSE of Combined estimated from its even/odd half images (no
   /// reference needed); updated after every round; NaN until two samples exist.
   double relmse_estimate = 0;

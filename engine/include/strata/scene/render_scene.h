@@ -104,6 +104,8 @@ class RenderScene {
     return first == LightTree::kNone ? LightTree::kNone : triangle_emitter_[first + primitive];
   }
   std::size_t memory_bytes() const;
+  /// memory_bytes() with the BVH at its build peak (Embree's temporaries included).
+  std::size_t peak_memory_bytes() const;
   /// Meshes that had triangles dropped or corner normals replaced (scene/mesh_repair.h).
   const std::vector<MeshDefects>& mesh_defects() const { return mesh_defects_; }
 

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -173,5 +174,9 @@ struct SceneDesc {
   /// scene_linear role is the render's space. Empty: $OCIO.
   std::string color_config;
 };
+
+/// Bytes the description's arrays hold (meshes, packed images): what the core keeps
+/// alive, beside the scene it builds from them, until a session is constructed.
+std::size_t memory_bytes(const SceneDesc& scene);
 
 }  // namespace strata
