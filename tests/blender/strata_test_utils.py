@@ -29,6 +29,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(os.path.dirname(HERE))
 SCENES = os.path.join(REPO, "blend_scenes")
 sys.path.insert(0, SCENES)
+sys.path.insert(0, os.path.join(SCENES, "hard"))  # the hard cases: import degenerate, ...
 import matched_settings  # noqa: E402  (blend_scenes/matched_settings.py)
 from scene_parts import clear_file, diffuse_material, emission_material, world  # noqa: E402,F401
 
@@ -366,6 +367,15 @@ def enable_all_passes(layer):
         setattr(layer, toggle, True)
     layer.strata.use_pass_path_classes = True
     layer.strata.use_pass_denoising_data = True
+
+
+def render_all_passes(scene, samples, resolution, seed=0):
+    """Renders the current scene with Strata and every pass (matched settings, 2
+    threads, no compositing): {pass name: array}, each checked to be finite."""
+    matched_settings.apply(scene, samples=samples, seed=seed, resolution=resolution, threads=2)
+    scene.render.use_compositing = False
+    enable_all_passes(bpy.context.view_layer)
+    return render_multilayer(scene, 'STRATA')[0]
 
 
 # ---------------------------------------------------------------------------------

@@ -12,10 +12,8 @@ import sys
 
 import numpy as np
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, HERE)
-sys.path.insert(0, os.path.join(HERE, "..", "..", "blend_scenes", "hard"))
-import strata_test_utils as U  # noqa: E402
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import strata_test_utils as U  # noqa: E402  (also puts blend_scenes/hard on the path)
 import coplanar  # noqa: E402
 
 U.require_strata()

@@ -17,10 +17,8 @@ import sys
 import bpy
 import numpy as np
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, HERE)
-sys.path.insert(0, os.path.join(HERE, "..", "..", "blend_scenes", "hard"))
-import strata_test_utils as U  # noqa: E402
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import strata_test_utils as U  # noqa: E402  (also puts blend_scenes/hard on the path)
 import degenerate  # noqa: E402
 
 MEAN_TOLERANCE = 0.01
@@ -31,11 +29,8 @@ U.require_strata()
 
 def render(broken):
     scene = degenerate.build(broken)
-    U.matched_settings.apply(scene, samples=32, seed=0, resolution=(48, 48), threads=2)
-    scene.render.use_compositing = False
-    U.enable_all_passes(bpy.context.view_layer)
     with U.strata_reports() as reports:
-        passes, _, _ = U.render_multilayer(scene)
+        passes = U.render_all_passes(scene, samples=32, resolution=(48, 48))
     return scene, passes, reports.warnings()
 
 

@@ -11,13 +11,10 @@ statistics of tests/cpp/accel/robustness_test.cpp); a fixed 1e-4 would leak."""
 import os
 import sys
 
-import bpy
 import numpy as np
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, HERE)
-sys.path.insert(0, os.path.join(HERE, "..", "..", "blend_scenes", "hard"))
-import strata_test_utils as U  # noqa: E402
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import strata_test_utils as U  # noqa: E402  (also puts blend_scenes/hard on the path)
 import thin_gap  # noqa: E402
 
 BLACK_TOLERANCE = 1e-6
@@ -27,12 +24,7 @@ U.require_strata()
 
 
 def render(lid):
-    scene = thin_gap.build(lid)
-    U.matched_settings.apply(scene, samples=16, seed=0, resolution=(32, 32), threads=2)
-    scene.render.use_compositing = False
-    U.enable_all_passes(bpy.context.view_layer)
-    passes, _, _ = U.render_multilayer(scene)
-    return passes
+    return U.render_all_passes(thin_gap.build(lid), samples=16, resolution=(32, 32))
 
 
 closed = render(lid=True)

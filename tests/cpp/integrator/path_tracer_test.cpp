@@ -264,8 +264,8 @@ TEST(Session, BadSceneErrorsNameTheObject) {
   s.instances[0].materials = {7};
   EXPECT_THROW(Session(s, rs, test::film(8, 8)), std::exception);
   s = emissive_furnace(0.5f, 0.5f);
-  s.meshes[0].positions[4] = INFINITY;
-  EXPECT_THROW(Session(s, rs, test::film(8, 8)), std::exception);
+  s.meshes[0].positions[4] = INFINITY;  // not fatal: its triangles are dropped (mesh_repair_test.cpp)
+  EXPECT_GT(Session(s, rs, test::film(8, 8)).mesh_defects().at(0).non_finite_triangles, 0u);
   rs.samples = 0;
   EXPECT_THROW(Session(emissive_furnace(0.5f, 0.5f), rs, test::film(8, 8)), std::exception);
 }
