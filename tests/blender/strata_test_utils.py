@@ -407,6 +407,21 @@ def block_mean(a, k):
     return a.reshape(h // k, k, w // k, k, a.shape[2]).mean(axis=(1, 3))
 
 
+def same_within_noise(image, reference, what, mean_tolerance=0.01, block_tolerance=1e-3):
+    """Compares two renders of the same expected image: mean per channel within
+    `mean_tolerance` (relative) and relMSE of 4 x 4-block means below `block_tolerance`.
+    Logs both; returns the failures as messages (empty: the same within noise)."""
+    ratio = channel_means(image) / channel_means(reference)
+    block = rel_mse(block_mean(image, 4), block_mean(reference, 4))
+    log(f"{what}: mean ratio {ratio.round(4)}, block relMSE {block:.2e}")
+    failures = []
+    if (np.abs(ratio - 1) > mean_tolerance).any():
+        failures.append(f"{what}: mean ratio {ratio.round(4)}")
+    if block > block_tolerance:
+        failures.append(f"{what}: block relMSE {block:.2e} > {block_tolerance:.0e}")
+    return failures
+
+
 def check_finite_passes(passes, what):
     """Every pass of {name: array} holds only finite values. render() and
     render_multilayer() run this on every Strata render, so each end-to-end test

@@ -73,14 +73,7 @@ for lamp in ("ZeroRadiusLamp", "ZeroRadiusSpot"):
 
 _, control, control_warnings = render(broken=False)
 U.check(not control_warnings, f"the control scene has warnings: {control_warnings}")
-image, reference = passes["Combined"], control["Combined"]
-ratio = U.channel_means(image) / U.channel_means(reference)
-block = U.rel_mse(U.block_mean(image, 4), U.block_mean(reference, 4))
-U.log(f"against the control: mean ratio {ratio.round(5)}, block relMSE {block:.2e}, "
-      f"max |difference| {np.abs(U.rgb(image) - U.rgb(reference)).max():.2e}")
-if (np.abs(ratio - 1) > MEAN_TOLERANCE).any():
-    failures.append(f"mean ratio to the control {ratio.round(4)}")
-if block > BLOCK_RELMSE_TOLERANCE:
-    failures.append(f"block relMSE to the control {block:.2e} > {BLOCK_RELMSE_TOLERANCE:.0e}")
+failures += U.same_within_noise(passes["Combined"], control["Combined"], "against the control",
+                                MEAN_TOLERANCE, BLOCK_RELMSE_TOLERANCE)
 U.check(not failures, "; ".join(failures))
 U.log("passed")

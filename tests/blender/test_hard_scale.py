@@ -11,12 +11,8 @@ block relMSE 9.7e-2. Every image must be finite."""
 import os
 import sys
 
-import numpy as np
-
-HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, HERE)
-sys.path.insert(0, os.path.join(HERE, "..", "..", "blend_scenes", "hard"))
-import strata_test_utils as U  # noqa: E402
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import strata_test_utils as U  # noqa: E402  (also puts blend_scenes/hard on the path)
 from scale import transform_scene  # noqa: E402
 
 MEAN_TOLERANCE = 0.01
@@ -40,13 +36,7 @@ U.log(f"two seeds at the origin: block relMSE {noise:.2e}")
 failures = []
 for name, scale, offset in (("moved to 1e5", 1.0, (1e5, -1e5, 1e5)), ("scale 1e-4", 1e-4, (0, 0, 0)),
                             ("scale 1e4", 1e4, (0, 0, 0)), ("scale 1e-4 at 1e3", 1e-4, (1e3, 0, 0))):
-    image = render(scale, offset)
-    ratio = U.rgb(image).mean(axis=(0, 1)) / U.rgb(reference).mean(axis=(0, 1))
-    block = U.rel_mse(U.block_mean(image, 4), U.block_mean(reference, 4))
-    U.log(f"{name}: mean ratio {ratio.round(4)}, block relMSE {block:.2e}")
-    if (np.abs(ratio - 1) > MEAN_TOLERANCE).any():
-        failures.append(f"{name}: mean ratio {ratio.round(4)}")
-    if block > BLOCK_RELMSE_TOLERANCE:
-        failures.append(f"{name}: block relMSE {block:.2e} > {BLOCK_RELMSE_TOLERANCE:.0e}")
+    failures += U.same_within_noise(render(scale, offset), reference, name, MEAN_TOLERANCE,
+                                    BLOCK_RELMSE_TOLERANCE)
 U.check(not failures, "; ".join(failures))
 U.log("passed")
