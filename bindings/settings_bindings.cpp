@@ -41,8 +41,10 @@ RenderSettings make_settings(std::int64_t samples, std::int64_t seed, int max_bo
                              double time_limit, bool film_transparent, py::handle passes,
                              const std::string& sampler, bool use_adaptive_sampling,
                              double adaptive_threshold, std::int64_t adaptive_min_samples,
-                             bool consistent_normals) {
+                             bool consistent_normals, const std::string& light_sampling) {
   RenderSettings s;
+  s.light_sampling = to_enum<LightSampling>(light_sampling, {"render settings", "", "light_sampling"},
+                                            {{"TREE", LightSampling::Tree}, {"POWER", LightSampling::Power}});
   s.consistent_normals = consistent_normals;
   s.use_adaptive_sampling = use_adaptive_sampling;
   if (!std::isfinite(adaptive_threshold) || adaptive_threshold <= 0 || adaptive_threshold > 1) {
@@ -160,7 +162,8 @@ void bind_settings(py::module_& m) {
            "passes"_a = py::none(), "sampler"_a = "SOBOL",
            "use_adaptive_sampling"_a = d.use_adaptive_sampling,
            "adaptive_threshold"_a = static_cast<double>(d.adaptive_threshold),
-           "adaptive_min_samples"_a = d.adaptive_min_samples, "consistent_normals"_a = d.consistent_normals)
+           "adaptive_min_samples"_a = d.adaptive_min_samples, "consistent_normals"_a = d.consistent_normals,
+           "light_sampling"_a = "TREE")
       .def_readonly("samples", &RenderSettings::samples)
       .def_readonly("seed", &RenderSettings::seed)
       .def_readonly("max_bounces", &RenderSettings::max_bounces)
@@ -176,6 +179,10 @@ void bind_settings(py::module_& m) {
       .def_readonly("adaptive_threshold", &RenderSettings::adaptive_threshold)
       .def_readonly("adaptive_min_samples", &RenderSettings::adaptive_min_samples)
       .def_readonly("consistent_normals", &RenderSettings::consistent_normals)
+      .def_property_readonly("light_sampling",
+                             [](const RenderSettings& s) {
+                               return s.light_sampling == LightSampling::Tree ? "TREE" : "POWER";
+                             })
       .def_property_readonly("sampler",
                              [](const RenderSettings& s) {
                                return s.sampler == SamplerType::Sobol ? "SOBOL" : "INDEPENDENT";

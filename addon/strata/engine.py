@@ -192,7 +192,8 @@ def render_settings(scene, passes=()):
         film_transparent=r.film_transparent, passes=list(passes),
         use_adaptive_sampling=s.use_adaptive_sampling,
         adaptive_threshold=s.adaptive_threshold,
-        adaptive_min_samples=s.adaptive_min_samples)
+        adaptive_min_samples=s.adaptive_min_samples,
+        light_sampling=s.light_sampling)
 
 
 # ---- pixels ---------------------------------------------------------------------

@@ -11,6 +11,7 @@ def test_render_settings_defaults(core):
             s.transmission_bounces) == (64, 0, 12, 4, 4, 12)
     assert s.filter == "BLACKMAN_HARRIS" and s.filter_width == pytest.approx(1.5)
     assert (s.threads, s.time_limit, s.film_transparent) == (0, 0.0, False)
+    assert s.light_sampling == "TREE"
 
 
 def test_render_settings_keywords(core):
@@ -21,6 +22,7 @@ def test_render_settings_keywords(core):
             s.transmission_bounces, s.filter, s.filter_width, s.threads, s.time_limit,
             s.film_transparent) == (7, 3, 5, 1, 2, 3, "GAUSSIAN", 2.0, 2, 1.5, True)
     assert core.RenderSettings(filter="BOX").filter == "BOX"
+    assert core.RenderSettings(light_sampling="POWER").light_sampling == "POWER"
 
 
 def test_render_settings_are_read_only(core):
@@ -40,6 +42,7 @@ def test_render_settings_are_read_only(core):
     (dict(threads=-1), "threads must be >= 0"),
     (dict(time_limit=-1.0), "time_limit must be >= 0"),
     (dict(time_limit=math.inf), "time_limit must be >= 0"),
+    (dict(light_sampling="UNIFORM"), r"light_sampling: unknown value 'UNIFORM' \(expected one of 'TREE', 'POWER'\)"),
 ])
 def test_render_settings_validation(core, kwargs, message):
     with pytest.raises(ValueError, match=message):

@@ -35,6 +35,19 @@ class StrataSceneSettings(bpy.types.PropertyGroup):
                     "may stop it (0: automatic, from the threshold)",
         default=0, min=0, max=4096,
     )
+    light_sampling: EnumProperty(
+        name="Light Sampling",
+        description="How next-event estimation picks a light at each shading point",
+        items=(
+            ('TREE', "Light Tree",
+             "A tree over lamps and emissive triangles weighs their power, distance and "
+             "orientation from the shading point (scenes with a handful of lights or "
+             "fewer choose by power)"),
+            ('POWER', "Power", "In proportion to each light's power, the same everywhere "
+             "(as Cycles 3.4)"),
+        ),
+        default='TREE',
+    )
     time_limit: FloatProperty(
         name="Time Limit",
         description="Stop rendering after this time, keeping the samples done so far "

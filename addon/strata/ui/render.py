@@ -26,6 +26,8 @@ class STRATA_RENDER_PT_sampling(StrataRenderPanel, bpy.types.Panel):
         sub.active = settings.use_adaptive_sampling
         sub.prop(settings, "adaptive_threshold")
         sub.prop(settings, "adaptive_min_samples")
+        col = layout.column(heading="Lights")
+        col.prop(settings, "light_sampling")
 
 
 class STRATA_RENDER_PT_light_paths(StrataRenderPanel, bpy.types.Panel):
