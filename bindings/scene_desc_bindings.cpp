@@ -111,7 +111,8 @@ std::size_t add_mesh(SceneDesc& scene, const std::string& name, py::handle posit
 }
 
 std::size_t add_instance(SceneDesc& scene, const std::string& name, std::int64_t mesh,
-                         py::handle matrix, py::handle materials, int pass_index) {
+                         py::handle matrix, py::handle materials, int pass_index,
+                         double shadow_terminator_geometry_offset, double shadow_terminator_offset) {
   check_name(name, "object");
   if (mesh < 0 || static_cast<std::size_t>(mesh) >= scene.meshes.size()) {
     throw py::value_error("object '" + name + "': mesh index " + std::to_string(mesh) +
@@ -127,6 +128,13 @@ std::size_t add_instance(SceneDesc& scene, const std::string& name, std::int64_t
                                    scene.materials.size());
   }
   inst.pass_index = pass_index;
+  for (const auto& [value, label] : {std::pair{shadow_terminator_geometry_offset, "shadow_terminator_geometry_offset"},
+                                     std::pair{shadow_terminator_offset, "shadow_terminator_offset"}}) {
+    if (!(value >= 0.0 && value <= 1.0))
+      throw py::value_error("object '" + name + "': " + label + " must be in [0, 1], got " + std::to_string(value));
+  }
+  inst.shadow_terminator_geometry_offset = static_cast<float>(shadow_terminator_geometry_offset);
+  inst.shadow_terminator_offset = static_cast<float>(shadow_terminator_offset);
   scene.instances.push_back(std::move(inst));
   return scene.instances.size() - 1;
 }
@@ -329,7 +337,9 @@ py::dict instance_info(const SceneDesc& s, std::size_t i) {
   const InstanceDesc& inst = s.instances[checked_index(i, s.instances.size(), "instance")];
   return py::dict("name"_a = inst.name, "mesh"_a = inst.mesh,
                   "matrix"_a = matrix_tuple(inst.object_to_world),
-                  "materials"_a = inst.materials, "pass_index"_a = inst.pass_index);
+                  "materials"_a = inst.materials, "pass_index"_a = inst.pass_index,
+                  "shadow_terminator_geometry_offset"_a = inst.shadow_terminator_geometry_offset,
+                  "shadow_terminator_offset"_a = inst.shadow_terminator_offset);
 }
 
 std::string closure_type_name(ClosureType t) {
@@ -462,8 +472,12 @@ void bind_scene_desc(py::module_& m) {
            "bitangent sign per corner (for tangent-space normal maps).")
       .def("add_instance", &add_instance, "name"_a, "mesh"_a, "matrix"_a,
            "materials"_a = py::tuple(), "pass_index"_a = 0,
+           "shadow_terminator_geometry_offset"_a = static_cast<double>(InstanceDesc{}.shadow_terminator_geometry_offset),
+           "shadow_terminator_offset"_a = static_cast<double>(InstanceDesc{}.shadow_terminator_offset),
            "Places mesh `mesh` with the row-major 4x4 object-to-world `matrix`;\n"
-           "materials[slot] are material indices (empty: the default material).")
+           "materials[slot] are material indices (empty: the default material);\n"
+           "shadow_terminator_*: Cycles' per-object Shadow Terminator Geometry and Shading\n"
+           "Offset, in [0, 1].")
       .def("add_material", &add_material, "name"_a,
            "base_color"_a = py::make_tuple(0.8, 0.8, 0.8),
            "emission"_a = py::make_tuple(0.0, 0.0, 0.0), "closures"_a = py::none(), "pass_index"_a = 0,

@@ -13,6 +13,7 @@ object's own entry is skipped. Only when no such mesh appears (other Blender
 versions) is the object converted with `to_mesh()` after the walk."""
 from . import camera, light, material, mesh, world
 from .common import ExportError, Warnings, matrix_rows
+from .object import shadow_terminator
 
 from .mesh import defect_warnings
 
@@ -130,7 +131,7 @@ class _SceneExport:
             return  # no triangles
         try:
             self.scene.add_instance(name, index, matrix_rows(matrix), materials,
-                                    pass_index=int(ob.pass_index))
+                                    pass_index=int(ob.pass_index), **shadow_terminator(ob))
         except (TypeError, ValueError) as exc:
             raise ExportError(f"object '{name}': {exc}") from exc
         self.stats["instances" if is_instance else "objects"] += 1

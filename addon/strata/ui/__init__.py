@@ -2,9 +2,9 @@
 Blender's built-in panels made visible for Strata through COMPAT_ENGINES."""
 import bpy
 
-from . import compat, light, material, render, view_layer, world
+from . import compat, light, material, object, render, view_layer, world
 
-_modules = (render, light, material, world, view_layer)
+_modules = (render, light, material, world, view_layer, object)
 
 
 def register():

@@ -89,16 +89,32 @@ void Bsdf::set_exiting(bool exiting) {
   }
 }
 
-BsdfEval Bsdf::eval(const Vec3& wo, const Vec3& wi) const {
+namespace {
+
+/// wo and wi in the local frames of the diffuse and of the other lobes.
+struct LocalPair {
+  Vec3 wo_d, wi_d, wo_g, wi_g;
+  LocalPair(const ShadingFrames& f, const Vec3& wo, const Vec3& wi)
+      : wo_d(f.diffuse.to_local(wo)), wi_d(f.diffuse.to_local(wi)), wo_g(f.glossy.to_local(wo)),
+        wi_g(f.glossy.to_local(wi)) {}
+};
+
+}  // namespace
+
+BsdfEval Bsdf::eval(const ShadingFrames& frames, const Vec3& wo_world, const Vec3& wi_world) const {
   BsdfEval e;
   if (non_delta_weight_ <= 0) return e;
+  const LocalPair d(frames, wo_world, wi_world);
   float pdf = 0;
   for (int i = 0; i < count_; ++i) {
     const BsdfClosure& c = closures_[i];
     if (is_delta_lobe(c.lobe)) continue;
+    const bool diffuse = scatter_of(c.lobe) == Scatter::Diffuse;
+    const Vec3& wo = diffuse ? d.wo_d : d.wo_g;
+    const Vec3& wi = diffuse ? d.wi_d : d.wi_g;
     const Rgb f = std::visit([&](const auto& l) { return l.eval(wo, wi); }, c.lobe) * c.weight;
     pdf += c.sample_weight * std::visit([&](const auto& l) { return l.pdf(wo, wi); }, c.lobe);
-    if (scatter_of(c.lobe) == Scatter::Diffuse)
+    if (diffuse)
       e.diffuse += f;
     else if (wi.z < 0)
       e.transmission += f;
@@ -109,16 +125,22 @@ BsdfEval Bsdf::eval(const Vec3& wo, const Vec3& wi) const {
   return e;
 }
 
-float Bsdf::pdf(const Vec3& wo, const Vec3& wi) const {
+float Bsdf::pdf(const ShadingFrames& frames, const Vec3& wo_world, const Vec3& wi_world) const {
+  const LocalPair d(frames, wo_world, wi_world);
   float pdf = 0;
   for (int i = 0; i < count_; ++i) {
     const BsdfClosure& c = closures_[i];
-    if (!is_delta_lobe(c.lobe)) pdf += c.sample_weight * std::visit([&](const auto& l) { return l.pdf(wo, wi); }, c.lobe);
+    if (is_delta_lobe(c.lobe)) continue;
+    const bool diffuse = scatter_of(c.lobe) == Scatter::Diffuse;
+    pdf += c.sample_weight * std::visit([&](const auto& l) { return l.pdf(diffuse ? d.wo_d : d.wo_g,
+                                                                                   diffuse ? d.wi_d : d.wi_g); },
+                                        c.lobe);
   }
   return total_sample_weight_ > 0 ? pdf / total_sample_weight_ : 0.0f;
 }
 
-std::optional<BsdfSample> Bsdf::sample(const Vec3& wo, float u_lobe, float u1, float u2, float uc) const {
+std::optional<BsdfSample> Bsdf::sample(const ShadingFrames& frames, const Vec3& wo_world, float u_lobe, float u1,
+                                       float u2, float uc) const {
   if (count_ == 0) return std::nullopt;
   // Pick a closure in proportion to its sample weight.
   float target = u_lobe * total_sample_weight_;
@@ -131,14 +153,18 @@ std::optional<BsdfSample> Bsdf::sample(const Vec3& wo, float u_lobe, float u1, f
     target -= closures_[i].sample_weight;
   }
   const BsdfClosure& c = closures_[pick];
-  const auto s = std::visit([&](const auto& l) { return l.sample(wo, u1, u2, uc); }, c.lobe);
+  const Frame& frame = scatter_of(c.lobe) == Scatter::Diffuse ? frames.diffuse : frames.glossy;
+  const auto s = std::visit([&](const auto& l) { return l.sample(frame.to_local(wo_world), u1, u2, uc); }, c.lobe);
   if (!s) return std::nullopt;
+  const Vec3 wi = frame.to_world(s->wi);
+  const bool transmission = s->wi.z < 0;
   const float pick_probability = c.sample_weight / total_sample_weight_;
-  if (s->delta) return BsdfSample{s->wi, s->weight * c.weight / pick_probability, pick_probability, s->scatter, true};
+  if (s->delta)
+    return BsdfSample{wi, s->weight * c.weight / pick_probability, pick_probability, s->scatter, true, transmission};
   // A non-delta direction: the whole mixture's f and pdf (one-sample MIS over lobes).
-  const BsdfEval e = eval(wo, s->wi);
+  const BsdfEval e = eval(frames, wo_world, wi);
   if (!(e.pdf > 0)) return std::nullopt;
-  return BsdfSample{s->wi, e.total() / e.pdf, e.pdf, s->scatter, false};
+  return BsdfSample{wi, e.total() / e.pdf, e.pdf, s->scatter, false, transmission};
 }
 
 // --- From Blender's nodes ----------------------------------------------------------

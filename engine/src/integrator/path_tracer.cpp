@@ -6,6 +6,7 @@
 
 #include "strata/math/frame.h"
 #include "strata/scene/shading.h"
+#include "strata/scene/shadow_terminator.h"
 #include "strata/math/ray_offset.h"
 #include "strata/math/sampling.h"
 #include "strata/scene/surface_point.h"
@@ -173,14 +174,19 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
       exiting.set_exiting(true);
       bsdf = &exiting;
     }
-    // Shade in the frame of the view's shading normal unless the viewer is behind it
-    // (the consistent normal of a smooth mesh always faces the viewer).
-    const Vec3 n_shade = dot(sp.n_view, wo) > 0 ? sp.n_view : sp.ng;
-    const Frame frame = Frame::from_normal(n_shade);
-    const Vec3 wo_local = frame.to_local(wo);
+    // Diffuse lobes shade around the shading normal, glossy and singular ones around
+    // the view's consistent normal (always facing the viewer); each falls back to ng
+    // when the viewer is behind it.
+    const Vec3 n_diffuse = dot(sp.ns, wo) > 0 ? sp.ns : sp.ng;
+    const Vec3 n_glossy = dot(sp.n_view, wo) > 0 ? sp.n_view : sp.ng;
+    const Frame diffuse_frame = Frame::from_normal(n_diffuse);
+    const ShadingFrames frames{diffuse_frame, n_glossy == n_diffuse ? diffuse_frame : Frame::from_normal(n_glossy)};
+    // Shadow terminator remedies of the object (smooth meshes only; not on mapped normals).
+    const float terminator_cutoff = sp.normal_mapped ? 0.0f : sp.instance->terminator_cutoff;
+    const float terminator_frequency = sp.normal_mapped ? 1.0f : sp.instance->terminator_frequency;
     if (from_camera) {  // the Color passes, with glass split by Fresnel as Cycles splits it
       FirstHit& f = result.first;
-      bsdf->split_colors(wo_local.z, f.diffuse_color, f.glossy_color, f.transmission_color);
+      bsdf->split_colors(dot(n_glossy, wo), f.diffuse_color, f.glossy_color, f.transmission_color);
     }
 
     // Next-event estimation: one emitter sample, MIS against BSDF sampling.
@@ -190,14 +196,32 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
       const auto es = lights.sample(sp.p, n_shade, u_select, u.x, u.y);
       if (es && es->sample.pdf > 0 && !is_black(es->sample.radiance)) {
         const LightSample& s = es->sample;
-        const Vec3 wi_local = frame.to_local(s.wi);
-        const bool above = dot(sp.ng, s.wi) > 0;
-        // The shading and geometric normals must agree on the side of wi (no leaks).
-        if (wi_local.z != 0 && above == (wi_local.z > 0)) {
-          BsdfEval e = bsdf->eval(wo_local, wi_local);
-          if (sp.normal_mapped) e.diffuse *= bump_shadowing_term(sp.ng, n_shade, s.wi);
+        const float cos_d = dot(n_diffuse, s.wi), cos_s = dot(n_glossy, s.wi);
+        const float cos_g = dot(sp.ng, s.wi);
+        const bool above = cos_g > 0;
+        // Near the terminator of a smooth mesh with a Geometry Offset, the shadow ray
+        // starts on the smooth surface (scene/shadow_terminator.h)...
+        const float terminator = terminator_cutoff > 0 ? terminator_offset_amount(cos_d, cos_g, terminator_cutoff)
+                                                       : 0.0f;
+        // ...and decides about light the facet hides but the shading normal sees.
+        const bool shading_above = above || (terminator > 0 && cos_d > 0);
+        // Elsewhere a lobe's normal must agree with the geometry on the side of wi.
+        const bool agree_d = cos_d != 0 && (cos_d > 0) == shading_above;
+        const bool agree_s = cos_s != 0 && (cos_s > 0) == shading_above;
+        if (agree_d || agree_s) {
+          BsdfEval e = bsdf->eval(frames, wo, s.wi);
+          if (!agree_d) e.diffuse = Rgb(0.0f);
+          if (!agree_s) e.glossy = e.transmission = Rgb(0.0f);
+          if (sp.normal_mapped) e.diffuse *= bump_shadowing_term(sp.ng, n_diffuse, s.wi);
+          if (terminator_frequency > 1) e.diffuse *= terminator_shading_factor(cos_d, terminator_frequency);
           if (!is_black(e.total())) {
-            const Vec3 shadow_origin = offset_ray_origin(sp.p, sp.p_error, above ? sp.ng : -sp.ng);
+            Vec3 p_shadow = sp.p;
+            if (terminator > 0) {
+              const Vec3 smooth = sp.instance->to_world.point(
+                  smooth_surface_point(scene_.mesh(sp.instance->mesh), hit.primitive, hit.u, hit.v));
+              p_shadow = sp.p + (smooth - sp.p) * terminator;
+            }
+            const Vec3 shadow_origin = offset_ray_origin(p_shadow, sp.p_error, shading_above ? sp.ng : -sp.ng);
             // Stop just short of the light's point, so the emitter itself never occludes.
             Ray shadow{shadow_origin, s.wi, 0.0f, std::numeric_limits<float>::infinity()};
             if (std::isfinite(s.distance)) shadow.tmax = length(s.point - shadow_origin) * 0.9999f;
@@ -206,7 +230,7 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
               const float w = s.is_delta ? 1.0f : power_heuristic(s.pdf, e.pdf);
               const Rgb scale = beta * s.radiance * (w / s.pdf);
               const PathSymbol emitter = es->emitter < lights.lights().size() ? kSymbolLamp : kSymbolObjectEmission;
-              const bool transmit = wi_local.z < 0;
+              const bool transmit = !shading_above;
               const auto advanced = [&](Scatter sc) {
                 if constexpr (kClassify) return classifier_->advance(state, scatter_symbol(transmit, sc));
                 return LpeAutomaton::kDeadState;
@@ -227,15 +251,17 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
 
     // BSDF sampling.
     const Point2 u_pick = rng.next_2d(), u_dir = rng.next_2d();  // (lobe, Fresnel choice), direction
-    const auto bs = bsdf->sample(wo_local, u_pick.x, u_dir.x, u_dir.y, u_pick.y);
+    const auto bs = bsdf->sample(frames, wo, u_pick.x, u_dir.x, u_dir.y, u_pick.y);
     if (!bs || is_black(bs->weight)) break;
-    const Vec3 wi = normalize(frame.to_world(bs->wi));
-    const bool transmit = bs->wi.z < 0;
+    const Vec3 wi = normalize(bs->wi);
+    const bool transmit = bs->transmission;
     if ((dot(sp.ng, wi) > 0) == transmit) break;  // the geometry disagrees with the shading frame
-    if (sp.normal_mapped && !bs->delta) {
-      // Cycles' bump shadowing scales the diffuse lobes' value, not the pdf.
-      const BsdfEval e = bsdf->eval(wo_local, bs->wi);
-      const Rgb f = e.diffuse * bump_shadowing_term(sp.ng, n_shade, wi) + e.glossy + e.transmission;
+    if ((sp.normal_mapped || terminator_frequency > 1) && !bs->delta) {
+      // Cycles' bump shadowing and shading offset scale the diffuse lobes' value, not the pdf.
+      const BsdfEval e = bsdf->eval(frames, wo, wi);
+      const float diffuse_factor = (sp.normal_mapped ? bump_shadowing_term(sp.ng, n_diffuse, wi) : 1.0f) *
+                                   terminator_shading_factor(dot(n_diffuse, wi), terminator_frequency);
+      const Rgb f = e.diffuse * diffuse_factor + e.glossy + e.transmission;
       if (!(e.pdf > 0) || is_black(f)) break;
       beta *= f / e.pdf;
     } else {

@@ -10,6 +10,7 @@
 #include "strata/core/error.h"
 #include "strata/math/packed_normal.h"
 #include "strata/scene/mesh_repair.h"
+#include "strata/scene/shadow_terminator.h"
 
 namespace strata {
 
@@ -255,6 +256,13 @@ RenderScene::RenderScene(const SceneDesc& desc, const FilmDesc& film, const Rend
     inst.normal_to_world = Affine::from(m.normal_matrix());
     inst.negative_scale = m.determinant3() < 0;
     inst.pass_index = float(id.pass_index);
+    for (const float offset : {id.shadow_terminator_geometry_offset, id.shadow_terminator_offset})
+      if (!(offset >= 0.0f && offset <= 1.0f))
+        throw Error(what + ": shadow terminator offsets must be in [0, 1]");
+    if (!meshes_[id.mesh].corner_normals.empty()) {  // flat meshes have no terminator to hide
+      inst.terminator_cutoff = id.shadow_terminator_geometry_offset;
+      inst.terminator_frequency = terminator_frequency(id.shadow_terminator_offset);
+    }
     inst.material_offset = std::uint32_t(material_map_.size());
     for (std::uint32_t mat : id.materials) {
       if (mat >= desc.materials.size())

@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "strata/bsdf/lobes.h"
+#include "strata/math/frame.h"
 #include "strata/scene/scene_desc.h"
 
 namespace strata {
@@ -22,11 +23,21 @@ struct BsdfEval {
 };
 
 struct BsdfSample {
-  Vec3 wi;
+  Vec3 wi;        ///< in the space of wo (local, or world with ShadingFrames)
   Rgb weight;     ///< f |cos| / pdf of the mixture (delta: the lobe's weight / its pick probability)
   float pdf;      ///< mixture pdf (delta: pick probability)
   Scatter scatter;
   bool delta;
+  bool transmission;  ///< wi lies behind the sampled lobe's normal
+};
+
+/// The local frames lobes are evaluated in: diffuse lobes around `diffuse` (the
+/// interpolated or mapped normal), glossy and singular lobes around `glossy` (on
+/// smooth meshes the view's consistent normal, scene/consistent_normal.h, as
+/// Reshetov et al. prescribe it for reflections). Both identity: wo and wi are local.
+struct ShadingFrames {
+  Frame diffuse, glossy;
+  static ShadingFrames local() { return {Frame::identity(), Frame::identity()}; }
 };
 
 struct BsdfClosure {
@@ -55,9 +66,17 @@ class Bsdf {
   /// For a ray arriving at the back of a dielectric interface: invert eta.
   void set_exiting(bool exiting);
 
-  BsdfEval eval(const Vec3& wo, const Vec3& wi) const;
-  float pdf(const Vec3& wo, const Vec3& wi) const;
-  std::optional<BsdfSample> sample(const Vec3& wo, float u_lobe, float u1, float u2, float uc) const;
+  /// wo, wi in the lobes' local frame.
+  BsdfEval eval(const Vec3& wo, const Vec3& wi) const { return eval(ShadingFrames::local(), wo, wi); }
+  float pdf(const Vec3& wo, const Vec3& wi) const { return pdf(ShadingFrames::local(), wo, wi); }
+  std::optional<BsdfSample> sample(const Vec3& wo, float u_lobe, float u1, float u2, float uc) const {
+    return sample(ShadingFrames::local(), wo, u_lobe, u1, u2, uc);
+  }
+  /// wo, wi in world space, each lobe in its frame of `frames`.
+  BsdfEval eval(const ShadingFrames& frames, const Vec3& wo, const Vec3& wi) const;
+  float pdf(const ShadingFrames& frames, const Vec3& wo, const Vec3& wi) const;
+  std::optional<BsdfSample> sample(const ShadingFrames& frames, const Vec3& wo, float u_lobe, float u1, float u2,
+                                   float uc) const;
 
  private:
   std::array<BsdfClosure, kMaxClosures> closures_{};

@@ -46,6 +46,9 @@ struct RenderInstance {
   std::uint32_t material_offset = 0, material_count = 0;  ///< into RenderScene::material_map
   bool negative_scale = false;  ///< determinant < 0: the winding is reversed
   float pass_index = 0;
+  /// Shadow terminator (scene/shadow_terminator.h); only smooth meshes use them.
+  float terminator_cutoff = 0;     ///< Geometry Offset
+  float terminator_frequency = 1;  ///< from the Shading Offset; 1: none
 };
 
 /// BSDF nodes a material with texture-bound inputs may have (built per hit on the stack).

@@ -46,6 +46,9 @@ struct InstanceDesc {
   Matrix4d object_to_world = identity_matrix();
   std::vector<std::uint32_t> materials;  ///< empty: the default material
   int pass_index = 0;                    ///< Blender's object pass index (IndexOB)
+  /// Cycles' Object > Shading > Shadow Terminator (scene/shadow_terminator.h), in [0, 1].
+  float shadow_terminator_geometry_offset = 0.1f;
+  float shadow_terminator_offset = 0.0f;  ///< Shading Offset
 };
 
 /// One BSDF node of a material, after Mix and Add Shader nodes were folded into its

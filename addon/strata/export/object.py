@@ -1,0 +1,19 @@
+"""Per-object render settings Strata reads from Blender.
+
+Shadow terminator: Strata reads Cycles' own per-object settings
+(`object.cycles.shadow_terminator_geometry_offset` and `shadow_terminator_offset`,
+Object > Shading > Shadow Terminator), so a file tuned in Cycles looks the same in
+Strata and a user keeps one setting per object whichever engine renders. When the
+Cycles add-on is disabled those properties do not exist and Cycles' defaults apply."""
+
+# Cycles 3.4's defaults (intern/cycles/blender/addon/properties.py).
+GEOMETRY_OFFSET_DEFAULT = 0.1
+SHADING_OFFSET_DEFAULT = 0.0
+
+
+def shadow_terminator(ob):
+    """add_instance's shadow_terminator_* keyword arguments for object `ob`."""
+    settings = getattr(ob.original, "cycles", None)
+    geometry = getattr(settings, "shadow_terminator_geometry_offset", GEOMETRY_OFFSET_DEFAULT)
+    shading = getattr(settings, "shadow_terminator_offset", SHADING_OFFSET_DEFAULT)
+    return dict(shadow_terminator_geometry_offset=float(geometry), shadow_terminator_offset=float(shading))
