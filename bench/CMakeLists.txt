@@ -10,13 +10,16 @@ add_test(NAME bench_quick
   COMMAND ${bench_blender} --python ${CMAKE_CURRENT_SOURCE_DIR}/compare_cycles.py --
           --quick --out ${CMAKE_CURRENT_BINARY_DIR}/results --cache ${CMAKE_CURRENT_BINARY_DIR}/cache
           --embree-limit $<TARGET_FILE:strata_embree_limit>)
+add_test(NAME bench_adaptive_quick
+  COMMAND ${bench_blender} --python ${CMAKE_CURRENT_SOURCE_DIR}/adaptive.py --
+          --quick --out ${CMAKE_CURRENT_BINARY_DIR}/results --cache ${CMAKE_CURRENT_BINARY_DIR}/cache)
 add_test(NAME bench_export_quick
   COMMAND ${bench_blender} --python ${CMAKE_CURRENT_SOURCE_DIR}/export_bvh.py --
           --quick --out ${CMAKE_CURRENT_BINARY_DIR}/results)
 add_test(NAME bench_pass_cost_quick
   COMMAND ${bench_blender} --python ${CMAKE_CURRENT_SOURCE_DIR}/pass_cost.py --
           --quick --out ${CMAKE_CURRENT_BINARY_DIR}/results)
-set_tests_properties(bench_quick bench_export_quick bench_pass_cost_quick PROPERTIES
+set_tests_properties(bench_quick bench_adaptive_quick bench_export_quick bench_pass_cost_quick PROPERTIES
   ENVIRONMENT "BLENDER_USER_SCRIPTS=${CMAKE_BINARY_DIR}/blender_user_scripts;STRATA_VERBOSE=1"
   TIMEOUT 600 LABELS bench RUN_SERIAL TRUE)
 

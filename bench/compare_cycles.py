@@ -487,18 +487,25 @@ def force_strata_sampler(sampler):
     print(f"bench: Strata's sampler forced to {sampler}", flush=True)
 
 
+def bench_scenes(names):
+    """The .blend files of blend_scenes/ named in the comma-separated `names` (all
+    when empty), without those in SKIP."""
+    wanted = [s for s in names.split(",") if s]
+    scenes = sorted(glob.glob(os.path.join(REPO, "blend_scenes", "*.blend")))
+    if wanted:
+        scenes = [p for p in scenes if os.path.splitext(os.path.basename(p))[0] in wanted]
+    scenes = [p for p in scenes if os.path.splitext(os.path.basename(p))[0] not in SKIP]
+    U.check(scenes, f"no scenes matched {wanted or 'blend_scenes/*.blend'}")
+    return scenes
+
+
 def main():
     args = parse_args()
     U.require_strata()
     if args.strata_sampler:
         force_strata_sampler(args.strata_sampler)
     sphere_limit = embree_limit(args.embree_limit, args) if args.embree_limit else None
-    wanted = [s for s in args.scenes.split(",") if s]
-    scenes = sorted(glob.glob(os.path.join(REPO, "blend_scenes", "*.blend")))
-    if wanted:
-        scenes = [p for p in scenes if os.path.splitext(os.path.basename(p))[0] in wanted]
-    scenes = [p for p in scenes if os.path.splitext(os.path.basename(p))[0] not in SKIP]
-    U.check(scenes, f"no scenes matched {wanted or 'blend_scenes/*.blend'}")
+    scenes = bench_scenes(args.scenes)
     os.makedirs(args.out, exist_ok=True)
     suffix = (f"_{args.filter_type.lower()}" if args.filter_type else "") \
         + (f"_{args.strata_sampler.lower()}" if args.strata_sampler else "") \
@@ -563,4 +570,5 @@ def main():
     U.check(not bad, "bench: error estimate outside a factor %g of the true relMSE: %s"
             % (ESTIMATE_FACTOR, "; ".join(bad)))
 
-main()
+if __name__ == "__main__":   # bench/adaptive.py imports this file for its helpers
+    main()

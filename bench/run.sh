@@ -5,7 +5,9 @@
 #    (options are passed on; see its docstring);
 # 2. bench/export_bvh.py: scene export + BVH build of a 1M-triangle mesh;
 #    and peak memory of one render of it (Strata's own figure, peak RSS, Cycles' peak);
-# 3. bench/pass_cost.py: time per sample with 7 default + 4 custom path passes
+# 3. bench/adaptive.py: adaptive sampling at noise thresholds 0.1 / 0.03 / 0.01,
+#    time and true relMSE against Cycles' adaptive sampling;
+# 4. bench/pass_cost.py: time per sample with 7 default + 4 custom path passes
 #    against Combined alone, caustic scene.
 # strata_embree_limit (bench/embree_limit.cpp: raw Embree rays per second on a
 # 1M-triangle scene) runs first inside compare_cycles.py, which reports Strata's
@@ -36,6 +38,8 @@ else
 fi
 blender -b --factory-startup --addons strata --python-exit-code 1 \
   --python bench/compare_cycles.py -- "${limit_opt[@]}" "$@"
+blender -b --factory-startup --addons strata --python-exit-code 1 \
+  --python bench/adaptive.py -- "${quick[@]}"
 blender -b --factory-startup --addons strata --python-exit-code 1 \
   --python bench/pass_cost.py -- "${quick[@]}"
 STRATA_VERBOSE=1 blender -b --factory-startup --addons strata --python-exit-code 1 \
