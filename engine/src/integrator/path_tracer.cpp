@@ -193,7 +193,7 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     if (features.has_lights && bsdf->has_non_delta()) {
       const float u_select = rng.next_1d();
       const Point2 u = rng.next_2d();
-      const auto es = lights.sample(sp.p, n_shade, u_select, u.x, u.y);
+      const auto es = lights.sample(sp.p, n_diffuse, u_select, u.x, u.y);
       if (es && es->sample.pdf > 0 && !is_black(es->sample.radiance)) {
         const LightSample& s = es->sample;
         const float cos_d = dot(n_diffuse, s.wi), cos_s = dot(n_glossy, s.wi);
@@ -270,7 +270,7 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     bsdf_pdf = bs->pdf;
     skip_mis = bs->delta;
     prev_p = sp.p;
-    prev_n = n_shade;
+    prev_n = n_diffuse;
     ++bounces;
     if (bs->scatter == Scatter::Diffuse)
       ++diffuse_bounces;
