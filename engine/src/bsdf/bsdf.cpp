@@ -27,13 +27,40 @@ Rgb rgb(const Color3& c) { return {c.r, c.g, c.b}; }
 
 }  // namespace
 
-void Bsdf::add(const AnyLobe& lobe, const Rgb& weight, float albedo_estimate) {
+float SampleScale::at(float cos_o) const {
+  const float c = std::clamp(cos_o, 0.0f, 1.0f);
+  switch (kind) {
+    case Kind::None: return 1.0f;
+    case Kind::ViewFresnel: {
+      const Rgb f = fresnel.eval(c);
+      return (f.x + f.y + f.z) / 3.0f;
+    }
+    case Kind::Sheen: {
+      const float m = 1.0f - c, m2 = m * m;
+      return m2 * m2 * m * c;
+    }
+  }
+  return 1.0f;
+}
+
+void Bsdf::add(const AnyLobe& lobe, const Rgb& weight, const SampleScale& scale) {
   if (count_ >= kMaxClosures || is_black(weight)) return;
-  const float sw = std::max(0.0f, luminance(weight)) * std::max(1e-3f, albedo_estimate);
+  const float sw = std::abs(weight.x + weight.y + weight.z) / 3.0f;  // Cycles: |average(weight)|
   if (!(sw > 0)) return;
-  closures_[count_++] = {lobe, weight, sw, is_dielectric(lobe)};
-  total_sample_weight_ += sw;
+  closures_[count_++] = {lobe, weight, sw, scale, is_dielectric(lobe)};
   if (!is_delta_lobe(lobe)) non_delta_weight_ += sw;
+}
+
+float Bsdf::sample_weights(float cos_d, float cos_g, std::array<float, kMaxClosures>& w) const {
+  float total = 0;
+  for (int i = 0; i < count_; ++i) {
+    const BsdfClosure& c = closures_[i];
+    total += w[i] = c.sample_weight * c.scale.at(scatter_of(c.lobe) == Scatter::Diffuse ? cos_d : cos_g);
+  }
+  if (total > 0) return total;
+  // Every viewer-scaled weight vanished (a grazing or back-facing viewer): unscaled.
+  for (int i = 0; i < count_; ++i) total += w[i] = closures_[i].sample_weight;
+  return total;
 }
 
 Rgb Bsdf::diffuse_color() const {
@@ -105,6 +132,8 @@ BsdfEval Bsdf::eval(const ShadingFrames& frames, const Vec3& wo_world, const Vec
   BsdfEval e;
   if (non_delta_weight_ <= 0) return e;
   const LocalPair d(frames, wo_world, wi_world);
+  std::array<float, kMaxClosures> w;
+  const float total = sample_weights(d.wo_d.z, d.wo_g.z, w);
   float pdf = 0;
   for (int i = 0; i < count_; ++i) {
     const BsdfClosure& c = closures_[i];
@@ -113,7 +142,7 @@ BsdfEval Bsdf::eval(const ShadingFrames& frames, const Vec3& wo_world, const Vec
     const Vec3& wo = diffuse ? d.wo_d : d.wo_g;
     const Vec3& wi = diffuse ? d.wi_d : d.wi_g;
     const Rgb f = std::visit([&](const auto& l) { return l.eval(wo, wi); }, c.lobe) * c.weight;
-    pdf += c.sample_weight * std::visit([&](const auto& l) { return l.pdf(wo, wi); }, c.lobe);
+    if (w[i] > 0) pdf += w[i] * std::visit([&](const auto& l) { return l.pdf(wo, wi); }, c.lobe);
     if (diffuse)
       e.diffuse += f;
     else if (wi.z < 0)
@@ -121,36 +150,41 @@ BsdfEval Bsdf::eval(const ShadingFrames& frames, const Vec3& wo_world, const Vec
     else
       e.glossy += f;
   }
-  e.pdf = pdf / total_sample_weight_;
+  e.pdf = pdf / total;
   return e;
 }
 
 float Bsdf::pdf(const ShadingFrames& frames, const Vec3& wo_world, const Vec3& wi_world) const {
   const LocalPair d(frames, wo_world, wi_world);
+  std::array<float, kMaxClosures> w;
+  const float total = sample_weights(d.wo_d.z, d.wo_g.z, w);
   float pdf = 0;
   for (int i = 0; i < count_; ++i) {
     const BsdfClosure& c = closures_[i];
-    if (is_delta_lobe(c.lobe)) continue;
+    if (is_delta_lobe(c.lobe) || !(w[i] > 0)) continue;
     const bool diffuse = scatter_of(c.lobe) == Scatter::Diffuse;
-    pdf += c.sample_weight * std::visit([&](const auto& l) { return l.pdf(diffuse ? d.wo_d : d.wo_g,
+    pdf += w[i] * std::visit([&](const auto& l) { return l.pdf(diffuse ? d.wo_d : d.wo_g,
                                                                                    diffuse ? d.wi_d : d.wi_g); },
                                         c.lobe);
   }
-  return total_sample_weight_ > 0 ? pdf / total_sample_weight_ : 0.0f;
+  return total > 0 ? pdf / total : 0.0f;
 }
 
 std::optional<BsdfSample> Bsdf::sample(const ShadingFrames& frames, const Vec3& wo_world, float u_lobe, float u1,
                                        float u2, float uc) const {
   if (count_ == 0) return std::nullopt;
   // Pick a closure in proportion to its sample weight.
-  float target = u_lobe * total_sample_weight_;
+  std::array<float, kMaxClosures> w;
+  const float total =
+      sample_weights(dot(frames.diffuse.n, wo_world), dot(frames.glossy.n, wo_world), w);
+  float target = u_lobe * total;
   int pick = count_ - 1;
   for (int i = 0; i < count_; ++i) {
-    if (target < closures_[i].sample_weight) {
+    if (target < w[i]) {
       pick = i;
       break;
     }
-    target -= closures_[i].sample_weight;
+    target -= w[i];
   }
   const BsdfClosure& c = closures_[pick];
   const Frame& frame = scatter_of(c.lobe) == Scatter::Diffuse ? frames.diffuse : frames.glossy;
@@ -158,7 +192,7 @@ std::optional<BsdfSample> Bsdf::sample(const ShadingFrames& frames, const Vec3& 
   if (!s) return std::nullopt;
   const Vec3 wi = frame.to_world(s->wi);
   const bool transmission = s->wi.z < 0;
-  const float pick_probability = c.sample_weight / total_sample_weight_;
+  const float pick_probability = w[pick] / total;
   if (s->delta)
     return BsdfSample{wi, s->weight * c.weight / pick_probability, pick_probability, s->scatter, true, transmission};
   // A non-delta direction: the whole mixture's f and pdf (one-sample MIS over lobes).
@@ -212,17 +246,24 @@ Rgb average_fresnel(const Fresnel& f) {
   return sum;
 }
 
+/// Cycles scales a Fresnel-weighted microfacet closure's sample weight by its Fresnel
+/// colour seen from the viewer.
+SampleScale view_scale(const Fresnel& f) {
+  if (f.mode == Fresnel::Mode::One) return {};
+  return {SampleScale::Kind::ViewFresnel, f};
+}
+
 /// `multiscatter_f_avg`: for Multiscatter GGX, the average reflectance per bounce.
 void add_reflection(Bsdf& b, const MicrofacetDistribution& d, const Fresnel& f, const Rgb& weight,
                     const Rgb* multiscatter_f_avg = nullptr, bool first_in_weight = false) {
   if (d.effectively_smooth()) {
-    b.add(SpecularReflectionLobe{f}, weight);
+    b.add(SpecularReflectionLobe{f}, weight, view_scale(f));
     return;
   }
   MicrofacetReflectionLobe lobe{d, f};
   if (multiscatter_f_avg)
     lobe.multiscatter = multiscatter_colour(*multiscatter_f_avg, std::sqrt(d.alpha_x * d.alpha_y), first_in_weight);
-  b.add(lobe, weight);
+  b.add(lobe, weight, view_scale(f));
 }
 
 void add_dielectric(Bsdf& b, const MicrofacetDistribution& d, float ior, bool reflect, bool refract,
@@ -251,11 +292,10 @@ void add_principled(Bsdf& b, const ClosureDesc& c) {
     // Subsurface scattering is approximated by its colour on a diffuse lobe.
     const float ss = std::clamp(c.subsurface, 0.0f, 1.0f);
     const Rgb diffuse_colour = base * (1.0f - ss) + rgb(c.subsurface_color) * ss;
-    b.add(PrincipledDiffuseLobe{std::clamp(c.roughness, 0.0f, 1.0f)}, w * diffuse_colour * diffuse_weight,
-          luminance(diffuse_colour));
+    b.add(PrincipledDiffuseLobe{std::clamp(c.roughness, 0.0f, 1.0f)}, w * diffuse_colour * diffuse_weight);
     if (c.sheen > 1e-5f) {
       const Rgb sheen_colour = Rgb(1.0f) * (1.0f - c.sheen_tint) + tint * c.sheen_tint;
-      b.add(SheenLobe{}, w * sheen_colour * (c.sheen * diffuse_weight), 0.1f);
+      b.add(SheenLobe{}, w * sheen_colour * (c.sheen * diffuse_weight), {SampleScale::Kind::Sheen, {}});
     }
   }
   if (specular_weight > 1e-5f && (c.specular > 1e-5f || metallic > 1e-5f)) {
@@ -281,9 +321,9 @@ void add_principled(Bsdf& b, const ClosureDesc& c) {
     f.ior = 1.5f;
     const float r = std::clamp(c.clearcoat_roughness, 0.0f, 1.0f);
     if (r * r < MicrofacetDistribution::kSmoothAlpha)
-      b.add(SpecularReflectionLobe{f}, w * (0.25f * c.clearcoat));
+      b.add(SpecularReflectionLobe{f}, w * (0.25f * c.clearcoat), view_scale(f));
     else
-      b.add(ClearcoatLobe{r * r, f}, w * (0.25f * c.clearcoat));
+      b.add(ClearcoatLobe{r * r, f}, w * (0.25f * c.clearcoat), view_scale(f));
   }
 }
 
@@ -297,9 +337,9 @@ Bsdf build_bsdf(const ClosureDesc* closures, std::size_t count) {
     switch (c.type) {
       case ClosureType::Diffuse:
         if (c.roughness > 0)
-          b.add(OrenNayarLobe(c.roughness), weight, luminance(weight));
+          b.add(OrenNayarLobe(c.roughness), weight);
         else
-          b.add(LambertLobe{}, weight, luminance(weight));
+          b.add(LambertLobe{}, weight);
         break;
       case ClosureType::Glossy: {
         const Rgb colour = rgb(c.color);
@@ -314,7 +354,7 @@ Bsdf build_bsdf(const ClosureDesc* closures, std::size_t count) {
         add_dielectric(b, distribution(c.distribution, c.roughness), c.ior, false, true, weight);
         break;
       case ClosureType::Translucent:
-        b.add(TranslucentLobe{}, weight, luminance(weight));
+        b.add(TranslucentLobe{}, weight);
         break;
       case ClosureType::Principled:
         add_principled(b, c);

@@ -1,6 +1,10 @@
 // A BSDF at a shading point: a weighted sum of lobes (Cycles' closures), evaluated
 // together and sampled by picking one lobe by its sample weight, then weighting
-// with the pdf of the whole mixture (one-sample MIS over lobes). Evaluation keeps
+// with the pdf of the whole mixture (one-sample MIS over lobes). Sample weights are
+// Cycles 3.4's: the average of the closure weight, for Fresnel-weighted microfacet
+// lobes times the average Fresnel seen from the viewer, for sheen times its value
+// at the viewer. They only steer sampling, except for the clearcoat, whose estimate
+// depends on them as Cycles' does (bsdf/lobes.h). Evaluation keeps
 // diffuse, glossy-reflection and transmission light apart for path classes and for
 // the Cycles-compatible passes.
 #pragma once
@@ -40,10 +44,18 @@ struct ShadingFrames {
   static ShadingFrames local() { return {Frame::identity(), Frame::identity()}; }
 };
 
+/// How a closure's sample weight depends on the viewer (Cycles' setup functions).
+struct SampleScale {
+  enum class Kind { None, ViewFresnel, Sheen } kind = Kind::None;
+  Fresnel fresnel;  ///< ViewFresnel: its average at the viewer's cosine
+  float at(float cos_o) const;
+};
+
 struct BsdfClosure {
   AnyLobe lobe;
   Rgb weight;           ///< colour x mix factor
-  float sample_weight;  ///< how often it is sampled: luminance of weight x albedo estimate
+  float sample_weight;  ///< average of weight; times scale.at(cos_o) when sampling
+  SampleScale scale;
   bool dielectric;      ///< its eta depends on which side the ray arrives from
 };
 
@@ -51,7 +63,7 @@ class Bsdf {
  public:
   static constexpr int kMaxClosures = 8;
 
-  void add(const AnyLobe& lobe, const Rgb& weight, float albedo_estimate = 1.0f);
+  void add(const AnyLobe& lobe, const Rgb& weight, const SampleScale& scale = {});
   int size() const { return count_; }
   const BsdfClosure& closure(int i) const { return closures_[i]; }
   bool has_non_delta() const { return non_delta_weight_ > 0; }
@@ -79,9 +91,13 @@ class Bsdf {
                                    float uc) const;
 
  private:
+  /// Closure sample weights for a viewer at cosine cos_d to the diffuse frame's
+  /// normal and cos_g to the other lobes'; returns their sum.
+  float sample_weights(float cos_d, float cos_g, std::array<float, kMaxClosures>& w) const;
+
   std::array<BsdfClosure, kMaxClosures> closures_{};
   int count_ = 0;
-  float total_sample_weight_ = 0, non_delta_weight_ = 0;
+  float non_delta_weight_ = 0;
 };
 
 /// Builds the lobes of a material's closures as Cycles 3.4 builds them (Principled v1
