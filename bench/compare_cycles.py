@@ -82,9 +82,10 @@ ENGINES = ("STRATA", "CYCLES")
 SKIP = {"compositing": "caustic.blend plus a compositor tree; the render is caustic's"}
 # Scenes whose own bench settings replace the defaults of a full run (an option given
 # on the command line still wins; --quick uses its own for every scene). materials:
-# a wide row of ten spheres (its own aspect), reference 4096 samples so the full
-# bench stays within 20 minutes on 2 cores with cached references.
-SCENE_SETTINGS = {"materials": dict(resolution=(512, 90), ref_samples=4096)}
+# a wide row of ten spheres (its own aspect), reference 4096 samples, ladder up to
+# 256 (the 1024 rung alone takes 5 minutes here; --samples 16,64,256,1024 adds it),
+# so the full bench stays near 20 minutes on 2 cores with cached references.
+SCENE_SETTINGS = {"materials": dict(resolution=(512, 90), ref_samples=4096, samples=[16, 64, 256])}
 ESTIMATE_FACTOR = 2.0   # issue 3: the estimate within a factor 2 of the true relMSE
 LABEL = {"STRATA": "Strata", "CYCLES": "Cycles"}
 REF_SEEDS = (1_000_003, 2_000_003)   # far from the ladder's seed 0

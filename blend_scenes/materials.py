@@ -71,14 +71,7 @@ def checker_pixels(size=128, cells=8):
 
 def checker_image(blend_path):
     png = os.path.join(os.path.dirname(blend_path), TEXTURE_NAME)
-    image = bpy.data.images.new("Checker", 128, 128, alpha=False)
-    image.pixels.foreach_set(checker_pixels().ravel())
-    image.filepath_raw = png
-    image.file_format = 'PNG'
-    image.save()
-    image.source = 'FILE'
-    image.colorspace_settings.name = 'sRGB'
-    return image
+    return scene_parts.png_image("Checker", checker_pixels(), png, 'sRGB')
 
 
 def principled_material(label, inputs, distribution, image):
@@ -142,24 +135,11 @@ def build(blend_path):
     scene.collection.objects.link(cam)
     scene.camera = cam
 
-    r = scene.render
-    r.resolution_x, r.resolution_y = RESOLUTION
-    r.resolution_percentage = 100
-    if hasattr(scene, "strata"):
-        scene.strata.samples = 64
-        r.engine = 'STRATA'
-    scene.cycles.samples = 64
+    scene_parts.render_defaults(scene, RESOLUTION, 64)
     return scene
 
 
-def save(path):
-    bpy.context.preferences.filepaths.save_version = 0   # no .blend1
-    bpy.ops.wm.save_as_mainfile(filepath=path, compress=True, relative_remap=True)
-    print(f"wrote {path}")
-
-
 if __name__ == "__main__":
-    args = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
-    out = os.path.abspath(args[0]) if args else os.path.join(HERE, "materials.blend")
+    out = scene_parts.output_path(HERE, "materials.blend")
     build(out)
-    save(out)
+    scene_parts.save(out)

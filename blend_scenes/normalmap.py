@@ -47,14 +47,7 @@ def bump_normals(size=256, bumps=8):
 def normal_map_image(blend_path):
     """The map saved as normalmap_bumps.png beside the .blend, referenced as //."""
     png = os.path.join(os.path.dirname(blend_path), "normalmap_bumps.png")
-    image = bpy.data.images.new("Bumps", 256, 256, alpha=False)
-    image.pixels.foreach_set(bump_normals().ravel())  # rows from the bottom, as v
-    image.filepath_raw = png
-    image.file_format = 'PNG'
-    image.save()
-    image.source = 'FILE'
-    image.colorspace_settings.name = 'Non-Color'
-    return image
+    return scene_parts.png_image("Bumps", bump_normals(), png, 'Non-Color')
 
 
 def bumpy_material(name, image):
@@ -115,23 +108,11 @@ def build(blend_path):
     scene.collection.objects.link(cam)
     scene.camera = cam
 
-    r = scene.render
-    r.resolution_x, r.resolution_y, r.resolution_percentage = 320, 240, 100
-    if hasattr(scene, "strata"):
-        scene.strata.samples = 64
-    r.engine = 'STRATA' if hasattr(scene, "strata") else r.engine
-    scene.cycles.samples = 64
+    scene_parts.render_defaults(scene, (320, 240), 64)
     return scene
 
 
-def save(path):
-    bpy.context.preferences.filepaths.save_version = 0   # no .blend1
-    bpy.ops.wm.save_as_mainfile(filepath=path, compress=True, relative_remap=True)
-    print(f"wrote {path}")
-
-
 if __name__ == "__main__":
-    args = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
-    out = os.path.abspath(args[0]) if args else os.path.join(HERE, "normalmap.blend")
+    out = scene_parts.output_path(HERE, "normalmap.blend")
     build(out)
-    save(out)
+    scene_parts.save(out)

@@ -4,6 +4,9 @@ one shader, a uniform world. Deterministic: no random numbers, no time.
 
 Run inside Blender.
 """
+import os
+import sys
+
 import bpy
 
 
@@ -52,3 +55,41 @@ def world(scene, colour, strength=1.0, name="World"):
     w.color = colour
     scene.world = w
     return w
+
+
+def png_image(name, rgba, path, colorspace):
+    """An image of `rgba` ((h, w, 4) in [0, 1], rows from the bottom, as v) saved as
+    the PNG `path` and used from that file in `colorspace`."""
+    image = bpy.data.images.new(name, rgba.shape[1], rgba.shape[0], alpha=False)
+    image.pixels.foreach_set(rgba.ravel())
+    image.filepath_raw = path
+    image.file_format = 'PNG'
+    image.save()
+    image.source = 'FILE'
+    image.colorspace_settings.name = colorspace
+    return image
+
+
+def render_defaults(scene, resolution, samples):
+    """Resolution at 100 % and samples for both engines; the engine Strata when the
+    add-on is enabled (the file then opens in Strata)."""
+    r = scene.render
+    r.resolution_x, r.resolution_y = resolution
+    r.resolution_percentage = 100
+    if hasattr(scene, "strata"):
+        scene.strata.samples = samples
+        r.engine = 'STRATA'
+    scene.cycles.samples = samples
+
+
+def output_path(folder, default_name):
+    """The .blend a scene script writes: the path after `--`, else default_name in folder."""
+    args = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
+    return os.path.abspath(args[0]) if args else os.path.join(folder, default_name)
+
+
+def save(path):
+    """Saves the file compressed, paths relative to it, without a .blend1 backup."""
+    bpy.context.preferences.filepaths.save_version = 0
+    bpy.ops.wm.save_as_mainfile(filepath=path, compress=True, relative_remap=True)
+    print(f"wrote {path}")

@@ -304,6 +304,18 @@ def render(scene, engine=None):
 last_render_path = None
 
 
+def render_against_cycles(scene, engine):
+    """Renders `scene` with Cycles, then with `engine` (Cycles again: with seed 1, to
+    measure its own noise). Returns (cycles pixels, engine pixels), both finite."""
+    cycles, t_cycles = render(scene, 'CYCLES')
+    if engine == 'CYCLES':
+        scene.cycles.seed = 1
+    test, t_test = render(scene, engine)
+    log(f"Cycles {t_cycles:.2f} s, {engine} {t_test:.2f} s")
+    check_finite(test, engine)
+    return cycles, test
+
+
 def render_metadata(path=None, prefix="strata."):
     """{field: string} of the metadata fields starting with `prefix` (view layer part
     dropped: "strata.ViewLayer.relmse_estimate" -> "relmse_estimate") in an EXR's

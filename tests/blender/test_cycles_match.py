@@ -42,12 +42,7 @@ if engine == "STRATA":
 scene = U.open_cornell()
 U.matched_settings.apply(scene, samples=512, seed=0, resolution=(128, 128), threads=2)
 U.log("settings: " + U.matched_settings.describe(scene))
-cycles, t_cycles = U.render(scene, 'CYCLES')
-if engine == 'CYCLES':
-    scene.cycles.seed = 1
-test, t_test = U.render(scene, engine)
-U.log(f"Cycles {t_cycles:.2f} s, {engine} {t_test:.2f} s")
-U.check_finite(test, engine)
+cycles, test = U.render_against_cycles(scene, engine)
 
 lamp = cycles[..., :3].max(axis=2) > 5.0   # the lamp seen directly (radiance ~90)
 U.log(f"{int(lamp.sum())} lamp pixels")

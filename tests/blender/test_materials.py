@@ -19,14 +19,17 @@ ENGINE (default STRATA) is the engine compared with Cycles; give CYCLES to check
 the tolerance against Cycles' own noise (a second seed).
 
 Tolerance 4 %, measured: Cycles against itself (second seed) deviates by at most
-1.7 % (glass, top half: caustic paths); Strata by at most 2.4 % (clearcoat, bottom
-half), 1.7 % on Multiscatter GGX (Kulla-Conty against Cycles' random walk), 0.2-1.7 %
-elsewhere. Shown to fail: a roughness mapped as alpha = roughness instead of
-roughness^2 (bsdf.cpp, distribution()) puts six spheres outside (metal 0.35 top
-0.74, metal 0.7 top 0.70, plastic rough 0.85, clearcoat 0.87, metal 0.1 0.95,
-textured 0.92); before Multiscatter GGX had its energy compensation its sphere gave
-0.70-0.73, clearcoat as plain GGX 0.95, and the sRGB texture interpolated after
-linearising 1.05.
+1.7 % (glass, top half: caustic paths). Strata by at most 3.8 % (metal 0.1 and
+0.35, top half), which comes from the consistent shading normals of smooth meshes
+(RenderSettings.consistent_normals, Reshetov et al.; Cycles 3.4 has none): with
+them off 0.5 %. Elsewhere: Multiscatter GGX 2.9 % (1.7 % without consistent
+normals; Kulla-Conty against Cycles' random walk), clearcoat 2.3 %, glass 1.6 %,
+the rest 1.3 % or less. Shown to fail: a roughness mapped as alpha = roughness
+instead of roughness^2 (bsdf.cpp, distribution()) puts six spheres outside (metal
+0.35 top 0.74, metal 0.7 top 0.70, plastic rough 0.85, clearcoat 0.87, metal 0.1
+0.95, textured 0.92); before Multiscatter GGX had its energy compensation its
+sphere gave 0.70-0.73, the clearcoat as plain GGX 0.95, and the sRGB texture
+interpolated after linearising 1.05.
 """
 import os
 import sys
@@ -51,12 +54,7 @@ U.matched_settings.apply(scene, samples=SAMPLES, seed=0, resolution=RESOLUTION, 
 U.log("settings: " + U.matched_settings.describe(scene))
 regions = U.sphere_regions(scene, *RESOLUTION)
 U.check(len(regions) == 10, f"{MATERIALS}: {len(regions)} marked spheres, expected 10")
-cycles, t_cycles = U.render(scene, 'CYCLES')
-if engine == 'CYCLES':
-    scene.cycles.seed = 1
-test, t_test = U.render(scene, engine)
-U.log(f"Cycles {t_cycles:.2f} s, {engine} {t_test:.2f} s")
-U.check_finite(test, engine)
+cycles, test = U.render_against_cycles(scene, engine)
 
 rows = np.arange(RESOLUTION[1])[:, None] * np.ones((1, RESOLUTION[0]), bool)
 failures, worst = [], 0.0
