@@ -4,8 +4,9 @@ or a NaN (blend_scenes/hard/degenerate.py).
 The broken scene (a NaN and an Inf vertex in a flat and in a smooth grid, zero-area
 triangles beside a sliver, a zero-area and a zero-strength lamp, zero-radius point and
 spot lights) is rendered with every pass (48 x 48, 32 samples): no pass may hold a
-NaN or Inf; the warnings must name each mesh object with the number of triangles
-dropped (counted here from Blender's own mesh data), the smooth grid's broken corner
+NaN or Inf, and no sample may have been dropped as non-finite (the core's warning);
+the warnings must name each mesh object with the number of triangles dropped
+(counted here from Blender's own mesh data), the smooth grid's broken corner
 normals, and both useless lamps, and must not name the zero-radius lamps (point
 lights, as in Cycles). The control scene, which leaves out exactly what must be
 dropped, rendered with the same seed, must match: mean per channel within 1 %,
@@ -67,6 +68,8 @@ if not any("'SmoothNaNGrid'" in w and "corner normals" in w for w in warnings):
     failures.append("no warning about SmoothNaNGrid's corner normals")
 for lamp in ("ZeroAreaLamp", "ZeroStrengthLamp"):
     expect_warning(f"light '{lamp}'", "a lamp that emits nothing")
+# The core drops a non-finite sample with a warning: none may have been needed.
+failures += [f"samples were dropped: {w}" for w in warnings if "non-finite" in w]
 for lamp in ("ZeroRadiusLamp", "ZeroRadiusSpot"):
     if any(f"'{lamp}'" in w for w in warnings):
         failures.append(f"{lamp} is a valid point light but was warned about")

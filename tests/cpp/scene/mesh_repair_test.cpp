@@ -125,7 +125,9 @@ TEST(MeshRepair, SessionReportsTheCountsAndRendersTheRestFinitely) {
   normals.corner_normals.assign(18, 0.0f);
   normals.corner_normals[5] = 1.0f;  // one usable corner keeps the mesh smooth
   std::vector<MeshDefects> defects;
-  const std::vector<float> px = render_floor({mixed_mesh(), normals}, &defects, nullptr);
+  std::vector<std::string> warnings;
+  const std::vector<float> px = render_floor({mixed_mesh(), normals}, &defects, &warnings);
+  for (const std::string& w : warnings) EXPECT_EQ(w.find("non-finite"), std::string::npos) << w;
   for (float v : px) ASSERT_TRUE(std::isfinite(v));
   ASSERT_EQ(defects.size(), 2u);
   EXPECT_EQ(defects[0].mesh, 1u);
@@ -171,6 +173,8 @@ TEST(DegenerateLights, RenderWithoutNaNAndTheUselessOnesAreNamed) {
   EXPECT_TRUE(named("FlattenedSpot"));
   EXPECT_FALSE(named("ZeroRadiusPoint"));  // a point light, as in Cycles
   EXPECT_FALSE(named("TinySpherePoint"));
+  // The session drops a non-finite sample with a warning; none may have been needed.
+  for (const std::string& w : warnings) EXPECT_EQ(w.find("non-finite"), std::string::npos) << w;
 }
 
 }  // namespace
