@@ -54,12 +54,21 @@ PixelFilter::PixelFilter(FilterType type, float width) : type_(type), width_(fil
   }
   for (int i = 0; i <= kBins; ++i) cdf_[i] = float(acc[i] / sum);
   cdf_[kBins] = 1.0f;
+  guide_.resize(kBins);
+  int bin = 0;
+  for (int j = 0; j < kBins; ++j) {
+    const float u = float(j) / float(kBins);
+    while (bin < kBins - 1 && cdf_[bin + 1] <= u) ++bin;
+    guide_[j] = std::uint16_t(bin);
+  }
 }
 
 float PixelFilter::sample_1d(float u) const {
-  // First bin whose upper CDF exceeds u, then linear inside it.
-  const auto it = std::upper_bound(cdf_.begin() + 1, cdf_.end(), u);
-  const int bin = std::min(kBins - 1, int(it - cdf_.begin()) - 1);
+  // First bin whose upper CDF exceeds u, then linear inside it. The guide gives a
+  // start at or just before it (stepping back covers rounding in u * kBins).
+  int bin = guide_[std::clamp(int(u * float(kBins)), 0, kBins - 1)];
+  while (bin > 0 && cdf_[bin] > u) --bin;
+  while (bin < kBins - 1 && cdf_[bin + 1] <= u) ++bin;
   const float lo = cdf_[bin], hi = cdf_[bin + 1];
   const float t = hi > lo ? (u - lo) / (hi - lo) : 0.5f;
   return ((float(bin) + t) / float(kBins) - 0.5f) * width_;

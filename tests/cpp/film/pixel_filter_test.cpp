@@ -9,6 +9,25 @@
 namespace strata {
 namespace {
 
+// sample_1d inverts the tabulated CDF: non-decreasing in u (a guide table that
+// started its search past the right bin would step back), from one edge of the
+// support to the other (within a bin: the table's flat tails).
+TEST(PixelFilter, SampleIsAMonotoneInverse) {
+  for (const FilterType type : {FilterType::Box, FilterType::Gaussian, FilterType::BlackmanHarris}) {
+    const PixelFilter filter(type, 1.5f);
+    const float half = 0.5f * filter.support(), bin = filter.support() / 1024;
+    EXPECT_NEAR(filter.sample_1d(0.0f), -half, bin);
+    EXPECT_NEAR(filter.sample_1d(1.0f), half, bin);
+    const int n = 1 << 20;
+    float previous = filter.sample_1d(0.0f);
+    for (int i = 1; i <= n; ++i) {
+      const float x = filter.sample_1d(float(i) / float(n));
+      ASSERT_GE(x, previous) << "u = " << float(i) / float(n);
+      previous = x;
+    }
+  }
+}
+
 TEST(PixelFilter, SamplesFollowTheFilterProfile) {
   for (const FilterType type : {FilterType::Box, FilterType::Gaussian, FilterType::BlackmanHarris}) {
     for (const float width : {1.0f, 1.5f, 3.0f}) {

@@ -4,6 +4,7 @@
 // render region matches the same pixels of a full render exactly.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "strata/math/sampling.h"
@@ -31,6 +32,9 @@ class PixelFilter {
   FilterType type_;
   float width_;  ///< the support
   std::vector<float> cdf_;  ///< kBins + 1 entries, piecewise-constant density per bin
+  /// Per u in [j / kBins, (j + 1) / kBins): the first bin sample_1d can pick, so the
+  /// search is a step or two instead of a binary search per camera sample.
+  std::vector<std::uint16_t> guide_;
 };
 
 }  // namespace strata
