@@ -23,8 +23,8 @@ Tolerance 4 %, measured: Cycles against itself (second seed) deviates by at most
 0.35, top half), which comes from the consistent shading normals of smooth meshes
 (RenderSettings.consistent_normals, Reshetov et al.; Cycles 3.4 has none): with
 them off 0.5 %. Elsewhere: Multiscatter GGX 2.9 % (1.7 % without consistent
-normals; Kulla-Conty against Cycles' random walk), clearcoat 2.3 %, glass 1.6 %,
-the rest 1.3 % or less. Shown to fail: a roughness mapped as alpha = roughness
+normals; Kulla-Conty against Cycles' random walk), clearcoat 2.1 %, glass 1.6 %,
+the rest 1.2 % or less. Shown to fail: a roughness mapped as alpha = roughness
 instead of roughness^2 (bsdf.cpp, distribution()) puts six spheres outside (metal
 0.35 top 0.74, metal 0.7 top 0.70, plastic rough 0.85, clearcoat 0.87, metal 0.1
 0.95, textured 0.92); before Multiscatter GGX had its energy compensation its
