@@ -28,7 +28,8 @@ set(strata_blender_tests
   hard_coplanar 300
   hard_grazing 300
   hard_thin_gap 300
-  hard_terminator 300)
+  hard_terminator 300
+  hard_normalmap_furnace 300)
 
 while(strata_blender_tests)
   list(POP_FRONT strata_blender_tests name timeout)
