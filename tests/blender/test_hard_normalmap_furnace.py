@@ -22,10 +22,8 @@ import sys
 import bpy
 import numpy as np
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, HERE)
-sys.path.insert(0, os.path.join(HERE, "..", "..", "blend_scenes", "hard"))
-import strata_test_utils as U  # noqa: E402
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import strata_test_utils as U  # noqa: E402  (also puts blend_scenes/hard on the path)
 from normalmap_furnace import build_normalmap_furnace  # noqa: E402
 
 FLAT_TOLERANCE = 0.01

@@ -12,7 +12,7 @@ class STRATA_OBJECT_PT_shadow_terminator(StrataPanel, bpy.types.Panel):
 
     @classmethod
     def poll(cls, context):
-        ob = context.object
+        ob = getattr(context, "object", None)
         return ob is not None and ob.type != 'LIGHT' and super().poll(context)
 
     def draw(self, context):

@@ -25,6 +25,9 @@ bool is_dielectric(const AnyLobe& l) {
 
 Rgb rgb(const Color3& c) { return {c.r, c.g, c.b}; }
 
+/// Evaluated around ShadingFrames::glossy (see bsdf.h).
+bool in_reflection_frame(const AnyLobe& l) { return scatter_of(l) != Scatter::Diffuse && !is_dielectric(l); }
+
 }  // namespace
 
 float SampleScale::at(float cos_o) const {
@@ -49,13 +52,14 @@ void Bsdf::add(const AnyLobe& lobe, const Rgb& weight, const SampleScale& scale)
   if (!(sw > 0)) return;
   closures_[count_++] = {lobe, weight, sw, scale, is_dielectric(lobe)};
   if (!is_delta_lobe(lobe)) non_delta_weight_ += sw;
+  has_reflection_lobes_ |= in_reflection_frame(lobe);
 }
 
 float Bsdf::sample_weights(float cos_d, float cos_g, std::array<float, kMaxClosures>& w) const {
   float total = 0;
   for (int i = 0; i < count_; ++i) {
     const BsdfClosure& c = closures_[i];
-    total += w[i] = c.sample_weight * c.scale.at(scatter_of(c.lobe) == Scatter::Diffuse ? cos_d : cos_g);
+    total += w[i] = c.sample_weight * c.scale.at(in_reflection_frame(c.lobe) ? cos_g : cos_d);
   }
   if (total > 0) return total;
   // Every viewer-scaled weight vanished (a grazing or back-facing viewer): unscaled.
@@ -139,8 +143,9 @@ BsdfEval Bsdf::eval(const ShadingFrames& frames, const Vec3& wo_world, const Vec
     const BsdfClosure& c = closures_[i];
     if (is_delta_lobe(c.lobe)) continue;
     const bool diffuse = scatter_of(c.lobe) == Scatter::Diffuse;
-    const Vec3& wo = diffuse ? d.wo_d : d.wo_g;
-    const Vec3& wi = diffuse ? d.wi_d : d.wi_g;
+    const bool reflection_frame = in_reflection_frame(c.lobe);
+    const Vec3& wo = reflection_frame ? d.wo_g : d.wo_d;
+    const Vec3& wi = reflection_frame ? d.wi_g : d.wi_d;
     const Rgb f = std::visit([&](const auto& l) { return l.eval(wo, wi); }, c.lobe) * c.weight;
     if (w[i] > 0) pdf += w[i] * std::visit([&](const auto& l) { return l.pdf(wo, wi); }, c.lobe);
     if (diffuse)
@@ -162,9 +167,8 @@ float Bsdf::pdf(const ShadingFrames& frames, const Vec3& wo_world, const Vec3& w
   for (int i = 0; i < count_; ++i) {
     const BsdfClosure& c = closures_[i];
     if (is_delta_lobe(c.lobe) || !(w[i] > 0)) continue;
-    const bool diffuse = scatter_of(c.lobe) == Scatter::Diffuse;
-    pdf += w[i] * std::visit([&](const auto& l) { return l.pdf(diffuse ? d.wo_d : d.wo_g,
-                                                                                   diffuse ? d.wi_d : d.wi_g); },
+    const bool g = in_reflection_frame(c.lobe);
+    pdf += w[i] * std::visit([&](const auto& l) { return l.pdf(g ? d.wo_g : d.wo_d, g ? d.wi_g : d.wi_d); },
                                         c.lobe);
   }
   return total > 0 ? pdf / total : 0.0f;
@@ -187,7 +191,7 @@ std::optional<BsdfSample> Bsdf::sample(const ShadingFrames& frames, const Vec3& 
     target -= w[i];
   }
   const BsdfClosure& c = closures_[pick];
-  const Frame& frame = scatter_of(c.lobe) == Scatter::Diffuse ? frames.diffuse : frames.glossy;
+  const Frame& frame = in_reflection_frame(c.lobe) ? frames.glossy : frames.diffuse;
   const auto s = std::visit([&](const auto& l) { return l.sample(frame.to_local(wo_world), u1, u2, uc); }, c.lobe);
   if (!s) return std::nullopt;
   const Vec3 wi = frame.to_world(s->wi);

@@ -174,11 +174,11 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
       exiting.set_exiting(true);
       bsdf = &exiting;
     }
-    // Diffuse lobes shade around the shading normal, glossy and singular ones around
-    // the view's consistent normal (always facing the viewer); each falls back to ng
-    // when the viewer is behind it.
+    // Diffuse and dielectric lobes shade around the shading normal, glossy and mirror
+    // reflections around the view's consistent normal (always facing the viewer);
+    // each falls back to ng when the viewer is behind it.
     const Vec3 n_diffuse = dot(sp.ns, wo) > 0 ? sp.ns : sp.ng;
-    const Vec3 n_glossy = dot(sp.n_view, wo) > 0 ? sp.n_view : sp.ng;
+    const Vec3 n_glossy = !bsdf->has_reflection_lobes() ? n_diffuse : dot(sp.n_view, wo) > 0 ? sp.n_view : sp.ng;
     const Frame diffuse_frame = Frame::from_normal(n_diffuse);
     const ShadingFrames frames{diffuse_frame, n_glossy == n_diffuse ? diffuse_frame : Frame::from_normal(n_glossy)};
     // Shadow terminator remedies of the object (smooth meshes only; not on mapped normals).
@@ -186,7 +186,7 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     const float terminator_frequency = sp.normal_mapped ? 1.0f : sp.instance->terminator_frequency;
     if (from_camera) {  // the Color passes, with glass split by Fresnel as Cycles splits it
       FirstHit& f = result.first;
-      bsdf->split_colors(dot(n_glossy, wo), f.diffuse_color, f.glossy_color, f.transmission_color);
+      bsdf->split_colors(dot(n_diffuse, wo), f.diffuse_color, f.glossy_color, f.transmission_color);
     }
 
     // Next-event estimation: one emitter sample, MIS against BSDF sampling.
@@ -205,13 +205,10 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
                                                        : 0.0f;
         // ...and decides about light the facet hides but the shading normal sees.
         const bool shading_above = above || (terminator > 0 && cos_d > 0);
-        // Elsewhere a lobe's normal must agree with the geometry on the side of wi.
-        const bool agree_d = cos_d != 0 && (cos_d > 0) == shading_above;
-        const bool agree_s = cos_s != 0 && (cos_s > 0) == shading_above;
-        if (agree_d || agree_s) {
+        // Elsewhere the lobes' normals must agree with the geometry on the side of wi.
+        const bool agree = cos_d != 0 && cos_s != 0 && (cos_d > 0) == shading_above && (cos_s > 0) == shading_above;
+        if (agree) {
           BsdfEval e = bsdf->eval(frames, wo, s.wi);
-          if (!agree_d) e.diffuse = Rgb(0.0f);
-          if (!agree_s) e.glossy = e.transmission = Rgb(0.0f);
           if (sp.normal_mapped) e.diffuse *= bump_shadowing_term(sp.ng, n_diffuse, s.wi);
           if (terminator_frequency > 1) e.diffuse *= terminator_shading_factor(cos_d, terminator_frequency);
           if (!is_black(e.total())) {

@@ -941,13 +941,14 @@ def check_panels_draw():
     lights[3].shape = 'RECTANGLE'
     layer = bpy.context.view_layer
     layer.strata.light_path_passes.add().expression = "C D (L"
+    ob = bpy.data.objects.new("PanelObject", bpy.data.meshes.new("PanelMesh"))
     drawn = 0
     for cls in bpy.types.Panel.__subclasses__():
         if not cls.__name__.startswith("STRATA_") or not getattr(cls, "is_registered", False):
             continue
         for light in lights:
             ctx = _FakeContext(scene=scene, engine='STRATA', light=light, material=mat,
-                               world=scene.world, view_layer=layer, camera=scene.camera.data)
+                               world=scene.world, view_layer=layer, camera=scene.camera.data, object=ob)
             fake = _FakeContext(layout=_FakeLayout(errors))
             if not cls.poll(ctx):
                 continue

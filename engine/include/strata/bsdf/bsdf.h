@@ -35,10 +35,11 @@ struct BsdfSample {
   bool transmission;  ///< wi lies behind the sampled lobe's normal
 };
 
-/// The local frames lobes are evaluated in: diffuse lobes around `diffuse` (the
-/// interpolated or mapped normal), glossy and singular lobes around `glossy` (on
-/// smooth meshes the view's consistent normal, scene/consistent_normal.h, as
-/// Reshetov et al. prescribe it for reflections). Both identity: wo and wi are local.
+/// The local frames lobes are evaluated in: diffuse and dielectric lobes around
+/// `diffuse` (the interpolated or mapped normal), glossy and mirror reflection lobes
+/// around `glossy` (on smooth meshes the view's consistent normal,
+/// scene/consistent_normal.h, which Reshetov et al. derive for reflections only).
+/// Both identity: wo and wi are local.
 struct ShadingFrames {
   Frame diffuse, glossy;
   static ShadingFrames local() { return {Frame::identity(), Frame::identity()}; }
@@ -67,6 +68,8 @@ class Bsdf {
   int size() const { return count_; }
   const BsdfClosure& closure(int i) const { return closures_[i]; }
   bool has_non_delta() const { return non_delta_weight_ > 0; }
+  /// Some lobe is evaluated in ShadingFrames::glossy (glossy or mirror reflection).
+  bool has_reflection_lobes() const { return has_reflection_lobes_; }
   /// Sum of the diffuse / glossy / transmission closure weights (Cycles' Color passes).
   Rgb diffuse_color() const;
   Rgb glossy_color() const;
@@ -98,6 +101,7 @@ class Bsdf {
   std::array<BsdfClosure, kMaxClosures> closures_{};
   int count_ = 0;
   float non_delta_weight_ = 0;
+  bool has_reflection_lobes_ = false;
 };
 
 /// Builds the lobes of a material's closures as Cycles 3.4 builds them (Principled v1
