@@ -51,6 +51,10 @@ benched.
 does not expose yet (it wraps the add-on's RenderSettings call in this process);
 outputs get a _<sampler> suffix. It compares the samplers on the same machine load.
 
+--light-sampling TREE (or POWER) sets Strata's scene.strata.light_sampling in every
+scene (outputs get a _<mode> suffix), to compare the light tree with selection by
+power alone (what Cycles 3.4 does) against the same cached reference.
+
 --quick (for CI, ctest bench_quick): 64 x 64 pixels, samples 16 and 64 (the bottom of
 the full ladder), reference 1024 samples. It checks that the harness runs end to end and writes its outputs, and
 fails if Strata's relMSE estimate is outside a factor 2 of the true relMSE at any
@@ -85,7 +89,11 @@ SKIP = {"compositing": "caustic.blend plus a compositor tree; the render is caus
 # a wide row of ten spheres (its own aspect), reference 4096 samples, ladder up to
 # 256 (the 1024 rung alone takes 5 minutes here; --samples 16,64,256,1024 adds it),
 # so the full bench stays near 20 minutes on 2 cores with cached references.
-SCENE_SETTINGS = {"materials": dict(resolution=(512, 90), ref_samples=4096, samples=[16, 64, 256])}
+# manylights: 104 lamps and 10k emissive triangles cost Cycles ~0.16 s per sample at
+# 128^2: 128^2, a 4096-sample reference (~8 minutes, once), ladder up to 256 (the
+# 1024 rung takes 4 minutes for both engines).
+SCENE_SETTINGS = {"materials": dict(resolution=(512, 90), ref_samples=4096, samples=[16, 64, 256]),
+                  "manylights": dict(resolution=128, ref_samples=4096, samples=[16, 64, 256])}
 ESTIMATE_FACTOR = 2.0   # issue 3: the estimate within a factor 2 of the true relMSE
 LABEL = {"STRATA": "Strata", "CYCLES": "Cycles"}
 REF_SEEDS = (1_000_003, 2_000_003)   # far from the ladder's seed 0
@@ -106,6 +114,10 @@ def parse_args():
     p.add_argument("--strata-sampler", choices=("SOBOL", "INDEPENDENT"),
                    help="Strata's sampler (the core's RenderSettings.sampler, which the "
                         "add-on does not expose yet: set by wrapping the add-on's call)")
+    p.add_argument("--light-sampling", choices=("TREE", "POWER"),
+                   help="Strata's scene.strata.light_sampling for every scene (default: "
+                        "each file's own, TREE unless saved otherwise); outputs get a "
+                        "_<mode> suffix")
     p.add_argument("--embree-limit", metavar="PATH",
                    help="strata_embree_limit binary: run it first and report Strata's rays "
                         "per second as a fraction of its intersect/occluded rates")
@@ -166,6 +178,8 @@ def prepare(scene_path, args, samples, seed):
                              filter_width=args.filter_width)
     # The render layer is what is measured, not a scene's composite.
     scene.render.use_compositing = False
+    if args.light_sampling:
+        scene.strata.light_sampling = args.light_sampling
     return scene
 
 
@@ -510,6 +524,7 @@ def main():
     os.makedirs(args.out, exist_ok=True)
     suffix = (f"_{args.filter_type.lower()}" if args.filter_type else "") \
         + (f"_{args.strata_sampler.lower()}" if args.strata_sampler else "") \
+        + (f"_{args.light_sampling.lower()}" if args.light_sampling else "") \
         + ("_quick" if args.quick else "")
     lines = ["## Strata against Cycles: speed and error", "",
              f"Command: `{args.command}`", "", f"Machine: {machine()}.", "",

@@ -57,6 +57,18 @@ def world(scene, colour, strength=1.0, name="World"):
     return w
 
 
+def camera(scene, location, pitch, lens):
+    """A camera at `location` looking along its -Z tilted up from straight down by
+    `pitch` radians (no roll, facing +Y), made the scene's camera."""
+    cam = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
+    cam.data.lens = lens
+    cam.location = location
+    cam.rotation_euler = (pitch, 0.0, 0.0)
+    scene.collection.objects.link(cam)
+    scene.camera = cam
+    return cam
+
+
 def png_image(name, rgba, path, colorspace):
     """An image of `rgba` ((h, w, 4) in [0, 1], rows from the bottom, as v) saved as
     the PNG `path` and used from that file in `colorspace`."""
