@@ -182,7 +182,7 @@ def prepare(scene_path, args, samples, seed):
                              filter_width=args.filter_width)
     # The render layer is what is measured, not a scene's composite.
     scene.render.use_compositing = False
-    if args.light_sampling:
+    if getattr(args, "light_sampling", None):   # other benches' args may not have it
         scene.strata.light_sampling = args.light_sampling
     return scene
 
