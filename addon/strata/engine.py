@@ -193,7 +193,8 @@ def render_settings(scene, passes=()):
         use_adaptive_sampling=s.use_adaptive_sampling,
         adaptive_threshold=s.adaptive_threshold,
         adaptive_min_samples=s.adaptive_min_samples,
-        light_sampling=s.light_sampling)
+        light_sampling=s.light_sampling,
+        consistent_normals=s.use_consistent_normals)
 
 
 # ---- pixels ---------------------------------------------------------------------

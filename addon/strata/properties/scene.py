@@ -48,6 +48,14 @@ class StrataSceneSettings(bpy.types.PropertyGroup):
         ),
         default='TREE',
     )
+    use_consistent_normals: BoolProperty(
+        name="Consistent Normals",
+        description="Bend the interpolated normals of smooth meshes so that mirror and "
+                    "glossy reflections never point below the surface (no black rims on "
+                    "low-poly smooth objects; Reshetov et al. 2010). Cycles has no such "
+                    "correction: switch off to match its look exactly",
+        default=True,
+    )
     time_limit: FloatProperty(
         name="Time Limit",
         description="Stop rendering after this time, keeping the samples done so far "

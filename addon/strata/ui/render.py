@@ -28,6 +28,8 @@ class STRATA_RENDER_PT_sampling(StrataRenderPanel, bpy.types.Panel):
         sub.prop(settings, "adaptive_min_samples")
         col = layout.column(heading="Lights")
         col.prop(settings, "light_sampling")
+        col = layout.column(heading="Shading")
+        col.prop(settings, "use_consistent_normals")
 
 
 class STRATA_RENDER_PT_light_paths(StrataRenderPanel, bpy.types.Panel):

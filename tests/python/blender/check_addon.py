@@ -880,6 +880,11 @@ def check_registration():
           == (3, 'GAUSSIAN', 2.5, 9, 4), f"render settings from the scene: {settings!r}")
     r.threads_mode = 'AUTO'
     check(strata_engine.render_settings(scene).threads == 0, "AUTO threads must map to 0")
+    check(s.use_consistent_normals and strata_engine.render_settings(scene).consistent_normals,
+          "consistent normals are on by default and reach the core")
+    s.use_consistent_normals = False
+    check(not strata_engine.render_settings(scene).consistent_normals,
+          "scene.strata.use_consistent_normals = False must reach the core")
     for name in ("STRATA_RENDER_PT_sampling", "STRATA_RENDER_PT_light_paths_max_bounces",
                  "STRATA_RENDER_PT_film", "STRATA_LIGHT_PT_light", "STRATA_LIGHT_PT_spot",
                  "STRATA_MATERIAL_PT_surface", "STRATA_WORLD_PT_surface"):
