@@ -20,11 +20,10 @@ the tolerance against Cycles' own noise (a second seed).
 
 Tolerance 4 %, measured: Cycles against itself (second seed) deviates by at most
 1.7 % (glass, top half: caustic paths). Strata by at most 3.8 % (metal 0.1 and
-0.35, top half), which comes from the consistent shading normals of smooth meshes
-(RenderSettings.consistent_normals, Reshetov et al.; Cycles 3.4 has none): with
-them off 0.5 %. Elsewhere: Multiscatter GGX 2.9 % (1.7 % without consistent
-normals; Kulla-Conty against Cycles' random walk), clearcoat 2.1 %, glass 1.6 %,
-the rest 1.2 % or less. Shown to fail: a roughness mapped as alpha = roughness
+0.35, top half: the lamp highlight and sky reflection; cause open, issue 5 — not the
+consistent normals, which give the same figures to four decimals when switched
+off). Elsewhere: Multiscatter GGX 2.8 % (Kulla-Conty against Cycles' random walk),
+clearcoat 2.0 %, glass 1.7 %, the rest 1.2 % or less. Shown to fail: a roughness mapped as alpha = roughness
 instead of roughness^2 (bsdf.cpp, distribution()) puts six spheres outside (metal
 0.35 top 0.74, metal 0.7 top 0.70, plastic rough 0.85, clearcoat 0.87, metal 0.1
 0.95, textured 0.92); before Multiscatter GGX had its energy compensation its
