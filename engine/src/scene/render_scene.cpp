@@ -102,39 +102,27 @@ RenderMesh convert_mesh(const MeshDesc& d, bool keep_uvs, bool keep_tangents, bo
   }
 
   // Keep corner normals only where they differ from the face normal: a flat-shaded
-  // mesh needs none (model only what the scene needs).
+  // mesh needs none (model only what the scene needs). repair_mesh() has already
+  // dropped zero-area triangles and replaced every unusable corner normal.
   if (!d.corner_normals.empty()) {
     bool smooth = false;
-    std::size_t bad = 0;
     for (std::size_t t = 0; t < nt && !smooth; ++t) {
       const auto& tri = m.triangles[t];
       const Vec3 c = cross(m.positions[tri[1]] - m.positions[tri[0]], m.positions[tri[2]] - m.positions[tri[0]]);
-      const float len = length(c);
       for (int k = 0; k < 3; ++k) {
         const float* n = &d.corner_normals[9 * t + 3 * k];
         const Vec3 cn{n[0], n[1], n[2]};
-        if (!is_finite(cn)) continue;  // counted below if the mesh keeps its normals
-        if (!(len > 0) || dot(cn, c) < 0.99999f * len * length(cn)) smooth = true;
+        if (dot(cn, c) < 0.99999f * length(c) * length(cn)) smooth = true;
       }
     }
     if (smooth) {
       m.corner_normals.resize(3 * nt);
-      for (std::size_t i = 0; i < 3 * nt; ++i) {
-        Vec3 n{d.corner_normals[3 * i], d.corner_normals[3 * i + 1], d.corner_normals[3 * i + 2]};
-        if (!is_finite(n) || !(length_squared(n) > 0)) {
-          // A broken corner normal is replaced by its face's normal.
-          const auto& tri = m.triangles[i / 3];
-          n = cross(m.positions[tri[1]] - m.positions[tri[0]], m.positions[tri[2]] - m.positions[tri[0]]);
-          ++bad;
-        }
-        m.corner_normals[i] = pack_unit_vector(n);
-      }
+      for (std::size_t i = 0; i < 3 * nt; ++i)
+        m.corner_normals[i] =
+            pack_unit_vector({d.corner_normals[3 * i], d.corner_normals[3 * i + 1], d.corner_normals[3 * i + 2]});
       if (consistent_normals)
         m.normal_alphas = compute_consistent_normal_alphas(m.positions, nv, m.triangles, m.corner_normals);
     }
-    if (bad)
-      warnings.push_back(what + ": " + std::to_string(bad) +
-                         " corner normals are not finite; those corners use the face normal");
   }
   return m;
 }
