@@ -126,6 +126,9 @@ void bind_session(py::module_& m) {
            "Waits up to `timeout` seconds (GIL released); True once the render finished.")
       .def("progress", &Session::progress)
       .def("warnings", &Session::warnings)
+      .def("kernel", &Session::kernel,
+           "The path tracer variant this render runs: the scene features and passes it is "
+           "compiled for ('none' is the leanest).")
       .def(
           "mesh_defects",
           [](const Session& s) {

@@ -42,8 +42,9 @@ RenderSettings make_settings(std::int64_t samples, std::int64_t seed, int max_bo
                              const std::string& sampler, bool use_adaptive_sampling,
                              double adaptive_threshold, std::int64_t adaptive_min_samples,
                              bool consistent_normals, const std::string& light_sampling,
-                             const std::string& normal_map_mode) {
+                             const std::string& normal_map_mode, bool general_kernel) {
   RenderSettings s;
+  s.general_kernel = general_kernel;
   s.normal_map_mode = to_enum<NormalMapMode>(normal_map_mode, {"render settings", "", "normal_map_mode"},
                                              {{"CYCLES", NormalMapMode::Cycles},
                                               {"MICROFACET", NormalMapMode::Microfacet}});
@@ -167,7 +168,8 @@ void bind_settings(py::module_& m) {
            "use_adaptive_sampling"_a = d.use_adaptive_sampling,
            "adaptive_threshold"_a = static_cast<double>(d.adaptive_threshold),
            "adaptive_min_samples"_a = d.adaptive_min_samples, "consistent_normals"_a = d.consistent_normals,
-           "light_sampling"_a = "TREE", "normal_map_mode"_a = "CYCLES")
+           "light_sampling"_a = "TREE", "normal_map_mode"_a = "CYCLES",
+           "general_kernel"_a = d.general_kernel)
       .def_readonly("samples", &RenderSettings::samples)
       .def_readonly("seed", &RenderSettings::seed)
       .def_readonly("max_bounces", &RenderSettings::max_bounces)
@@ -183,6 +185,7 @@ void bind_settings(py::module_& m) {
       .def_readonly("adaptive_threshold", &RenderSettings::adaptive_threshold)
       .def_readonly("adaptive_min_samples", &RenderSettings::adaptive_min_samples)
       .def_readonly("consistent_normals", &RenderSettings::consistent_normals)
+      .def_readonly("general_kernel", &RenderSettings::general_kernel)
       .def_property_readonly("light_sampling",
                              [](const RenderSettings& s) {
                                return s.light_sampling == LightSampling::Tree ? "TREE" : "POWER";

@@ -195,7 +195,8 @@ def render_settings(scene, passes=()):
         adaptive_min_samples=s.adaptive_min_samples,
         light_sampling=s.light_sampling,
         consistent_normals=s.use_consistent_normals,
-        normal_map_mode=s.normal_map_mode)
+        normal_map_mode=s.normal_map_mode,
+        general_kernel=s.debug_general_kernel)
 
 
 # ---- pixels ---------------------------------------------------------------------
@@ -250,10 +251,11 @@ def stats_line(progress, cancelled=False):
     return text
 
 
-def render_metadata(progress, width, height, layer_name):
+def render_metadata(progress, width, height, layer_name, kernel):
     """(field, value) pairs for the Render Result's stamp data, which Blender writes
     into the headers of saved EXRs; named as Cycles names its own
-    ("cycles.<view layer>.samples"): "strata.<view layer>.<field>"."""
+    ("cycles.<view layer>.samples"): "strata.<view layer>.<field>". `kernel`: the
+    path tracer variant that ran (Session.kernel())."""
     seconds = max(progress.elapsed_seconds, 1e-9)
     samples = progress.samples_done
     prefix = f"strata.{layer_name}."
@@ -266,6 +268,7 @@ def render_metadata(progress, width, height, layer_name):
         ("memory_bytes", str(progress.memory_bytes)),
         ("peak_memory_bytes", str(progress.peak_memory_bytes)),
         ("relmse_estimate", f"{progress.relmse_estimate:.6g}"),
+        ("kernel", kernel),
     )]
 
 
@@ -357,7 +360,7 @@ def _run(engine, depsgraph, region, result):
     full_result = engine.get_result()
     if full_result is not None:
         for field, value in render_metadata(progress, region.width, region.height,
-                                            depsgraph.view_layer.name):
+                                            depsgraph.view_layer.name, session.kernel()):
             full_result.stamp_data_add_field(field, value)
     if _VERBOSE:
         print(f"Strata: wrote {fast + slow} pass(es) of {region.width}x{region.height} in "

@@ -48,6 +48,13 @@ class StrataSceneSettings(bpy.types.PropertyGroup):
         ),
         default='TREE',
     )
+    debug_general_kernel: BoolProperty(
+        name="General Kernel",
+        description="Debug: run the path tracer compiled for every scene feature (textures, "
+                    "normal maps, glass, data passes) instead of the one specialised for this "
+                    "scene. The image is the same; only benchmarks need it",
+        default=False,
+    )
     use_consistent_normals: BoolProperty(
         name="Consistent Normals",
         description="Bend the interpolated normals of smooth meshes so that mirror and "

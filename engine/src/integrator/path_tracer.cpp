@@ -1,11 +1,14 @@
 // Path tracing kernel (see integrator/path_tracer.h).
 #include "strata/integrator/path_tracer.h"
 
+#include <array>
 #include <bit>
 #include <cmath>
 #include <optional>
+#include <utility>
 
 #include "strata/bsdf/microfacet_normal_map.h"
+#include "strata/integrator/kernel_variant.h"
 #include "strata/math/frame.h"
 #include "strata/scene/shading.h"
 #include "strata/scene/shadow_terminator.h"
@@ -57,17 +60,18 @@ int lobe_family(Scatter s, bool transmission) {
 }  // namespace
 
 PathTracer::PathTracer(const RenderScene& scene, const RenderSettings& settings, const LpeAutomaton* classifier,
-                       bool split_light)
-    : scene_(scene), settings_(settings), classifier_(classifier), split_light_(split_light) {}
+                       unsigned variant)
+    : scene_(scene), settings_(settings), classifier_(classifier), trace_function_(variant_function(variant)) {}
+
+PathTracer::TraceFunction PathTracer::variant_function(unsigned variant) {
+  static constexpr auto table = []<std::size_t... V>(std::index_sequence<V...>) {
+    return std::array<TraceFunction, sizeof...(V)>{&PathTracer::trace_impl<unsigned(V)>...};
+  }(std::make_index_sequence<kKernelVariants>{});
+  return table.at(variant);
+}
 
 PathResult PathTracer::trace(Ray ray, SampleStream& rng, std::uint64_t& rays, std::span<Rgb> classes) const {
-  const bool classify = classifier_ && !classes.empty();
-  if (classify) {
-    return split_light_ ? trace_impl<true, true>(ray, rng, rays, classes)
-                        : trace_impl<true, false>(ray, rng, rays, classes);
-  }
-  return split_light_ ? trace_impl<false, true>(ray, rng, rays, classes)
-                      : trace_impl<false, false>(ray, rng, rays, classes);
+  return (this->*trace_function_)(ray, rng, rays, classes);
 }
 
 Rgb PathTracer::lamps_crossed(const Ray& ray, float t_end, bool unweighted, float bsdf_pdf, const Vec3& from,
@@ -83,8 +87,11 @@ Rgb PathTracer::lamps_crossed(const Ray& ray, float t_end, bool unweighted, floa
   return sum;
 }
 
-template <bool kClassify, bool kSplit>
+template <unsigned kVariant>
 PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& rays, std::span<Rgb> classes) const {
+  constexpr bool kClassify = kVariant & kKernelClassify, kSplit = kVariant & kKernelSplitLight;
+  constexpr bool kFirstHit = kVariant & kKernelFirstHit, kDetail = kVariant & kKernelSurfaceDetail;
+  constexpr bool kDielectrics = kVariant & kKernelDielectrics;
   const SceneFeatures& features = scene_.features();
   const LightSampler& lights = scene_.lights();
   PathResult result;
@@ -131,16 +138,16 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
       break;
     }
 
-    const SurfacePoint sp = make_surface_point(scene_, ray, hit);
+    const SurfacePoint sp = make_surface_point<kDetail>(scene_, ray, hit);
     const RenderMaterial& mat = *sp.material;
     const Vec3 wo = -ray.direction;
     // Textured materials build their BSDF here; the others use the prebuilt one.
     // (optional: a Bsdf is ~1 KB, and zeroing unused ones on every bounce showed in profiles)
     std::optional<Bsdf> textured;
     const Bsdf* material_bsdf = &mat.bsdf;
-    if (mat.textured())
+    if (kDetail && mat.textured())
       material_bsdf = &textured.emplace(material_bsdf_at(scene_.textures(), mat, sp.u, sp.v, sp.uv_footprint));
-    if (from_camera) {
+    if (kFirstHit && from_camera) {
       FirstHit& f = result.first;
       f.depth = scene_.camera().view_depth(sp.p);
       f.normal = sp.ns;
@@ -174,19 +181,19 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     // The BSDF, with eta inverted when the ray leaves a dielectric from inside.
     std::optional<Bsdf> exiting;
     const Bsdf* bsdf = material_bsdf;
-    if (!sp.front_face && mat.has_dielectric) {
+    if (kDielectrics && !sp.front_face && mat.has_dielectric) {
       exiting.emplace(*material_bsdf).set_exiting(true);
       bsdf = &*exiting;
     }
     // Microfacet normal mapping: the lobes shade on a microsurface around the unmapped
     // normal (bsdf/microfacet_normal_map.h); nearly unperturbed points shade around it.
-    const bool microfacet_map = settings_.normal_map_mode == NormalMapMode::Microfacet && sp.normal_mapped &&
+    const bool microfacet_map = kDetail && settings_.normal_map_mode == NormalMapMode::Microfacet && sp.normal_mapped &&
                                 !bsdf->has_transmission_lobes();
     const Vec3 n_macro = microfacet_map && dot(sp.n_unmapped, wo) > 0 ? sp.n_unmapped : sp.ng;
     std::optional<MicrofacetNormalMap> facets;
     if (microfacet_map && MicrofacetNormalMap::engages(*bsdf, n_macro, sp.n_mapped))
       facets.emplace(*bsdf, n_macro, sp.n_mapped, wo);
-    const bool bump_shadowing = sp.normal_mapped && !microfacet_map;
+    const bool bump_shadowing = kDetail && sp.normal_mapped && !microfacet_map;
     // Diffuse and dielectric lobes shade around the shading normal, glossy and mirror
     // reflections around the view's consistent normal (always facing the viewer);
     // each falls back to ng when the viewer is behind it.
@@ -196,13 +203,13 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
                                                                             : sp.ng;
     const Frame diffuse_frame = Frame::from_normal(n_diffuse);
     // Anisotropic reflection lobes align alpha_x with the material's tangent (Cycles').
-    const ShadingFrames frames{diffuse_frame, length_squared(sp.tangent) > 0 ? Frame::from_normal_and_tangent(n_glossy, sp.tangent)
+    const ShadingFrames frames{diffuse_frame, kDetail && length_squared(sp.tangent) > 0 ? Frame::from_normal_and_tangent(n_glossy, sp.tangent)
                                               : n_glossy == n_diffuse ? diffuse_frame
                                                                       : Frame::from_normal(n_glossy)};
     // Shadow terminator remedies of the object (smooth meshes only; not on mapped normals).
     const float terminator_cutoff = sp.normal_mapped ? 0.0f : sp.instance->terminator_cutoff;
     const float terminator_frequency = sp.normal_mapped ? 1.0f : sp.instance->terminator_frequency;
-    if (from_camera) {  // the Color passes, with glass split by Fresnel as Cycles splits it
+    if (kFirstHit && from_camera) {  // the Color passes, with glass split by Fresnel as Cycles splits it
       FirstHit& f = result.first;
       bsdf->split_colors(dot(n_diffuse, wo), f.diffuse_color, f.glossy_color, f.transmission_color);
     }
@@ -288,7 +295,7 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     }
     bsdf_pdf = bs->pdf;
     skip_mis = bs->delta;
-    eta_scale *= bs->eta * bs->eta;
+    if constexpr (kDielectrics) eta_scale *= bs->eta * bs->eta;
     prev_p = sp.p;
     prev_n = n_diffuse;
     ++bounces;

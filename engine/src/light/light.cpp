@@ -82,6 +82,8 @@ Light make_light(const LightDesc& d, const Vec3d& world_offset) {
       // Solid-angle sampling needs a true rectangle (a sheared parent makes a parallelogram).
       l.solid_angle_sampling = !l.ellipse && parallelogram > 0 &&
                                std::abs(dot(l.axis_u, l.axis_v)) <= 1e-4f * length(l.axis_u) * length(l.axis_v);
+      if (l.solid_angle_sampling)
+        l.rectangle = RectangleFrame::make(l.position - (l.axis_u + l.axis_v) * 0.5f, l.axis_u, l.axis_v);
       break;
     }
   }
@@ -131,7 +133,7 @@ float Light::spot_attenuation(const Vec3& light_to_point) const {
 
 std::optional<SphericalRectangle> Light::subtended_from(const Vec3& p) const {
   if (!solid_angle_sampling) return std::nullopt;
-  return SphericalRectangle::make(p, position - (axis_u + axis_v) * 0.5f, axis_u, axis_v);
+  return SphericalRectangle::make(p, rectangle);
 }
 
 std::optional<LightSample> Light::sample(const Vec3& p, float u1, float u2) const {

@@ -21,6 +21,7 @@
 #include "strata/core/error.h"
 #include "strata/film/film.h"
 #include "strata/film/pixel_filter.h"
+#include "strata/integrator/kernel_variant.h"
 #include "strata/integrator/path_tracer.h"
 #include "strata/render/adaptive_schedule.h"
 #include "strata/scene/render_scene.h"
@@ -182,6 +183,7 @@ struct Session::Impl {
   std::unique_ptr<LpeAutomaton> classifier;  ///< null when no path pass is requested
   std::vector<PassSource> sources;           ///< film pass k + 1 comes from sources[k]
   bool split_light = false;                  ///< a Cycles-compatible light pass is requested
+  unsigned kernel_variant = 0;               ///< integrator/kernel_variant.h
 
   std::thread worker;
   std::atomic<bool> cancel_requested{false};
@@ -209,6 +211,10 @@ struct Session::Impl {
         classifier(compile_path_passes(s)),
         sources(pass_sources(s)) {
     for (const PassRequest& p : s.passes) split_light |= is_cycles_light_pass(p.type);
+    bool first_hit = false;  // a data or Color pass reads the camera ray's first hit
+    for (const PassSource& src : sources) first_hit |= src.type != PassType::PathClass && !is_cycles_light_pass(src.type);
+    kernel_variant = strata::kernel_variant(scene->features(), classifier && classifier->rule_count() > 0,
+                                            split_light, first_hit, s.general_kernel);
   }
 
   double elapsed() const { return std::chrono::duration<double>(Clock::now() - start_time).count(); }
@@ -286,7 +292,7 @@ struct Session::Impl {
   }
 
   void run() {
-    const PathTracer tracer(*scene, settings, classifier.get(), split_light);
+    const PathTracer tracer(*scene, settings, classifier.get(), kernel_variant);
     const int tiles_x = (film_desc.width + kTileSize - 1) / kTileSize;
     const int tiles_y = (film_desc.height + kTileSize - 1) / kTileSize;
     const int tile_count = tiles_x * tiles_y;
@@ -400,6 +406,8 @@ std::vector<std::string> Session::warnings() const {
   std::lock_guard lock(impl_->mutex);
   return impl_->warnings;
 }
+
+std::string Session::kernel() const { return kernel_variant_name(impl_->kernel_variant); }
 
 std::vector<std::string> Session::pass_names() const {
   std::vector<std::string> names;

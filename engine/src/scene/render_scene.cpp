@@ -343,6 +343,10 @@ RenderScene::RenderScene(const SceneDesc& desc, const FilmDesc& film, const Rend
   features_.has_distant_lights = !lights_.distant().empty();
   features_.has_emissive_triangles = !lights_.triangles().empty();
   features_.has_background = !is_black(background_);
+  for (const RenderMaterial& m : materials_) {
+    features_.has_surface_detail |= m.textured() || m.normal_map.texture >= 0 || m.tangent != TangentSource::None;
+    features_.has_dielectrics |= m.has_dielectric;
+  }
 }
 
 const RenderMaterial& RenderScene::material_of(const RenderInstance& inst, std::uint32_t primitive) const {

@@ -66,6 +66,7 @@ UvFootprint uv_footprint(const Vec3& e1, const Vec3& e2, const float* uv, const 
 
 }  // namespace
 
+template <bool kSurfaceDetail>
 SurfacePoint make_surface_point(const RenderScene& scene, const Ray& ray, const Hit& hit) {
   const RenderInstance& inst = scene.instance(hit.instance);
   const RenderMesh& mesh = scene.mesh(inst.mesh);
@@ -99,7 +100,7 @@ SurfacePoint make_surface_point(const RenderScene& scene, const Ray& ray, const 
     sp.v = uv[1] * w + uv[3] * hit.u + uv[5] * hit.v;
   }
   sp.material = &scene.material_of(inst, hit.primitive);
-  if (!mesh.corner_uvs.empty() && n_face != Vec3(0.0f) && sp.material->textured())
+  if (kSurfaceDetail && !mesh.corner_uvs.empty() && n_face != Vec3(0.0f) && sp.material->textured())
     sp.uv_footprint = uv_footprint(e1, e2, &mesh.corner_uvs[6 * std::size_t(hit.primitive)],
                                    scene.camera().pixel_footprint(sp.p, n_face));
 
@@ -107,7 +108,7 @@ SurfacePoint make_surface_point(const RenderScene& scene, const Ray& ray, const 
   const NormalMapDesc& nm = sp.material->normal_map;
   bool mapped = false;
   Vec3 n_unmapped = sp.ns;
-  if (nm.texture >= 0 && !mesh.corner_uvs.empty()) {
+  if (kSurfaceDetail && nm.texture >= 0 && !mesh.corner_uvs.empty()) {
     // At the finest level, as Cycles reads it: a normal map averaged over the pixel's
     // footprint is a flatter map, not the mean of the shading (normalmap.blend at 64^2
     // came out 5.7 % brighter than Cycles with filtered normal maps).
@@ -165,10 +166,13 @@ SurfacePoint make_surface_point(const RenderScene& scene, const Ray& ray, const 
     const float alpha = alpha_at(0) * w + alpha_at(1) * hit.u + alpha_at(2) * hit.v;
     sp.n_view = consistent_normal(sp.ns, -ray.direction, sp.ng, alpha);
   }
-  if (sp.material->tangent != TangentSource::None)  // its sign does not depend on n's
+  if (kSurfaceDetail && sp.material->tangent != TangentSource::None)  // its sign does not depend on n's
     sp.tangent = material_tangent(sp.material->tangent, mesh, inst, tri, hit.primitive, w, hit.u, hit.v, n_unmapped);
   sp.instance = &inst;
   return sp;
 }
+
+template SurfacePoint make_surface_point<true>(const RenderScene&, const Ray&, const Hit&);
+template SurfacePoint make_surface_point<false>(const RenderScene&, const Ray&, const Hit&);
 
 }  // namespace strata

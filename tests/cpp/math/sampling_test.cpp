@@ -6,6 +6,7 @@
 #include <cmath>
 #include <random>
 
+#include "strata/math/frame.h"
 #include "strata/math/rng.h"
 #include "strata/math/spherical_rectangle.h"
 #include "support/chi2.h"
@@ -249,6 +250,41 @@ TEST(SphericalRectangle, SolidAngleMatchesNumericIntegral) {
     }
   }
   EXPECT_FALSE(SphericalRectangle::make({0, 0, 1}, corner, ex, ey));  // in the plane
+}
+
+/// Solid angle of triangle (a, b, c) seen from the origin, in double (Van Oosterom &
+/// Strackee 1983).
+double triangle_solid_angle(const Vec3d& a, const Vec3d& b, const Vec3d& c) {
+  const double la = length(a), lb = length(b), lc = length(c);
+  const double num = std::abs(dot(a, cross(b, c)));
+  const double den = la * lb * lc + dot(a, b) * lc + dot(a, c) * lb + dot(b, c) * la;
+  double omega = 2 * std::atan2(num, den);
+  return omega < 0 ? omega + 4 * M_PI : omega;
+}
+
+TEST(SphericalRectangle, SolidAngleMatchesDoublePrecisionEverywhere) {
+  // Viewers all around random lamps, down to nearly in their plane and beside them,
+  // where the interior angles' pairwise sums approach 0 or 2 pi.
+  Pcg32 rng(5, 11);
+  int compared = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const Frame f = Frame::from_normal(normalize(Vec3(rng.next_float() - 0.5f, rng.next_float() - 0.5f,
+                                                      rng.next_float() - 0.5f)));
+    const Vec3 ex = f.t * (0.1f + 2 * rng.next_float()), ey = f.b * (0.1f + 2 * rng.next_float());
+    const Vec3 corner(rng.next_float() * 4 - 2, rng.next_float() * 4 - 2, rng.next_float() * 4 - 2);
+    Vec3 o(rng.next_float() * 6 - 3, rng.next_float() * 6 - 3, rng.next_float() * 6 - 3);
+    if (i % 4 == 0) o = o - f.n * dot(o - corner, f.n) * (1 - std::pow(10.0f, -4 * rng.next_float()));  // near the plane
+    const auto r = SphericalRectangle::make(o, RectangleFrame::make(corner, ex, ey));
+    const Vec3d c0 = Vec3d(corner) - Vec3d(o), c1 = c0 + Vec3d(ex), c2 = c1 + Vec3d(ey), c3 = c0 + Vec3d(ey);
+    const double expected = triangle_solid_angle(c0, c1, c2) + triangle_solid_angle(c0, c2, c3);
+    if (!r) {
+      ASSERT_LT(expected, 1.5 * SphericalRectangle::kMinSolidAngle) << "i " << i;
+      continue;
+    }
+    ++compared;
+    ASSERT_NEAR(r->solid_angle(), expected, 3e-4 * expected + 2e-5) << "i " << i;
+  }
+  EXPECT_GT(compared, 150000);
 }
 
 }  // namespace

@@ -866,7 +866,7 @@ def check_render_metadata():
             fields[key] = value.strip('"')
     prefix = f"strata.{scene.view_layers[0].name}."
     for name in ("render_time", "samples", "samples_per_second", "rays_traced",
-                 "rays_per_second", "memory_bytes", "relmse_estimate"):
+                 "rays_per_second", "memory_bytes", "relmse_estimate", "kernel"):
         check(prefix + name in fields, f"EXR header lacks {prefix + name}: {sorted(fields)}")
     if prefix + "samples" in fields:
         check(fields[prefix + "samples"] == "8", f"samples in the header: {fields[prefix + 'samples']}")
@@ -876,6 +876,10 @@ def check_render_metadata():
     if prefix + "rays_traced" in fields:
         check(int(fields[prefix + "rays_traced"]) >= 64 * 48 * 8,
               f"rays traced {fields[prefix + 'rays_traced']} < one per sample")
+    if prefix + "kernel" in fields:  # a plane of the default material: no scene feature bit
+        kernel = fields[prefix + "kernel"]
+        check(not {"surface detail", "dielectrics"} & set(kernel.split(", ")),
+              f"kernel variant for a plain plane: {kernel}")
     print(f"  {len(fields)} strata.* header fields: {sorted(fields)}")
 
 

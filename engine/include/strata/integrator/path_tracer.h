@@ -7,6 +7,7 @@
 // Besides Combined, a path can be split (only when asked: each split is a template
 // instantiation, so an unsplit render pays nothing) by light path expressions and
 // into the Cycles-compatible light passes, and reports its first hit for data passes.
+// Scene features get instantiations of their own too (integrator/kernel_variant.h).
 #pragma once
 
 #include <array>
@@ -45,18 +46,22 @@ struct PathResult {
 
 class PathTracer {
  public:
-  /// `classifier` (may be null) holds the path-class passes' automaton: rule i of it
-  /// accumulates into classes[i] of trace(). `split_light` fills PathResult::light.
+  /// `variant` (integrator/kernel_variant.h) says what to compute: with
+  /// kKernelClassify, `classifier` holds the path-class passes' automaton and rule i
+  /// of it accumulates into classes[i] of trace(); kKernelSplitLight fills
+  /// PathResult::light, kKernelFirstHit PathResult::first.
   PathTracer(const RenderScene& scene, const RenderSettings& settings, const LpeAutomaton* classifier,
-             bool split_light);
+             unsigned variant);
   /// Traces one camera path. `rays` counts every ray cast. Each contribution is also
   /// added to the `classes` entries whose expression accepts its path (the caller
   /// zeroes them).
   PathResult trace(Ray ray, SampleStream& rng, std::uint64_t& rays, std::span<Rgb> classes) const;
 
  private:
-  template <bool kClassify, bool kSplit>
+  using TraceFunction = PathResult (PathTracer::*)(Ray, SampleStream&, std::uint64_t&, std::span<Rgb>) const;
+  template <unsigned kVariant>
   PathResult trace_impl(Ray ray, SampleStream& rng, std::uint64_t& rays, std::span<Rgb> classes) const;
+  static TraceFunction variant_function(unsigned variant);
   /// Emission of lamps the ray crosses before `t_end`, MIS-weighted against the
   /// BSDF pdf that produced the ray (unweighted after the camera or a delta lobe) and
   /// the light-selection probability from the vertex `from` (normal `from_normal`).
@@ -66,7 +71,7 @@ class PathTracer {
   const RenderScene& scene_;
   RenderSettings settings_;
   const LpeAutomaton* classifier_;
-  bool split_light_;
+  TraceFunction trace_function_;
   static constexpr int kRouletteStart = 3;  ///< bounces before Russian roulette
 };
 

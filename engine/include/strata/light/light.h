@@ -37,6 +37,7 @@ struct Light {
   Vec3 axis_u, axis_v;///< area: full edge vectors (include object scale)
   bool ellipse = false;
   bool solid_angle_sampling = false;  ///< area: a rectangle with orthogonal edges
+  RectangleFrame rectangle;  ///< area, solid-angle sampling: the lamp's frame (built once)
   float radius = 0;   ///< point, spot
   float area = 0;     ///< area: emitting surface
   float cos_spot = -1, spot_smooth = 0;  ///< spot: cos(size/2), (1 - cos) * blend

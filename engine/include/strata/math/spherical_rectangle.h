@@ -2,6 +2,10 @@
 // "An Area-Preserving Parametrization for Spherical Rectangles", EGSR 2013): every
 // direction towards a rectangular lamp is equally likely, which removes the 1/r^2
 // noise of area sampling near the lamp. Pdf = 1 / solid_angle.
+//
+// It runs for every light sample of a rectangular lamp, so the rectangle's frame is
+// built once per lamp (RectangleFrame) and the four interior angles are summed in pairs
+// as arguments of complex products: two atan2 instead of four acos.
 #pragma once
 
 #include <algorithm>
@@ -12,45 +16,80 @@
 
 namespace strata {
 
+/// A rectangle with corner `corner` and orthogonal edges ex, ey, as unit axes and lengths.
+struct RectangleFrame {
+  Vec3 corner, x, y, z;  ///< z = x cross y
+  float x_length = 0, y_length = 0;
+
+  static RectangleFrame make(const Vec3& corner, const Vec3& ex, const Vec3& ey) {
+    RectangleFrame f;
+    f.corner = corner;
+    f.x_length = length(ex);
+    f.y_length = length(ey);
+    f.x = ex / f.x_length;
+    f.y = ey / f.y_length;
+    f.z = cross(f.x, f.y);
+    return f;
+  }
+};
+
 class SphericalRectangle {
  public:
   /// Below this (sr) the solid angle, a difference of angles near pi/2, has lost too
   /// many digits in float; the lamp is small enough there that area sampling is as good.
   static constexpr float kMinSolidAngle = 1e-3f;
 
-  /// Rectangle with corner `corner` and orthogonal edges `ex`, `ey`, seen from `o`.
-  /// Empty when `o` lies in the rectangle's plane or the solid angle is below kMinSolidAngle.
   static std::optional<SphericalRectangle> make(const Vec3& o, const Vec3& corner, const Vec3& ex, const Vec3& ey) {
+    return make(o, RectangleFrame::make(corner, ex, ey));
+  }
+
+  /// The rectangle seen from `o`. Empty when `o` lies in the rectangle's plane or the
+  /// solid angle is below kMinSolidAngle.
+  static std::optional<SphericalRectangle> make(const Vec3& o, const RectangleFrame& f) {
     SphericalRectangle r;
     r.o_ = o;
-    const float exl = length(ex), eyl = length(ey);
-    r.x_ = ex / exl;
-    r.y_ = ey / eyl;
-    r.z_ = cross(r.x_, r.y_);
-    const Vec3 d = corner - o;
+    r.x_ = f.x;
+    r.y_ = f.y;
+    r.z_ = f.z;
+    const Vec3 d = f.corner - o;
     r.z0_ = dot(d, r.z_);
     if (r.z0_ > 0) {
       r.z_ = -r.z_;
       r.z0_ = -r.z0_;
     }
     if (!(r.z0_ < 0)) return std::nullopt;
-    r.x0_ = dot(d, r.x_);
-    r.y0_ = dot(d, r.y_);
-    r.x1_ = r.x0_ + exl;
-    r.y1_ = r.y0_ + eyl;
-    // The normals of the four great-circle edges, n_i = normalize(cross(v_i, v_i+1))
-    // for the corners v = (x, y, z0), reduce to these in the rectangle's frame.
-    const float z2 = r.z0_ * r.z0_;
-    const Vec3 n0 = Vec3(0.0f, r.z0_, -r.y0_) / std::sqrt(z2 + r.y0_ * r.y0_);
-    const Vec3 n1 = Vec3(-r.z0_, 0.0f, r.x1_) / std::sqrt(z2 + r.x1_ * r.x1_);
-    const Vec3 n2 = Vec3(0.0f, -r.z0_, r.y1_) / std::sqrt(z2 + r.y1_ * r.y1_);
-    const Vec3 n3 = Vec3(r.z0_, 0.0f, -r.x0_) / std::sqrt(z2 + r.x0_ * r.x0_);
-    const auto angle = [](const Vec3& a, const Vec3& b) { return std::acos(std::clamp(-dot(a, b), -1.0f, 1.0f)); };
-    const float g0 = angle(n0, n1), g1 = angle(n1, n2), g2 = angle(n2, n3), g3 = angle(n3, n0);
-    r.b0_ = n0.z;
-    r.b1_ = n2.z;
-    r.k_ = 2.0f * kPi - g2 - g3;
-    r.solid_angle_ = g0 + g1 - r.k_;
+    const float x0 = dot(d, r.x_), y0 = dot(d, r.y_);
+    const float x1 = x0 + f.x_length, y1 = y0 + f.y_length;
+    r.x0_ = x0;
+    r.y0_ = y0;
+    r.x1_ = x1;
+    r.y1_ = y1;
+    // The interior angle at a corner (x, y, z0) between the great-circle edges through
+    // it is arg(+-x y + i |z0| r), r the corner's distance (the edge normals' lengths
+    // cancel). Pairs are summed as the argument of a product: corners 1 and 2, 3 and 0.
+    const float z2 = r.z0_ * r.z0_, az = -r.z0_;
+    const float r0 = std::sqrt(x0 * x0 + y0 * y0 + z2), r1 = std::sqrt(x1 * x1 + y0 * y0 + z2);
+    const float r2 = std::sqrt(x1 * x1 + y1 * y1 + z2), r3 = std::sqrt(x0 * x0 + y1 * y1 + z2);
+    const float re12 = -x1 * x1 * y0 * y1 - z2 * r1 * r2, im12 = az * x1 * (y0 * r2 - y1 * r1);
+    const float re30 = -x0 * x0 * y0 * y1 - z2 * r3 * r0, im30 = az * x0 * (y1 * r0 - y0 * r3);
+    // Each pair lies in (0, 2 pi); a product with a positive real part (a sum near 0 or
+    // 2 pi: the viewer almost in the lamp's plane) could wrap the wrong way when the
+    // imaginary part rounds across 0, so those take the four angles one by one.
+    float g12, g30;
+    if (re12 < 0 && re30 < 0) {
+      g12 = std::atan2(im12, re12);
+      g30 = std::atan2(im30, re30);
+      if (g12 < 0) g12 += 2.0f * kPi;
+      if (g30 < 0) g30 += 2.0f * kPi;
+    } else {
+      const auto corner = [az](float c, float rr) { return std::atan2(az * rr, c); };
+      g12 = corner(x1 * y0, r1) + corner(-x1 * y1, r2);
+      g30 = corner(x0 * y1, r3) + corner(-x0 * y0, r0);
+    }
+    r.b0_ = -y0 / std::sqrt(z2 + y0 * y0);  // z of the edge normal at y = y0
+    r.b1_ = y1 / std::sqrt(z2 + y1 * y1);   // z of the edge normal at y = y1
+    r.k_ = 2.0f * kPi - g30;
+    r.solid_angle_ = g12 - r.k_;
     if (!(r.solid_angle_ > kMinSolidAngle) || !std::isfinite(r.solid_angle_)) return std::nullopt;
     return r;
   }

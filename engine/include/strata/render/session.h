@@ -55,6 +55,10 @@ class Session {
   /// the caller names the objects that use them.
   std::vector<MeshDefects> mesh_defects() const;
 
+  /// The path tracer variant this render runs, by its bits' names
+  /// (integrator/kernel_variant.h): "none" is the leanest.
+  std::string kernel() const;
+
   /// Names of the passes this session accumulates ("Combined" first).
   std::vector<std::string> pass_names() const;
   int pass_channels(const std::string& name) const;  ///< throws for an unknown pass

@@ -54,6 +54,9 @@ struct RenderSettings {
   bool use_adaptive_sampling = false;
   float adaptive_threshold = 0.01f;
   std::uint32_t adaptive_min_samples = 0;  ///< 0: automatic, from the threshold
+  /// Run the path tracer compiled for every scene feature instead of the one specialised
+  /// for this scene (integrator/kernel_variant.h); the same image, for benches and tests.
+  bool general_kernel = false;
   /// Passes to accumulate besides Combined (render/passes.h); none costs nothing.
   std::vector<PassRequest> passes;
 };

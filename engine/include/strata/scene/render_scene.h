@@ -92,6 +92,10 @@ struct SceneFeatures {
   bool has_distant_lights = false;
   bool has_emissive_triangles = false;
   bool has_background = false;      ///< non-black world
+  /// Per-hit surface work beyond a constant BSDF: textured inputs, normal maps,
+  /// anisotropic tangents.
+  bool has_surface_detail = false;
+  bool has_dielectrics = false;     ///< a material whose eta flips when a ray leaves it
 };
 
 class RenderScene {

@@ -35,6 +35,9 @@ struct SurfacePoint {
   const RenderInstance* instance;
 };
 
+/// `kSurfaceDetail` false: for scenes without textures, normal maps and material
+/// tangents (SceneFeatures::has_surface_detail), which then skip testing for them.
+template <bool kSurfaceDetail = true>
 SurfacePoint make_surface_point(const RenderScene& scene, const Ray& ray, const Hit& hit);
 
 }  // namespace strata
