@@ -54,6 +54,7 @@ void Bsdf::add(const AnyLobe& lobe, const Rgb& weight, const SampleScale& scale)
   if (!is_delta_lobe(lobe)) non_delta_weight_ += sw;
   has_reflection_lobes_ |= in_reflection_frame(lobe);
   has_transmission_lobes_ |= is_dielectric(lobe) || std::holds_alternative<TranslucentLobe>(lobe);
+  single_lambert_ = count_ == 1 && std::holds_alternative<LambertLobe>(lobe) && scale.kind == SampleScale::Kind::None;
 }
 
 float Bsdf::sample_weights(float cos_d, float cos_g, std::array<float, kMaxClosures>& w) const {
@@ -135,6 +136,14 @@ struct LocalPair {
 
 BsdfEval Bsdf::eval(const ShadingFrames& frames, const Vec3& wo_world, const Vec3& wi_world) const {
   BsdfEval e;
+  if (single_lambert_) {
+    const float cos_o = dot(frames.diffuse.n, wo_world), cos_i = dot(frames.diffuse.n, wi_world);
+    if (cos_o > 0 && cos_i > 0) {
+      e.pdf = cos_i * kInvPi;
+      e.diffuse = closures_[0].weight * e.pdf;
+    }
+    return e;
+  }
   if (non_delta_weight_ <= 0) return e;
   const LocalPair d(frames, wo_world, wi_world);
   std::array<float, kMaxClosures> w;
@@ -161,6 +170,7 @@ BsdfEval Bsdf::eval(const ShadingFrames& frames, const Vec3& wo_world, const Vec
 }
 
 float Bsdf::pdf(const ShadingFrames& frames, const Vec3& wo_world, const Vec3& wi_world) const {
+  if (single_lambert_) return eval(frames, wo_world, wi_world).pdf;
   const LocalPair d(frames, wo_world, wi_world);
   std::array<float, kMaxClosures> w;
   const float total = sample_weights(d.wo_d.z, d.wo_g.z, w);
@@ -178,6 +188,13 @@ float Bsdf::pdf(const ShadingFrames& frames, const Vec3& wo_world, const Vec3& w
 std::optional<BsdfSample> Bsdf::sample(const ShadingFrames& frames, const Vec3& wo_world, float u_lobe, float u1,
                                        float u2, float uc) const {
   if (count_ == 0) return std::nullopt;
+  if (single_lambert_) {  // cosine-weighted: the weight is the colour itself
+    if (!(dot(frames.diffuse.n, wo_world) > 0)) return std::nullopt;
+    const Vec3 local = sample_cosine_hemisphere(u1, u2);
+    if (!(local.z > 0)) return std::nullopt;
+    return BsdfSample{frames.diffuse.to_world(local), closures_[0].weight, local.z * kInvPi, Scatter::Diffuse,
+                      false, false, 1.0f};
+  }
   // Pick a closure in proportion to its sample weight.
   std::array<float, kMaxClosures> w;
   const float total =

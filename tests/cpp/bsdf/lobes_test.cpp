@@ -13,6 +13,7 @@
 
 #include "strata/bsdf/bsdf.h"
 #include "strata/math/rng.h"
+#include "strata/math/frame.h"
 #include "support/chi2.h"
 
 namespace strata {
@@ -371,6 +372,59 @@ TEST(Bsdf, PrincipledMixtureSamplesItsOwnPdf) {
       EXPECT_GT(r.p_value, 1e-4) << "theta " << theta << ": " << r.summary();
     }
     EXPECT_LT(energy / n, 1.0);
+  }
+}
+
+TEST(Bsdf, SingleLambertDirectPathEqualsTheMixturePath) {
+  // One Lambert closure takes Bsdf's direct path; the same closure split into two
+  // halves takes the general mixture path. Both must give the same BSDF, in world
+  // space with different diffuse and glossy frames, and sample their own pdf.
+  ClosureDesc c;
+  c.color = {0.8f, 0.3f, 0.2f};
+  c.roughness = 0;
+  const Bsdf single = build_bsdf({c});
+  c.weight = {0.5f, 0.5f, 0.5f};
+  const Bsdf halves = build_bsdf({c, c});
+  ASSERT_EQ(single.size(), 1);
+  ASSERT_EQ(halves.size(), 2);
+  const ShadingFrames frames{Frame::from_normal(normalize(Vec3(0.2f, -0.4f, 0.9f))),
+                             Frame::from_normal(normalize(Vec3(-0.3f, 0.1f, 0.95f)))};
+  Pcg32 rng(3, 9);
+  for (const float theta : {0.1f, 0.9f, 1.5f, 1.7f}) {
+    const Vec3 wo = frames.diffuse.to_world(direction(theta, 0.7f));
+    for (int k = 0; k < 2000; ++k) {
+      const Vec3 wi = frames.diffuse.to_world(direction(std::acos(1 - 2 * rng.next_float()), 6.3f * rng.next_float()));
+      const BsdfEval a = single.eval(frames, wo, wi), b = halves.eval(frames, wo, wi);
+      ASSERT_NEAR(a.pdf, b.pdf, 1e-6f) << theta;
+      ASSERT_NEAR(a.pdf, single.pdf(frames, wo, wi), 1e-7f);
+      for (int ch = 0; ch < 3; ++ch) ASSERT_NEAR(a.diffuse[ch], b.diffuse[ch], 1e-6f) << theta;
+      ASSERT_TRUE(is_black(a.glossy) && is_black(a.transmission));
+    }
+    const int tb = 16, pb = 16;
+    const auto expected = test::integrate_sphere_bins(
+        [&](double x, double y, double z) {
+          return double(single.pdf(frames, wo, frames.diffuse.to_world(Vec3{float(x), float(y), float(z)})));
+        },
+        tb, pb, 6);
+    int made = 0;
+    const auto r = test::chi2_test(
+        [&]() -> int {
+          const auto s = single.sample(frames, wo, rng.next_float(), rng.next_float(), rng.next_float(), 0.5f);
+          if (!s) return -2;
+          ++made;
+          EXPECT_NEAR(single.pdf(frames, wo, s->wi), s->pdf, 1e-4f * s->pdf);
+          EXPECT_NEAR(s->weight.x, 0.8f, 1e-6f);
+          EXPECT_FALSE(s->delta || s->transmission);
+          const Vec3 l = frames.diffuse.to_local(s->wi);
+          return test::sphere_bin(l.x, l.y, l.z, tb, pb);
+        },
+        expected, 20000);
+    if (theta < 1.57f) {
+      EXPECT_GT(r.p_value, 1e-4) << "theta " << theta << ": " << r.summary();
+      EXPECT_EQ(made, 20000);
+    } else {
+      EXPECT_EQ(made, 0);  // seen from below its frame: no reflection
+    }
   }
 }
 

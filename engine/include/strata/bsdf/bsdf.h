@@ -108,6 +108,9 @@ class Bsdf {
   float non_delta_weight_ = 0;
   bool has_reflection_lobes_ = false;
   bool has_transmission_lobes_ = false;
+  /// One Lambert closure and nothing else (the most common material): eval, pdf and
+  /// sample take a direct path, without the mixture's lobe weights and variant visits.
+  bool single_lambert_ = false;
 };
 
 /// Builds the lobes of a material's closures as Cycles 3.4 builds them (Principled v1
