@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "strata/bsdf/ggx_albedo.h"
 #include "strata/scene/scene_desc.h"
 
 namespace strata {
@@ -21,6 +20,10 @@ Scatter scatter_of(const AnyLobe& l) {
 
 bool is_dielectric(const AnyLobe& l) {
   return std::holds_alternative<MicrofacetDielectricLobe>(l) || std::holds_alternative<SpecularDielectricLobe>(l);
+}
+
+bool is_stochastic(const AnyLobe& l) {
+  return std::visit([](const auto& lobe) { return is_stochastic_lobe<std::decay_t<decltype(lobe)>>; }, l);
 }
 
 Rgb rgb(const Color3& c) { return {c.r, c.g, c.b}; }
@@ -55,6 +58,7 @@ void Bsdf::add(const AnyLobe& lobe, const Rgb& weight, const SampleScale& scale)
   has_reflection_lobes_ |= in_reflection_frame(lobe);
   has_transmission_lobes_ |= is_dielectric(lobe) || std::holds_alternative<TranslucentLobe>(lobe);
   single_lambert_ = count_ == 1 && std::holds_alternative<LambertLobe>(lobe) && scale.kind == SampleScale::Kind::None;
+  has_stochastic_lobes_ |= is_stochastic(lobe);
 }
 
 float Bsdf::sample_weights(float cos_d, float cos_g, std::array<float, kMaxClosures>& w) const {
@@ -135,8 +139,8 @@ struct LocalPair {
 }  // namespace
 
 BsdfEval Bsdf::eval(const ShadingFrames& frames, const Vec3& wo_world, const Vec3& wi_world) const {
-  BsdfEval e;
   if (single_lambert_) {
+    BsdfEval e;
     const float cos_o = dot(frames.diffuse.n, wo_world), cos_i = dot(frames.diffuse.n, wi_world);
     if (cos_o > 0 && cos_i > 0) {
       e.pdf = cos_i * kInvPi;
@@ -144,6 +148,11 @@ BsdfEval Bsdf::eval(const ShadingFrames& frames, const Vec3& wo_world, const Vec
     }
     return e;
   }
+  return eval_except(frames, wo_world, wi_world, -1);
+}
+
+BsdfEval Bsdf::eval_except(const ShadingFrames& frames, const Vec3& wo_world, const Vec3& wi_world, int skip) const {
+  BsdfEval e;
   if (non_delta_weight_ <= 0) return e;
   const LocalPair d(frames, wo_world, wi_world);
   std::array<float, kMaxClosures> w;
@@ -151,7 +160,7 @@ BsdfEval Bsdf::eval(const ShadingFrames& frames, const Vec3& wo_world, const Vec
   float pdf = 0;
   for (int i = 0; i < count_; ++i) {
     const BsdfClosure& c = closures_[i];
-    if (is_delta_lobe(c.lobe)) continue;
+    if (is_delta_lobe(c.lobe) || i == skip) continue;
     const bool diffuse = scatter_of(c.lobe) == Scatter::Diffuse;
     const bool reflection_frame = in_reflection_frame(c.lobe);
     const Vec3& wo = reflection_frame ? d.wo_g : d.wo_d;
@@ -224,9 +233,18 @@ std::optional<BsdfSample> Bsdf::sample(const ShadingFrames& frames, const Vec3& 
     return BsdfSample{wi, s->weight * c.weight / pick_probability, pick_probability, s->scatter, true, transmission,
                       eta};
   // A non-delta direction: the whole mixture's f and pdf (one-sample MIS over lobes).
-  const BsdfEval e = eval(frames, wo_world, wi);
-  if (!(e.pdf > 0)) return std::nullopt;
-  return BsdfSample{wi, e.total() / e.pdf, e.pdf, s->scatter, false, transmission, eta};
+  if (!is_stochastic(c.lobe)) {
+    const BsdfEval e = eval(frames, wo_world, wi);
+    if (!(e.pdf > 0)) return std::nullopt;
+    return BsdfSample{wi, e.total() / e.pdf, e.pdf, s->scatter, false, transmission, eta};
+  }
+  // A random walk's value is its sample's (its eval is another estimate, of another
+  // expectation in Cycles' walk); the other lobes add theirs, as Cycles does.
+  const BsdfEval others = eval_except(frames, wo_world, wi, pick);
+  const float pdf = others.pdf + pick_probability * s->pdf;
+  if (!(pdf > 0)) return std::nullopt;
+  const Rgb f = others.total() + s->weight * (s->pdf * c.weight);
+  return BsdfSample{wi, f / pdf, pdf, s->scatter, false, transmission, eta};
 }
 
 // --- From Blender's nodes ----------------------------------------------------------
@@ -243,7 +261,6 @@ MicrofacetDistribution distribution(Distribution d, float roughness, float aniso
                                     Anisotropy kind = Anisotropy::Principled) {
   MicrofacetDistribution m;
   m.model = d == Distribution::Beckmann ? MicrofacetModel::Beckmann : MicrofacetModel::GGX;
-  m.height_correlated = d == Distribution::MultiscatterGGX;  // as Cycles' random walk
   const float r = std::clamp(roughness, 0.0f, 1.0f);
   const float alpha = d == Distribution::Sharp ? 0.0f : r * r;
   m.alpha_x = m.alpha_y = alpha;
@@ -264,29 +281,6 @@ MicrofacetDistribution distribution(Distribution d, float roughness, float aniso
   return m;
 }
 
-/// Kulla-Conty's colour for the light that scatters more than once, given the
-/// lobe's average reflectance per bounce f_avg: each further bounce multiplies by it,
-/// sum over k >= 2 of f_avg^k E_avg (1 - E_avg)^(k - 2). `first_in_weight`: the
-/// closure weight already carries the first bounce's colour (Glossy BSDF: Cycles'
-/// random walk multiplies by the colour from the second bounce on).
-Rgb multiscatter_colour(const Rgb& f_avg, float alpha, bool first_in_weight) {
-  const float e_avg = ggx_average_albedo(alpha);
-  const Rgb f = min(max(f_avg, Rgb(0.0f)), Rgb(1.0f));
-  const Rgb series = f * e_avg / (Rgb(1.0f) - f * (1.0f - e_avg));
-  return first_in_weight ? series : series * f;
-}
-
-/// The Principled Fresnel averaged over the cosine-weighted hemisphere.
-Rgb average_fresnel(const Fresnel& f) {
-  constexpr int kSteps = 32;
-  Rgb sum(0.0f);
-  for (int i = 0; i < kSteps; ++i) {
-    const float mu = (i + 0.5f) / kSteps;
-    sum += f.eval(mu) * (2.0f * mu / kSteps);
-  }
-  return sum;
-}
-
 /// Cycles scales a Fresnel-weighted microfacet closure's sample weight by its Fresnel
 /// colour seen from the viewer.
 SampleScale view_scale(const Fresnel& f) {
@@ -294,19 +288,41 @@ SampleScale view_scale(const Fresnel& f) {
   return {SampleScale::Kind::ViewFresnel, f};
 }
 
-/// `multiscatter_f_avg`: for Multiscatter GGX, the average reflectance per bounce.
 /// `rotation`: Anisotropic Rotation (turns of the tangent about the normal).
-void add_reflection(Bsdf& b, const MicrofacetDistribution& d, const Fresnel& f, const Rgb& weight,
-                    const Rgb* multiscatter_f_avg = nullptr, bool first_in_weight = false, float rotation = 0) {
+void add_reflection(Bsdf& b, const MicrofacetDistribution& d, const Fresnel& f, const Rgb& weight, float rotation = 0) {
   if (d.effectively_smooth()) {
     b.add(SpecularReflectionLobe{f}, weight, view_scale(f));
     return;
   }
   MicrofacetReflectionLobe lobe{d, f};
   if (d.alpha_x != d.alpha_y && rotation != 0) lobe.set_rotation(2.0f * kPi * rotation);
-  if (multiscatter_f_avg)
-    lobe.multiscatter = multiscatter_colour(*multiscatter_f_avg, std::sqrt(d.alpha_x * d.alpha_y), first_in_weight);
   b.add(lobe, weight, view_scale(f));
+}
+
+/// Cycles' Multiscatter GGX closures clamp alpha to [1e-4, 1] and are a mirror or a
+/// smooth interface below alpha_x alpha_y = 1e-7.
+float walk_alpha(float alpha) { return std::clamp(alpha, 1e-4f, 1.0f); }
+bool walk_is_smooth(float alpha_x, float alpha_y) { return walk_alpha(alpha_x) * walk_alpha(alpha_y) < 1e-7f; }
+
+/// Multiscatter GGX reflection: `f` Principled (its f0 the walk's cspec0) or One
+/// (every bounce after the first coloured by `colour`).
+void add_multiscatter_reflection(Bsdf& b, const MicrofacetDistribution& d, const Fresnel& f, const Rgb& colour,
+                                 const Rgb& weight, float rotation = 0) {
+  if (walk_is_smooth(d.alpha_x, d.alpha_y)) {
+    b.add(SpecularReflectionLobe{Fresnel{}}, weight);
+    return;
+  }
+  MultiscatterGgxLobe lobe;
+  lobe.alpha_x = walk_alpha(d.alpha_x);
+  lobe.alpha_y = walk_alpha(d.alpha_y);
+  lobe.colours.fresnel = f.mode == Fresnel::Mode::Principled;
+  lobe.colours.color = min(max(colour, Rgb(0.0f)), Rgb(1.0f));
+  lobe.colours.cspec0 = min(max(f.f0, Rgb(0.0f)), Rgb(1.0f));
+  lobe.eta = lobe.colours.fresnel ? f.ior : 1.0f;
+  if (lobe.alpha_x != lobe.alpha_y && rotation != 0) lobe.set_rotation(2.0f * kPi * rotation);
+  Fresnel scale = f;
+  scale.f0 = lobe.colours.cspec0;
+  b.add(lobe, weight, view_scale(scale));
 }
 
 void add_dielectric(Bsdf& b, const MicrofacetDistribution& d, float ior, bool reflect, bool refract,
@@ -347,13 +363,15 @@ void add_principled(Bsdf& b, const ClosureDesc& c) {
     f.mode = Fresnel::Mode::Principled;
     f.f0 = spec_tint * (c.specular * 0.08f) * (1.0f - metallic) + base * metallic;
     f.ior = 2.0f / (1.0f - std::sqrt(0.08f * std::max(c.specular, 0.0f))) - 1.0f;
-    const Rgb f_avg = average_fresnel(f);
     // Cycles 3.4 uses single-scattering GGX up to roughness 0.075 even for Multiscatter GGX.
-    const Distribution dist = c.distribution == Distribution::MultiscatterGGX && c.roughness <= 0.075f
-                                  ? Distribution::GGX
-                                  : c.distribution;
-    add_reflection(b, distribution(dist, c.roughness, c.anisotropic), f, w * specular_weight,
-                   dist == Distribution::MultiscatterGGX ? &f_avg : nullptr, false, c.anisotropic_rotation);
+    const MicrofacetDistribution d = distribution(Distribution::GGX, c.roughness, c.anisotropic);
+    if (c.distribution == Distribution::MultiscatterGGX && c.roughness > 0.075f)
+      add_multiscatter_reflection(b, d, f, base, w * specular_weight, c.anisotropic_rotation);
+    else
+      add_reflection(b, distribution(c.distribution == Distribution::MultiscatterGGX ? Distribution::GGX
+                                                                                      : c.distribution,
+                                     c.roughness, c.anisotropic),
+                     f, w * specular_weight, c.anisotropic_rotation);
   }
   if (final_transmission > 1e-5f) {
     const float refraction_roughness =
@@ -393,9 +411,11 @@ Bsdf build_bsdf(const ClosureDesc* closures, std::size_t count) {
         // Blender 3.4's Glossy BSDF is isotropic; its Anisotropic BSDF maps anisotropy its own way.
         const Rgb colour = rgb(c.color);
         const float anisotropy = c.type == ClosureType::Anisotropic ? c.anisotropic : 0.0f;
-        add_reflection(b, distribution(c.distribution, c.roughness, anisotropy, Anisotropy::Node), Fresnel{}, weight,
-                       c.distribution == Distribution::MultiscatterGGX ? &colour : nullptr, true,
-                       c.anisotropic_rotation);
+        const MicrofacetDistribution d = distribution(c.distribution, c.roughness, anisotropy, Anisotropy::Node);
+        if (c.distribution == Distribution::MultiscatterGGX)
+          add_multiscatter_reflection(b, d, Fresnel{}, colour, weight, c.anisotropic_rotation);
+        else
+          add_reflection(b, d, Fresnel{}, weight, c.anisotropic_rotation);
         break;
       }
       case ClosureType::Glass:

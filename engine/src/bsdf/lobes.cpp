@@ -2,9 +2,9 @@
 #include "strata/bsdf/lobes.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
-#include "strata/bsdf/ggx_albedo.h"
 
 namespace strata {
 
@@ -136,24 +136,6 @@ Rgb Fresnel::eval(float cos_h) const {
 
 namespace {
 
-/// Kulla-Conty's multiple-scattering term for a white lobe, f cos; 0 where the
-/// single-scattering lobe loses nothing.
-float multiscatter_eval(const MicrofacetDistribution& d, const Vec3& wo, const Vec3& wi) {
-  const float alpha = std::sqrt(d.alpha_x * d.alpha_y);
-  const float lost = 1.0f - ggx_average_albedo(alpha);
-  if (!(lost > 1e-6f)) return 0.0f;
-  const float eo = std::max(0.0f, 1.0f - ggx_albedo(wo.z, alpha));
-  const float ei = std::max(0.0f, 1.0f - ggx_albedo(wi.z, alpha));
-  return eo * ei / (kPi * lost) * wi.z;
-}
-
-/// How often the multiple-scattering term is sampled: the energy it holds, 1 - E(wo).
-float multiscatter_probability(const MicrofacetReflectionLobe& l, const Vec3& wo) {
-  if (is_black(l.multiscatter)) return 0.0f;
-  const float alpha = std::sqrt(l.dist.alpha_x * l.dist.alpha_y);
-  return std::clamp(1.0f - ggx_albedo(wo.z, alpha), 0.0f, 1.0f);
-}
-
 float single_scatter_pdf(const MicrofacetDistribution& d, const Vec3& wo, const Vec3& wi) {
   Vec3 h = wo + wi;
   if (length_squared(h) == 0) return 0.0f;
@@ -184,26 +166,18 @@ Rgb MicrofacetReflectionLobe::eval_rotated(const Vec3& wo, const Vec3& wi) const
     h = normalize(h);
     f = fresnel.eval(dot(wo, h)) * (dist.D(h) * dist.G(wo, wi) / (4.0f * wo.z));
   }
-  if (!is_black(multiscatter)) f += multiscatter * multiscatter_eval(dist, wo, wi);
   return f;
 }
 float MicrofacetReflectionLobe::pdf_rotated(const Vec3& wo, const Vec3& wi) const {
   if (wo.z <= 0 || wi.z <= 0) return 0.0f;
-  const float p_ms = multiscatter_probability(*this, wo);
-  return (1.0f - p_ms) * single_scatter_pdf(dist, wo, wi) + p_ms * wi.z * kInvPi;
+  return single_scatter_pdf(dist, wo, wi);
 }
-std::optional<LobeSample> MicrofacetReflectionLobe::sample(const Vec3& wo_frame, float u1, float u2,
-                                                            float uc) const {
+std::optional<LobeSample> MicrofacetReflectionLobe::sample(const Vec3& wo_frame, float u1, float u2, float) const {
   const Vec3 wo = to_rotated(wo_frame);
   if (wo.z <= 0) return std::nullopt;
-  Vec3 wi;
-  if (uc < multiscatter_probability(*this, wo)) {
-    wi = sample_cosine_hemisphere(u1, u2);
-  } else {
-    const Vec3 h = dist.sample_normal(wo, u1, u2);
-    if (dot(wo, h) <= 0) return std::nullopt;
-    wi = reflect(wo, h);
-  }
+  const Vec3 h = dist.sample_normal(wo, u1, u2);
+  if (dot(wo, h) <= 0) return std::nullopt;
+  const Vec3 wi = reflect(wo, h);
   if (wi.z <= 0) return std::nullopt;
   const float p = pdf_rotated(wo, wi);
   if (!(p > 0)) return std::nullopt;
@@ -331,6 +305,43 @@ std::optional<LobeSample> MicrofacetDielectricLobe::sample(const Vec3& wo, float
   const float p = pdf(wo, wi);
   if (!(p > 0)) return std::nullopt;
   return LobeSample{wi, eval(wo, wi) / p, p, Scatter::Glossy, false};
+}
+
+// --- Multiscatter GGX (random walk) -----------------------------------------------
+
+namespace {
+
+std::uint32_t sample_seed(float u1, float u2, float uc) {
+  return walk_seed(std::bit_cast<std::uint32_t>(u1), std::bit_cast<std::uint32_t>(u2), std::bit_cast<std::uint32_t>(uc));
+}
+
+}  // namespace
+
+void MultiscatterGgxLobe::set_rotation(float radians) {
+  rotation_cos = std::cos(radians);
+  rotation_sin = std::sin(radians);
+}
+
+Rgb MultiscatterGgxLobe::eval(const Vec3& wo, const Vec3& wi) const {
+  if (wo.z <= 0 || wi.z <= 0) return Rgb(0.0f);
+  if (!(pdf(wo, wi) > 0)) return Rgb(0.0f);
+  return walk_conductor_eval(to_rotated(wo), to_rotated(wi), alpha_x, alpha_y, eta, colours, walk_seed(wo, wi));
+}
+
+float MultiscatterGgxLobe::pdf(const Vec3& wo, const Vec3& wi) const {
+  if (wo.z <= 0 || wi.z <= 0) return 0.0f;
+  return std::max(0.0f, walk_conductor_pdf(to_rotated(wo), to_rotated(wi), alpha_x, alpha_y));
+}
+
+std::optional<LobeSample> MultiscatterGgxLobe::sample(const Vec3& wo, float u1, float u2, float uc) const {
+  if (wo.z <= 0) return std::nullopt;
+  WalkSample s;
+  if (!walk_conductor_sample(to_rotated(wo), alpha_x, alpha_y, eta, colours, sample_seed(u1, u2, uc), s))
+    return std::nullopt;
+  const Vec3 wi = from_rotated(s.wi);
+  const float p = pdf(wo, wi);
+  if (!(wi.z > 0) || !(p > 0) || is_black(s.weight)) return std::nullopt;
+  return LobeSample{wi, s.weight, p, Scatter::Glossy, false};
 }
 
 // --- Delta lobes -------------------------------------------------------------------

@@ -75,6 +75,9 @@ class Bsdf {
   bool has_reflection_lobes() const { return has_reflection_lobes_; }
   /// Some lobe sends light to the other side (dielectric or translucent).
   bool has_transmission_lobes() const { return has_transmission_lobes_; }
+  /// Some lobe's eval is an estimate and its samples' weight not eval / pdf
+  /// (Multiscatter GGX's random walk): only Bsdf::sample's weight is right for them.
+  bool has_stochastic_lobes() const { return has_stochastic_lobes_; }
   /// Sum of the diffuse / glossy / transmission closure weights (Cycles' Color passes).
   Rgb diffuse_color() const;
   Rgb glossy_color() const;
@@ -102,6 +105,8 @@ class Bsdf {
   /// Closure sample weights for a viewer at cosine cos_d to the diffuse frame's
   /// normal and cos_g to the other lobes'; returns their sum.
   float sample_weights(float cos_d, float cos_g, std::array<float, kMaxClosures>& w) const;
+  /// eval() of every closure but `skip` (value and pdf; the pdf still divided by all weights).
+  BsdfEval eval_except(const ShadingFrames& frames, const Vec3& wo, const Vec3& wi, int skip) const;
 
   std::array<BsdfClosure, kMaxClosures> closures_{};
   int count_ = 0;
@@ -111,11 +116,12 @@ class Bsdf {
   /// One Lambert closure and nothing else (the most common material): eval, pdf and
   /// sample take a direct path, without the mixture's lobe weights and variant visits.
   bool single_lambert_ = false;
+  bool has_stochastic_lobes_ = false;
 };
 
 /// Builds the lobes of a material's closures as Cycles 3.4 builds them (Principled v1
-/// included). Multiscatter GGX reflection is GGX with height-correlated masking plus
-/// Kulla-Conty energy compensation; Multiscatter GGX glass is single-scattering GGX.
+/// included). Multiscatter GGX reflection is Cycles' random walk (bsdf/microfacet_walk.h);
+/// Multiscatter GGX glass is single-scattering GGX.
 Bsdf build_bsdf(const ClosureDesc* closures, std::size_t count);
 inline Bsdf build_bsdf(const std::vector<ClosureDesc>& closures) { return build_bsdf(closures.data(), closures.size()); }
 

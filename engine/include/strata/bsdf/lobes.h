@@ -8,6 +8,7 @@
 
 #include "strata/bsdf/lobe.h"
 #include "strata/bsdf/microfacet.h"
+#include "strata/bsdf/microfacet_walk.h"
 #include "strata/math/sampling.h"
 
 namespace strata {
@@ -64,18 +65,12 @@ struct Fresnel {
   Rgb eval(float cos_h) const;
 };
 
-/// Microfacet reflection (Glossy BSDF, Principled specular). With a non-zero
-/// `multiscatter` colour it adds Kulla and Conty's term for light that scatters more
-/// than once between the microfacets, (1 - E(wo)) (1 - E(wi)) / (pi (1 - E_avg)) x
-/// that colour (bsdf/ggx_albedo.h): with colour 1 a white conductor reflects all
-/// light, as Cycles' Multiscatter GGX (a random walk, Heitz et al. 2016) does. The
-/// term is sampled by the cosine with probability 1 - E(wo). An anisotropic lobe's
+/// Single-scattering microfacet reflection (Glossy BSDF, Principled specular). An anisotropic lobe's
 /// alpha_x runs along the frame's x axis (the material's tangent) turned about the
 /// normal by `rotation` (Cycles' Anisotropic Rotation x 2 pi, counter-clockwise).
 struct MicrofacetReflectionLobe final {
   MicrofacetDistribution dist;
   Fresnel fresnel;
-  Rgb multiscatter{0.0f};
   float rotation_cos = 1, rotation_sin = 0;
   void set_rotation(float radians);
   Rgb eval(const Vec3& wo, const Vec3& wi) const;
@@ -122,6 +117,37 @@ struct MicrofacetDielectricLobe final {
   Scatter scatter() const { return Scatter::Glossy; }
 };
 
+/// Multiscatter GGX reflection as Cycles 3.4 renders it: the random walk of
+/// bsdf/microfacet_walk.h, so eval() is an estimate (seeded by the two directions:
+/// the same pair gives the same value) and sample() returns the walk's throughput,
+/// not eval / pdf; pdf() is the walk's stand-in for MIS. Bsdf::sample() takes the
+/// picked lobe's value from its sample (kStochastic), as Cycles does. Rotation as
+/// MicrofacetReflectionLobe's.
+struct MultiscatterGgxLobe final {
+  static constexpr bool kStochastic = true;
+  float alpha_x = 0.5f, alpha_y = 0.5f;
+  float eta = 1.0f;  ///< the Principled Fresnel's index (colours.fresnel)
+  WalkColours colours;
+  float rotation_cos = 1, rotation_sin = 0;
+  void set_rotation(float radians);
+  Rgb eval(const Vec3& wo, const Vec3& wi) const;
+  float pdf(const Vec3& wo, const Vec3& wi) const;
+  std::optional<LobeSample> sample(const Vec3& wo, float u1, float u2, float uc) const;
+  Scatter scatter() const { return Scatter::Glossy; }
+
+ private:
+  Vec3 to_rotated(const Vec3& w) const {
+    return {rotation_cos * w.x + rotation_sin * w.y, rotation_cos * w.y - rotation_sin * w.x, w.z};
+  }
+  Vec3 from_rotated(const Vec3& w) const {
+    return {rotation_cos * w.x - rotation_sin * w.y, rotation_sin * w.x + rotation_cos * w.y, w.z};
+  }
+};
+
+/// Whether a lobe's eval() is an estimate and its sample() weight not eval / pdf.
+template <typename L>
+constexpr bool is_stochastic_lobe = requires { L::kStochastic; };
+
 /// Perfect mirror.
 struct SpecularReflectionLobe final {
   Fresnel fresnel;
@@ -143,11 +169,11 @@ struct SpecularDielectricLobe final {
 
 static_assert(Lobe<LambertLobe> && Lobe<OrenNayarLobe> && Lobe<PrincipledDiffuseLobe> && Lobe<SheenLobe> &&
               Lobe<TranslucentLobe> && Lobe<MicrofacetReflectionLobe> && Lobe<ClearcoatLobe> &&
-              Lobe<MicrofacetDielectricLobe> &&
+              Lobe<MicrofacetDielectricLobe> && Lobe<MultiscatterGgxLobe> &&
               Lobe<SpecularReflectionLobe> && Lobe<SpecularDielectricLobe>);
 
 using AnyLobe = std::variant<LambertLobe, OrenNayarLobe, PrincipledDiffuseLobe, SheenLobe, TranslucentLobe,
-                             MicrofacetReflectionLobe, ClearcoatLobe, MicrofacetDielectricLobe, SpecularReflectionLobe,
-                             SpecularDielectricLobe>;
+                             MicrofacetReflectionLobe, ClearcoatLobe, MicrofacetDielectricLobe, MultiscatterGgxLobe,
+                             SpecularReflectionLobe, SpecularDielectricLobe>;
 
 }  // namespace strata

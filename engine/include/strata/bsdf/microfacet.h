@@ -2,8 +2,7 @@
 // Smith masking, and sampling of GGX's visible normals (Heitz 2018). Roughness
 // alpha is Blender's roughness squared, as Cycles maps it. Masking-shadowing is
 // separable, G1(wo) G1(wi), as Cycles 3.4's single-scattering GGX and Beckmann
-// compute it, or height-correlated as its Multiscatter GGX (the random walk's
-// microsurface) does.
+// compute it (Multiscatter GGX: bsdf/microfacet_walk.h).
 #pragma once
 
 #include <algorithm>
@@ -18,7 +17,6 @@ enum class MicrofacetModel { GGX, Beckmann };
 struct MicrofacetDistribution {
   MicrofacetModel model = MicrofacetModel::GGX;
   float alpha_x = 0.5f, alpha_y = 0.5f;
-  bool height_correlated = false;
 
   /// Below this alpha the lobe is treated as a perfect mirror / smooth interface.
   static constexpr float kSmoothAlpha = 1e-4f;
@@ -49,11 +47,8 @@ struct MicrofacetDistribution {
     return (1.0f - 1.259f * a + 0.396f * a * a) / (3.535f * a + 2.181f * a * a);
   }
   float G1(const Vec3& w) const { return 1.0f / (1.0f + Lambda(w)); }
-  /// Masking-shadowing: separable or height-correlated (see the top of this file).
-  float G(const Vec3& wo, const Vec3& wi) const {
-    if (height_correlated) return 1.0f / (1.0f + Lambda(wo) + Lambda(wi));
-    return G1(wo) * G1(wi);
-  }
+  /// Separable masking-shadowing (see the top of this file).
+  float G(const Vec3& wo, const Vec3& wi) const { return G1(wo) * G1(wi); }
 
   /// Density of the normal that sample_normal(w, ...) returns. GGX samples visible
   /// normals, G1(w) max(0, w.h) D(h) / w.z; Beckmann samples D(h) cos(theta_h).

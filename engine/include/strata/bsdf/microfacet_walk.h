@@ -1,0 +1,55 @@
+// Multiple scattering on a GGX microsurface by a random walk (Heitz, Hanika, d'Eon,
+// Dachsbacher 2016, "Multiple-Scattering Microfacet BSDFs with the Smith Model"), as
+// Cycles 3.4 evaluates and samples its Multiscatter GGX conductor closures (Glossy,
+// Anisotropic, Principled specular). Multiscatter GGX glass is not here yet.
+//
+// A walk starts at the top of the microsurface, samples a height and a visible
+// normal per bounce (at most 10) and leaves when the next ray escapes. sample()
+// returns where the walk leaves and its throughput, an estimate of f cos / p whose p
+// is the walk's own density, which has no closed form. eval() estimates f cos
+// stochastically: the single scattering in closed form plus, at every later bounce,
+// the light sent towards the other direction (next-event estimation on the
+// microsurface); pdf() is a stand-in (single-scattering visible normals plus a
+// cosine term for the rest), fine for MIS weights only. Both keep Cycles' choices
+// where they change the expected value, so renders converge to Cycles':
+//  - conductor eval multiplies each later bounce's term by the throughput twice, and
+//    its first bounce by the Fresnel colour at the half vector of the two directions;
+//  - a ray going up that does not escape meets the microsurface at its top (C1 = 1).
+// Random numbers come from a small generator seeded by the caller (walk_seed).
+#pragma once
+
+#include <cstdint>
+
+#include "strata/math/vec.h"
+
+namespace strata {
+
+/// The colours a walk multiplies by. With `fresnel`, each reflection by Cycles'
+/// Principled Fresnel between cspec0 (normal incidence) and white (grazing) for a
+/// dielectric of `eta`; without, every bounce after the first by `color` (the first
+/// is in the closure's weight).
+struct WalkColours {
+  Rgb color{1.0f};
+  Rgb cspec0{1.0f};
+  bool fresnel = false;
+};
+
+struct WalkSample {
+  Vec3 wi;     ///< where the walk leaves (local frame)
+  Rgb weight;  ///< its throughput: an estimate of f cos / (the walk's density)
+};
+
+/// A seed for a walk from up to four 32-bit words (float bits of its inputs).
+std::uint32_t walk_seed(std::uint32_t a, std::uint32_t b, std::uint32_t c, std::uint32_t d = 0);
+std::uint32_t walk_seed(const Vec3& wo, const Vec3& wi);
+
+/// Conductor. wo: towards the viewer, wi: towards the light, both local with z > 0;
+/// eta: the Fresnel's index (Principled); returns f cos(wi) (one estimate).
+Rgb walk_conductor_eval(const Vec3& wo, const Vec3& wi, float alpha_x, float alpha_y, float eta,
+                        const WalkColours& c, std::uint32_t seed);
+/// Empty when the walk does not leave within its 10 bounces.
+bool walk_conductor_sample(const Vec3& wo, float alpha_x, float alpha_y, float eta, const WalkColours& c,
+                           std::uint32_t seed, WalkSample& out);
+float walk_conductor_pdf(const Vec3& wo, const Vec3& wi, float alpha_x, float alpha_y);
+
+}  // namespace strata

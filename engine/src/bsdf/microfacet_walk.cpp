@@ -1,0 +1,262 @@
+// The GGX microsurface random walk (see bsdf/microfacet_walk.h). Names follow the
+// paper: a ray `wr` travelling into the microsurface at height `hr`, its Smith
+// lambda, the height's cumulative C1 and the masking G1 of the way up.
+#include "strata/bsdf/microfacet_walk.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+
+#include "strata/bsdf/microfacet.h"
+
+namespace strata {
+
+namespace {
+
+constexpr int kMaxOrder = 10;
+
+float saturate(float x) { return std::clamp(x, 0.0f, 1.0f); }
+float safe_sqrt(float x) { return std::sqrt(std::max(0.0f, x)); }
+
+/// PCG32 on a seed: the walk's random numbers (any uniform source gives the same
+/// expected value; the walk only needs them independent of the path's).
+struct WalkRng {
+  std::uint64_t state;
+  explicit WalkRng(std::uint32_t seed) {
+    // splitmix64 of the seed: nearby seeds start far apart.
+    std::uint64_t z = (std::uint64_t(seed) + 1) * 0x9e3779b97f4a7c15ULL;
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    state = z ^ (z >> 31);
+    next();
+  }
+  std::uint32_t next() {
+    const std::uint64_t old = state;
+    state = old * 6364136223846793005ULL + 1442695040888963407ULL;
+    const std::uint32_t xorshifted = std::uint32_t(((old >> 18u) ^ old) >> 27u);
+    const std::uint32_t rot = std::uint32_t(old >> 59u);
+    return (xorshifted >> rot) | (xorshifted << ((32u - rot) & 31u));
+  }
+  float uniform() { return std::min(float(next()) * 0x1p-32f, 0x1.fffffep-1f); }
+};
+
+/// Fresnel of a dielectric for |cos|, 1 under total internal reflection.
+float fresnel(float cos_i, float eta) { return fresnel_dielectric(std::abs(cos_i), eta); }
+
+/// Cycles' Principled Fresnel colour: cspec0 at normal incidence, white at grazing.
+Rgb principled_fresnel(float cos_h, float eta, float f0, const Rgb& cspec0) {
+  const float fh = (fresnel(cos_h, eta) - f0) / (1.0f - f0);
+  return cspec0 * (1.0f - fh) + Rgb(fh);
+}
+
+float ggx_d(const Vec3& m, float ax, float ay) {
+  if (ax == ay) {
+    const float z2 = m.z * m.z, a2 = ax * ax;
+    const float t = (1.0f - z2) + a2 * z2;
+    return a2 / std::max(kPi * t * t, 1e-7f);
+  }
+  const float sx = m.x / ax, sy = m.y / ay;
+  const float t = m.z * m.z + sx * sx + sy * sy;
+  return 1.0f / std::max(kPi * t * t * ax * ay, 1e-7f);
+}
+
+/// Smith's lambda on the whole sphere: negative for rays going down (-1 - Lambda(-w)).
+float lambda(const Vec3& w, float ax, float ay) {
+  if (w.z > 0.9999f) return 0.0f;
+  if (w.z < -0.9999f) return -0.9999f;
+  const float inv_z2 = 1.0f / std::max(w.z * w.z, 1e-7f);
+  const float wx = w.x * ax, wy = w.y * ay;
+  float v = std::sqrt(1.0f + (wx * wx + wy * wy) * inv_z2);
+  if (w.z <= 0.0f) v = -v;
+  return 0.5f * (v - 1.0f);
+}
+
+// Uniform height distribution on [-1, 1]: its CDF and inverse.
+float c1(float h) { return saturate(0.5f * (h + 1.0f)); }
+float inv_c1(float c) { return 2.0f * saturate(c) - 1.0f; }
+
+/// Masking of a ray going up from a height of CDF c.
+float masking(const Vec3& w, float c, float lam) {
+  if (w.z > 0.9999f) return 1.0f;
+  if (w.z < 1e-5f) return 0.0f;
+  return std::pow(c, lam);
+}
+
+/// The height of the next intersection of ray wr; false when it escapes.
+bool next_height(const Vec3& wr, float& h, float& c, float& g1, float lam, float u) {
+  if (wr.z > 0.9999f) return false;
+  if (wr.z < -0.9999f) {
+    c *= u;
+    h = inv_c1(c);
+    g1 = masking(wr, c, lam);
+  } else if (std::abs(wr.z) >= 1e-4f) {
+    if (u > 1.0f - g1) return false;
+    c = lam >= 0.0f ? 1.0f : c * std::pow(1.0f - u, -1.0f / lam);
+    h = inv_c1(c);
+    g1 = masking(wr, c, lam);
+  }
+  return true;
+}
+
+/// Slopes of GGX (alpha 1) visible from a direction of cosine cos_i, which may be
+/// negative (a ray going up meets the facets that face it): Heitz & d'Eon 2014's
+/// inversion of the slope CDF in x and the fitted inverse in y.
+void visible_slopes(float cos_i, float u1, float u2, float& sx, float& sy) {
+  if (cos_i > 0.9999f || std::abs(cos_i) < 1e-6f) {
+    const float r = std::sqrt(u1 / std::max(1.0f - u1, 1e-7f)), phi = 2.0f * kPi * u2;
+    sx = r * std::cos(phi);
+    sy = r * std::sin(phi);
+    return;
+  }
+  sx = sy = 0.0f;
+  const float tan_i = safe_sqrt(1.0f - cos_i * cos_i) / cos_i;
+  const float projected = 0.5f * (cos_i + 1.0f);
+  if (projected < 1e-4f) return;
+  const float a = 2.0f * u1 * projected / cos_i - 1.0f;
+  float t = a * a - 1.0f;
+  if (std::abs(t) < 1e-7f) return;
+  t = 1.0f / t;
+  const float d = safe_sqrt(tan_i * tan_i * t * t - (a * a - tan_i * tan_i) * t);
+  const float x2 = tan_i * t + d;
+  sx = (a < 0.0f || x2 > 1.0f / tan_i) ? tan_i * t - d : x2;
+  const bool upper = u2 >= 0.5f;
+  const float v = upper ? 2.0f * (u2 - 0.5f) : 2.0f * (0.5f - u2);
+  const float z = (v * (v * (v * 0.27385f - 0.73369f) + 0.46341f)) /
+                  (v * (v * (v * 0.093073f + 0.309420f) - 1.0f) + 0.597999f);
+  sy = (upper ? 1.0f : -1.0f) * z * std::sqrt(1.0f + sx * sx);
+}
+
+/// A visible normal of the microsurface for direction w (any hemisphere).
+Vec3 visible_normal(const Vec3& w, float ax, float ay, float u1, float u2) {
+  const Vec3 w11 = normalize(Vec3{ax * w.x, ay * w.y, w.z});
+  float s11x, s11y;
+  visible_slopes(w11.z, u1, u2, s11x, s11y);
+  const float len = std::sqrt(w11.x * w11.x + w11.y * w11.y);
+  const float cp = len > 0 ? w11.x / len : 1.0f, sp = len > 0 ? w11.y / len : 0.0f;
+  const float sx = ax * (cp * s11x - sp * s11y), sy = ay * (sp * s11x + cp * s11y);
+  return normalize(Vec3{-sx, -sy, 1.0f});
+}
+
+/// Light a conductor facet sends from ray w (with its lambda) towards wo, per unit
+/// of the ray's projected area.
+float conductor_phase(const Vec3& w, float lam, const Vec3& wo, float ax, float ay) {
+  if (w.z > 0.9999f) return 0.0f;
+  const Vec3 wh = normalize(wo - w);
+  if (wh.z < 0.0f) return 0.0f;
+  const float area = w.z < -0.9999f ? 1.0f : lam * w.z;
+  const float c = dot(-w, wh);
+  if (c < 0.0f) return 0.0f;
+  return c * 0.25f / std::max(area * c, 1e-7f) * ggx_d(wh, ax, ay);
+}
+
+/// Cycles 3.4's fit of single-scattering GGX's albedo, which splits its stand-in pdf.
+float single_albedo(float r) {
+  float albedo = 0.806495f * std::exp(-1.98712f * r * r) + 0.199531f;
+  albedo -= ((((((1.76741f * r - 8.43891f) * r + 15.784f) * r - 14.398f) * r + 6.45221f) * r - 1.19722f) * r +
+             0.027803f) * r + 0.00568739f;
+  return saturate(albedo);
+}
+
+/// splitmix64's finaliser.
+std::uint64_t mix64(std::uint64_t z) {
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+}  // namespace
+
+std::uint32_t walk_seed(std::uint32_t a, std::uint32_t b, std::uint32_t c, std::uint32_t d) {
+  std::uint64_t h = 0x6a09e667f3bcc909ULL;
+  for (const std::uint32_t k : {a, b, c, d}) h = mix64(h ^ (k + 0x9e3779b97f4a7c15ULL));
+  return std::uint32_t(h ^ (h >> 32));
+}
+
+std::uint32_t walk_seed(const Vec3& wo, const Vec3& wi) {
+  using std::bit_cast;
+  return walk_seed(walk_seed(bit_cast<std::uint32_t>(wo.x), bit_cast<std::uint32_t>(wo.y),
+                             bit_cast<std::uint32_t>(wo.z)),
+                   bit_cast<std::uint32_t>(wi.x), bit_cast<std::uint32_t>(wi.y), bit_cast<std::uint32_t>(wi.z));
+}
+
+// --- Conductor --------------------------------------------------------------------
+
+Rgb walk_conductor_eval(const Vec3& wo_view, const Vec3& wi_light, float ax, float ay, float eta,
+                        const WalkColours& col, std::uint32_t seed) {
+  // The walk starts from the shallower direction (less noise); f cos is swapped back.
+  Vec3 wi = wo_view, wo = wi_light;  // the walk's names: enters along wi, leaves towards wo
+  const bool swapped = wo.z < wi.z;
+  if (swapped) std::swap(wi, wo);
+  if (wi.z < 1e-5f || wo.z < 1e-5f) return Rgb(0.0f);
+
+  float lambda_r = lambda(-wi, ax, ay);
+  const float lambda_o = lambda(wo, ax, ay);
+  const Vec3 wh = normalize(wi + wo);
+  // Single scattering in closed form, height-correlated masking.
+  Rgb eval(1.0f / (1.0f - (lambda_r + 1.0f) + lambda_o) * 0.25f / wi.z * ggx_d(wh, ax, ay));
+  const float f0 = fresnel(1.0f, eta);
+  Rgb throughput(1.0f);
+  if (col.fresnel) {
+    throughput = principled_fresnel(dot(wi, wh), eta, f0, col.cspec0);
+    eval *= throughput;
+  }
+
+  WalkRng rng(seed);
+  Vec3 wr = -wi;
+  float hr = 1.0f, c1_r = 1.0f, g1_r = 0.0f;
+  for (int order = 0; order < kMaxOrder; ++order) {
+    if (!next_height(wr, hr, c1_r, g1_r, lambda_r, rng.uniform())) break;
+    const float uy = rng.uniform(), ux = rng.uniform();
+    const Vec3 wm = visible_normal(-wr, ax, ay, ux, uy);
+    if (order > 0) {
+      // Cycles weights this bounce's light by the throughput twice.
+      const Rgb phase = throughput * conductor_phase(wr, lambda_r, wo, ax, ay);
+      eval += throughput * phase * masking(wo, c1(hr), lambda_o);
+    }
+    if (order + 1 < kMaxOrder) {
+      if (col.fresnel && order > 0) throughput *= principled_fresnel(dot(-wr, wm), eta, f0, col.cspec0);
+      wr = reflect(-wr, wm);
+      lambda_r = lambda(wr, ax, ay);
+      if (!col.fresnel) throughput *= col.color;
+      c1_r = c1(hr);
+      g1_r = masking(wr, c1_r, lambda_r);
+    }
+  }
+  if (swapped) eval *= std::abs(wi.z / wo.z);
+  return eval;
+}
+
+bool walk_conductor_sample(const Vec3& wo_view, float ax, float ay, float eta, const WalkColours& col,
+                           std::uint32_t seed, WalkSample& out) {
+  WalkRng rng(seed);
+  const float f0 = fresnel(1.0f, eta);
+  Rgb throughput(1.0f);
+  Vec3 wr = -wo_view;
+  float lambda_r = lambda(wr, ax, ay), hr = 1.0f, c1_r = 1.0f, g1_r = 0.0f;
+  for (int order = 0; order < kMaxOrder; ++order) {
+    if (!next_height(wr, hr, c1_r, g1_r, lambda_r, rng.uniform())) {
+      out = {wr, throughput};
+      return true;
+    }
+    const float uy = rng.uniform(), ux = rng.uniform();
+    const Vec3 wm = visible_normal(-wr, ax, ay, ux, uy);
+    if (!col.fresnel && order > 0) throughput *= col.color;  // the first bounce's is in the weight
+    if (col.fresnel) {
+      const Rgb f = principled_fresnel(dot(-wr, wm), eta, f0, col.cspec0);
+      throughput = order == 0 ? f : throughput * f;
+    }
+    wr = reflect(-wr, wm);
+    lambda_r = lambda(wr, ax, ay);
+    g1_r = masking(wr, c1_r, lambda_r);
+  }
+  return false;
+}
+
+float walk_conductor_pdf(const Vec3& wo, const Vec3& wi, float ax, float ay) {
+  const float d = ggx_d(normalize(wo + wi), ax, ay);
+  const float single = 0.25f * d / std::max((1.0f + lambda(wo, ax, ay)) * wo.z, 1e-7f);
+  const float albedo = single_albedo(ax == ay ? ax : std::sqrt(ax * ay));
+  return albedo * single + (1.0f - albedo) * wi.z * kInvPi;
+}
+
+}  // namespace strata
