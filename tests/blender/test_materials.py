@@ -18,7 +18,7 @@ Per half and channel, mean(Strata) / mean(Cycles) must be within the sphere's to
 ENGINE (default STRATA) is the engine compared with Cycles; give CYCLES to check
 the tolerance against Cycles' own noise (a second seed).
 
-Tolerance 2 %, wider for four spheres (WIDER_TOLERANCE), measured at seeds 0, 1
+Tolerance 2 %, wider for three spheres and 1.5 % for one (PER_SPHERE_TOLERANCE), measured at seeds 0, 1
 and 2 of Strata and again after the sampler's per-vertex dimension blocks (302adad):
 Cycles against itself (second seed) deviates by at most 1.7 % (glass, top half:
 caustic paths; plastic rough 1.5 %). Strata: metals 0.1 / 0.35 / 0.7 within 1.2 %;
@@ -26,8 +26,9 @@ plastic rough, sheen, textured within 0.5 %; plastic smooth -3.1 / -1.9 / -0.6 %
 -3.8 % with the new sampler (its top half's green and blue are the lamp's image in a
 delta lobe picked about one sample in eight: a skewed estimate whose typical value
 at 256 samples lies below its mean; 4096 samples take a single such sphere to
--0.1 %), glass 1.9 % and 2.7 % (caustics), Multiscatter GGX 1.7 % (Kulla-Conty
-against Cycles' random walk), clearcoat 2.1 %.
+-0.1 %), glass 1.9 % and 2.7 % (caustics), clearcoat 2.1 %; Multiscatter GGX, since
+it is Cycles' random walk (bsdf/microfacet_walk.h), +0.3 / -0.5 % (top / bottom;
+1.7 % with Kulla-Conty's compensation before), hence its 1.5 %.
 
 Shown to fail: Reshetov's consistent normals as the paper remaps them (every
 reflection bent by ~alpha) made metal 0.1 / 0.35 top 1.037 / 1.038 (issue 5; fixed
@@ -36,7 +37,8 @@ roughness^2 (bsdf.cpp, distribution()) puts six spheres outside (metal 0.35 top 
 metal 0.7 top 0.70, plastic rough 0.85, clearcoat 0.87, metal 0.1 0.95, textured
 0.92); before Multiscatter GGX had its energy compensation its sphere gave
 0.70-0.73, the clearcoat as plain GGX 0.95, and the sRGB texture interpolated after
-linearising 1.05.
+linearising 1.05; the walk without Cycles' second factor of the throughput on later
+bounces gives Multiscatter GGX top 1.029.
 """
 import os
 import sys
@@ -51,7 +53,7 @@ MATERIALS = os.path.join(U.SCENES, "materials.blend")
 RESOLUTION = (320, 56)
 SAMPLES = 256
 MEAN_TOLERANCE = 0.02
-WIDER_TOLERANCE = {"plastic smooth": 0.05, "metal 0.7 multiscatter": 0.025, "glass": 0.035,
+PER_SPHERE_TOLERANCE = {"plastic smooth": 0.05, "metal 0.7 multiscatter": 0.015, "glass": 0.035,
                    "clearcoat": 0.025}
 
 engine = (U.args() or ["STRATA"])[0]
@@ -68,7 +70,7 @@ cycles, test = U.render_against_cycles(scene, engine)
 rows = np.arange(RESOLUTION[1])[:, None] * np.ones((1, RESOLUTION[0]), bool)
 failures, worst = [], 0.0
 for label, mask in regions.items():
-    tolerance = WIDER_TOLERANCE.get(label, MEAN_TOLERANCE)
+    tolerance = PER_SPHERE_TOLERANCE.get(label, MEAN_TOLERANCE)
     centre_row = np.median(np.nonzero(mask)[0])
     for half, part in (("top", mask & (rows >= centre_row)), ("bottom", mask & (rows < centre_row))):
         mc = U.rgb(cycles)[part].mean(axis=0)
