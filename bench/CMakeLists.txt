@@ -16,10 +16,14 @@ add_test(NAME bench_adaptive_quick
 add_test(NAME bench_export_quick
   COMMAND ${bench_blender} --python ${CMAKE_CURRENT_SOURCE_DIR}/export_bvh.py --
           --quick --out ${CMAKE_CURRENT_BINARY_DIR}/results)
+add_test(NAME bench_kernel_variants_quick
+  COMMAND ${bench_blender} --python ${CMAKE_CURRENT_SOURCE_DIR}/kernel_variants.py --
+          --quick --out ${CMAKE_CURRENT_BINARY_DIR}/results --embree-limit $<TARGET_FILE:strata_embree_limit>)
 add_test(NAME bench_pass_cost_quick
   COMMAND ${bench_blender} --python ${CMAKE_CURRENT_SOURCE_DIR}/pass_cost.py --
           --quick --out ${CMAKE_CURRENT_BINARY_DIR}/results)
-set_tests_properties(bench_quick bench_adaptive_quick bench_export_quick bench_pass_cost_quick PROPERTIES
+set_tests_properties(bench_quick bench_adaptive_quick bench_export_quick bench_kernel_variants_quick
+  bench_pass_cost_quick PROPERTIES
   ENVIRONMENT "BLENDER_USER_SCRIPTS=${CMAKE_BINARY_DIR}/blender_user_scripts;STRATA_VERBOSE=1"
   TIMEOUT 600 LABELS bench RUN_SERIAL TRUE)
 

@@ -8,7 +8,9 @@
 # 3. bench/adaptive.py: adaptive sampling at noise thresholds 0.1 / 0.03 / 0.01,
 #    time and true relMSE against Cycles' adaptive sampling;
 # 4. bench/pass_cost.py: time per sample with 7 default + 4 custom path passes
-#    against Combined alone, caustic scene.
+#    against Combined alone, caustic scene;
+# 5. bench/kernel_variants.py: the path tracer specialised for the Cornell box
+#    against the general one and Cycles, rays/s against the scene's Embree limit.
 # strata_embree_limit (bench/embree_limit.cpp: raw Embree rays per second on a
 # 1M-triangle scene) runs first inside compare_cycles.py, which reports Strata's
 # own ray rate against it.
@@ -42,5 +44,7 @@ blender -b --factory-startup --addons strata --python-exit-code 1 \
   --python bench/adaptive.py -- "${quick[@]}"
 blender -b --factory-startup --addons strata --python-exit-code 1 \
   --python bench/pass_cost.py -- "${quick[@]}"
+blender -b --factory-startup --addons strata --python-exit-code 1 \
+  --python bench/kernel_variants.py -- "${quick[@]}" "${limit_opt[@]}"
 STRATA_VERBOSE=1 blender -b --factory-startup --addons strata --python-exit-code 1 \
   --python bench/export_bvh.py -- "${quick[@]}"

@@ -240,6 +240,7 @@ struct Session::Impl {
       }
     }
     std::array<Rgb, LpeAutomaton::kMaxRules> classes;
+    const bool pinhole = !scene->camera().has_lens();
     for (int y = 0; y < h; ++y) {
       for (int x = 0; x < w; ++x) {
         // Full-frame pixel coordinates: a region renders the same pixels as a full frame.
@@ -249,7 +250,12 @@ struct Session::Impl {
         std::uint32_t odd_count = 0;
         for (std::uint32_t s = s0; s < s1; ++s) {
           SampleStream rng(settings.sampler, std::uint32_t(px), std::uint32_t(py), s, settings.seed);
-          const Point2 u_filter = rng.next_2d(), u_lens = rng.next_2d();
+          const Point2 u_filter = rng.next_2d();
+          Point2 u_lens{0.5f, 0.5f};
+          if (pinhole)
+            rng.skip_2d();
+          else
+            u_lens = rng.next_2d();
           const Point2 offset = filter.sample(u_filter.x, u_filter.y);
           const Ray ray = scene->camera().generate_ray(float(px) + 0.5f + offset.x, float(py) + 0.5f + offset.y,
                                                        u_lens.x, u_lens.y);

@@ -24,6 +24,8 @@ class Camera {
   /// The ray through the continuous full-frame position (fx, fy) in pixels from the
   /// lower-left corner of the full frame; (u1, u2) pick the point on the lens.
   Ray generate_ray(float fx, float fy, float u1, float u2) const;
+  /// Depth of field: generate_ray reads (u1, u2); a pinhole camera ignores them.
+  bool has_lens() const { return aperture_radius_ > 0; }
 
   /// pbrt-v4's approximate differentials (Camera::Approximate_dp_dxy): where the rays
   /// of the neighbouring pixels (x + 1, y + 1) meet the plane through p with normal n,

@@ -23,10 +23,20 @@ class SampleStream {
   SampleStream(SamplerType type, std::uint32_t px, std::uint32_t py, std::uint32_t sample, std::uint32_t seed)
       : sobol_(type == SamplerType::Sobol),
         ld_(px, py, sample >> 1, seed + (sample & 1u) * 0x9e3779b9u),
-        rng_(Pcg32::for_sample(px, py, sample, seed)) {}
+        // Seeding PCG costs two splitmix rounds and two steps per camera sample: only
+        // for the independent sampler.
+        rng_(sobol_ ? Pcg32(0, 0) : Pcg32::for_sample(px, py, sample, seed)) {}
 
   Point2 next_2d() { return sobol_ ? ld_.next_2d() : Point2{rng_.next_float(), rng_.next_float()}; }
   float next_1d() { return sobol_ ? ld_.next_1d() : rng_.next_float(); }
+  /// Passes over the next pair without computing it (a draw the sample does not need,
+  /// such as the lens of a pinhole camera), so later pairs keep their dimensions.
+  void skip_2d() {
+    if (sobol_)
+      ld_.skip_2d();
+    else
+      rng_.next_u32(), rng_.next_u32();
+  }
 
   /// The 2D dimension pair `slot` of path vertex `bounce` (path_dimensions.h): a fixed
   /// pair per (bounce, purpose), whichever draws the path skipped before it, so each

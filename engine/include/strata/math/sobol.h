@@ -62,10 +62,11 @@ class SobolSampler {
  public:
   SobolSampler(std::uint32_t px, std::uint32_t py, std::uint32_t sample, std::uint32_t seed)
       : pixel_(std::uint32_t(mix64((std::uint64_t(py) << 32 | px) ^ (std::uint64_t(seed) * 0x2545f4914f6cdd1dull)))),
-        sample_(sample) {}
+        sample_reversed_(sobol_detail::reverse_bits(sample)) {}
 
   /// The next pair of dimensions, both uniform in [0, 1).
   Point2 next_2d() { return pair(pair_++); }
+  void skip_2d() { ++pair_; }
   /// Pair of dimensions `index` (its own scramble and shuffle), uniform in [0, 1)^2.
   Point2 pair(std::uint32_t index_of_pair) const {
     using namespace sobol_detail;
@@ -73,7 +74,7 @@ class SobolSampler {
     // Shuffle the sample order per pair (decorrelates the pairs), then scramble each
     // dimension: x = owen(reverse(index)), y = owen(sobol_1(index)); an Owen scramble
     // is reverse(laine_karras(reverse(v))), so the inner reversals cancel.
-    const std::uint32_t index = owen_scramble(sample_, pair_seed);
+    const std::uint32_t index = reverse_bits(laine_karras(sample_reversed_, pair_seed));  // owen_scramble(sample)
     const std::uint32_t x = reverse_bits(laine_karras(index, pair_seed ^ 0x68bc21ebu));
     const std::uint32_t y = reverse_bits(laine_karras(sobol_dim1_reversed(index), pair_seed ^ 0x02e5be93u));
     return {to_unit(x), to_unit(y)};
@@ -84,7 +85,8 @@ class SobolSampler {
 
  private:
   static float to_unit(std::uint32_t v) { return float(v >> 8) * 0x1p-24f; }
-  std::uint32_t pixel_, sample_;
+  std::uint32_t pixel_;
+  std::uint32_t sample_reversed_;  ///< the sample index with its bits reversed (for its Owen scramble)
   std::uint32_t pair_ = 0;
 };
 
