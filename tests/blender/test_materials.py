@@ -54,7 +54,7 @@ RESOLUTION = (320, 56)
 SAMPLES = 256
 MEAN_TOLERANCE = 0.02
 PER_SPHERE_TOLERANCE = {"plastic smooth": 0.05, "metal 0.7 multiscatter": 0.015, "glass": 0.035,
-                   "clearcoat": 0.025}
+                   "clearcoat": 0.015}
 
 engine = (U.args() or ["STRATA"])[0]
 if engine == "STRATA":

@@ -67,9 +67,16 @@ float Bsdf::sample_weights(float cos_d, float cos_g, std::array<float, kMaxClosu
     const BsdfClosure& c = closures_[i];
     total += w[i] = c.sample_weight * c.scale.at(in_reflection_frame(c.lobe) ? cos_g : cos_d);
   }
-  if (total > 0) return total;
-  // Every viewer-scaled weight vanished (a grazing or back-facing viewer): unscaled.
-  for (int i = 0; i < count_; ++i) total += w[i] = closures_[i].sample_weight;
+  if (!(total > 0)) {
+    // Every viewer-scaled weight vanished (a grazing or back-facing viewer): unscaled.
+    total = 0;
+    for (int i = 0; i < count_; ++i) total += w[i] = closures_[i].sample_weight;
+  }
+  if (defensive_ && count_ > 1) {
+    const float floor = 0.125f * total;
+    total = 0;
+    for (int i = 0; i < count_; ++i) total += w[i] = std::max(w[i], floor);
+  }
   return total;
 }
 

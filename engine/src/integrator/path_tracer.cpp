@@ -185,6 +185,11 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
       exiting.emplace(*material_bsdf).set_exiting(true);
       bsdf = &*exiting;
     }
+    std::optional<Bsdf> defensive;  // Cycles' defensive sampling at the camera vertex
+    if (from_camera && bsdf->size() > 1) {
+      defensive.emplace(*bsdf).set_defensive_sampling(true);
+      bsdf = &*defensive;
+    }
     // Microfacet normal mapping: the lobes shade on a microsurface around the unmapped
     // normal (bsdf/microfacet_normal_map.h); nearly unperturbed points shade around it.
     const bool microfacet_map = kDetail && settings_.normal_map_mode == NormalMapMode::Microfacet && sp.normal_mapped &&

@@ -457,6 +457,36 @@ TEST(Bsdf, SingleLambertDirectPathEqualsTheMixturePath) {
   }
 }
 
+TEST(Bsdf, DefensiveSamplingPicksEveryClosureWithAnEighthOfTheSum) {
+  // Lambert (sample weight 1) and a faint Glossy (0.01): defensive sampling, as at
+  // Cycles' camera vertex, picks the glossy lobe with weight max(0.01, 1.01 / 8),
+  // and the mixture's pdf is the one its samples state.
+  ClosureDesc diffuse;
+  diffuse.color = {1.0f, 1.0f, 1.0f};
+  ClosureDesc glossy;
+  glossy.type = ClosureType::Glossy;
+  glossy.distribution = Distribution::GGX;
+  glossy.roughness = 0.3f;
+  glossy.color = {0.01f, 0.01f, 0.01f};
+  for (const bool on : {false, true}) {
+    Bsdf b = build_bsdf({diffuse, glossy});
+    b.set_defensive_sampling(on);
+    const Vec3 wo = direction(0.6f, 0.3f);
+    Pcg32 rng(5, 7);
+    int glossy_picks = 0;
+    const int n = 100000;
+    for (int i = 0; i < n; ++i) {
+      const auto s = b.sample(wo, rng.next_float(), rng.next_float(), rng.next_float(), rng.next_float());
+      if (!s) continue;
+      if (s->scatter == Scatter::Glossy) ++glossy_picks;
+      ASSERT_NEAR(b.pdf(wo, s->wi), s->pdf, 1e-4f * s->pdf);
+    }
+    const double expected = on ? (1.01 / 8) / (1.0 + 1.01 / 8) : 0.01 / 1.01;
+    const double sigma = std::sqrt(expected * (1 - expected) / n);
+    EXPECT_NEAR(double(glossy_picks) / n, expected, 4 * sigma) << (on ? "defensive" : "plain");
+  }
+}
+
 TEST(Bsdf, MetallicPrincipledIsGlossyOnlyAndTransmissionIsGlass) {
   ClosureDesc c;
   c.type = ClosureType::Principled;

@@ -3,7 +3,8 @@
 // with the pdf of the whole mixture (one-sample MIS over lobes). Sample weights are
 // Cycles 3.4's: the average of the closure weight, for Fresnel-weighted microfacet
 // lobes times the average Fresnel seen from the viewer, for sheen times its value
-// at the viewer. They only steer sampling, except for the clearcoat, whose estimate
+// at the viewer, at the camera vertex raised to 1/8 of their sum (defensive
+// sampling). They only steer sampling, except for the clearcoat, whose estimate
 // depends on them as Cycles' does (bsdf/lobes.h). Evaluation keeps
 // diffuse, glossy-reflection and transmission light apart for path classes and for
 // the Cycles-compatible passes.
@@ -88,6 +89,11 @@ class Bsdf {
 
   /// For a ray arriving at the back of a dielectric interface: invert eta.
   void set_exiting(bool exiting);
+  /// Cycles' defensive sampling at the camera vertex: with more than one closure,
+  /// each is picked (and counted in the mixture's pdf) with a sample weight of at
+  /// least 1/8 of their sum. It moves the clearcoat's estimate, which depends on the
+  /// weights (bsdf/lobes.h), and steers more samples to rarely picked lobes.
+  void set_defensive_sampling(bool on) { defensive_ = on; }
 
   /// wo, wi in the lobes' local frame.
   BsdfEval eval(const Vec3& wo, const Vec3& wi) const { return eval(ShadingFrames::local(), wo, wi); }
@@ -117,6 +123,7 @@ class Bsdf {
   /// sample take a direct path, without the mixture's lobe weights and variant visits.
   bool single_lambert_ = false;
   bool has_stochastic_lobes_ = false;
+  bool defensive_ = false;
 };
 
 /// Builds the lobes of a material's closures as Cycles 3.4 builds them (Principled v1
