@@ -13,7 +13,8 @@ strata.<layer>.kernel), Strata with scene.strata.debug_general_kernel (every sce
 feature compiled in: textures, normal maps, dielectrics, first-hit data; the same
 image), and Cycles, so all three see the same machine load. Combined only by
 default (the variant then also drops the first-hit data); --passes turns on the
-passes compare_cycles.py matches. Reported per configuration: median wall time of
+passes compare_cycles.py matches. With --embree-limit, the limit is measured on the
+scene's triangles once per round, and its median is the one rays/s are compared with. Reported per configuration: median wall time of
 bpy.ops.render.render() and Msamples/s, Strata's core render time and rays/s, and
 the ratios of the medians of adjacent runs; nothing is asserted about speed.
 
@@ -101,13 +102,22 @@ def main():
         name = os.path.splitext(os.path.basename(path))[0]
         sargs = C.scene_args(name, args)
         sargs.samples = args.samples
-        limit = C.scene_limit(args.embree_limit, path, sargs) if args.embree_limit else None
         for label, engine, general in CONFIGS:
             render(path, sargs, label, engine, general)   # warm-up
         runs = {label: [] for label, _, _ in CONFIGS}
+        limits = []   # measured in every round too, so it sees the renders' machine load
         for _ in range(args.repeats):
+            if args.embree_limit:
+                limits.append(C.scene_limit(args.embree_limit, path, sargs))
             for label, engine, general in CONFIGS:
                 runs[label].append(render(path, sargs, label, engine, general))
+        limit = None
+        if limits:
+            limit = {k: statistics.median(x[k] for x in limits) for k in ("intersect", "occluded")}
+            limit.update(triangles=limits[0]["triangles"],
+                         output=f"median of {len(limits)} runs, intersect "
+                                f"{limit['intersect'] / 1e6:.2f} / occluded {limit['occluded'] / 1e6:.2f} Mrays/s; "
+                                f"first run: {limits[0]['output']}")
         med = {label: {k: statistics.median(r[k] for r in rows) for k in ("seconds", "msps")}
                for label, rows in runs.items()}
         lines += [f"### {name}", "",
