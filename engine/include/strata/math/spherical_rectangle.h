@@ -87,6 +87,7 @@ class SphericalRectangle {
       g30 = corner(x0 * y1, r3) + corner(-x0 * y0, r0);
     }
     r.b0_ = -y0 / std::sqrt(z2 + y0 * y0);  // z of the edge normal at y = y0
+    r.c0_ = z2 / (z2 + y0 * y0);            // 1 - b0^2, without its cancellation
     r.b1_ = y1 / std::sqrt(z2 + y1 * y1);   // z of the edge normal at y = y1
     r.k_ = 2.0f * kPi - g30;
     r.solid_angle_ = g12 - r.k_;
@@ -100,10 +101,9 @@ class SphericalRectangle {
   Vec3 sample(float u1, float u2) const {
     const float au = u1 * solid_angle_ + k_;
     const float fu = (std::cos(au) * b0_ - b1_) / std::sin(au);
-    float cu = std::copysign(1.0f, fu) / std::sqrt(fu * fu + b0_ * b0_);
-    cu = std::clamp(cu, -1.0f, 1.0f);
-    float xu = -(cu * z0_) / std::sqrt(std::max(1e-12f, 1.0f - cu * cu));
-    xu = std::clamp(xu, x0_, x1_);
+    // The paper's cu = sign(fu) / sqrt(fu^2 + b0^2) and xu = -cu z0 / sqrt(1 - cu^2),
+    // folded into one root: 1 - cu^2 = (fu^2 - c0) / (fu^2 + b0^2).
+    const float xu = std::clamp(-std::copysign(1.0f, fu) * z0_ / std::sqrt(std::max(1e-12f, fu * fu - c0_)), x0_, x1_);
     const float d = std::sqrt(xu * xu + z0_ * z0_);
     const float h0 = y0_ / std::sqrt(d * d + y0_ * y0_), h1 = y1_ / std::sqrt(d * d + y1_ * y1_);
     const float hv = h0 + u2 * (h1 - h0), hv2 = hv * hv;
@@ -113,7 +113,7 @@ class SphericalRectangle {
 
  private:
   Vec3 o_, x_, y_, z_;
-  float z0_ = 0, x0_ = 0, y0_ = 0, x1_ = 0, y1_ = 0, b0_ = 0, b1_ = 0, k_ = 0, solid_angle_ = 0;
+  float z0_ = 0, x0_ = 0, y0_ = 0, x1_ = 0, y1_ = 0, b0_ = 0, b1_ = 0, c0_ = 0, k_ = 0, solid_angle_ = 0;
 };
 
 }  // namespace strata
