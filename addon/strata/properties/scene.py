@@ -74,7 +74,7 @@ class StrataSceneSettings(bpy.types.PropertyGroup):
             ('MICROFACET', "Microfacet",
              "The mapped normal becomes a microsurface of two facets that reflects all "
              "the light the material does, at any strength (Schüßler et al. 2017; "
-             "materials with glass or translucency keep Cycles' shading)"),
+             "materials with glass, translucency or Multiscatter GGX keep Cycles' shading)"),
         ),
         default='CYCLES',
     )

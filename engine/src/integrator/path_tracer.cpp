@@ -192,8 +192,10 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     }
     // Microfacet normal mapping: the lobes shade on a microsurface around the unmapped
     // normal (bsdf/microfacet_normal_map.h); nearly unperturbed points shade around it.
+    // (Not with a random-walk lobe: its samples' weights are no density the facets could
+    // reweigh.)
     const bool microfacet_map = kDetail && settings_.normal_map_mode == NormalMapMode::Microfacet && sp.normal_mapped &&
-                                !bsdf->has_transmission_lobes();
+                                !bsdf->has_transmission_lobes() && !bsdf->has_stochastic_lobes();
     const Vec3 n_macro = microfacet_map && dot(sp.n_unmapped, wo) > 0 ? sp.n_unmapped : sp.ng;
     std::optional<MicrofacetNormalMap> facets;
     if (microfacet_map && MicrofacetNormalMap::engages(*bsdf, n_macro, sp.n_mapped))

@@ -338,6 +338,7 @@ RenderScene::RenderScene(const SceneDesc& desc, const FilmDesc& film, const Rend
   for (std::uint32_t& e : triangle_emitter_)
     if (e != LightTree::kNone) e += std::uint32_t(lights.size());
   lights_ = LightSampler(std::move(lights), std::move(emitters), radius, settings.light_sampling);
+  texture_footprint_scale_ = std::max(0.125f, 1.0f / std::sqrt(float(std::max<std::uint32_t>(1, settings.samples))));
   features_.has_lights = !lights_.empty();
   features_.has_intersectable_lights = !lights_.intersectable().empty();
   features_.has_distant_lights = !lights_.distant().empty();

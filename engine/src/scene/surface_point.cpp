@@ -100,9 +100,12 @@ SurfacePoint make_surface_point(const RenderScene& scene, const Ray& ray, const 
     sp.v = uv[1] * w + uv[3] * hit.u + uv[5] * hit.v;
   }
   sp.material = &scene.material_of(inst, hit.primitive);
-  if (kSurfaceDetail && !mesh.corner_uvs.empty() && n_face != Vec3(0.0f) && sp.material->textured())
-    sp.uv_footprint = uv_footprint(e1, e2, &mesh.corner_uvs[6 * std::size_t(hit.primitive)],
-                                   scene.camera().pixel_footprint(sp.p, n_face));
+  if (kSurfaceDetail && !mesh.corner_uvs.empty() && n_face != Vec3(0.0f) && sp.material->textured()) {
+    PixelFootprint f = scene.camera().pixel_footprint(sp.p, n_face);
+    f.dp_dx = f.dp_dx * scene.texture_footprint_scale();
+    f.dp_dy = f.dp_dy * scene.texture_footprint_scale();
+    sp.uv_footprint = uv_footprint(e1, e2, &mesh.corner_uvs[6 * std::size_t(hit.primitive)], f);
+  }
 
   // Normal map (the map's normal replaces the smooth one, before facing the ray).
   const NormalMapDesc& nm = sp.material->normal_map;

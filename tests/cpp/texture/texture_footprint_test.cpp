@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <utility>
 #include <vector>
 
 #include "strata/camera/camera.h"
@@ -105,17 +106,23 @@ TEST(PixelFootprint, FacingPlaneMovesByTheFrameStepTimesDistance) {
 TEST(PixelFootprint, SurfacePointsOfTexturedMaterialsMapItToUV) {
   std::vector<std::string> warnings;
   const SceneDesc s = checker_plane(8, TextureInterpolation::Linear, 4);
-  const RenderScene scene(s, test::film(32, 32), RenderSettings{}, warnings);
-  Hit hit;
-  hit.primitive = 1;
-  hit.u = hit.v = 0.3f;
-  const SurfacePoint sp = make_surface_point(scene, Ray{Vec3(0.3f, 0.6f, 4), Vec3(0, 0, -1)}, hit);
-  // A pixel is 2 * 0.9 / 32 across the plane, which is 2 wide in UV 0..1.
-  const float expected = 0.9f / 32;
-  EXPECT_NEAR(sp.uv_footprint.du_dx, expected, 1e-5f);
-  EXPECT_NEAR(sp.uv_footprint.dv_dy, expected, 1e-5f);
-  EXPECT_NEAR(sp.uv_footprint.dv_dx, 0.0f, 1e-6f);
-  EXPECT_NEAR(sp.uv_footprint.du_dy, 0.0f, 1e-6f);
+  // With more samples per pixel the footprint shrinks as pbrt-v4's, by
+  // max(1/8, 1/sqrt(samples)): the samples themselves average the texture over the pixel.
+  for (const auto& [samples, scale] : {std::pair{1u, 1.0f}, {16u, 0.25f}, {64u, 0.125f}, {1024u, 0.125f}}) {
+    RenderSettings rs;
+    rs.samples = samples;
+    const RenderScene scene(s, test::film(32, 32), rs, warnings);
+    Hit hit;
+    hit.primitive = 1;
+    hit.u = hit.v = 0.3f;
+    const SurfacePoint sp = make_surface_point(scene, Ray{Vec3(0.3f, 0.6f, 4), Vec3(0, 0, -1)}, hit);
+    // A pixel is 2 * 0.9 / 32 across the plane, which is 2 wide in UV 0..1.
+    const float expected = 0.9f / 32 * scale;
+    EXPECT_NEAR(sp.uv_footprint.du_dx, expected, 1e-5f) << samples << " samples";
+    EXPECT_NEAR(sp.uv_footprint.dv_dy, expected, 1e-5f) << samples << " samples";
+    EXPECT_NEAR(sp.uv_footprint.dv_dx, 0.0f, 1e-6f);
+    EXPECT_NEAR(sp.uv_footprint.du_dy, 0.0f, 1e-6f);
+  }
 }
 
 // 256 one-texel squares across 32 pixels (7.2 texels a pixel): the finest level

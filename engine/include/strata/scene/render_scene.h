@@ -105,6 +105,11 @@ class RenderScene {
               std::vector<std::string>& warnings);
 
   const Camera& camera() const { return camera_; }
+  /// What texture lookups scale the camera's pixel footprint by: pbrt-v4's
+  /// max(1/8, 1/sqrt(samples)). Many samples per pixel already average the texture over
+  /// the pixel filter; a full-pixel footprint on top blurs it twice, away from Cycles'
+  /// image (which looks textures up unfiltered).
+  float texture_footprint_scale() const { return texture_footprint_scale_; }
   const EmbreeScene& accel() const { return accel_; }
   const LightSampler& lights() const { return lights_; }
   const SceneFeatures& features() const { return features_; }
@@ -131,6 +136,7 @@ class RenderScene {
   Camera camera_;
   std::vector<RenderMesh> meshes_;
   std::vector<RenderInstance> instances_;
+  float texture_footprint_scale_ = 1.0f;
   std::vector<RenderMaterial> materials_;     ///< [0] is the default material
   std::vector<std::uint32_t> material_map_;   ///< per instance slot -> materials_ index
   LightSampler lights_;
