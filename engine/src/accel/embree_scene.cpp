@@ -1,15 +1,136 @@
-// Embree 3 back end (see accel/embree_scene.h).
+// Embree 3 back end (see accel/embree_scene.h): Embree builds and traverses the BVHs;
+// the triangles are Embree user geometry whose primitives are clusters of a few
+// consecutive, spatially close triangles, tested by Strata's watertight test
+// (math/watertight_triangle.h) in one callback per cluster.
 #include "strata/accel/embree_scene.h"
 
 #include <embree3/rtcore.h>
 
 #include <algorithm>
+#include <cmath>
+#include <memory>
 #include <limits>
 #include <string>
 
 #include "strata/core/error.h"
 
 namespace strata {
+
+/// One mesh as Embree's user geometry sees it: its triangle clusters and how far from
+/// its origin rays may start (the box padding below).
+struct ClusteredMesh {
+  std::vector<TriangleCluster4> clusters;
+  Vec3 lo{std::numeric_limits<float>::max()}, hi{-std::numeric_limits<float>::max()};  ///< the mesh's box
+  float reach = 0;  ///< largest |coordinate| of a ray origin in the mesh's space (set at commit)
+};
+
+namespace {
+
+Vec3 ray_origin(const RTCRay& r) { return {r.org_x, r.org_y, r.org_z}; }
+Vec3 ray_direction(const RTCRay& r) { return {r.dir_x, r.dir_y, r.dir_z}; }
+
+/// Embree 3 traverses user geometry with its fast box test only (RTC_SCENE_FLAG_ROBUST
+/// selects the robust one for its own triangles, not here). Its slab distances err by
+/// a few ulps of (|box coordinate| + |ray origin|) / |direction|, so a ray through a
+/// vertex, which lies on the corner of its clusters' boxes, could skip all of them
+/// (0.5 % of the rays aimed at vertices in Robustness.WatertightSphere*). Each box
+/// grows by 256 ulps of those magnitudes, for every origin up to `reach`: the camera
+/// (the world origin, coordinates being camera-relative) and the whole scene's box.
+constexpr float kBoxPadding = 16 * 0.5f * std::numeric_limits<float>::epsilon();
+
+void cluster_bounds(const RTCBoundsFunctionArguments* args) {
+  const auto& mesh = *static_cast<const ClusteredMesh*>(args->geometryUserPtr);
+  const TriangleCluster4& c = mesh.clusters[args->primID];
+  float lo[3], hi[3];
+  for (int k = 0; k < 3; ++k) {
+    lo[k] = hi[k] = c.p[0][k][0];
+    for (std::uint32_t l = 0; l < c.count; ++l)
+      for (int i = 0; i < 3; ++i) {
+        lo[k] = std::min(lo[k], c.p[i][k][l]);
+        hi[k] = std::max(hi[k], c.p[i][k][l]);
+      }
+    const float pad = kBoxPadding * (std::max(std::abs(lo[k]), std::abs(hi[k])) + mesh.reach);
+    lo[k] -= pad;
+    hi[k] += pad;
+  }
+  *args->bounds_o = {lo[0], lo[1], lo[2], 0, hi[0], hi[1], hi[2], 0};
+}
+
+/// rtcIntersect1 calls it with N = 1 and, inside an instance, the ray already in the
+/// mesh's space; the instance id is the context's.
+void cluster_intersect(const RTCIntersectFunctionNArguments* args) {
+  if (!args->valid[0]) return;
+  const TriangleCluster4& c = static_cast<const ClusteredMesh*>(args->geometryUserPtr)->clusters[args->primID];
+  auto* rh = reinterpret_cast<RTCRayHit*>(args->rayhit);
+  TriangleHit h;
+  if (!intersect_watertight(make_watertight_ray(ray_origin(rh->ray), ray_direction(rh->ray)), c, rh->ray.tnear,
+                            rh->ray.tfar, h))
+    return;
+  rh->ray.tfar = h.t;
+  rh->hit.u = h.u;
+  rh->hit.v = h.v;
+  rh->hit.Ng_x = rh->hit.Ng_y = rh->hit.Ng_z = 0;  // unused: Strata makes its own normal
+  rh->hit.primID = c.index[h.lane];
+  rh->hit.geomID = args->geomID;
+  rh->hit.instID[0] = args->context->instID[0];
+}
+
+void cluster_occluded(const RTCOccludedFunctionNArguments* args) {
+  if (!args->valid[0]) return;
+  const TriangleCluster4& c = static_cast<const ClusteredMesh*>(args->geometryUserPtr)->clusters[args->primID];
+  auto* ray = reinterpret_cast<RTCRay*>(args->ray);
+  TriangleHit h;
+  if (intersect_watertight(make_watertight_ray(ray_origin(*ray), ray_direction(*ray)), c, ray->tnear, ray->tfar, h,
+                           /*any=*/true))
+    ray->tfar = -std::numeric_limits<float>::infinity();
+}
+
+/// Half the surface area of a box, the cost a cluster adds to the rays that enter it.
+float half_area(const Vec3& lo, const Vec3& hi) {
+  const Vec3 d = max(hi - lo, Vec3(0.0f));
+  return d.x * d.y + d.y * d.z + d.z * d.x;
+}
+
+/// Up to four consecutive triangles whose boxes overlap or touch, skipping triangles
+/// with a non-finite vertex (as Embree does).
+std::vector<TriangleCluster4> make_triangle_clusters(const EmbreeMeshInput& mesh) {
+  std::vector<TriangleCluster4> clusters;
+  Vec3 lo, hi;
+  float area_sum = 0;
+  for (std::size_t t = 0; t < mesh.triangle_count; ++t) {
+    const auto& tri = mesh.triangles[t];
+    const Vec3 &p0 = mesh.positions[tri[0]], &p1 = mesh.positions[tri[1]], &p2 = mesh.positions[tri[2]];
+    if (!is_finite(p0) || !is_finite(p1) || !is_finite(p2)) continue;
+    const Vec3 tlo = min(min(p0, p1), p2), thi = max(max(p0, p1), p2);
+    // A triangle joins the open cluster when the cluster's box stays about as large as
+    // its triangles' boxes together: consecutive triangles of a mesh are usually
+    // neighbours, but a strip's end jumps.
+    bool join = !clusters.empty() && clusters.back().count < TriangleCluster4::kLanes;
+    if (join) join = half_area(min(lo, tlo), max(hi, thi)) <= 1.5f * (area_sum + half_area(tlo, thi));
+    if (!join) {
+      clusters.emplace_back();
+      lo = tlo;
+      hi = thi;
+      area_sum = 0;
+    }
+    TriangleCluster4& c = clusters.back();
+    set_triangle(c, int(c.count), p0, p1, p2);
+    c.index[c.count++] = std::uint32_t(t);
+    lo = min(lo, tlo);
+    hi = max(hi, thi);
+    area_sum += half_area(tlo, thi);
+  }
+  // Unused lanes repeat lane 0 (finite values; the count masks them out).
+  for (TriangleCluster4& c : clusters)
+    for (std::uint32_t l = c.count; l < TriangleCluster4::kLanes; ++l) {
+      for (int i = 0; i < 3; ++i)
+        for (int k = 0; k < 3; ++k) c.p[i][k][l] = c.p[i][k][0];
+      c.index[l] = c.index[0];
+    }
+  return clusters;
+}
+
+}  // namespace
 
 void EmbreeScene::on_error(void* self, int code, const char* message) {
   auto* s = static_cast<EmbreeScene*>(self);
@@ -53,17 +174,29 @@ void EmbreeScene::add_mesh(const EmbreeMeshInput& mesh) {
   RTCScene scene = rtcNewScene(device_);
   rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST);
   rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
-  if (mesh.triangle_count > 0) {
-    RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
-    rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, mesh.positions, 0, sizeof(Vec3),
-                               mesh.vertex_count);
-    rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, mesh.triangles, 0,
-                               sizeof(std::array<std::uint32_t, 3>), mesh.triangle_count);
+  auto clustered = std::make_unique<ClusteredMesh>();
+  clustered->clusters = make_triangle_clusters(mesh);
+  for (const TriangleCluster4& c : clustered->clusters)
+    for (std::uint32_t l = 0; l < c.count; ++l)
+      for (int i = 0; i < 3; ++i) {
+        const Vec3 p{c.p[i][0][l], c.p[i][1][l], c.p[i][2][l]};
+        clustered->lo = min(clustered->lo, p);
+        clustered->hi = max(clustered->hi, p);
+      }
+  if (!clustered->clusters.empty()) {
+    RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_USER);
+    rtcSetGeometryUserPrimitiveCount(geom, unsigned(clustered->clusters.size()));
+    rtcSetGeometryUserData(geom, clustered.get());
+    rtcSetGeometryBoundsFunction(geom, cluster_bounds, nullptr);
+    rtcSetGeometryIntersectFunction(geom, cluster_intersect);
+    rtcSetGeometryOccludedFunction(geom, cluster_occluded);
     rtcCommitGeometry(geom);
     rtcAttachGeometry(scene, geom);
     rtcReleaseGeometry(geom);
   }
   meshes_.push_back(scene);
+  on_memory(this, (long long)(clustered->clusters.capacity() * sizeof(TriangleCluster4)), true);
+  clustered_.push_back(std::move(clustered));
   throw_if_error("mesh set-up");
 }
 
@@ -74,10 +207,46 @@ void EmbreeScene::add_instance(std::uint32_t mesh, const Affine& to_world) {
   rtcCommitGeometry(geom);
   rtcAttachGeometry(top_, geom);
   rtcReleaseGeometry(geom);
+  instances_.push_back({mesh, to_world});
   throw_if_error("instance set-up");
 }
 
+namespace {
+
+/// The 8 corners of a box.
+std::array<Vec3d, 8> corners(const Vec3d& lo, const Vec3d& hi) {
+  std::array<Vec3d, 8> c;
+  for (int i = 0; i < 8; ++i) c[i] = {i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z};
+  return c;
+}
+
+}  // namespace
+
 void EmbreeScene::commit() {
+  // How far from each mesh's origin rays may start, in its own space (the box padding
+  // of cluster_bounds): at the camera (world origin) or anywhere in the scene's box.
+  Vec3d world_lo(0.0), world_hi(0.0);
+  for (const auto& [mesh, to_world] : instances_) {
+    const ClusteredMesh& m = *clustered_[mesh];
+    if (m.clusters.empty()) continue;
+    const Affined xf = Affined::from(to_world);
+    for (const Vec3d& c : corners(Vec3d(m.lo), Vec3d(m.hi))) {
+      world_lo = min(world_lo, xf.point(c));
+      world_hi = max(world_hi, xf.point(c));
+    }
+  }
+  for (auto& m : clustered_)
+    if (!m->clusters.empty()) m->reach = max_component(max(abs(m->lo), abs(m->hi)));
+  for (const auto& [mesh, to_world] : instances_) {
+    const Affined xf = Affined::from(to_world), n = xf.normal_matrix();  // n = inverse transposed
+    const Vec3d t = xf.translation();
+    ClusteredMesh& m = *clustered_[mesh];
+    for (const Vec3d& c : corners(world_lo, world_hi)) {
+      const Vec3d d = c - t;
+      const Vec3d local{dot(n.column(0), d), dot(n.column(1), d), dot(n.column(2), d)};
+      if (is_finite(local)) m.reach = std::max(m.reach, float(max_component(abs(local))));
+    }
+  }
   for (RTCScene s : meshes_) rtcCommitScene(s);
   rtcCommitScene(top_);
   throw_if_error("BVH build");
@@ -85,10 +254,9 @@ void EmbreeScene::commit() {
 
 namespace {
 
-/// A ray's far end for Embree: at most the largest float. Far from the origin (sizes of
-/// ~1e15 and more) Embree's float triangle test can overflow to t = +inf, which an
-/// infinite tfar would accept as a hit: a ray leaving a huge triangle would hit it
-/// again "at infinity" (Triangle.HugeTrianglesAreKeptHitAndLeftOnTheirSide).
+/// A ray's far end for Embree: at most the largest float, so that a t that overflowed
+/// to +inf on a huge triangle is never in (tnear, tfar]: a ray leaving the triangle
+/// would hit it again "at infinity" (Triangle.HugeTrianglesAreKeptHitAndLeftOnTheirSide).
 float far_limit(float tmax) { return std::min(tmax, std::numeric_limits<float>::max()); }
 
 }  // namespace

@@ -4,13 +4,14 @@
 //    towards both sides and towards random points: Strata's origin offset (past the
 //    hit point's error bound, the point rebuilt from barycentrics) may never re-hit; the
 //    lecture's cos-blended epsilon and a fixed epsilon are measured beside it;
-//  - watertightness (Embree's verify): rays from inside a finely tessellated sphere
-//    far from the origin, also aimed exactly at its edge midpoints, must never escape;
-//    rays aimed exactly at its vertices are counted (see the bound at the end).
+//  - watertightness (Embree's verify): rays from inside a finely tessellated sphere,
+//    far from the origin and at it, aimed exactly at its vertices, at its edge
+//    midpoints or anywhere, must never escape.
 // The failure rates are printed for the README (ctest -R Robustness -V).
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <vector>
@@ -170,15 +171,17 @@ TEST(Robustness, OffsetsResolveAThinGapNearTheOrigin) {
   EXPECT_LT(largest, 0.25f * gap);
 }
 
-TEST(Robustness, WatertightSphereFarFromTheOrigin) {
-  // Through the renderer's own scene set-up (RenderScene), with the camera at the
-  // origin so the sphere keeps its large coordinates.
-  const Vec3d centre{148376.0, 1234.0, -223423.0};
+/// Rays from random interior points of a 500 x 250 UV sphere of radius 50 centred at
+/// `centre`, through the renderer's own scene set-up (RenderScene, camera at the
+/// origin so the sphere keeps its coordinates): a third aimed exactly at a vertex, a
+/// third at an edge midpoint, a third in random directions. Returns the escapes of
+/// each kind.
+std::array<long, 3> watertight_sphere_escapes(const Vec3d& centre, long& rays) {
   const double radius = 50.0;
   const int segments = 500, rings = 250;
   SceneDesc desc;
   MeshDesc mesh;
-  mesh.name = "FarSphere";
+  mesh.name = "Sphere";
   std::vector<Vec3> world;  // the vertices as float world positions, to aim at
   for (int r = 0; r <= rings; ++r)
     for (int s = 0; s < segments; ++s) {
@@ -196,7 +199,7 @@ TEST(Robustness, WatertightSphereFarFromTheOrigin) {
   const std::size_t triangle_count = mesh.triangles.size() / 3;
   const std::vector<std::uint32_t> tris = mesh.triangles;
   desc.meshes.push_back(std::move(mesh));
-  desc.instances.push_back({"FarSphere", 0, identity_matrix(), {}});
+  desc.instances.push_back({"Sphere", 0, identity_matrix(), {}});
   desc.camera.half_width = desc.camera.half_height = 0.5;
   FilmDesc film;
   RenderSettings settings;
@@ -204,7 +207,8 @@ TEST(Robustness, WatertightSphereFarFromTheOrigin) {
   const RenderScene scene(desc, film, settings, warnings);
 
   Pcg32 rng(7, 7);
-  long escaped = 0, rays = 0, escaped_by_kind[3] = {0, 0, 0};
+  std::array<long, 3> escaped{0, 0, 0};
+  rays = 0;
   for (int i = 0; i < 200000; ++i) {
     const Vec3 origin(centre + Vec3d(random_direction(rng)) * (radius * 0.9 * rng.next_float()));
     Vec3 target;
@@ -220,19 +224,30 @@ TEST(Robustness, WatertightSphereFarFromTheOrigin) {
     if (!is_finite(dir)) continue;
     ++rays;
     Hit hit;
-    if (!scene.accel().intersect(Ray{origin, dir, 0.0f, std::numeric_limits<float>::infinity()}, hit)) {
-      ++escaped;
-      ++escaped_by_kind[i % 3];
-    }
+    if (!scene.accel().intersect(Ray{origin, dir, 0.0f, std::numeric_limits<float>::infinity()}, hit))
+      ++escaped[i % 3];
   }
-  std::printf("watertight sphere at (148376, 1234, -223423): %ld of %ld rays escaped (vertex %ld, edge %ld, random %ld)\n",
-              escaped, rays, escaped_by_kind[0], escaped_by_kind[1], escaped_by_kind[2]);
-  // Edges and general rays: none may escape. Rays through exactly a vertex: Embree 3's
-  // robust test still loses ~0.5% of them when the vertices sit on the coarse float grid
-  // of coordinates ~1e5 (measured with raw Embree, no Strata code involved; 31% without
-  // RTC_SCENE_FLAG_ROBUST). Bounded here so losing the robust flag fails the test.
-  EXPECT_EQ(escaped_by_kind[1] + escaped_by_kind[2], 0);
-  EXPECT_LT(escaped_by_kind[0], rays / 3 / 100);
+  std::printf("watertight sphere at (%g, %g, %g): %ld of %ld rays escaped (vertex %ld, edge %ld, random %ld)\n",
+              centre.x, centre.y, centre.z, escaped[0] + escaped[1] + escaped[2], rays, escaped[0], escaped[1],
+              escaped[2]);
+  return escaped;
+}
+
+// No ray escapes, not even one aimed exactly at a vertex, where the triangles of a
+// fan meet in a point (Embree 3's own robust triangle test lost 0.46 % of those here
+// and 1.3 % at the origin).
+TEST(Robustness, WatertightSphereFarFromTheOrigin) {
+  long rays = 0;
+  const std::array<long, 3> escaped = watertight_sphere_escapes({148376.0, 1234.0, -223423.0}, rays);
+  EXPECT_GT(rays, 199000);
+  EXPECT_EQ(escaped, (std::array<long, 3>{0, 0, 0})) << "escapes aimed at vertices, edges, random";
+}
+
+TEST(Robustness, WatertightSphereAtTheOrigin) {
+  long rays = 0;
+  const std::array<long, 3> escaped = watertight_sphere_escapes({0.0, 0.0, 0.0}, rays);
+  EXPECT_GT(rays, 199000);
+  EXPECT_EQ(escaped, (std::array<long, 3>{0, 0, 0})) << "escapes aimed at vertices, edges, random";
 }
 
 }  // namespace

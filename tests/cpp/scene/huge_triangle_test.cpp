@@ -2,8 +2,8 @@
 // 1e30, where a float cross product underflows or overflows; a triangle with
 // coordinates of 1e3-1e30 survives mesh repair, and a hit on it has the right
 // normal, a point on the plane, and a spawned origin on the ray's side of it that is
-// not hit again (no hit "at infinity", accel/embree_scene.cpp); the sizes Embree's
-// float triangle test still hits.
+// not hit again (no hit "at infinity", accel/embree_scene.cpp); the sizes the ray
+// queries still hit.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -57,7 +57,7 @@ TEST(Triangle, NormalsAtEveryScale) {
 }
 
 /// Hit points on a triangle of size `scale` (coordinates from 1e-9 to 1 of it, off
-/// every axis); returns how many of the rays towards them Embree hits.
+/// every axis); returns how many of the rays towards them the ray query hits.
 int check_huge_triangle(float scale) {
   SCOPED_TRACE("scale " + std::to_string(scale));
   std::vector<float> positions = {-0.3f, -0.1f, 2e-10f, 0.4f, -0.2f, -5e-4f, 0.01f, 0.5f, 3e-3f};
@@ -120,21 +120,23 @@ int check_huge_triangle(float scale) {
     }
     ++checked;
   }
-  std::printf("triangle of size %.0e: %d hit points checked, Embree hits %d of the rays, %d spawned rays hit it again\n",
+  std::printf("triangle of size %.0e: %d hit points checked, the ray query hits %d of the rays, %d spawned rays hit it "
+              "again\n",
               scale, checked, hits_found, rehits);
   EXPECT_EQ(rehits, 0);
   return hits_found;
 }
 
 TEST(Triangle, HugeTrianglesAreKeptHitAndLeftOnTheirSide) {
-  // Coordinates of 1e20 to 1e30: the float cross product overflows. The hit records
-  // are made here: Embree's own float triangle test does not hit triangles above
-  // ~1e13 (its products of coordinates overflow), which the sweep below measures.
-  for (const float scale : {1e20f, 1e25f, 1e30f}) EXPECT_EQ(check_huge_triangle(scale), 0);
-  // Edges above ~4e9 already overflowed |cross|^2 (a zero normal) where Embree still
-  // hits: there its hits agree with the barycentrics and nothing is hit again.
-  for (const float scale : {1e3f, 1e6f, 1e10f, 1e12f, 1e13f}) EXPECT_EQ(check_huge_triangle(scale), 200);
-  EXPECT_EQ(check_huge_triangle(1e14f), 0);
+  // Edges above ~4e9 overflow |cross|^2 in float (a zero normal), and above ~1e19 the
+  // products of coordinates in the triangle test: that test falls back to double, so
+  // the ray queries hit them, their hits agree with the barycentrics and nothing is
+  // hit again. (Embree's own float test stopped at ~1e13.)
+  for (const float scale : {1e3f, 1e6f, 1e10f, 1e13f, 1e14f, 1e16f, 1e18f}) EXPECT_EQ(check_huge_triangle(scale), 200);
+  // Coordinates of 1e19 to 1e30: Embree's BVH builder drops boxes beyond +-1.8e18
+  // (its FLT_LARGE), so nothing is hit; the hit records are made here, and the normal,
+  // point and spawned origin must still be right.
+  for (const float scale : {1e19f, 1e20f, 1e25f, 1e30f}) EXPECT_EQ(check_huge_triangle(scale), 0);
 }
 
 }  // namespace

@@ -1,17 +1,22 @@
 // The ray-query back end: one Embree BVH per unique mesh, instanced into a top-level
-// scene, all built with RTC_SCENE_FLAG_ROBUST (watertight triangle tests). The only
-// file that knows Embree.
+// scene, all built with RTC_SCENE_FLAG_ROBUST. Triangles are Embree user geometry:
+// clusters of up to four neighbouring triangles, tested by Strata's watertight test
+// (math/watertight_triangle.h), in boxes padded past the rounding of Embree's box test,
+// so no ray slips between triangles, not even through a shared vertex. The only file
+// that knows Embree.
 #pragma once
 
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <vector>
 
 #include "strata/math/ray.h"
 #include "strata/math/transform.h"
+#include "strata/math/watertight_triangle.h"
 
 struct RTCDeviceTy;
 struct RTCSceneTy;
@@ -33,6 +38,10 @@ struct EmbreeMeshInput {
   std::size_t triangle_count;
 };
 
+/// The unit of Embree's BVH: up to four consecutive, neighbouring triangles of a mesh.
+using TriangleCluster4 = TriangleCluster<4>;
+struct ClusteredMesh;
+
 class EmbreeScene {
  public:
   /// `threads` limits Embree's own build threads (0: all).
@@ -47,6 +56,7 @@ class EmbreeScene {
 
   bool intersect(const Ray& ray, Hit& hit) const;
   bool occluded(const Ray& ray) const;
+  /// Embree's memory and the triangle clusters.
   std::size_t memory_bytes() const { return std::size_t(std::max<long long>(0, memory_.load())); }
   /// The most Embree held at once, build temporaries included.
   std::size_t peak_memory_bytes() const { return std::size_t(std::max<long long>(0, peak_.load())); }
@@ -55,6 +65,8 @@ class EmbreeScene {
   RTCDeviceTy* device_ = nullptr;
   RTCSceneTy* top_ = nullptr;
   std::vector<RTCSceneTy*> meshes_;
+  std::vector<std::unique_ptr<ClusteredMesh>> clustered_;  ///< per mesh; Embree holds pointers to them
+  std::vector<std::pair<std::uint32_t, Affine>> instances_;  ///< mesh, to_world
   std::atomic<long long> memory_{0}, peak_{0};
   mutable std::mutex error_mutex_;
   std::string error_;
