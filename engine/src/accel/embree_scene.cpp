@@ -1,5 +1,5 @@
 // Embree 3 back end (see accel/embree_scene.h): Embree builds and traverses the BVHs;
-// the triangles are Embree user geometry whose primitives are clusters of a few
+// the triangles are Embree user geometry whose primitives are clusters of up to four
 // consecutive, spatially close triangles, tested by Strata's watertight test
 // (math/watertight_triangle.h) in one callback per cluster.
 #include "strata/accel/embree_scene.h"
@@ -8,39 +8,61 @@
 
 #include <algorithm>
 #include <cmath>
-#include <memory>
 #include <limits>
+#include <memory>
 #include <string>
+#include <type_traits>
 
 #include "strata/core/error.h"
+#include "strata/math/watertight_triangle.h"
 
 namespace strata {
 
-/// One mesh as Embree's user geometry sees it: its triangle clusters and how far from
-/// its origin rays may start (the box padding below).
+/// One mesh as Embree's user geometry sees it: its triangles in clusters of up to four
+/// consecutive neighbours (one Embree primitive each), and how far from its origin
+/// rays may start (the box padding below).
 struct ClusteredMesh {
-  std::vector<TriangleCluster4> clusters;
+  std::vector<TriangleCluster> clusters;
   Vec3 lo{std::numeric_limits<float>::max()}, hi{-std::numeric_limits<float>::max()};  ///< the mesh's box
   float reach = 0;  ///< largest |coordinate| of a ray origin in the mesh's space (set at commit)
 };
 
 namespace {
 
-Vec3 ray_origin(const RTCRay& r) { return {r.org_x, r.org_y, r.org_z}; }
-Vec3 ray_direction(const RTCRay& r) { return {r.dir_x, r.dir_y, r.dir_z}; }
+/// A query's context: Embree's (which it hands back to the callbacks), then the ray
+/// prepared for the triangle test in the space of the instance it was prepared in
+/// (within one instance every callback gets the same transformed ray).
+struct QueryContext {
+  RTCIntersectContext embree;
+  bool prepared = false;
+  std::uint32_t prepared_instance = 0;
+  WatertightRay ray;
+};
+static_assert(std::is_standard_layout_v<QueryContext>);
+
+const WatertightRay& prepared_ray(RTCIntersectContext* context, const RTCRay& r) {
+  auto* q = reinterpret_cast<QueryContext*>(context);
+  if (!q->prepared || q->prepared_instance != context->instID[0]) {
+    q->ray = make_watertight_ray({r.org_x, r.org_y, r.org_z}, {r.dir_x, r.dir_y, r.dir_z});
+    q->prepared = true;
+    q->prepared_instance = context->instID[0];
+  }
+  return q->ray;
+}
 
 /// Embree 3 traverses user geometry with its fast box test only (RTC_SCENE_FLAG_ROBUST
 /// selects the robust one for its own triangles, not here). Its slab distances err by
 /// a few ulps of (|box coordinate| + |ray origin|) / |direction|, so a ray through a
 /// vertex, which lies on the corner of its clusters' boxes, could skip all of them
-/// (0.5 % of the rays aimed at vertices in Robustness.WatertightSphere*). Each box
-/// grows by 256 ulps of those magnitudes, for every origin up to `reach`: the camera
-/// (the world origin, coordinates being camera-relative) and the whole scene's box.
+/// (0.5-0.7 % of the rays aimed at vertices in Robustness.WatertightSphere*). Each box
+/// grows by 16 ulps of those magnitudes (2 were enough there) for every origin up to
+/// `reach`: the camera (the world origin, coordinates being camera-relative) and the
+/// whole scene's box. Boxes of small meshes in big scenes grow the most.
 constexpr float kBoxPadding = 16 * 0.5f * std::numeric_limits<float>::epsilon();
 
 void cluster_bounds(const RTCBoundsFunctionArguments* args) {
   const auto& mesh = *static_cast<const ClusteredMesh*>(args->geometryUserPtr);
-  const TriangleCluster4& c = mesh.clusters[args->primID];
+  const TriangleCluster& c = mesh.clusters[args->primID];
   float lo[3], hi[3];
   for (int k = 0; k < 3; ++k) {
     lo[k] = hi[k] = c.p[0][k][0];
@@ -60,12 +82,10 @@ void cluster_bounds(const RTCBoundsFunctionArguments* args) {
 /// mesh's space; the instance id is the context's.
 void cluster_intersect(const RTCIntersectFunctionNArguments* args) {
   if (!args->valid[0]) return;
-  const TriangleCluster4& c = static_cast<const ClusteredMesh*>(args->geometryUserPtr)->clusters[args->primID];
+  const TriangleCluster& c = static_cast<const ClusteredMesh*>(args->geometryUserPtr)->clusters[args->primID];
   auto* rh = reinterpret_cast<RTCRayHit*>(args->rayhit);
   TriangleHit h;
-  if (!intersect_watertight(make_watertight_ray(ray_origin(rh->ray), ray_direction(rh->ray)), c, rh->ray.tnear,
-                            rh->ray.tfar, h))
-    return;
+  if (!intersect_watertight(prepared_ray(args->context, rh->ray), c, rh->ray.tnear, rh->ray.tfar, h)) return;
   rh->ray.tfar = h.t;
   rh->hit.u = h.u;
   rh->hit.v = h.v;
@@ -77,11 +97,10 @@ void cluster_intersect(const RTCIntersectFunctionNArguments* args) {
 
 void cluster_occluded(const RTCOccludedFunctionNArguments* args) {
   if (!args->valid[0]) return;
-  const TriangleCluster4& c = static_cast<const ClusteredMesh*>(args->geometryUserPtr)->clusters[args->primID];
+  const TriangleCluster& c = static_cast<const ClusteredMesh*>(args->geometryUserPtr)->clusters[args->primID];
   auto* ray = reinterpret_cast<RTCRay*>(args->ray);
   TriangleHit h;
-  if (intersect_watertight(make_watertight_ray(ray_origin(*ray), ray_direction(*ray)), c, ray->tnear, ray->tfar, h,
-                           /*any=*/true))
+  if (intersect_watertight(prepared_ray(args->context, *ray), c, ray->tnear, ray->tfar, h, /*any=*/true))
     ray->tfar = -std::numeric_limits<float>::infinity();
 }
 
@@ -93,8 +112,8 @@ float half_area(const Vec3& lo, const Vec3& hi) {
 
 /// Up to four consecutive triangles whose boxes overlap or touch, skipping triangles
 /// with a non-finite vertex (as Embree does).
-std::vector<TriangleCluster4> make_triangle_clusters(const EmbreeMeshInput& mesh) {
-  std::vector<TriangleCluster4> clusters;
+std::vector<TriangleCluster> make_triangle_clusters(const EmbreeMeshInput& mesh) {
+  std::vector<TriangleCluster> clusters;
   Vec3 lo, hi;
   float area_sum = 0;
   for (std::size_t t = 0; t < mesh.triangle_count; ++t) {
@@ -105,7 +124,7 @@ std::vector<TriangleCluster4> make_triangle_clusters(const EmbreeMeshInput& mesh
     // A triangle joins the open cluster when the cluster's box stays about as large as
     // its triangles' boxes together: consecutive triangles of a mesh are usually
     // neighbours, but a strip's end jumps.
-    bool join = !clusters.empty() && clusters.back().count < TriangleCluster4::kLanes;
+    bool join = !clusters.empty() && clusters.back().count < TriangleCluster::kLanes;
     if (join) join = half_area(min(lo, tlo), max(hi, thi)) <= 1.5f * (area_sum + half_area(tlo, thi));
     if (!join) {
       clusters.emplace_back();
@@ -113,16 +132,16 @@ std::vector<TriangleCluster4> make_triangle_clusters(const EmbreeMeshInput& mesh
       hi = thi;
       area_sum = 0;
     }
-    TriangleCluster4& c = clusters.back();
-    set_triangle(c, int(c.count), p0, p1, p2);
+    TriangleCluster& c = clusters.back();
+    set_triangle(c, c.count, p0, p1, p2);
     c.index[c.count++] = std::uint32_t(t);
     lo = min(lo, tlo);
     hi = max(hi, thi);
     area_sum += half_area(tlo, thi);
   }
   // Unused lanes repeat lane 0 (finite values; the count masks them out).
-  for (TriangleCluster4& c : clusters)
-    for (std::uint32_t l = c.count; l < TriangleCluster4::kLanes; ++l) {
+  for (TriangleCluster& c : clusters)
+    for (std::uint32_t l = c.count; l < TriangleCluster::kLanes; ++l) {
       for (int i = 0; i < 3; ++i)
         for (int k = 0; k < 3; ++k) c.p[i][k][l] = c.p[i][k][0];
       c.index[l] = c.index[0];
@@ -176,7 +195,7 @@ void EmbreeScene::add_mesh(const EmbreeMeshInput& mesh) {
   rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
   auto clustered = std::make_unique<ClusteredMesh>();
   clustered->clusters = make_triangle_clusters(mesh);
-  for (const TriangleCluster4& c : clustered->clusters)
+  for (const TriangleCluster& c : clustered->clusters)
     for (std::uint32_t l = 0; l < c.count; ++l)
       for (int i = 0; i < 3; ++i) {
         const Vec3 p{c.p[i][0][l], c.p[i][1][l], c.p[i][2][l]};
@@ -195,7 +214,7 @@ void EmbreeScene::add_mesh(const EmbreeMeshInput& mesh) {
     rtcReleaseGeometry(geom);
   }
   meshes_.push_back(scene);
-  on_memory(this, (long long)(clustered->clusters.capacity() * sizeof(TriangleCluster4)), true);
+  on_memory(this, (long long)(clustered->clusters.capacity() * sizeof(TriangleCluster)), true);
   clustered_.push_back(std::move(clustered));
   throw_if_error("mesh set-up");
 }
@@ -262,8 +281,8 @@ float far_limit(float tmax) { return std::min(tmax, std::numeric_limits<float>::
 }  // namespace
 
 bool EmbreeScene::intersect(const Ray& ray, Hit& hit) const {
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
+  QueryContext context;
+  rtcInitIntersectContext(&context.embree);
   RTCRayHit rh;
   rh.ray.org_x = ray.origin.x;
   rh.ray.org_y = ray.origin.y;
@@ -279,7 +298,7 @@ bool EmbreeScene::intersect(const Ray& ray, Hit& hit) const {
   rh.ray.flags = 0;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-  rtcIntersect1(top_, &context, &rh);
+  rtcIntersect1(top_, &context.embree, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
   hit.t = rh.ray.tfar;
   hit.u = rh.hit.u;
@@ -290,8 +309,8 @@ bool EmbreeScene::intersect(const Ray& ray, Hit& hit) const {
 }
 
 bool EmbreeScene::occluded(const Ray& ray) const {
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
+  QueryContext context;
+  rtcInitIntersectContext(&context.embree);
   RTCRay r;
   r.org_x = ray.origin.x;
   r.org_y = ray.origin.y;
@@ -305,7 +324,7 @@ bool EmbreeScene::occluded(const Ray& ray) const {
   r.mask = 0xffffffffu;
   r.id = 0;
   r.flags = 0;
-  rtcOccluded1(top_, &context, &r);
+  rtcOccluded1(top_, &context.embree, &r);
   return r.tfar == -std::numeric_limits<float>::infinity();
 }
 

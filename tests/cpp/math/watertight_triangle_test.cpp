@@ -76,10 +76,10 @@ struct Counts {
 /// edge): each must hit one of `tris`.
 void shoot(const std::vector<std::array<Vec3, 3>>& tris, const Vec3& target, const std::vector<Vec3>& origins,
            Counts& counts) {
-  std::vector<TriangleCluster<4>> clusters((tris.size() + 3) / 4);
+  std::vector<TriangleCluster> clusters((tris.size() + 3) / 4);
   for (std::size_t i = 0; i < tris.size(); ++i) {
-    TriangleCluster<4>& c = clusters[i / 4];
-    set_triangle(c, int(c.count), tris[i][0], tris[i][1], tris[i][2]);
+    TriangleCluster& c = clusters[i / 4];
+    set_triangle(c, c.count, tris[i][0], tris[i][1], tris[i][2]);
     c.index[c.count++] = std::uint32_t(i);
   }
   for (const Vec3& o : origins) {

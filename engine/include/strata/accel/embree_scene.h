@@ -16,7 +16,6 @@
 
 #include "strata/math/ray.h"
 #include "strata/math/transform.h"
-#include "strata/math/watertight_triangle.h"
 
 struct RTCDeviceTy;
 struct RTCSceneTy;
@@ -38,8 +37,6 @@ struct EmbreeMeshInput {
   std::size_t triangle_count;
 };
 
-/// The unit of Embree's BVH: up to four consecutive, neighbouring triangles of a mesh.
-using TriangleCluster4 = TriangleCluster<4>;
 struct ClusteredMesh;
 
 class EmbreeScene {

@@ -1,5 +1,5 @@
 // Watertight ray/triangle intersection (Woop, Benthin, Wald 2013, "Watertight
-// Ray/Triangle Intersection", JCGT 2(1)), for a small cluster of triangles at once.
+// Ray/Triangle Intersection", JCGT 2(1)), for four triangles at once.
 //
 // The ray is moved to the origin and sheared so that it runs along +z (its dominant
 // axis renamed z); each vertex then has 2D coordinates that depend on that vertex and
@@ -50,19 +50,24 @@ inline WatertightRay make_watertight_ray(const Vec3& origin, const Vec3& directi
   return r;
 }
 
-/// Up to `Lanes` triangles stored lane by lane (vertex, axis, lane) so the test runs on
-/// all of them with the same instructions; lanes past `count` are ignored.
-template <int Lanes>
-struct TriangleCluster {
-  static_assert(Lanes >= 1 && Lanes < 32);
-  static constexpr int kLanes = Lanes;
-  float p[3][3][Lanes];
-  std::uint32_t index[Lanes];  ///< the caller's number for each lane's triangle
+/// Four lanes of floats or of comparison masks (GCC/Clang vector extensions: the
+/// operators work lane by lane, comparisons give -1 or 0 per lane).
+using Float4 = float __attribute__((vector_size(16)));
+using Mask4 = std::int32_t __attribute__((vector_size(16)));
+
+/// Up to four triangles stored lane by lane (p[vertex][axis] holds the four triangles'
+/// values), so the test runs on all of them with the same instructions; lanes past
+/// `count` are ignored. Three cache lines exactly: Embree reaches a cluster through its
+/// index in a leaf, one more dependent load that should touch as little as possible.
+struct alignas(64) TriangleCluster {
+  static constexpr std::uint32_t kLanes = 4;
+  Float4 p[3][3];
+  std::uint32_t index[kLanes];  ///< the caller's number for each lane's triangle
   std::uint32_t count = 0;
 };
+static_assert(sizeof(TriangleCluster) == 192);
 
-template <int Lanes>
-inline void set_triangle(TriangleCluster<Lanes>& c, int lane, const Vec3& p0, const Vec3& p1, const Vec3& p2) {
+inline void set_triangle(TriangleCluster& c, std::uint32_t lane, const Vec3& p0, const Vec3& p1, const Vec3& p2) {
   const Vec3* v[3] = {&p0, &p1, &p2};
   for (int i = 0; i < 3; ++i)
     for (int k = 0; k < 3; ++k) c.p[i][k][lane] = (*v[i])[k];
@@ -96,67 +101,61 @@ inline bool watertight_double(const float (&x)[3], const float (&y)[3], const fl
   return out.t > tnear;
 }
 
+inline unsigned lane_bits(const Mask4& m) {
+  return unsigned(m[0] & 1) | unsigned(m[1] & 2) | unsigned(m[2] & 4) | unsigned(m[3] & 8);
+}
+
 }  // namespace detail
 
 /// The nearest hit of the ray with t in (tnear, tfar] among the cluster's triangles;
 /// with `any`, the first one found. Returns false (and leaves `hit`) when there is none.
-template <int Lanes>
-inline bool intersect_watertight(const WatertightRay& r, const TriangleCluster<Lanes>& c, float tnear, float tfar,
+inline bool intersect_watertight(const WatertightRay& r, const TriangleCluster& c, float tnear, float tfar,
                                  TriangleHit& hit, bool any = false) {
-  // Sheared vertex coordinates and edge functions for every lane at once.
-  const float ox = r.origin[r.kx], oy = r.origin[r.ky], oz = r.origin[r.kz];
-  float x[3][Lanes], y[3][Lanes], z[3][Lanes], e[3][Lanes];
+  // Sheared vertex coordinates and edge functions (e[i]: the edge opposite vertex i),
+  // four triangles at once.
+  const Float4 ox = Float4{} + r.origin[r.kx], oy = Float4{} + r.origin[r.ky], oz = Float4{} + r.origin[r.kz];
+  Float4 x[3], y[3], z[3];
   for (int i = 0; i < 3; ++i) {
-    const float* px = c.p[i][r.kx];
-    const float* py = c.p[i][r.ky];
-    const float* pz = c.p[i][r.kz];
-    for (int l = 0; l < Lanes; ++l) {
-      const float dz = pz[l] - oz;
-      x[i][l] = (px[l] - ox) - r.sx * dz;
-      y[i][l] = (py[l] - oy) - r.sy * dz;
-      z[i][l] = r.sz * dz;
-    }
+    const Float4 dz = c.p[i][r.kz] - oz;
+    x[i] = (c.p[i][r.kx] - ox) - r.sx * dz;
+    y[i] = (c.p[i][r.ky] - oy) - r.sy * dz;
+    z[i] = r.sz * dz;
   }
-  // e[i]: the edge opposite vertex i.
-  for (int l = 0; l < Lanes; ++l) {
-    e[0][l] = x[2][l] * y[1][l] - y[2][l] * x[1][l];
-    e[1][l] = x[0][l] * y[2][l] - y[0][l] * x[2][l];
-    e[2][l] = x[1][l] * y[0][l] - y[1][l] * x[0][l];
-  }
-  // Lanes whose float signs already agree (all > 0 or all < 0) take the float path;
-  // lanes with a 0 (or a NaN from overflow) go to double; mixed signs are misses.
-  unsigned inside = 0, exact = 0;
-  float t[Lanes];
-  for (int l = 0; l < Lanes; ++l) {
-    const bool pos = e[0][l] > 0 && e[1][l] > 0 && e[2][l] > 0;
-    const bool neg = e[0][l] < 0 && e[1][l] < 0 && e[2][l] < 0;
-    const bool mixed = (e[0][l] < 0 || e[1][l] < 0 || e[2][l] < 0) && (e[0][l] > 0 || e[1][l] > 0 || e[2][l] > 0);
-    const float det = e[0][l] + e[1][l] + e[2][l];
-    const float tt = e[0][l] * z[0][l] + e[1][l] * z[1][l] + e[2][l] * z[2][l];
-    t[l] = tt / det;
-    inside |= unsigned(pos || neg) << l;
-    exact |= unsigned(!pos && !neg && !mixed) << l;
-  }
+  const Float4 e0 = x[2] * y[1] - y[2] * x[1];
+  const Float4 e1 = x[0] * y[2] - y[0] * x[2];
+  const Float4 e2 = x[1] * y[0] - y[1] * x[0];
+  // Lanes whose float signs all agree (all > 0 or all < 0) and whose det and t*det are
+  // finite take the float path; the others without opposite signs (a 0, or overflow)
+  // go to double.
+  const Float4 det = e0 + e1 + e2, tt = e0 * z[0] + e1 * z[1] + e2 * z[2];
+  const Mask4 any_neg = (e0 < 0) | (e1 < 0) | (e2 < 0), any_pos = (e0 > 0) | (e1 > 0) | (e2 > 0);
+  const Mask4 all_pos = (e0 > 0) & (e1 > 0) & (e2 > 0), all_neg = (e0 < 0) & (e1 < 0) & (e2 < 0);
+  const Mask4 finite = (det - det == 0) & (tt - tt == 0);
+  const Mask4 agree = (all_pos | all_neg) & finite;
+  // t in (tnear, tfar], scaled by det and with det's sign folded in, before dividing.
+  const Mask4 sign = (Mask4)det & (Mask4{} + std::int32_t(0x80000000u));
+  const Float4 abs_det = (Float4)((Mask4)det ^ sign), signed_t = (Float4)((Mask4)tt ^ sign);
+  const Mask4 in_range = (signed_t > tnear * abs_det) & (signed_t <= tfar * abs_det);
   const unsigned live = (1u << c.count) - 1u;
-  inside &= live;
-  exact &= live;
+  const unsigned fast = detail::lane_bits(agree & in_range) & live;
+  const unsigned slow = detail::lane_bits(~(any_neg & any_pos) & ~agree) & live;
+  if (!(fast | slow)) return false;
   bool found = false;
-  for (int l = 0; l < Lanes; ++l) {
-    const bool fast = (inside >> l) & 1u, slow = (exact >> l) & 1u;
-    if (!fast && !slow) continue;
-    const float lx[3] = {x[0][l], x[1][l], x[2][l]}, ly[3] = {y[0][l], y[1][l], y[2][l]},
-                lz[3] = {z[0][l], z[1][l], z[2][l]};
+  for (unsigned l = 0; l < TriangleCluster::kLanes; ++l) {
+    if (!(((fast | slow) >> l) & 1u)) continue;
     TriangleHit h;
-    if (fast && std::isfinite(t[l])) {
-      if (!(t[l] > tnear && t[l] <= tfar)) continue;
-      const float inv = 1.0f / (e[0][l] + e[1][l] + e[2][l]);
-      h.t = t[l];
-      h.u = e[1][l] * inv;
-      h.v = e[2][l] * inv;
-    } else if (!detail::watertight_double(lx, ly, lz, tnear, tfar, h)) {
-      continue;
+    const float inv = 1.0f / det[l], t = tt[l] * inv;
+    if (((fast >> l) & 1u) && std::isfinite(t) && std::isfinite(inv)) {
+      if (!(t > tnear && t <= tfar)) continue;
+      h.t = t;
+      h.u = e1[l] * inv;
+      h.v = e2[l] * inv;
+    } else {
+      const float lx[3] = {x[0][l], x[1][l], x[2][l]}, ly[3] = {y[0][l], y[1][l], y[2][l]},
+                  lz[3] = {z[0][l], z[1][l], z[2][l]};
+      if (!detail::watertight_double(lx, ly, lz, tnear, tfar, h)) continue;
     }
-    h.lane = l;
+    h.lane = int(l);
     hit = h;
     tfar = h.t;
     found = true;
@@ -168,7 +167,7 @@ inline bool intersect_watertight(const WatertightRay& r, const TriangleCluster<L
 /// One triangle, for tests and single queries.
 inline bool intersect_watertight(const Vec3& origin, const Vec3& direction, const Vec3& p0, const Vec3& p1,
                                  const Vec3& p2, float tnear, float tfar, TriangleHit& hit) {
-  TriangleCluster<1> c;
+  TriangleCluster c{};
   set_triangle(c, 0, p0, p1, p2);
   c.count = 1;
   return intersect_watertight(make_watertight_ray(origin, direction), c, tnear, tfar, hit);
