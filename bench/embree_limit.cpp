@@ -5,7 +5,9 @@
 // with --mesh, a bench scene's own triangles, so that Strata's rays per second in a
 // render of that scene can be set against the limit on the same geometry.
 //
-//   strata_embree_limit [--triangles N] [--mesh FILE] [--rays N] [--threads N]
+//   strata_embree_limit [--triangles N] [--mesh FILE] [--rays N] [--threads N] [--watertight 0|1]
+// --watertight 1: the triangle test of RenderSettings::watertight_intersection (the
+// renderer's default, 0, is Embree's own).
 // FILE: uint64 vertex count V, uint64 triangle count T, V x 3 float32 positions,
 // T x 3 uint32 vertex indices (little-endian, as the bench writes it).
 // Prints one line per query kind: "<kind> <Mrays/s>".
@@ -25,6 +27,7 @@
 
 #include "strata/accel/embree_scene.h"
 #include "strata/math/rng.h"
+#include "strata/render/settings.h"
 
 using namespace strata;
 
@@ -71,12 +74,14 @@ void read_mesh(const std::string& path, std::vector<Vec3>& positions, std::vecto
 int main(int argc, char** argv) {
   std::size_t triangles = 1'000'000, rays = 20'000'000;
   int threads = 0;
+  bool watertight = RenderSettings{}.watertight_intersection;
   std::string mesh;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--mesh")) mesh = argv[i + 1];
     if (!std::strcmp(argv[i], "--triangles")) triangles = std::strtoull(argv[i + 1], nullptr, 10);
     if (!std::strcmp(argv[i], "--rays")) rays = std::strtoull(argv[i + 1], nullptr, 10);
     if (!std::strcmp(argv[i], "--threads")) threads = std::atoi(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--watertight")) watertight = std::atoi(argv[i + 1]) != 0;
   }
   std::unique_ptr<tbb::global_control> limit;
   if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
@@ -103,13 +108,14 @@ int main(int argc, char** argv) {
   const Vec3 centre = (lo + hi) * 0.5f, quarter = (hi - lo) * 0.25f;
   lo = centre - quarter;
   hi = centre + quarter;
-  EmbreeScene scene(threads);
+  EmbreeScene scene(threads, watertight ? TriangleTest::Watertight : TriangleTest::Embree);
   scene.add_mesh({positions.data(), positions.size() - 1, tris.data(), tris.size()});
   scene.add_instance(0, Affine{});
   const auto t_build = std::chrono::steady_clock::now();
   scene.commit();
   const double build = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_build).count();
-  std::printf("triangles %zu build_seconds %.3f bvh_bytes %zu\n", tris.size(), build, scene.memory_bytes());
+  std::printf("triangles %zu build_seconds %.3f bvh_bytes %zu triangle_test %s\n", tris.size(), build,
+              scene.memory_bytes(), watertight ? "watertight" : "embree");
 
   for (const bool occlusion : {false, true}) {
     const std::size_t chunk = 4096;

@@ -196,7 +196,8 @@ def render_settings(scene, passes=()):
         light_sampling=s.light_sampling,
         consistent_normals=s.use_consistent_normals,
         normal_map_mode=s.normal_map_mode,
-        general_kernel=s.debug_general_kernel)
+        general_kernel=s.debug_general_kernel,
+        watertight_intersection=s.watertight_intersection)
 
 
 # ---- pixels ---------------------------------------------------------------------

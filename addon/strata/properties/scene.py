@@ -63,6 +63,14 @@ class StrataSceneSettings(bpy.types.PropertyGroup):
                     "correction: switch off to match its look exactly",
         default=True,
     )
+    watertight_intersection: BoolProperty(
+        name="Watertight Intersection",
+        description="Test rays against triangles with Strata's watertight test: no ray "
+                    "slips through a mesh between its triangles, not even exactly through "
+                    "a vertex (Embree's own test loses about 1 in 200 of those). Costs up "
+                    "to ~15% render time on small scenes",
+        default=False,
+    )
     normal_map_mode: EnumProperty(
         name="Normal Maps",
         description="How BSDFs shade a normal-mapped surface",

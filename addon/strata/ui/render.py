@@ -31,6 +31,8 @@ class STRATA_RENDER_PT_sampling(StrataRenderPanel, bpy.types.Panel):
         col = layout.column(heading="Shading")
         col.prop(settings, "use_consistent_normals")
         col.prop(settings, "normal_map_mode")
+        col = layout.column(heading="Geometry")
+        col.prop(settings, "watertight_intersection")
 
 
 class STRATA_RENDER_PT_light_paths(StrataRenderPanel, bpy.types.Panel):

@@ -1,7 +1,8 @@
-// Embree 3 back end (see accel/embree_scene.h): Embree builds and traverses the BVHs;
-// the triangles are Embree user geometry whose primitives are clusters of up to four
-// consecutive, spatially close triangles, tested by Strata's watertight test
-// (math/watertight_triangle.h) in one callback per cluster.
+// Embree 3 back end (see accel/embree_scene.h): Embree builds and traverses the BVHs.
+// With TriangleTest::Watertight the triangles are Embree user geometry whose
+// primitives are clusters of up to four consecutive, spatially close triangles, tested
+// by Strata's watertight test (math/watertight_triangle.h) in one callback per
+// cluster; with TriangleTest::Embree, Embree's own triangle geometry.
 #include "strata/accel/embree_scene.h"
 
 #include <embree3/rtcore.h>
@@ -115,29 +116,27 @@ float half_area(const Vec3& lo, const Vec3& hi) {
 std::vector<TriangleCluster> make_triangle_clusters(const EmbreeMeshInput& mesh) {
   std::vector<TriangleCluster> clusters;
   Vec3 lo, hi;
-  float area_sum = 0;
   for (std::size_t t = 0; t < mesh.triangle_count; ++t) {
     const auto& tri = mesh.triangles[t];
     const Vec3 &p0 = mesh.positions[tri[0]], &p1 = mesh.positions[tri[1]], &p2 = mesh.positions[tri[2]];
     if (!is_finite(p0) || !is_finite(p1) || !is_finite(p2)) continue;
     const Vec3 tlo = min(min(p0, p1), p2), thi = max(max(p0, p1), p2);
-    // A triangle joins the open cluster when the cluster's box stays about as large as
-    // its triangles' boxes together: consecutive triangles of a mesh are usually
-    // neighbours, but a strip's end jumps.
+    // A triangle joins the open cluster when their joint box is hardly larger than
+    // the two boxes apart (rays that enter it would mostly have entered one of them):
+    // consecutive triangles of a mesh are usually neighbours in a surface, but a
+    // strip's end jumps, and a room's walls meet at right angles.
     bool join = !clusters.empty() && clusters.back().count < TriangleCluster::kLanes;
-    if (join) join = half_area(min(lo, tlo), max(hi, thi)) <= 1.5f * (area_sum + half_area(tlo, thi));
+    if (join) join = half_area(min(lo, tlo), max(hi, thi)) <= 1.25f * (half_area(lo, hi) + half_area(tlo, thi));
     if (!join) {
       clusters.emplace_back();
       lo = tlo;
       hi = thi;
-      area_sum = 0;
     }
     TriangleCluster& c = clusters.back();
     set_triangle(c, c.count, p0, p1, p2);
     c.index[c.count++] = std::uint32_t(t);
     lo = min(lo, tlo);
     hi = max(hi, thi);
-    area_sum += half_area(tlo, thi);
   }
   // Unused lanes repeat lane 0 (finite values; the count masks them out).
   for (TriangleCluster& c : clusters)
@@ -171,7 +170,7 @@ void EmbreeScene::throw_if_error(const char* stage) {
   if (!error_.empty()) throw Error(std::string("ray tracing back end (") + stage + "): " + error_);
 }
 
-EmbreeScene::EmbreeScene(int threads) {
+EmbreeScene::EmbreeScene(int threads, TriangleTest test) : test_(test) {
   const std::string config = threads > 0 ? "threads=" + std::to_string(threads) : "";
   device_ = rtcNewDevice(config.c_str());
   if (!device_) throw Error("ray tracing back end: Embree could not create a device");
@@ -194,7 +193,20 @@ void EmbreeScene::add_mesh(const EmbreeMeshInput& mesh) {
   rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST);
   rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
   auto clustered = std::make_unique<ClusteredMesh>();
-  clustered->clusters = make_triangle_clusters(mesh);
+  if (test_ == TriangleTest::Embree) {
+    if (mesh.triangle_count > 0) {
+      RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+      rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, mesh.positions, 0, sizeof(Vec3),
+                                 mesh.vertex_count);
+      rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, mesh.triangles, 0,
+                                 sizeof(std::array<std::uint32_t, 3>), mesh.triangle_count);
+      rtcCommitGeometry(geom);
+      rtcAttachGeometry(scene, geom);
+      rtcReleaseGeometry(geom);
+    }
+  } else {
+    clustered->clusters = make_triangle_clusters(mesh);
+  }
   for (const TriangleCluster& c : clustered->clusters)
     for (std::uint32_t l = 0; l < c.count; ++l)
       for (int i = 0; i < 3; ++i) {

@@ -150,7 +150,8 @@ RenderScene::RenderScene(const SceneDesc& desc, const FilmDesc& film, const Rend
     : world_offset_(Camera::position(desc.camera)),
       camera_(desc.camera, film, world_offset_),
       background_(to_rgb(desc.world.background)),
-      accel_(settings.threads) {
+      accel_(settings.threads,
+             settings.watertight_intersection ? TriangleTest::Watertight : TriangleTest::Embree) {
   if (!is_finite(background_) || background_.x < 0 || background_.y < 0 || background_.z < 0)
     throw Error("world: the background colour must be finite and not negative");
 

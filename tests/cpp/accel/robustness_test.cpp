@@ -6,7 +6,7 @@
 //    lecture's cos-blended epsilon and a fixed epsilon are measured beside it;
 //  - watertightness (Embree's verify): rays from inside a finely tessellated sphere,
 //    far from the origin and at it, aimed exactly at its vertices, at its edge
-//    midpoints or anywhere, must never escape.
+//    midpoints or anywhere, must never escape with watertight_intersection.
 // The failure rates are printed for the README (ctest -R Robustness -V).
 #include <gtest/gtest.h>
 
@@ -67,7 +67,7 @@ Ray spawn(Offset method, const Vec3& p, const Vec3& p_error, const Vec3& ng, con
 
 TEST(Robustness, SpawnedRaysNeverReintersectTheirTriangle) {
   Pcg32 rng(2026, 1);
-  long failures[3] = {0, 0, 0}, rays = 0;
+  long failures[3] = {0, 0, 0}, rays = 0, strata_failures_embree = 0;
   int triangles = 0;
   std::vector<double> offset_ratio;  ///< Strata's |origin - p| / |p| per ray
   for (int trial = 0; trial < 120; ++trial) {
@@ -81,10 +81,12 @@ TEST(Robustness, SpawnedRaysNeverReintersectTheirTriangle) {
     const Vec3 c = cross(e1, e2);
     if (!(length(c) > 1e-6f * length_squared(e1 + e2)) || !is_finite(c)) continue;  // skip slivers
     const Vec3 ng = normalize(c);
-    EmbreeScene scene(1);
-    scene.add_mesh({pos.data(), 3, &tri, 1});
-    scene.add_instance(0, xf);
-    scene.commit();
+    EmbreeScene scene(1, TriangleTest::Watertight), embree(1, TriangleTest::Embree);
+    for (EmbreeScene* s : {&scene, &embree}) {
+      s->add_mesh({pos.data(), 3, &tri, 1});
+      s->add_instance(0, xf);
+      s->commit();
+    }
     ++triangles;
     for (int h = 0; h < 10; ++h) {
       // A point on the triangle from barycentrics.
@@ -108,6 +110,7 @@ TEST(Robustness, SpawnedRaysNeverReintersectTheirTriangle) {
           const Ray ray = spawn(Offset(m), p, p_error, ng, dir);
           if (m == 0) offset_ratio.push_back(double(length(ray.origin - p)) / double(length(p)));
           if (scene.intersect(ray, hit)) ++failures[m];
+          if (m == 0 && embree.intersect(ray, hit)) ++strata_failures_embree;
         }
       }
     }
@@ -126,7 +129,9 @@ TEST(Robustness, SpawnedRaysNeverReintersectTheirTriangle) {
               offset_ratio[offset_ratio.size() * 9 / 10], largest, offset_ratio.size());
   EXPECT_LT(median, 1e-5);
   EXPECT_GT(triangles, 80);
+  std::printf("with Embree's triangle test, Strata's offset: %ld self-intersections\n", strata_failures_embree);
   EXPECT_EQ(failures[0], 0);
+  EXPECT_EQ(strata_failures_embree, 0);
   EXPECT_GT(failures[1] + failures[2], 0) << "the naive offsets should fail somewhere in 10^-8..10^8";
 }
 
@@ -141,10 +146,12 @@ TEST(Robustness, OffsetsResolveAThinGapNearTheOrigin) {
   const std::array<std::uint32_t, 3> tris[4] = {{0, 1, 2}, {0, 2, 3}, {4, 5, 6}, {4, 6, 7}};
   Affine xf;
   xf.m = {1, 0, 0, 0.013f, 0, 1, 0, -0.021f, 0, 0, 1, 1.8f};
-  EmbreeScene scene(1);
-  scene.add_mesh({pos.data(), 8, tris, 4});
-  scene.add_instance(0, xf);
-  scene.commit();
+  EmbreeScene scene(1, TriangleTest::Watertight), embree(1, TriangleTest::Embree);
+  for (EmbreeScene* s : {&scene, &embree}) {
+    s->add_mesh({pos.data(), 8, tris, 4});
+    s->add_instance(0, xf);
+    s->commit();
+  }
   Pcg32 rng(7, 3);
   const Vec3 ng{0, 0, 1};
   const Vec3 p_error = triangle_point_error(xf, pos[0], pos[1], pos[2]);
@@ -162,11 +169,12 @@ TEST(Robustness, OffsetsResolveAThinGapNearTheOrigin) {
     largest = std::max(largest, origin.z - p.z);
     Hit hit;
     ++rays;
-    if (!scene.intersect({origin, dir, 0.0f, std::numeric_limits<float>::infinity()}, hit) || hit.primitive < 2)
-      ++escaped;
+    for (const EmbreeScene* s : {&scene, &embree})
+      if (!s->intersect({origin, dir, 0.0f, std::numeric_limits<float>::infinity()}, hit) || hit.primitive < 2)
+        ++escaped;
   }
   std::printf("thin gap %.0e: largest offset along the normal %.3g (%.3g of the gap); %ld of %ld rays missed the "
-              "upper square\n", double(gap), double(largest), double(largest / gap), escaped, rays);
+              "upper square (both triangle tests)\n", double(gap), double(largest), double(largest / gap), escaped, rays);
   EXPECT_EQ(escaped, 0);
   EXPECT_LT(largest, 0.25f * gap);
 }
@@ -174,9 +182,9 @@ TEST(Robustness, OffsetsResolveAThinGapNearTheOrigin) {
 /// Rays from random interior points of a 500 x 250 UV sphere of radius 50 centred at
 /// `centre`, through the renderer's own scene set-up (RenderScene, camera at the
 /// origin so the sphere keeps its coordinates): a third aimed exactly at a vertex, a
-/// third at an edge midpoint, a third in random directions. Returns the escapes of
-/// each kind.
-std::array<long, 3> watertight_sphere_escapes(const Vec3d& centre, long& rays) {
+/// third at an edge midpoint, a third in random directions, with the watertight or
+/// Embree's triangle test. Returns the escapes of each kind.
+std::array<long, 3> watertight_sphere_escapes(const Vec3d& centre, bool watertight, long& rays) {
   const double radius = 50.0;
   const int segments = 500, rings = 250;
   SceneDesc desc;
@@ -203,6 +211,7 @@ std::array<long, 3> watertight_sphere_escapes(const Vec3d& centre, long& rays) {
   desc.camera.half_width = desc.camera.half_height = 0.5;
   FilmDesc film;
   RenderSettings settings;
+  settings.watertight_intersection = watertight;
   std::vector<std::string> warnings;
   const RenderScene scene(desc, film, settings, warnings);
 
@@ -227,28 +236,28 @@ std::array<long, 3> watertight_sphere_escapes(const Vec3d& centre, long& rays) {
     if (!scene.accel().intersect(Ray{origin, dir, 0.0f, std::numeric_limits<float>::infinity()}, hit))
       ++escaped[i % 3];
   }
-  std::printf("watertight sphere at (%g, %g, %g): %ld of %ld rays escaped (vertex %ld, edge %ld, random %ld)\n",
-              centre.x, centre.y, centre.z, escaped[0] + escaped[1] + escaped[2], rays, escaped[0], escaped[1],
-              escaped[2]);
+  std::printf("sphere at (%g, %g, %g), %s triangles: %ld of %ld rays escaped (vertex %ld, edge %ld, random %ld)\n",
+              centre.x, centre.y, centre.z, watertight ? "watertight" : "Embree's", escaped[0] + escaped[1] + escaped[2],
+              rays, escaped[0], escaped[1], escaped[2]);
   return escaped;
 }
 
-// No ray escapes, not even one aimed exactly at a vertex, where the triangles of a
-// fan meet in a point (Embree 3's own robust triangle test lost 0.46 % of those here
-// and 1.3 % at the origin).
-TEST(Robustness, WatertightSphereFarFromTheOrigin) {
+// With watertight_intersection no ray escapes, not even one aimed exactly at a vertex,
+// where the triangles of a fan meet in a point. Embree 3's own robust triangle test
+// (the default, faster) loses some of those, counted for the README.
+void check_watertight_sphere(const Vec3d& centre) {
   long rays = 0;
-  const std::array<long, 3> escaped = watertight_sphere_escapes({148376.0, 1234.0, -223423.0}, rays);
+  const std::array<long, 3> escaped = watertight_sphere_escapes(centre, true, rays);
   EXPECT_GT(rays, 199000);
   EXPECT_EQ(escaped, (std::array<long, 3>{0, 0, 0})) << "escapes aimed at vertices, edges, random";
+  const std::array<long, 3> embree = watertight_sphere_escapes(centre, false, rays);
+  EXPECT_GT(embree[0], 0) << "Embree's triangles should lose rays through vertices (else drop the option)";
+  EXPECT_EQ(embree[1] + embree[2], 0);
 }
 
-TEST(Robustness, WatertightSphereAtTheOrigin) {
-  long rays = 0;
-  const std::array<long, 3> escaped = watertight_sphere_escapes({0.0, 0.0, 0.0}, rays);
-  EXPECT_GT(rays, 199000);
-  EXPECT_EQ(escaped, (std::array<long, 3>{0, 0, 0})) << "escapes aimed at vertices, edges, random";
-}
+TEST(Robustness, WatertightSphereFarFromTheOrigin) { check_watertight_sphere({148376.0, 1234.0, -223423.0}); }
+
+TEST(Robustness, WatertightSphereAtTheOrigin) { check_watertight_sphere({0.0, 0.0, 0.0}); }
 
 }  // namespace
 }  // namespace strata

@@ -58,8 +58,8 @@ TEST(Triangle, NormalsAtEveryScale) {
 
 /// Hit points on a triangle of size `scale` (coordinates from 1e-9 to 1 of it, off
 /// every axis); returns how many of the rays towards them the ray query hits.
-int check_huge_triangle(float scale) {
-  SCOPED_TRACE("scale " + std::to_string(scale));
+int check_huge_triangle(float scale, bool watertight) {
+  SCOPED_TRACE("scale " + std::to_string(scale) + (watertight ? ", watertight" : ", Embree's triangles"));
   std::vector<float> positions = {-0.3f, -0.1f, 2e-10f, 0.4f, -0.2f, -5e-4f, 0.01f, 0.5f, 3e-3f};
   for (float& x : positions) x *= scale;
   SceneDesc s;
@@ -67,7 +67,9 @@ int check_huge_triangle(float scale) {
   s.instances.push_back({"Huge", 0, identity_matrix(), {}});
   s.camera = test::camera_looking_down(0, 0, scale, Projection::Orthographic, scale);
   std::vector<std::string> warnings;
-  const RenderScene scene(s, test::film(4, 4), RenderSettings{}, warnings);
+  RenderSettings settings;
+  settings.watertight_intersection = watertight;
+  const RenderScene scene(s, test::film(4, 4), settings, warnings);
   for (const std::string& w : warnings) ADD_FAILURE() << "warning: " << w;
   EXPECT_EQ(scene.mesh(0).triangles.size(), 1u) << "the huge triangle was dropped";
   if (scene.mesh(0).triangles.size() != 1) return 0;
@@ -120,23 +122,26 @@ int check_huge_triangle(float scale) {
     }
     ++checked;
   }
-  std::printf("triangle of size %.0e: %d hit points checked, the ray query hits %d of the rays, %d spawned rays hit it "
+  std::printf("triangle of size %.0e: %d hit points checked, %s ray query hits %d of the rays, %d spawned rays hit it "
               "again\n",
-              scale, checked, hits_found, rehits);
+              scale, checked, watertight ? "the watertight" : "Embree's", hits_found, rehits);
   EXPECT_EQ(rehits, 0);
   return hits_found;
 }
 
 TEST(Triangle, HugeTrianglesAreKeptHitAndLeftOnTheirSide) {
   // Edges above ~4e9 overflow |cross|^2 in float (a zero normal), and above ~1e19 the
-  // products of coordinates in the triangle test: that test falls back to double, so
-  // the ray queries hit them, their hits agree with the barycentrics and nothing is
-  // hit again. (Embree's own float test stopped at ~1e13.)
-  for (const float scale : {1e3f, 1e6f, 1e10f, 1e13f, 1e14f, 1e16f, 1e18f}) EXPECT_EQ(check_huge_triangle(scale), 200);
+  // products of coordinates in the watertight triangle test: it falls back to double,
+  // so its queries hit them, their hits agree with the barycentrics and nothing is hit
+  // again. Embree's own float test stops at ~1e13 (its products overflow).
+  for (const float scale : {1e3f, 1e6f, 1e10f, 1e13f, 1e14f, 1e16f, 1e18f}) EXPECT_EQ(check_huge_triangle(scale, true), 200);
+  for (const float scale : {1e3f, 1e6f, 1e10f, 1e12f, 1e13f}) EXPECT_EQ(check_huge_triangle(scale, false), 200);
+  EXPECT_EQ(check_huge_triangle(1e14f, false), 0);
   // Coordinates of 1e19 to 1e30: Embree's BVH builder drops boxes beyond +-1.8e18
   // (its FLT_LARGE), so nothing is hit; the hit records are made here, and the normal,
   // point and spawned origin must still be right.
-  for (const float scale : {1e19f, 1e20f, 1e25f, 1e30f}) EXPECT_EQ(check_huge_triangle(scale), 0);
+  for (const float scale : {1e19f, 1e20f, 1e25f, 1e30f})
+    for (const bool watertight : {true, false}) EXPECT_EQ(check_huge_triangle(scale, watertight), 0);
 }
 
 }  // namespace

@@ -944,6 +944,12 @@ def check_registration():
     check(strata_engine.render_settings(scene).normal_map_mode == 'MICROFACET',
           "scene.strata.normal_map_mode = 'MICROFACET' must reach the core")
     s.normal_map_mode = 'CYCLES'
+    check(not s.watertight_intersection and not strata_engine.render_settings(scene).watertight_intersection,
+          "ray queries use Embree's triangles by default")
+    s.watertight_intersection = True
+    check(strata_engine.render_settings(scene).watertight_intersection,
+          "scene.strata.watertight_intersection = True must reach the core")
+    s.watertight_intersection = False
     for name in ("STRATA_RENDER_PT_sampling", "STRATA_RENDER_PT_light_paths_max_bounces",
                  "STRATA_RENDER_PT_film", "STRATA_LIGHT_PT_light", "STRATA_LIGHT_PT_spot",
                  "STRATA_MATERIAL_PT_surface", "STRATA_WORLD_PT_surface"):

@@ -1,9 +1,9 @@
 // The ray-query back end: one Embree BVH per unique mesh, instanced into a top-level
-// scene, all built with RTC_SCENE_FLAG_ROBUST. Triangles are Embree user geometry:
-// clusters of up to four neighbouring triangles, tested by Strata's watertight test
-// (math/watertight_triangle.h), in boxes padded past the rounding of Embree's box test,
-// so no ray slips between triangles, not even through a shared vertex. The only file
-// that knows Embree.
+// scene, all built with RTC_SCENE_FLAG_ROBUST. Watertight queries make triangles
+// Embree user geometry: clusters of up to four neighbouring triangles, tested by
+// Strata's watertight test (math/watertight_triangle.h), in boxes padded past the
+// rounding of Embree's box test, so no ray slips between triangles, not even through a
+// shared vertex. The only file that knows Embree.
 #pragma once
 
 #include <array>
@@ -39,10 +39,16 @@ struct EmbreeMeshInput {
 
 struct ClusteredMesh;
 
+/// Which ray/triangle test the queries use: Strata's watertight one (no ray slips
+/// between triangles; Embree user geometry) or Embree's own robust one (faster: it
+/// lives in Embree's SIMD leaves and spatial-split BVH, but loses ~0.5-1 % of the rays
+/// aimed exactly at a vertex).
+enum class TriangleTest { Watertight, Embree };
+
 class EmbreeScene {
  public:
   /// `threads` limits Embree's own build threads (0: all).
-  explicit EmbreeScene(int threads);
+  EmbreeScene(int threads, TriangleTest test);
   ~EmbreeScene();
   EmbreeScene(const EmbreeScene&) = delete;
   EmbreeScene& operator=(const EmbreeScene&) = delete;
@@ -59,6 +65,7 @@ class EmbreeScene {
   std::size_t peak_memory_bytes() const { return std::size_t(std::max<long long>(0, peak_.load())); }
 
  private:
+  TriangleTest test_;
   RTCDeviceTy* device_ = nullptr;
   RTCSceneTy* top_ = nullptr;
   std::vector<RTCSceneTy*> meshes_;

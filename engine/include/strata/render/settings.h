@@ -49,6 +49,11 @@ struct RenderSettings {
   bool consistent_normals = true;
   LightSampling light_sampling = LightSampling::Tree;
   NormalMapMode normal_map_mode = NormalMapMode::Cycles;
+  /// Ray queries with Strata's watertight triangle test (accel/embree_scene.h): no ray
+  /// slips between triangles, not even through a shared vertex; off: Embree's own
+  /// triangles, faster (up to ~15 % of the render on small scenes) but lose ~0.5-1 % of
+  /// the rays aimed exactly at a vertex.
+  bool watertight_intersection = false;
   /// Adaptive sampling, as Cycles names it: a pixel stops once the error estimated
   /// from its two half images falls below the threshold (and its neighbours' too).
   bool use_adaptive_sampling = false;
