@@ -147,15 +147,14 @@ float single_scatter_pdf(const MicrofacetDistribution& d, const Vec3& wo, const 
 }  // namespace
 
 void MicrofacetReflectionLobe::set_rotation(float radians) {
-  rotation_cos = std::cos(radians);
-  rotation_sin = std::sin(radians);
+  rotation = {std::cos(radians), std::sin(radians)};
 }
 
 Rgb MicrofacetReflectionLobe::eval(const Vec3& wo, const Vec3& wi) const {
-  return eval_rotated(to_rotated(wo), to_rotated(wi));
+  return eval_rotated(rotation.to_rotated(wo), rotation.to_rotated(wi));
 }
 float MicrofacetReflectionLobe::pdf(const Vec3& wo, const Vec3& wi) const {
-  return pdf_rotated(to_rotated(wo), to_rotated(wi));
+  return pdf_rotated(rotation.to_rotated(wo), rotation.to_rotated(wi));
 }
 
 Rgb MicrofacetReflectionLobe::eval_rotated(const Vec3& wo, const Vec3& wi) const {
@@ -173,7 +172,7 @@ float MicrofacetReflectionLobe::pdf_rotated(const Vec3& wo, const Vec3& wi) cons
   return single_scatter_pdf(dist, wo, wi);
 }
 std::optional<LobeSample> MicrofacetReflectionLobe::sample(const Vec3& wo_frame, float u1, float u2, float) const {
-  const Vec3 wo = to_rotated(wo_frame);
+  const Vec3 wo = rotation.to_rotated(wo_frame);
   if (wo.z <= 0) return std::nullopt;
   const Vec3 h = dist.sample_normal(wo, u1, u2);
   if (dot(wo, h) <= 0) return std::nullopt;
@@ -181,7 +180,7 @@ std::optional<LobeSample> MicrofacetReflectionLobe::sample(const Vec3& wo_frame,
   if (wi.z <= 0) return std::nullopt;
   const float p = pdf_rotated(wo, wi);
   if (!(p > 0)) return std::nullopt;
-  return LobeSample{from_rotated(wi), eval_rotated(wo, wi) / p, p, Scatter::Glossy, false};
+  return LobeSample{rotation.from_rotated(wi), eval_rotated(wo, wi) / p, p, Scatter::Glossy, false};
 }
 
 // --- Clearcoat ----------------------------------------------------------------------
@@ -318,27 +317,27 @@ std::uint32_t sample_seed(float u1, float u2, float uc) {
 }  // namespace
 
 void MultiscatterGgxLobe::set_rotation(float radians) {
-  rotation_cos = std::cos(radians);
-  rotation_sin = std::sin(radians);
+  rotation = {std::cos(radians), std::sin(radians)};
 }
 
 Rgb MultiscatterGgxLobe::eval(const Vec3& wo, const Vec3& wi) const {
   if (wo.z <= 0 || wi.z <= 0) return Rgb(0.0f);
   if (!(pdf(wo, wi) > 0)) return Rgb(0.0f);
-  return walk_conductor_eval(to_rotated(wo), to_rotated(wi), alpha_x, alpha_y, eta, colours, walk_seed(wo, wi));
+  return walk_conductor_eval(rotation.to_rotated(wo), rotation.to_rotated(wi), alpha_x, alpha_y, eta, colours,
+                             walk_seed(wo, wi));
 }
 
 float MultiscatterGgxLobe::pdf(const Vec3& wo, const Vec3& wi) const {
   if (wo.z <= 0 || wi.z <= 0) return 0.0f;
-  return std::max(0.0f, walk_conductor_pdf(to_rotated(wo), to_rotated(wi), alpha_x, alpha_y));
+  return std::max(0.0f, walk_conductor_pdf(rotation.to_rotated(wo), rotation.to_rotated(wi), alpha_x, alpha_y));
 }
 
 std::optional<LobeSample> MultiscatterGgxLobe::sample(const Vec3& wo, float u1, float u2, float uc) const {
   if (wo.z <= 0) return std::nullopt;
   WalkSample s;
-  if (!walk_conductor_sample(to_rotated(wo), alpha_x, alpha_y, eta, colours, sample_seed(u1, u2, uc), s))
+  if (!walk_conductor_sample(rotation.to_rotated(wo), alpha_x, alpha_y, eta, colours, sample_seed(u1, u2, uc), s))
     return std::nullopt;
-  const Vec3 wi = from_rotated(s.wi);
+  const Vec3 wi = rotation.from_rotated(s.wi);
   const float p = pdf(wo, wi);
   if (!(wi.z > 0) || !(p > 0) || is_black(s.weight)) return std::nullopt;
   return LobeSample{wi, s.weight, p, Scatter::Glossy, false};

@@ -199,8 +199,8 @@ TEST(Bsdf, AnisotropyMapsToAlphaAsCycles) {
   const MicrofacetReflectionLobe lp = microfacet(build_bsdf({p}));
   EXPECT_NEAR(lp.dist.alpha_x, 0.16f / std::sqrt(0.55f), 1e-6f);
   EXPECT_NEAR(lp.dist.alpha_y, 0.16f * std::sqrt(0.55f), 1e-6f);
-  EXPECT_NEAR(lp.rotation_cos, std::sqrt(0.5f), 1e-6f);
-  EXPECT_NEAR(lp.rotation_sin, std::sqrt(0.5f), 1e-6f);
+  EXPECT_NEAR(lp.rotation.cos, std::sqrt(0.5f), 1e-6f);
+  EXPECT_NEAR(lp.rotation.sin, std::sqrt(0.5f), 1e-6f);
   ClosureDesc a;
   a.type = ClosureType::Anisotropic;
   a.color = {1, 1, 1};

@@ -65,13 +65,22 @@ struct Fresnel {
   Rgb eval(float cos_h) const;
 };
 
+/// An anisotropic lobe's turn of its tangent about the normal (Cycles' Anisotropic
+/// Rotation x 2 pi, counter-clockwise): from the frame into the rotated one (x along the
+/// rotated tangent) and back.
+struct TangentRotation {
+  float cos = 1, sin = 0;
+  Vec3 to_rotated(const Vec3& w) const { return {cos * w.x + sin * w.y, cos * w.y - sin * w.x, w.z}; }
+  Vec3 from_rotated(const Vec3& w) const { return {cos * w.x - sin * w.y, sin * w.x + cos * w.y, w.z}; }
+};
+
 /// Single-scattering microfacet reflection (Glossy BSDF, Principled specular). An anisotropic lobe's
 /// alpha_x runs along the frame's x axis (the material's tangent) turned about the
 /// normal by `rotation` (Cycles' Anisotropic Rotation x 2 pi, counter-clockwise).
 struct MicrofacetReflectionLobe final {
   MicrofacetDistribution dist;
   Fresnel fresnel;
-  float rotation_cos = 1, rotation_sin = 0;
+  TangentRotation rotation;
   void set_rotation(float radians);
   Rgb eval(const Vec3& wo, const Vec3& wi) const;
   float pdf(const Vec3& wo, const Vec3& wi) const;
@@ -79,13 +88,6 @@ struct MicrofacetReflectionLobe final {
   Scatter scatter() const { return Scatter::Glossy; }
 
  private:
-  /// From the frame into the rotated one (x along the rotated tangent) and back.
-  Vec3 to_rotated(const Vec3& w) const {
-    return {rotation_cos * w.x + rotation_sin * w.y, rotation_cos * w.y - rotation_sin * w.x, w.z};
-  }
-  Vec3 from_rotated(const Vec3& w) const {
-    return {rotation_cos * w.x - rotation_sin * w.y, rotation_sin * w.x + rotation_cos * w.y, w.z};
-  }
   Rgb eval_rotated(const Vec3& wo, const Vec3& wi) const;
   float pdf_rotated(const Vec3& wo, const Vec3& wi) const;
 };
@@ -128,20 +130,12 @@ struct MultiscatterGgxLobe final {
   float alpha_x = 0.5f, alpha_y = 0.5f;
   float eta = 1.0f;  ///< the Principled Fresnel's index (colours.fresnel)
   WalkColours colours;
-  float rotation_cos = 1, rotation_sin = 0;
+  TangentRotation rotation;
   void set_rotation(float radians);
   Rgb eval(const Vec3& wo, const Vec3& wi) const;
   float pdf(const Vec3& wo, const Vec3& wi) const;
   std::optional<LobeSample> sample(const Vec3& wo, float u1, float u2, float uc) const;
   Scatter scatter() const { return Scatter::Glossy; }
-
- private:
-  Vec3 to_rotated(const Vec3& w) const {
-    return {rotation_cos * w.x + rotation_sin * w.y, rotation_cos * w.y - rotation_sin * w.x, w.z};
-  }
-  Vec3 from_rotated(const Vec3& w) const {
-    return {rotation_cos * w.x - rotation_sin * w.y, rotation_sin * w.x + rotation_cos * w.y, w.z};
-  }
 };
 
 /// Whether a lobe's eval() is an estimate and its sample() weight not eval / pdf.
