@@ -10,7 +10,8 @@ light and the world is black for the diffuse plane; the mirror's only bounce rea
 the uniform world). Stripes are also looked for as structure along rows and columns:
 the row means and column means of the plane pixels against the closed form (their
 largest relative deviation), and the largest non-constant Fourier amplitude of the
-row means (periodic banding), both within 1e-3."""
+row means (periodic banding), both within 1e-3. Both ray/triangle tests are checked:
+Embree's and Strata's watertight one (scene.strata.watertight_intersection)."""
 import os
 import sys
 
@@ -26,10 +27,13 @@ WIDTH, HEIGHT = 96, 64
 
 U.require_strata()
 failures = []
-for kind, telephoto in (("plane", False), ("mirror", False), ("plane", True), ("mirror", True)):
+cases = [(kind, telephoto, watertight) for watertight in (False, True)
+         for kind, telephoto in (("plane", False), ("mirror", False), ("plane", True), ("mirror", True))]
+for kind, telephoto, watertight in cases:
     scene = grazing.build(kind, telephoto)
-    view = "telephoto" if telephoto else "wide"
+    view = ("telephoto" if telephoto else "wide") + (" (watertight test)" if watertight else "")
     U.matched_settings.apply(scene, samples=8, seed=0, resolution=(WIDTH, HEIGHT), threads=2)
+    scene.strata.watertight_intersection = watertight
     image, _ = U.render(scene, 'STRATA')
     L = U.rgb(image).mean(axis=2)
     bpy.context.view_layer.update()

@@ -179,6 +179,68 @@ TEST(Robustness, OffsetsResolveAThinGapNearTheOrigin) {
   EXPECT_LT(largest, 0.25f * gap);
 }
 
+TEST(Robustness, RaysLeavingTheMiddleOfHugeTrianglesNeverFindThemAgain) {
+  // hard/grazing.blend in small: squares of two triangles 10^U(2, 6) wide, tilted by
+  // up to a degree and turned about z, hit near their shared diagonal's middle (as a
+  // camera over a ground plane sees it, the hit points far nearer the origin than the
+  // vertices) and left at elevations from 0.2 to 60 degrees on either side. The
+  // watertight test's float t errs by an ulp of the vertices' distance over the sine
+  // of the elevation, far more than the offset, which only covers the hit point's own
+  // error: without the double-precision plane t near tnear, 2 % of these rays found
+  // their own triangle again.
+  Pcg32 rng(2026, 9);
+  long rays = 0, self_hits[2] = {0, 0};
+  for (int trial = 0; trial < 40; ++trial) {
+    const float h = 0.5f * std::pow(10.0f, 2 + 4 * rng.next_float());
+    std::vector<Vec3> pos = {{-h, -h, 0}, {h, -h, 0}, {h, h, 0}, {-h, h, 0}, {0, 0, 0}};
+    const std::array<std::uint32_t, 3> tris[2] = {{0, 1, 2}, {0, 2, 3}};
+    const float tilt = float(M_PI / 180) * rng.next_float(), spin = 2 * float(M_PI) * rng.next_float();
+    const Frame f = Frame::from_normal(normalize(Vec3{std::sin(tilt) * std::cos(spin), std::sin(tilt) * std::sin(spin),
+                                                      std::cos(tilt)}));
+    Affine xf;  // the square's frame, placed a few units from the origin
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) xf.m[4 * r + c] = (c == 0 ? f.t : c == 1 ? f.b : f.n)[r];
+      xf.m[4 * r + 3] = 4 * rng.next_float() - 2;
+    }
+    EmbreeScene watertight(1, TriangleTest::Watertight), embree(1, TriangleTest::Embree);
+    for (EmbreeScene* s : {&watertight, &embree}) {
+      s->add_mesh({pos.data(), 4, tris, 2});
+      s->add_instance(0, xf);
+      s->commit();
+    }
+    for (int t = 0; t < 2; ++t) {
+      const auto& tri = tris[t];
+      const Vec3 w0 = xf.point(pos[tri[0]]), e1 = xf.point(pos[tri[1]]) - w0, e2 = xf.point(pos[tri[2]]) - w0;
+      const Vec3 ng = normalize(cross(e1, e2));
+      const Vec3 p_error = triangle_point_error(xf, pos[tri[0]], pos[tri[1]], pos[tri[2]]);
+      for (int i = 0; i < 2000; ++i) {
+        // Within 10^U(-6, -2) of the square's size from the diagonal's middle.
+        const float along = 0.5f + (rng.next_float() - 0.5f) * std::pow(10.0f, -6 + 4 * rng.next_float());
+        const float off = std::pow(10.0f, -6 + 4 * rng.next_float());
+        const float b1 = t == 0 ? off : along, b2 = t == 0 ? along : off;  // the diagonal is edge 0-2 (0-1 of the second)
+        const Vec3 p = w0 + e1 * b1 + e2 * b2;
+        const float elevation = float(M_PI / 180) * 0.2f * std::pow(300.0f, rng.next_float());
+        const float azimuth = 2 * float(M_PI) * rng.next_float();
+        const Vec3 side = rng.next_float() < 0.5f ? ng : -ng;
+        const Frame around{f.t, f.b, side};
+        const Vec3 dir = normalize(around.to_world(
+            {std::cos(elevation) * std::cos(azimuth), std::cos(elevation) * std::sin(azimuth), std::sin(elevation)}));
+        if (!(dot(dir, side) > 0)) continue;
+        const Ray ray = spawn(Offset::Strata, p, p_error, ng, dir);
+        ++rays;
+        Hit hit;
+        if (watertight.intersect(ray, hit)) ++self_hits[0];
+        if (embree.intersect(ray, hit)) ++self_hits[1];
+      }
+    }
+  }
+  std::printf("rays leaving the middle of huge triangles: %ld self-hits with the watertight test, %ld with Embree's, "
+              "of %ld rays\n", self_hits[0], self_hits[1], rays);
+  EXPECT_GT(rays, 150000);
+  EXPECT_EQ(self_hits[0], 0);
+  EXPECT_EQ(self_hits[1], 0);
+}
+
 /// Rays from random interior points of a 500 x 250 UV sphere of radius 50 centred at
 /// `centre`, through the renderer's own scene set-up (RenderScene, camera at the
 /// origin so the sphere keeps its coordinates): a third aimed exactly at a vertex, a

@@ -9,16 +9,11 @@
 #include <cmath>
 #include <limits>
 
+#include "strata/math/float_error.h"
 #include "strata/math/transform.h"
 #include "strata/math/vec.h"
 
 namespace strata {
-
-/// gamma(n) = n u / (1 - n u), u = 2^-24: the bound on n rounded float operations.
-constexpr float error_gamma(int n) {
-  constexpr float u = std::numeric_limits<float>::epsilon() * 0.5f;
-  return (float(n) * u) / (1.0f - float(n) * u);
-}
 
 /// Error bound of p = w0 + (w1 - w0) b1 + (w2 - w0) b2 where w_i = to_world(q_i) were
 /// computed in float: transform (3 multiply-adds per axis) then interpolation.

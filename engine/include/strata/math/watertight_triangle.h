@@ -14,17 +14,25 @@
 // triangle's plane, or a degenerate triangle) is a miss. Edge functions or a t that
 // overflow float (coordinates beyond ~1e19) are also recomputed in double.
 //
-// t is accepted in (tnear, tfar] (Embree's convention). There is no bound on t's own
-// rounding error (pbrt-v4's): it grows with 1/det, and on triangles seen nearly edge-on
-// it rejected real hits of rays from inside a closed mesh; the origin offset past the
-// hit point's error bound (math/ray_offset.h) keeps rays off the triangle they leave
-// (Robustness.SpawnedRaysNeverReintersectTheirTriangle).
+// t is accepted in (tnear, tfar] (Embree's convention). The float t errs by about an
+// ulp of the vertices' distance from the origin over the sine of the ray's angle to
+// the plane: the shear mixes the vertex coordinate along the plane's normal with the
+// much larger ones along the ray, so a ray leaving a 20 km triangle near its middle
+// at a few degrees could find its own triangle again a fraction of a millimetre
+// ahead (hard/grazing.blend). Where pbrt-v4's bound on that error (deltaT) does not
+// separate t from tnear, t is recomputed in double from the triangle's plane
+// (n = (p1 - p0) x (p2 - p0), t = n.(p0 - o) / n.d), which errs by ~1e-16 of those
+// magnitudes: a ray leaving a triangle is never taken back by it, and a real hit near
+// tnear is not rejected (pbrt rejects every t below its bound, which lost real hits of
+// rays from inside closed meshes on triangles seen nearly edge-on).
 #pragma once
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
+#include "strata/math/float_error.h"
 #include "strata/math/vec.h"
 
 namespace strata {
@@ -32,7 +40,7 @@ namespace strata {
 /// A ray prepared for the test: the axes permuted so its largest direction component is
 /// z (kz), and the shear that maps its direction to (0, 0, 1).
 struct WatertightRay {
-  Vec3 origin;
+  Vec3 origin, direction;
   int kx = 0, ky = 1, kz = 2;
   float sx = 0, sy = 0, sz = 1;
 };
@@ -40,6 +48,7 @@ struct WatertightRay {
 inline WatertightRay make_watertight_ray(const Vec3& origin, const Vec3& direction) {
   WatertightRay r;
   r.origin = origin;
+  r.direction = direction;
   const Vec3 a = abs(direction);
   r.kz = a.x > a.y ? (a.x > a.z ? 0 : 2) : (a.y > a.z ? 1 : 2);
   r.kx = r.kz == 2 ? 0 : r.kz + 1;
@@ -81,11 +90,10 @@ struct TriangleHit {
 
 namespace detail {
 
-/// The test for one triangle in double from its float sheared coordinates (x, y of the
-/// three vertices, z scaled): the fallback when a float edge function is 0 or a value
-/// overflowed.
-inline bool watertight_double(const float (&x)[3], const float (&y)[3], const float (&z)[3], float tnear, float tfar,
-                              TriangleHit& out) {
+/// The edge test for one triangle in double from its float sheared coordinates (x, y
+/// of the three vertices): the fallback when a float edge function is 0 or a value
+/// overflowed. Gives the barycentrics of a hit (t comes from plane_t).
+inline bool watertight_double(const float (&x)[3], const float (&y)[3], TriangleHit& out) {
   const double e0 = double(x[2]) * double(y[1]) - double(y[2]) * double(x[1]);
   const double e1 = double(x[0]) * double(y[2]) - double(y[0]) * double(x[2]);
   const double e2 = double(x[1]) * double(y[0]) - double(y[1]) * double(x[0]);
@@ -93,13 +101,32 @@ inline bool watertight_double(const float (&x)[3], const float (&y)[3], const fl
   const double det = e0 + e1 + e2;
   if (det == 0) return false;
   const double inv = 1.0 / det;
-  const double t = (e0 * double(z[0]) + e1 * double(z[1]) + e2 * double(z[2])) * inv;
-  if (!(t > double(tnear) && t <= double(tfar))) return false;
-  out.t = float(t);  // rounding keeps it <= tfar (a float); it may land on tnear
   out.u = float(e1 * inv);
   out.v = float(e2 * inv);
-  return out.t > tnear;
+  return true;
 }
+
+/// The ray's t at the plane of lane l's triangle, in double: differences and products
+/// of floats are exact or nearly so there. NaN or infinite for a ray in the plane.
+inline double plane_t(const TriangleCluster& c, unsigned l, const Vec3& o, const Vec3& d) {
+  double p0[3], a[3], b[3];
+  for (int k = 0; k < 3; ++k) {
+    p0[k] = c.p[0][k][l];
+    a[k] = double(c.p[1][k][l]) - p0[k];
+    b[k] = double(c.p[2][k][l]) - p0[k];
+  }
+  const double n[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+  double num = 0, den = 0;
+  for (int k = 0; k < 3; ++k) {
+    num += n[k] * (p0[k] - double(o[k]));
+    den += n[k] * double(d[k]);
+  }
+  return num / den;
+}
+
+/// Lane-wise |a| and max(a, b).
+inline Float4 abs4(const Float4& a) { return (Float4)((Mask4)a & (Mask4{} + 0x7fffffff)); }
+inline Float4 max4(const Float4& a, const Float4& b) { return a > b ? a : b; }
 
 inline unsigned lane_bits(const Mask4& m) {
   return unsigned(m[0] & 1) | unsigned(m[1] & 2) | unsigned(m[2] & 4) | unsigned(m[3] & 8);
@@ -132,29 +159,46 @@ inline bool intersect_watertight(const WatertightRay& r, const TriangleCluster& 
   const Mask4 all_pos = (e0 > 0) & (e1 > 0) & (e2 > 0), all_neg = (e0 < 0) & (e1 < 0) & (e2 < 0);
   const Mask4 finite = (det - det == 0) & (tt - tt == 0);
   const Mask4 agree = (all_pos | all_neg) & finite;
-  // t in (tnear, tfar], scaled by det and with det's sign folded in, before dividing.
+  // t in (tnear, tfar], scaled by det and with det's sign folded in, before dividing;
+  // dt is pbrt-v4's bound on the error of t, scaled the same way (deltaT |det|). Lanes
+  // within dt of tnear are decided in double (plane_t).
   const Mask4 sign = (Mask4)det & (Mask4{} + std::int32_t(0x80000000u));
   const Float4 abs_det = (Float4)((Mask4)det ^ sign), signed_t = (Float4)((Mask4)tt ^ sign);
-  const Mask4 in_range = (signed_t > tnear * abs_det) & (signed_t <= tfar * abs_det);
+  constexpr float g2 = error_gamma(2), g3 = error_gamma(3), g5 = error_gamma(5);
+  const Float4 max_x = detail::max4(detail::max4(detail::abs4(x[0]), detail::abs4(x[1])), detail::abs4(x[2]));
+  const Float4 max_y = detail::max4(detail::max4(detail::abs4(y[0]), detail::abs4(y[1])), detail::abs4(y[2]));
+  const Float4 max_z = detail::max4(detail::max4(detail::abs4(z[0]), detail::abs4(z[1])), detail::abs4(z[2]));
+  const Float4 max_e = detail::max4(detail::max4(detail::abs4(e0), detail::abs4(e1)), detail::abs4(e2));
+  const Float4 delta_x = g5 * (max_x + max_z), delta_y = g5 * (max_y + max_z), delta_z = g3 * max_z;
+  const Float4 delta_e = 2 * (g2 * max_x * max_y + delta_y * max_x + delta_x * max_y);
+  const Float4 dt = 3 * (g3 * max_e * max_z + delta_e * max_z + delta_z * max_e);
+  const Float4 near = tnear * abs_det;
+  const Mask4 in_range = (signed_t > near - dt) & (signed_t <= tfar * abs_det);
   const unsigned live = (1u << c.count) - 1u;
   const unsigned fast = detail::lane_bits(agree & in_range) & live;
   const unsigned slow = detail::lane_bits(~(any_neg & any_pos) & ~agree) & live;
+  const unsigned unsure = detail::lane_bits(signed_t <= near + dt);
   if (!(fast | slow)) return false;
   bool found = false;
   for (unsigned l = 0; l < TriangleCluster::kLanes; ++l) {
     if (!(((fast | slow) >> l) & 1u)) continue;
     TriangleHit h;
-    const float inv = 1.0f / det[l], t = tt[l] * inv;
-    if (((fast >> l) & 1u) && std::isfinite(t) && std::isfinite(inv)) {
-      if (!(t > tnear && t <= tfar)) continue;
-      h.t = t;
+    const float inv = 1.0f / det[l];
+    if (((fast >> l) & 1u) && std::isfinite(inv)) {
+      h.t = tt[l] * inv;
       h.u = e1[l] * inv;
       h.v = e2[l] * inv;
     } else {
-      const float lx[3] = {x[0][l], x[1][l], x[2][l]}, ly[3] = {y[0][l], y[1][l], y[2][l]},
-                  lz[3] = {z[0][l], z[1][l], z[2][l]};
-      if (!detail::watertight_double(lx, ly, lz, tnear, tfar, h)) continue;
+      const float lx[3] = {x[0][l], x[1][l], x[2][l]}, ly[3] = {y[0][l], y[1][l], y[2][l]};
+      if (!detail::watertight_double(lx, ly, h)) continue;
+      h.t = std::numeric_limits<float>::quiet_NaN();  // from the plane below
     }
+    if (((unsure >> l) & 1u) || !std::isfinite(h.t)) {
+      const double t = detail::plane_t(c, l, r.origin, r.direction);
+      if (!(t > double(tnear) && t <= double(tfar))) continue;
+      h.t = float(t);  // rounding keeps it <= tfar (a float); it may land on tnear
+    }
+    if (!(h.t > tnear && h.t <= tfar)) continue;
     h.lane = int(l);
     hit = h;
     tfar = h.t;
