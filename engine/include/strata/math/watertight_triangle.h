@@ -151,11 +151,14 @@ inline bool intersect_watertight(const WatertightRay& r, const TriangleCluster& 
   const Float4 e0 = x[2] * y[1] - y[2] * x[1];
   const Float4 e1 = x[0] * y[2] - y[0] * x[2];
   const Float4 e2 = x[1] * y[0] - y[1] * x[0];
-  // Lanes whose float signs all agree (all > 0 or all < 0) and whose det and t*det are
-  // finite take the float path; the others without opposite signs (a 0, or overflow)
-  // go to double.
-  const Float4 det = e0 + e1 + e2, tt = e0 * z[0] + e1 * z[1] + e2 * z[2];
+  // Most clusters a ray reaches are missed: leave before t unless some lane's edge
+  // functions have no opposite signs. Lanes whose float signs all agree (all > 0 or
+  // all < 0) and whose det and t*det are finite take the float path; the others (a 0,
+  // or overflow) go to double.
   const Mask4 any_neg = (e0 < 0) | (e1 < 0) | (e2 < 0), any_pos = (e0 > 0) | (e1 > 0) | (e2 > 0);
+  const unsigned live = (1u << c.count) - 1u;
+  if (!(detail::lane_bits(~(any_neg & any_pos)) & live)) return false;
+  const Float4 det = e0 + e1 + e2, tt = e0 * z[0] + e1 * z[1] + e2 * z[2];
   const Mask4 all_pos = (e0 > 0) & (e1 > 0) & (e2 > 0), all_neg = (e0 < 0) & (e1 < 0) & (e2 < 0);
   const Mask4 finite = (det - det == 0) & (tt - tt == 0);
   const Mask4 agree = (all_pos | all_neg) & finite;
@@ -174,7 +177,6 @@ inline bool intersect_watertight(const WatertightRay& r, const TriangleCluster& 
   const Float4 dt = 3 * (g3 * max_e * max_z + delta_e * max_z + delta_z * max_e);
   const Float4 near = tnear * abs_det;
   const Mask4 in_range = (signed_t > near - dt) & (signed_t <= tfar * abs_det);
-  const unsigned live = (1u << c.count) - 1u;
   const unsigned fast = detail::lane_bits(agree & in_range) & live;
   const unsigned slow = detail::lane_bits(~(any_neg & any_pos) & ~agree) & live;
   const unsigned unsure = detail::lane_bits(signed_t <= near + dt);
