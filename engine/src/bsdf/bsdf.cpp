@@ -19,7 +19,8 @@ Scatter scatter_of(const AnyLobe& l) {
 }
 
 bool is_dielectric(const AnyLobe& l) {
-  return std::holds_alternative<MicrofacetDielectricLobe>(l) || std::holds_alternative<SpecularDielectricLobe>(l);
+  return std::holds_alternative<MicrofacetDielectricLobe>(l) || std::holds_alternative<SpecularDielectricLobe>(l) ||
+         std::holds_alternative<MultiscatterGgxGlassLobe>(l);
 }
 
 bool is_stochastic(const AnyLobe& l) {
@@ -111,6 +112,7 @@ void Bsdf::split_colors(float cos_o, Rgb& diffuse, Rgb& glossy, Rgb& transmissio
     bool reflect = true, refract = true;
     if (const auto* d = std::get_if<MicrofacetDielectricLobe>(&c.lobe)) eta = d->eta, reflect = d->reflect, refract = d->refract;
     if (const auto* d = std::get_if<SpecularDielectricLobe>(&c.lobe)) eta = d->eta, reflect = d->reflect, refract = d->refract;
+    if (const auto* d = std::get_if<MultiscatterGgxGlassLobe>(&c.lobe)) eta = d->eta;
     if (eta == 0) {
       glossy += c.weight;
     } else if (!refract) {
@@ -130,6 +132,10 @@ void Bsdf::set_exiting(bool exiting) {
   for (int i = 0; i < count_; ++i) {
     if (auto* d = std::get_if<MicrofacetDielectricLobe>(&closures_[i].lobe)) d->eta = 1.0f / d->eta;
     if (auto* d = std::get_if<SpecularDielectricLobe>(&closures_[i].lobe)) d->eta = 1.0f / d->eta;
+    if (auto* d = std::get_if<MultiscatterGgxGlassLobe>(&closures_[i].lobe)) {
+      d->eta = 1.0f / d->eta;
+      closures_[i].scale.fresnel.ior = d->eta;  // Cycles' sample weight sees the relative index
+    }
   }
 }
 
@@ -341,6 +347,33 @@ void add_dielectric(Bsdf& b, const MicrofacetDistribution& d, float ior, bool re
     b.add(MicrofacetDielectricLobe{d, eta, reflect, refract}, weight);
 }
 
+/// Multiscatter GGX glass: the Glass node's (`colour` on every bounce after the first)
+/// or, `principled`, the Principled BSDF's (reflections by its Fresnel towards cspec0,
+/// refractions by `colour`, and the sample weight by that Fresnel at the viewer).
+void add_multiscatter_glass(Bsdf& b, float alpha, float ior, bool principled, const Rgb& colour, const Rgb& cspec0,
+                            const Rgb& weight) {
+  const float eta = std::max(ior, 1e-5f);
+  if (walk_is_smooth(alpha, alpha)) {
+    b.add(SpecularDielectricLobe{eta, true, true}, weight);
+    return;
+  }
+  MultiscatterGgxGlassLobe lobe;
+  lobe.alpha = walk_alpha(alpha);
+  lobe.eta = eta;
+  lobe.colours.fresnel = principled;
+  lobe.colours.color = min(max(colour, Rgb(0.0f)), Rgb(1.0f));
+  lobe.colours.cspec0 = min(max(cspec0, Rgb(0.0f)), Rgb(1.0f));
+  SampleScale scale;
+  if (principled) {
+    Fresnel f;
+    f.mode = Fresnel::Mode::Principled;
+    f.f0 = lobe.colours.cspec0;
+    f.ior = eta;
+    scale = view_scale(f);
+  }
+  b.add(lobe, weight, scale);
+}
+
 /// Cycles 3.4's Principled BSDF (v1): diffuse with retro-reflection, sheen, specular
 /// with tint and metallic colour, glass transmission, clearcoat.
 void add_principled(Bsdf& b, const ClosureDesc& c) {
@@ -380,7 +413,13 @@ void add_principled(Bsdf& b, const ClosureDesc& c) {
                                      c.roughness, c.anisotropic),
                      f, w * specular_weight, c.anisotropic_rotation);
   }
-  if (final_transmission > 1e-5f) {
+  const float roughness = std::clamp(c.roughness, 0.0f, 1.0f);
+  if (final_transmission > 1e-5f && c.distribution == Distribution::MultiscatterGGX && roughness > 0.05f) {
+    // Cycles' Multiscatter GGX glass: Roughness only (Transmission Roughness unused),
+    // the base colour on refractions.
+    const Rgb cspec0 = base * c.specular_tint + Rgb(1.0f - c.specular_tint);
+    add_multiscatter_glass(b, roughness * roughness, c.ior, true, base, cspec0, w * final_transmission);
+  } else if (final_transmission > 1e-5f) {
     const float refraction_roughness =
         1.0f - (1.0f - std::clamp(c.roughness, 0.0f, 1.0f)) * (1.0f - std::clamp(c.transmission_roughness, 0.0f, 1.0f));
     add_dielectric(b, distribution(c.distribution, refraction_roughness), c.ior, true, true,
@@ -426,7 +465,12 @@ Bsdf build_bsdf(const ClosureDesc* closures, std::size_t count) {
         break;
       }
       case ClosureType::Glass:
-        add_dielectric(b, distribution(c.distribution, c.roughness), c.ior, true, true, weight);
+        if (c.distribution == Distribution::MultiscatterGGX) {
+          const float r = std::clamp(c.roughness, 0.0f, 1.0f);
+          add_multiscatter_glass(b, r * r, c.ior, false, rgb(c.color), Rgb(0.0f), weight);
+        } else {
+          add_dielectric(b, distribution(c.distribution, c.roughness), c.ior, true, true, weight);
+        }
         break;
       case ClosureType::Refraction:
         add_dielectric(b, distribution(c.distribution, c.roughness), c.ior, false, true, weight);

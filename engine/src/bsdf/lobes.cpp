@@ -343,6 +343,25 @@ std::optional<LobeSample> MultiscatterGgxLobe::sample(const Vec3& wo, float u1, 
   return LobeSample{wi, s.weight, p, Scatter::Glossy, false};
 }
 
+Rgb MultiscatterGgxGlassLobe::eval(const Vec3& wo, const Vec3& wi) const {
+  if (wo.z <= 0 || wi.z == 0) return Rgb(0.0f);
+  return walk_dielectric_eval(wo, wi, alpha, eta, colours, walk_seed(wo, wi));
+}
+
+float MultiscatterGgxGlassLobe::pdf(const Vec3& wo, const Vec3& wi) const {
+  if (wo.z <= 0 || wi.z == 0) return 0.0f;
+  return std::max(0.0f, walk_dielectric_pdf(wo, wi, alpha, eta));
+}
+
+std::optional<LobeSample> MultiscatterGgxGlassLobe::sample(const Vec3& wo, float u1, float u2, float uc) const {
+  if (wo.z <= 0) return std::nullopt;
+  WalkSample s;
+  if (!walk_dielectric_sample(wo, alpha, eta, colours, sample_seed(u1, u2, uc), s)) return std::nullopt;
+  const float p = pdf(wo, s.wi);
+  if (s.wi.z == 0 || !(p > 0) || is_black(s.weight)) return std::nullopt;
+  return LobeSample{s.wi, s.weight, p, Scatter::Glossy, false};
+}
+
 // --- Delta lobes -------------------------------------------------------------------
 
 std::optional<LobeSample> SpecularReflectionLobe::sample(const Vec3& wo, float, float, float) const {

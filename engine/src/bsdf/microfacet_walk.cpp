@@ -149,12 +149,55 @@ float conductor_phase(const Vec3& w, float lam, const Vec3& wo, float ax, float 
   return c * 0.25f / std::max(area * c, 1e-7f) * ggx_d(wh, ax, ay);
 }
 
-/// Cycles 3.4's fit of single-scattering GGX's albedo, which splits its stand-in pdf.
+/// The same for a dielectric facet: reflection towards wo (wo_outside) or refraction.
+float dielectric_phase(const Vec3& w, float lam, const Vec3& wo, bool wo_outside, float alpha, float eta) {
+  if (w.z > 0.9999f) return 0.0f;
+  const float area = w.z < -0.9999f ? 1.0f : lam * w.z;
+  if (wo_outside) {
+    const Vec3 wh = normalize(wo - w);
+    if (wh.z < 0.0f) return 0.0f;
+    const float c = dot(-w, wh);
+    return fresnel(c, eta) * std::max(0.0f, c) * ggx_d(wh, alpha, alpha) * 0.25f / (area * c);
+  }
+  Vec3 wh = normalize(wo * eta - w);
+  if (wh.z < 0.0f) wh = -wh;
+  const float c = dot(-w, wh), co = dot(wo, wh);
+  if (c < 0.0f) return 0.0f;
+  const float t = c + eta * co;
+  return (1.0f - fresnel(c, eta)) * std::max(0.0f, c) * std::max(0.0f, -co) * ggx_d(wh, alpha, alpha) /
+         (area * t * t);
+}
+
+/// Reflects or refracts w (pointing away from the facet m) by the facet's Fresnel.
+Vec3 dielectric_bounce(const Vec3& w, float eta, const Vec3& m, float u, bool& reflected) {
+  const float c = dot(w, m);
+  reflected = u < fresnel(c, eta);
+  if (reflected) return m * (2.0f * c) - w;
+  const float inv = 1.0f / eta;
+  const float ct = -safe_sqrt(1.0f - (1.0f - c * c) * inv * inv);
+  return normalize(m * (c * inv + ct) - w * inv);
+}
+
+float beta_function(float x, float y) { return std::exp(std::lgamma(x) + std::lgamma(y) - std::lgamma(x + y)); }
+
+/// Cycles 3.4's fits of single-scattering GGX's albedo (reflection, and
+/// transmission through an interface of index ior), which split its stand-in pdf.
 float single_albedo(float r) {
   float albedo = 0.806495f * std::exp(-1.98712f * r * r) + 0.199531f;
   albedo -= ((((((1.76741f * r - 8.43891f) * r + 15.784f) * r - 14.398f) * r + 6.45221f) * r - 1.19722f) * r +
              0.027803f) * r + 0.00568739f;
   return saturate(albedo);
+}
+float single_transmission_albedo(float a, float ior) {
+  if (ior < 1.0f) ior = 1.0f / ior;
+  a = saturate(a);
+  ior = std::clamp(ior, 1.0f, 3.0f);
+  const float i1 = 0.0476898f * std::exp(-0.978352f * (ior - 0.65657f) * (ior - 0.65657f)) - 0.033756f * ior + 0.993261f;
+  const float r1 = (((0.116991f * a - 0.270369f) * a + 0.0501366f) * a - 0.00411511f) * a + 1.00008f;
+  const float i2 = (((-2.08704f * ior + 26.3298f) * ior - 127.906f) * ior + 292.958f) * ior - 287.946f +
+                   199.803f / (ior * ior) - 101.668f / (ior * ior * ior);
+  const float r2 = ((((5.3725f * a - 24.9307f) * a + 22.7437f) * a - 3.40751f) * a + 0.0986325f) * a + 0.00493504f;
+  return saturate(1.0f + i2 * r2 * 0.0019127f - (1.0f - i1) * (1.0f - r1) * 9.3205f);
 }
 
 /// splitmix64's finaliser.
@@ -257,6 +300,142 @@ float walk_conductor_pdf(const Vec3& wo, const Vec3& wi, float ax, float ay) {
   const float single = 0.25f * d / std::max((1.0f + lambda(wo, ax, ay)) * wo.z, 1e-7f);
   const float albedo = single_albedo(ax == ay ? ax : std::sqrt(ax * ay));
   return albedo * single + (1.0f - albedo) * wi.z * kInvPi;
+}
+
+// --- Dielectric -------------------------------------------------------------------
+
+Rgb walk_dielectric_eval(const Vec3& wo_view, const Vec3& wi_light, float alpha, float eta, const WalkColours& col_in,
+                         std::uint32_t seed) {
+  const bool outside_o = wi_light.z > 0;  // the light is on the viewer's side: reflection
+  // Cycles applies the Principled Fresnel colours to reflection only.
+  WalkColours col = col_in;
+  if (!outside_o) col.fresnel = false;
+  Vec3 wi = wo_view, wo = wi_light;
+  bool swapped = false;
+  if (wi.z * wo.z < 0.0f) {
+    if (-wo.z < wi.z) {  // a transmission seen from the shallower side (eta kept, as Cycles)
+      swapped = true;
+      const Vec3 t = -wo;
+      wo = -wi;
+      wi = t;
+    }
+  } else if (wo.z < wi.z) {
+    swapped = true;
+    std::swap(wi, wo);
+  }
+  if (wi.z < 1e-5f || (wo.z < 1e-5f && outside_o) || (wo.z > -1e-5f && !outside_o)) return Rgb(0.0f);
+
+  float lambda_r = lambda(-wi, alpha, alpha);
+  const float lambda_o = lambda(outside_o ? wo : -wo, alpha, alpha);
+  float single = dielectric_phase(-wi, lambda_r, wo, outside_o, alpha, eta);
+  single *= outside_o ? -lambda_r / (lambda_o - lambda_r) : -lambda_r * beta_function(-lambda_r, lambda_o + 1.0f);
+  Rgb eval(single);
+  const float f0 = fresnel(1.0f, eta);
+  Rgb throughput(1.0f);
+  if (col.fresnel) {
+    throughput = principled_fresnel(dot(wi, normalize(wi + wo)), eta, f0, col.cspec0);
+    eval *= throughput;
+  }
+
+  WalkRng rng(seed);
+  Vec3 wr = -wi;
+  float hr = 1.0f, c1_r = 1.0f, g1_r = 0.0f;
+  bool outside = true;
+  for (int order = 0; order < kMaxOrder; ++order) {
+    if (!next_height(wr, hr, c1_r, g1_r, lambda_r, rng.uniform())) break;
+    const float uy = rng.uniform(), ux = rng.uniform();
+    const Vec3 wm = visible_normal(-wr, alpha, alpha, ux, uy);
+    if (order > 0 || col.fresnel) {
+      // With the Fresnel colour Cycles replaces even the closed-form single
+      // scattering by the walk's first bounce.
+      const float phase = outside ? dielectric_phase(wr, lambda_r, wo, outside_o, alpha, eta)
+                                  : dielectric_phase(wr, lambda_r, -wo, !outside_o, alpha, 1.0f / eta);
+      const Rgb term = throughput * (phase * masking(outside_o ? wo : -wo, c1(outside == outside_o ? hr : -hr),
+                                                     lambda_o));
+      eval = order == 0 ? term : eval + term;
+    }
+    if (order + 1 < kMaxOrder) {
+      const Vec3 w_prev = -wr;
+      bool reflected;
+      wr = dielectric_bounce(-wr, outside ? eta : 1.0f / eta, wm, rng.uniform(), reflected);
+      if (!reflected) {
+        outside = !outside;
+        wr = -wr;
+        hr = -hr;
+      }
+      if (col.fresnel && !reflected)
+        throughput *= col.color;
+      else if (col.fresnel && order > 0)
+        throughput *= principled_fresnel(dot(w_prev, wm), eta, f0, col.cspec0);
+      lambda_r = lambda(wr, alpha, alpha);
+      if (!col.fresnel) throughput *= col.color;
+      c1_r = c1(hr);
+      g1_r = masking(wr, c1_r, lambda_r);
+    }
+  }
+  if (swapped) eval *= std::abs(wi.z / wo.z);
+  return eval;
+}
+
+bool walk_dielectric_sample(const Vec3& wo_view, float alpha, float eta, const WalkColours& col, std::uint32_t seed,
+                            WalkSample& out) {
+  WalkRng rng(seed);
+  const float f0 = fresnel(1.0f, eta);
+  Rgb throughput(1.0f);
+  Vec3 wr = -wo_view;
+  float lambda_r = lambda(wr, alpha, alpha), hr = 1.0f, c1_r = 1.0f, g1_r = 0.0f;
+  bool outside = true;
+  for (int order = 0; order < kMaxOrder; ++order) {
+    if (!next_height(wr, hr, c1_r, g1_r, lambda_r, rng.uniform())) {
+      out = {outside ? wr : -wr, throughput};
+      return true;
+    }
+    const float uy = rng.uniform(), ux = rng.uniform();
+    const Vec3 wm = visible_normal(-wr, alpha, alpha, ux, uy);
+    if (!col.fresnel && order > 0) throughput *= col.color;
+    const Vec3 w_prev = -wr;
+    bool reflected;
+    wr = dielectric_bounce(-wr, outside ? eta : 1.0f / eta, wm, rng.uniform(), reflected);
+    if (!reflected) {  // crossing the interface; C1 is kept as Cycles keeps it
+      hr = -hr;
+      wr = -wr;
+      outside = !outside;
+    }
+    if (col.fresnel) {
+      if (!reflected) {
+        throughput *= col.color;
+      } else {
+        const Rgb f = principled_fresnel(dot(w_prev, wm), eta, f0, col.cspec0);
+        throughput = order == 0 ? f : throughput * f;
+      }
+    }
+    lambda_r = lambda(wr, alpha, alpha);
+    g1_r = masking(wr, c1_r, lambda_r);
+  }
+  return false;
+}
+
+float walk_dielectric_pdf(const Vec3& wo, const Vec3& wi, float alpha, float eta) {
+  const bool reflection = wo.z * wi.z > 0.0f;
+  Vec3 wh = wo + (reflection ? wi : wi * eta);
+  const float wh_len = length(wh);
+  if (!(wh_len > 0)) return 0.0f;
+  wh = wh / wh_len;
+  if (wh.z < 0.0f) wh = -wh;
+  const Vec3 r_wo = wo.z < 0.0f ? -wo : wo;
+  const float lam = lambda(r_wo, alpha, alpha);
+  const float d = ggx_d(wh, alpha, alpha);
+  const float f = fresnel(dot(r_wo, wh), eta);
+  const float multi = std::abs(wi.z * kInvPi);
+  if (reflection) {
+    const float single = 0.25f * d / std::max((1.0f + lam) * r_wo.z, 1e-7f);
+    const float albedo = single_albedo(alpha);
+    return f * (albedo * single + (1.0f - albedo) * multi);
+  }
+  const float single =
+      std::abs(dot(r_wo, wh) * dot(wi, wh) * d * eta * eta / std::max((1.0f + lam) * r_wo.z * wh_len * wh_len, 1e-7f));
+  const float albedo = single_transmission_albedo(alpha, eta);
+  return (1.0f - f) * (albedo * single + (1.0f - albedo) * multi);
 }
 
 }  // namespace strata

@@ -303,6 +303,59 @@ TEST(Lobes, MultiscatterGgxWalkEvalMatchesSample) {
     }
 }
 
+MultiscatterGgxGlassLobe white_glass(float alpha, float eta) {
+  MultiscatterGgxGlassLobe lobe;
+  lobe.alpha = alpha;
+  lobe.eta = eta;
+  return lobe;
+}
+
+TEST(Lobes, MultiscatterGgxGlassWalkWhiteFurnace) {
+  // A white dielectric walk loses nothing but the walks that stay longer than 10
+  // bounces; single-scattering GGX glass (energy counted without its 1 / eta^2) loses
+  // up to 66 % (eta 1/1.5, roughness 1, 83 degrees).
+  for (float eta : {1.5f, 1.0f / 1.5f})
+    for (float r : {0.1f, 0.4f, 0.7f, 1.0f}) {
+      const MicrofacetDielectricLobe single{dist(MicrofacetModel::GGX, r * r, r * r), eta, true, true};
+      std::printf("white furnace, multiscatter (single) GGX glass, eta %.3f roughness %.2f:", eta, r);
+      for (float theta : {0.0f, 0.6f, 1.1f, 1.45f}) {
+        const Vec3 wo = direction(theta, 0.2f);
+        const double m = walk_albedo(white_glass(r * r, eta), wo);
+        double t1 = 0;
+        const double s1 = walk_albedo(single, wo, &t1);
+        std::printf(" %.4f (%.4f)", m, s1 - t1 + t1 * eta * eta);
+        EXPECT_NEAR(m, 1.0, 0.01) << "eta " << eta << " roughness " << r << " theta " << theta;
+      }
+      std::printf("\n");
+    }
+}
+
+// The glass walk's eval and sample are Cycles' and, as there, estimate different
+// functions (bsdf/microfacet_walk.h): no χ² of one against the other. Reflection,
+// where Cycles' choices hardly separate them, must agree; over the whole sphere eval
+// must integrate to what Cycles 3.4's own mf_eval_glass integrates to (compiled from
+// its kernel source and integrated the same way, session 4: 0.798, 0.482 and 1.027
+// at wo 0.7 rad for eta 1.5 / roughness 0.8, eta 1/1.5 / 0.3 and 1/1.5 / 0.8).
+TEST(Lobes, MultiscatterGgxGlassWalkEvalMatchesSampleAndCycles) {
+  struct Case { float eta, r, theta; };
+  for (const Case c : {Case{1.5f, 0.3f, 0.2f}, Case{1.5f, 0.5f, 0.7f}, Case{1.5f, 0.8f, 1.2f},
+                       Case{1.0f / 1.5f, 0.3f, 0.7f}, Case{1.0f / 1.5f, 0.5f, 0.7f}}) {
+    const AnyLobe lobe = white_glass(c.r * c.r, c.eta);
+    const Vec3 wo = direction(c.theta, 0.2f);
+    double transmitted = 0;
+    const double reflected = walk_albedo(lobe, wo, &transmitted) - transmitted;
+    const double e = eval_integral(lobe, wo, 1.0f, false);
+    EXPECT_NEAR(e, reflected, 0.05 * reflected + 0.001)
+        << "eta " << c.eta << " roughness " << c.r << " theta " << c.theta;
+  }
+  struct Reference { float eta, r; double cycles; };
+  for (const Reference c : {Reference{1.5f, 0.8f, 0.798}, Reference{1.0f / 1.5f, 0.3f, 0.482},
+                            Reference{1.0f / 1.5f, 0.8f, 1.027}}) {
+    const double e = eval_integral(white_glass(c.r * c.r, c.eta), direction(0.7f, 0.2f), 1.0f, true);
+    EXPECT_NEAR(e, c.cycles, 0.015 * c.cycles) << "eta " << c.eta << " roughness " << c.r;
+  }
+}
+
 TEST(Lobes, Clearcoat) {
   Fresnel f;
   f.mode = Fresnel::Mode::Principled;
@@ -503,6 +556,50 @@ TEST(Bsdf, MetallicPrincipledIsGlossyOnlyAndTransmissionIsGlass) {
   ASSERT_EQ(b.size(), 1);  // full transmission: the glass lobe reflects too, no separate specular
   EXPECT_TRUE(b.closure(0).dielectric);
   EXPECT_FALSE(b.has_non_delta());
+}
+
+TEST(Bsdf, MultiscatterGgxGlassIsTheWalkWhereCyclesUsesIt) {
+  // Glass BSDF, Multiscatter GGX: the walk, its colour on later bounces, no Fresnel colours.
+  ClosureDesc glass;
+  glass.type = ClosureType::Glass;
+  glass.distribution = Distribution::MultiscatterGGX;
+  glass.roughness = 0.5f;
+  glass.ior = 1.45f;
+  glass.color = {0.9f, 0.8f, 0.7f};
+  Bsdf b = build_bsdf({glass});
+  ASSERT_EQ(b.size(), 1);
+  const auto* walk = std::get_if<MultiscatterGgxGlassLobe>(&b.closure(0).lobe);
+  ASSERT_NE(walk, nullptr);
+  EXPECT_FLOAT_EQ(walk->alpha, 0.25f);
+  EXPECT_FLOAT_EQ(walk->eta, 1.45f);
+  EXPECT_FALSE(walk->colours.fresnel);
+  EXPECT_FLOAT_EQ(walk->colours.color.y, 0.8f);
+  EXPECT_TRUE(b.closure(0).dielectric && b.has_stochastic_lobes() && b.has_transmission_lobes());
+  b.set_exiting(true);
+  EXPECT_FLOAT_EQ(std::get<MultiscatterGgxGlassLobe>(b.closure(0).lobe).eta, 1.0f / 1.45f);
+  // Principled transmission under Multiscatter GGX: the walk with Roughness (not
+  // Transmission Roughness), the Principled Fresnel towards cspec0, base colour on refractions.
+  ClosureDesc p;
+  p.type = ClosureType::Principled;
+  p.distribution = Distribution::MultiscatterGGX;
+  p.transmission = 1;
+  p.roughness = 0.4f;
+  p.transmission_roughness = 0.9f;
+  p.specular_tint = 0.5f;
+  p.color = {0.5f, 1.0f, 1.0f};
+  b = build_bsdf({p});
+  ASSERT_EQ(b.size(), 1);
+  walk = std::get_if<MultiscatterGgxGlassLobe>(&b.closure(0).lobe);
+  ASSERT_NE(walk, nullptr);
+  EXPECT_FLOAT_EQ(walk->alpha, 0.16f);
+  EXPECT_TRUE(walk->colours.fresnel);
+  EXPECT_FLOAT_EQ(walk->colours.color.x, 0.5f);
+  EXPECT_FLOAT_EQ(walk->colours.cspec0.x, 0.75f);  // base x tint + (1 - tint)
+  EXPECT_EQ(b.closure(0).scale.kind, SampleScale::Kind::ViewFresnel);
+  // Up to roughness 0.05 Cycles 3.4 builds single-scattering GGX glass instead.
+  p.roughness = 0.05f;
+  b = build_bsdf({p});
+  for (int i = 0; i < b.size(); ++i) EXPECT_FALSE(std::holds_alternative<MultiscatterGgxGlassLobe>(b.closure(i).lobe));
 }
 
 }  // namespace

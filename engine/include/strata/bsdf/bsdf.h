@@ -127,8 +127,8 @@ class Bsdf {
 };
 
 /// Builds the lobes of a material's closures as Cycles 3.4 builds them (Principled v1
-/// included). Multiscatter GGX reflection is Cycles' random walk (bsdf/microfacet_walk.h);
-/// Multiscatter GGX glass is single-scattering GGX.
+/// included). Multiscatter GGX reflection and glass are Cycles' random walks
+/// (bsdf/microfacet_walk.h).
 Bsdf build_bsdf(const ClosureDesc* closures, std::size_t count);
 inline Bsdf build_bsdf(const std::vector<ClosureDesc>& closures) { return build_bsdf(closures.data(), closures.size()); }
 

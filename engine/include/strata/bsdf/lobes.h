@@ -138,6 +138,23 @@ struct MultiscatterGgxLobe final {
   Scatter scatter() const { return Scatter::Glossy; }
 };
 
+/// Multiscatter GGX glass (Glass BSDF, Principled transmission) as Cycles 3.4 renders
+/// it: the dielectric random walk of bsdf/microfacet_walk.h, reflection and refraction
+/// through an interface of relative index `eta` seen from wo's side; stochastic as
+/// MultiscatterGgxLobe. As in Cycles, the transmitted light its eval() sends carries
+/// radiance's 1 / eta^2 and its samples' throughput does not (Bsdf::sample reports
+/// eta 1 for them: Russian roulette has nothing to undo).
+struct MultiscatterGgxGlassLobe final {
+  static constexpr bool kStochastic = true;
+  float alpha = 0.5f;
+  float eta = 1.5f;
+  WalkColours colours;
+  Rgb eval(const Vec3& wo, const Vec3& wi) const;
+  float pdf(const Vec3& wo, const Vec3& wi) const;
+  std::optional<LobeSample> sample(const Vec3& wo, float u1, float u2, float uc) const;
+  Scatter scatter() const { return Scatter::Glossy; }
+};
+
 /// Whether a lobe's eval() is an estimate and its sample() weight not eval / pdf.
 template <typename L>
 constexpr bool is_stochastic_lobe = requires { L::kStochastic; };
@@ -163,11 +180,11 @@ struct SpecularDielectricLobe final {
 
 static_assert(Lobe<LambertLobe> && Lobe<OrenNayarLobe> && Lobe<PrincipledDiffuseLobe> && Lobe<SheenLobe> &&
               Lobe<TranslucentLobe> && Lobe<MicrofacetReflectionLobe> && Lobe<ClearcoatLobe> &&
-              Lobe<MicrofacetDielectricLobe> && Lobe<MultiscatterGgxLobe> &&
+              Lobe<MicrofacetDielectricLobe> && Lobe<MultiscatterGgxLobe> && Lobe<MultiscatterGgxGlassLobe> &&
               Lobe<SpecularReflectionLobe> && Lobe<SpecularDielectricLobe>);
 
 using AnyLobe = std::variant<LambertLobe, OrenNayarLobe, PrincipledDiffuseLobe, SheenLobe, TranslucentLobe,
                              MicrofacetReflectionLobe, ClearcoatLobe, MicrofacetDielectricLobe, MultiscatterGgxLobe,
-                             SpecularReflectionLobe, SpecularDielectricLobe>;
+                             MultiscatterGgxGlassLobe, SpecularReflectionLobe, SpecularDielectricLobe>;
 
 }  // namespace strata

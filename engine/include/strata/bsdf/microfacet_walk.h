@@ -1,7 +1,7 @@
 // Multiple scattering on a GGX microsurface by a random walk (Heitz, Hanika, d'Eon,
 // Dachsbacher 2016, "Multiple-Scattering Microfacet BSDFs with the Smith Model"), as
-// Cycles 3.4 evaluates and samples its Multiscatter GGX conductor closures (Glossy,
-// Anisotropic, Principled specular). Multiscatter GGX glass is not here yet.
+// Cycles 3.4 evaluates and samples its Multiscatter GGX closures: conductors (Glossy,
+// Anisotropic, Principled specular) and dielectrics (Glass, Principled transmission).
 //
 // A walk starts at the top of the microsurface, samples a height and a visible
 // normal per bounce (at most 10) and leaves when the next ray escapes. sample()
@@ -14,7 +14,14 @@
 // where they change the expected value, so renders converge to Cycles':
 //  - conductor eval multiplies each later bounce's term by the throughput twice, and
 //    its first bounce by the Fresnel colour at the half vector of the two directions;
-//  - a ray going up that does not escape meets the microsurface at its top (C1 = 1).
+//  - a ray going up that does not escape meets the microsurface at its top (C1 = 1);
+//  - the dielectric eval keeps eta when it swaps the directions of a transmission
+//    (the walk then starts on the other side, where the index is 1 / eta), its
+//    refraction phase carries radiance's 1 / eta^2 (the samples' throughput does
+//    not), and with the Principled Fresnel it replaces the closed-form single
+//    scattering by the walk's first bounce; sample() keeps the height's cumulative
+//    C1 when it crosses the interface (eval recomputes it). So for glass, eval and
+//    sample estimate different functions, as in Cycles (lobes_test.cpp measures them).
 // Random numbers come from a small generator seeded by the caller (walk_seed).
 #pragma once
 
@@ -26,8 +33,8 @@ namespace strata {
 
 /// The colours a walk multiplies by. With `fresnel`, each reflection by Cycles'
 /// Principled Fresnel between cspec0 (normal incidence) and white (grazing) for a
-/// dielectric of `eta`; without, every bounce after the first by `color` (the first
-/// is in the closure's weight).
+/// dielectric of `eta`, and (dielectric) each refraction by `color`; without, every
+/// bounce after the first by `color` (the first is in the closure's weight).
 struct WalkColours {
   Rgb color{1.0f};
   Rgb cspec0{1.0f};
@@ -51,5 +58,13 @@ Rgb walk_conductor_eval(const Vec3& wo, const Vec3& wi, float alpha_x, float alp
 bool walk_conductor_sample(const Vec3& wo, float alpha_x, float alpha_y, float eta, const WalkColours& c,
                            std::uint32_t seed, WalkSample& out);
 float walk_conductor_pdf(const Vec3& wo, const Vec3& wi, float alpha_x, float alpha_y);
+
+/// Dielectric of relative index eta (inside / outside) seen from wo's side (wo.z > 0);
+/// wi on either side. Evaluating a transmission ignores `c.fresnel`, as Cycles' eval does.
+Rgb walk_dielectric_eval(const Vec3& wo, const Vec3& wi, float alpha, float eta, const WalkColours& c,
+                         std::uint32_t seed);
+bool walk_dielectric_sample(const Vec3& wo, float alpha, float eta, const WalkColours& c, std::uint32_t seed,
+                            WalkSample& out);
+float walk_dielectric_pdf(const Vec3& wo, const Vec3& wi, float alpha, float eta);
 
 }  // namespace strata
