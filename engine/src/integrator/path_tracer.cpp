@@ -20,6 +20,32 @@ namespace strata {
 
 namespace {
 
+/// How a path's light after its first bounce is shared among Cycles' Diffuse, Glossy
+/// and Transmission passes, per channel: each closure type's part of the BSDF's value
+/// in the sampled direction (Cycles' bsdf_eval_pass_diffuse_weight); all to the
+/// sampled lobe's family after a delta lobe, or for light sampled at the first vertex
+/// (split there by the BsdfEval's own components).
+struct PassSplit {
+  Rgb diffuse{0.0f}, glossy{0.0f}, transmission{0.0f};
+
+  static PassSplit only(int family) {
+    PassSplit p;
+    (family == kDiffuseDirect ? p.diffuse : family == kGlossyDirect ? p.glossy : p.transmission) = Rgb(1.0f);
+    return p;
+  }
+  static PassSplit of(const Rgb& diffuse, const Rgb& glossy, const Rgb& transmission) {
+    const Rgb total = diffuse + glossy + transmission;
+    PassSplit p;
+    for (int c = 0; c < 3; ++c)
+      if (total[c] > 0) {
+        p.diffuse[c] = diffuse[c] / total[c];
+        p.glossy[c] = glossy[c] / total[c];
+        p.transmission[c] = transmission[c] / total[c];
+      }
+    return p;
+  }
+};
+
 /// Where a path's light goes: Combined; when classifying, every path-class pass
 /// whose expression accepts the path's events followed by the light's own event;
 /// when splitting, the Cycles-compatible pass of the path's first bounce.
@@ -30,9 +56,9 @@ struct Contributions {
   std::span<Rgb> classes;
   std::array<Rgb, kCyclesLightCount>* light;
 
-  /// `scatters`: scattering events before the light's event; `lobe`: the first
-  /// vertex's lobe type (kDiffuseDirect, kGlossyDirect or kTransmissionDirect).
-  void add(const Rgb& value, std::int32_t state, PathSymbol terminal, int scatters, int lobe) {
+  /// `scatters`: scattering events before the light's event; `split`: how the first
+  /// vertex shares it among the Cycles pass families.
+  void add(const Rgb& value, std::int32_t state, PathSymbol terminal, int scatters, const PassSplit& split) {
     combined += value;
     if constexpr (kClassify) {
       if (state != LpeAutomaton::kDeadState)
@@ -46,7 +72,10 @@ struct Contributions {
       }
       // The film divides the pixel's sum by the pixel's sum of the lobe's Color, as
       // Cycles does, so (Direct + Indirect) x Color gives the light back exactly.
-      (*light)[lobe + (scatters == 1 ? 0 : 1)] += value;
+      const int indirect = scatters == 1 ? 0 : 1;
+      (*light)[kDiffuseDirect + indirect] += value * split.diffuse;
+      (*light)[kGlossyDirect + indirect] += value * split.glossy;
+      (*light)[kTransmissionDirect + indirect] += value * split.transmission;
     }
   }
 };
@@ -107,7 +136,7 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
   float bsdf_pdf = 0;    // solid-angle pdf of the BSDF sample that made `ray`
   Vec3 prev_p, prev_n;   // the vertex that made `ray` and its light-selection normal, as NEE saw them
   int bounces = 0, diffuse_bounces = 0, glossy_bounces = 0, transmission_bounces = 0;
-  int first_lobe = kDiffuseDirect;
+  PassSplit first_split = PassSplit::only(kDiffuseDirect);
 
   for (;;) {
     Hit hit;
@@ -116,7 +145,7 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     const float t_end = found ? hit.t : ray.tmax;
     if (features.has_intersectable_lights)
       L.add(beta * lamps_crossed(ray, t_end, skip_mis, bsdf_pdf, prev_p, prev_n), state, kSymbolLamp, bounces,
-            first_lobe);
+            first_split);
 
     if (!found) {
       if (from_camera && settings_.film_transparent) {
@@ -124,7 +153,7 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
         // Cycles still writes the world into Env behind a transparent film.
         if constexpr (kSplit) result.light[kEnvironment] += scene_.background();
       } else {
-        L.add(beta * scene_.background(), state, kSymbolBackground, bounces, first_lobe);
+        L.add(beta * scene_.background(), state, kSymbolBackground, bounces, first_split);
       }
       if (features.has_distant_lights) {
         for (std::uint32_t index : lights.distant()) {
@@ -132,7 +161,7 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
           if (!sun) continue;
           const float w =
               skip_mis ? 1.0f : power_heuristic(bsdf_pdf, lights.pmf(prev_p, prev_n, index) * sun->pdf);
-          L.add(beta * sun->radiance * w, state, kSymbolLamp, bounces, first_lobe);
+          L.add(beta * sun->radiance * w, state, kSymbolLamp, bounces, first_split);
         }
       }
       break;
@@ -168,7 +197,7 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
         const float light_pdf = cos_l > 0 ? pmf * hit.t * hit.t / (sp.area * cos_l) : 0.0f;
         w = power_heuristic(bsdf_pdf, light_pdf);
       }
-      L.add(beta * mat.emission * w, state, kSymbolObjectEmission, bounces, first_lobe);
+      L.add(beta * mat.emission * w, state, kSymbolObjectEmission, bounces, first_split);
     }
 
     // Bounce limits, as Cycles counts them: a vertex reached after more scatters than
@@ -264,7 +293,9 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
                 if constexpr (kClassify) return classifier_->advance(state, scatter_symbol(transmit, sc));
                 return LpeAutomaton::kDeadState;
               };
-              const auto family = [&](Scatter sc) { return from_camera ? lobe_family(sc, transmit) : first_lobe; };
+              const auto family = [&](Scatter sc) {
+                return from_camera ? PassSplit::only(lobe_family(sc, transmit)) : first_split;
+              };
               if (!is_black(e.diffuse))
                 L.add(e.diffuse * scale, advanced(Scatter::Diffuse), emitter, bounces + 1, family(Scatter::Diffuse));
               if (!is_black(e.glossy))
@@ -289,14 +320,23 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     const Vec3 wi = normalize(bs->wi);
     const bool transmit = bs->transmission;
     if ((dot(sp.ng, wi) > 0) == transmit) break;  // the geometry disagrees with the shading frame
-    if ((bump_shadowing || terminator_frequency > 1) && !bs->delta) {
-      // Cycles' bump shadowing and shading offset scale the diffuse lobes' value, not the pdf.
-      const BsdfEval e = bsdf->eval(frames, wo, wi);
-      const float diffuse_factor = (bump_shadowing ? bump_shadowing_term(sp.ng, n_diffuse, wi) : 1.0f) *
-                                   terminator_shading_factor(dot(n_diffuse, wi), terminator_frequency);
-      const Rgb f = e.diffuse * diffuse_factor + e.glossy + e.transmission;
-      if (!(e.pdf > 0) || is_black(f)) break;
-      beta *= f / e.pdf;
+    // The first vertex's pass split needs the lobes' values in wi, as does a diffuse
+    // value scaled apart from its pdf (Cycles' bump shadowing and shading offset).
+    const bool split_here = kSplit && from_camera && !bs->delta && (facets || bsdf->size() > 1);
+    const bool scaled = (bump_shadowing || terminator_frequency > 1) && !bs->delta;
+    if (split_here || scaled) {
+      BsdfEval e = facets ? facets->eval(wi) : bsdf->eval(frames, wo, wi);
+      if (scaled)
+        e.diffuse *= (bump_shadowing ? bump_shadowing_term(sp.ng, n_diffuse, wi) : 1.0f) *
+                     terminator_shading_factor(dot(n_diffuse, wi), terminator_frequency);
+      if (split_here) first_split = PassSplit::of(e.diffuse, e.glossy, e.transmission);
+      if (scaled) {
+        const Rgb f = e.total();
+        if (!(e.pdf > 0) || is_black(f)) break;
+        beta *= f / e.pdf;
+      } else {
+        beta *= bs->weight;
+      }
     } else {
       beta *= bs->weight;
     }
@@ -313,7 +353,7 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     else
       ++glossy_bounces;
     if constexpr (kClassify) state = classifier_->advance(state, scatter_symbol(transmit, bs->scatter));
-    if (from_camera) first_lobe = lobe_family(bs->scatter, transmit);
+    if (kSplit && from_camera && !split_here) first_split = PassSplit::only(lobe_family(bs->scatter, transmit));
     from_camera = false;
 
     if (bounces >= kRouletteStart) {

@@ -642,5 +642,59 @@ TEST(CyclesPasses, DirectAndIndirectAreTheSumOverTheSumOfColor) {
   EXPECT_THROW(read(session, "__GlossCol", n), std::exception);
 }
 
+TEST(CyclesPasses, FirstBounceLightIsSplitByTheLobesValuesNotByTheLobeSampled) {
+  // A plane of half Lambert (albedo 0.8) and half sharp-ish GGX under a white world:
+  // Cycles splits a BSDF-sampled path's light between the Diffuse, Glossy and
+  // Transmission passes in proportion to each closure type's value in the sampled
+  // direction (bsdf_eval_pass_diffuse_weight), so the diffuse light is exactly the
+  // Lambert lobe's integral, 0.5 x 0.8: DiffDir = that / DiffCol = 1. Crediting the
+  // whole sample to the lobe that was picked gives the diffuse pass a share of the
+  // glossy highlight (the estimate stays unbiased for Combined only).
+  SceneDesc s;
+  s.meshes.push_back(test::plane_mesh("Floor", 40.0f));
+  MaterialDesc m;
+  m.name = "Half";
+  ClosureDesc diffuse, glossy;
+  diffuse.type = ClosureType::Diffuse;
+  diffuse.weight = {0.5f, 0.5f, 0.5f};
+  diffuse.roughness = 0;
+  glossy.type = ClosureType::Glossy;
+  glossy.weight = {0.5f, 0.5f, 0.5f};
+  glossy.color = {0.9f, 0.9f, 0.9f};
+  glossy.roughness = 0.6f;
+  m.closures = {diffuse, glossy};
+  s.materials.push_back(m);
+  s.instances.push_back({"Floor", 0, identity_matrix(), {0}});
+  // Seen at 70-80 degrees from the normal, where a rough GGX lobe's value and its
+  // sampling density part the most (masking).
+  s.camera = test::camera_looking_down(0, 0, 1, Projection::Perspective, 0.09);
+  const double a = 75 * M_PI / 180;  // tilted about X from looking down
+  s.camera.camera_to_world = {1, 0, 0, 0, 0, std::cos(a), -std::sin(a), 0, 0, std::sin(a), std::cos(a), 1, 0, 0, 0, 1};
+  s.world.background = {1, 1, 1};
+  RenderSettings rs;
+  rs.samples = 256;
+  for (PassType t : {PassType::DiffuseDirect, PassType::DiffuseIndirect, PassType::DiffuseColor,
+                     PassType::GlossyDirect, PassType::GlossyIndirect, PassType::GlossyColor})
+    rs.passes.push_back({std::string(blender_pass_name(t)), t, ""});
+  const auto session_ptr = finished_session(s, rs, test::film(16, 16));
+  Session& session = *session_ptr;
+  const int n = 16 * 16;
+  const auto combined = read(session, "Combined", n), dd = read(session, "DiffDir", n),
+             di = read(session, "DiffInd", n), dc = read(session, "DiffCol", n), gd = read(session, "GlossDir", n),
+             gi = read(session, "GlossInd", n), gc = read(session, "GlossCol", n);
+  double diffuse_direct = 0;
+  for (int i = 0; i < n; ++i) {
+    for (int c = 0; c < 3; ++c) {
+      const int k = 3 * i + c;
+      ASSERT_NEAR(dd[k] * dc[k] + gd[k] * gc[k], combined[4 * i + c], 2e-4 * combined[4 * i + c]) << "pixel " << i;
+      ASSERT_EQ(di[k], 0.0f);  // nothing to bounce off
+      ASSERT_EQ(gi[k], 0.0f);
+    }
+    diffuse_direct += dd[3 * i] / n;
+  }
+  std::printf("DiffDir mean %.4f (exact 1)\n", diffuse_direct);
+  EXPECT_NEAR(diffuse_direct, 1.0, 0.01);
+}
+
 }  // namespace
 }  // namespace strata
