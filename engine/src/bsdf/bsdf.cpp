@@ -50,11 +50,11 @@ float SampleScale::at(float cos_o) const {
   return 1.0f;
 }
 
-void Bsdf::add(const AnyLobe& lobe, const Rgb& weight, const SampleScale& scale) {
+void Bsdf::add(const AnyLobe& lobe, const Rgb& weight, const SampleScale& scale, const std::optional<Rgb>& pass_color) {
   if (count_ >= kMaxClosures || is_black(weight)) return;
   const float sw = std::abs(weight.x + weight.y + weight.z) / 3.0f;  // Cycles: |average(weight)|
   if (!(sw > 0)) return;
-  closures_[count_++] = {lobe, weight, sw, scale, is_dielectric(lobe)};
+  closures_[count_++] = {lobe, weight, sw, scale, is_dielectric(lobe), pass_color.value_or(weight)};
   if (!is_delta_lobe(lobe)) non_delta_weight_ += sw;
   has_reflection_lobes_ |= in_reflection_frame(lobe);
   has_transmission_lobes_ |= is_dielectric(lobe) || std::holds_alternative<TranslucentLobe>(lobe);
@@ -105,7 +105,7 @@ void Bsdf::split_colors(float cos_o, Rgb& diffuse, Rgb& glossy, Rgb& transmissio
   for (int i = 0; i < count_; ++i) {
     const BsdfClosure& c = closures_[i];
     if (scatter_of(c.lobe) == Scatter::Diffuse) {
-      diffuse += c.weight;
+      diffuse += c.pass_color;
       continue;
     }
     float eta = 0;
@@ -114,15 +114,15 @@ void Bsdf::split_colors(float cos_o, Rgb& diffuse, Rgb& glossy, Rgb& transmissio
     if (const auto* d = std::get_if<SpecularDielectricLobe>(&c.lobe)) eta = d->eta, reflect = d->reflect, refract = d->refract;
     if (const auto* d = std::get_if<MultiscatterGgxGlassLobe>(&c.lobe)) eta = d->eta;
     if (eta == 0) {
-      glossy += c.weight;
+      glossy += c.pass_color;
     } else if (!refract) {
-      glossy += c.weight;
+      glossy += c.pass_color;
     } else if (!reflect) {
-      transmission += c.weight;
+      transmission += c.pass_color;
     } else {
       const float F = fresnel_dielectric(cos_o, eta);
-      glossy += c.weight * F;
-      transmission += c.weight * (1.0f - F);
+      glossy += c.pass_color * F;
+      transmission += c.pass_color * (1.0f - F);
     }
   }
 }
@@ -432,9 +432,9 @@ void add_principled(Bsdf& b, const ClosureDesc& c) {
     f.ior = 1.5f;
     const float r = std::clamp(c.clearcoat_roughness, 0.0f, 1.0f);
     if (r * r < MicrofacetDistribution::kSmoothAlpha)
-      b.add(SpecularReflectionLobe{f}, w * (0.25f * c.clearcoat), view_scale(f));
+      b.add(SpecularReflectionLobe{f}, w * (0.25f * c.clearcoat), view_scale(f), w);
     else
-      b.add(ClearcoatLobe{r * r, f}, w * (0.25f * c.clearcoat), view_scale(f));
+      b.add(ClearcoatLobe{r * r, f}, w * (0.25f * c.clearcoat), view_scale(f), w);
   }
 }
 

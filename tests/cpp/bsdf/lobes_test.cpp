@@ -558,6 +558,28 @@ TEST(Bsdf, MetallicPrincipledIsGlossyOnlyAndTransmissionIsGlass) {
   EXPECT_FALSE(b.has_non_delta());
 }
 
+TEST(Bsdf, ColorPassesWeighTheClearcoatAsCycles) {
+  // Cycles 3.4 gives the Principled clearcoat closure the Principled's own weight and
+  // folds 0.25 x Clearcoat into its value, so GlossCol counts it at full weight (1 for
+  // the specular layer + 1 for the clearcoat, whatever Clearcoat is; materials.blend's
+  // clearcoat sphere: Cycles GlossCol 2.0) while the light it reflects is a quarter.
+  for (const float clearcoat : {1.0f, 0.3f}) {
+    ClosureDesc c;
+    c.type = ClosureType::Principled;
+    c.color = {0.05f, 0.25f, 0.05f};
+    c.clearcoat = clearcoat;
+    c.clearcoat_roughness = 0.1f;
+    const Bsdf b = build_bsdf({c});
+    Rgb diffuse, glossy, transmission;
+    b.split_colors(0.7f, diffuse, glossy, transmission);
+    EXPECT_FLOAT_EQ(glossy.x, 2.0f) << "clearcoat " << clearcoat;
+    EXPECT_FLOAT_EQ(diffuse.y, 0.25f);
+    EXPECT_TRUE(is_black(transmission));
+    // Its share of the light stays 0.25 x Clearcoat: the closure's weight.
+    EXPECT_FLOAT_EQ(b.closure(b.size() - 1).weight.x, 0.25f * clearcoat);
+  }
+}
+
 TEST(Bsdf, MultiscatterGgxGlassIsTheWalkWhereCyclesUsesIt) {
   // Glass BSDF, Multiscatter GGX: the walk, its colour on later bounces, no Fresnel colours.
   ClosureDesc glass;

@@ -62,13 +62,18 @@ struct BsdfClosure {
   float sample_weight;  ///< average of weight; times scale.at(cos_o) when sampling
   SampleScale scale;
   bool dielectric;      ///< its eta depends on which side the ray arrives from
+  /// What it adds to its Color pass: Cycles' closure weight, without the factors
+  /// Cycles folds into the closure's value (the clearcoat's 0.25 x Clearcoat).
+  Rgb pass_color;
 };
 
 class Bsdf {
  public:
   static constexpr int kMaxClosures = 8;
 
-  void add(const AnyLobe& lobe, const Rgb& weight, const SampleScale& scale = {});
+  /// `pass_color`: its Color pass weight when not `weight` (BsdfClosure::pass_color).
+  void add(const AnyLobe& lobe, const Rgb& weight, const SampleScale& scale = {},
+           const std::optional<Rgb>& pass_color = std::nullopt);
   int size() const { return count_; }
   const BsdfClosure& closure(int i) const { return closures_[i]; }
   bool has_non_delta() const { return non_delta_weight_ > 0; }
