@@ -64,13 +64,20 @@ PixelFilter::PixelFilter(FilterType type, float width) : type_(type), width_(fil
 }
 
 float PixelFilter::sample_1d(float u) const {
-  // First bin whose upper CDF exceeds u, then linear inside it. The guide gives a
-  // start at or just before it (stepping back covers rounding in u * kBins).
-  int bin = guide_[std::clamp(int(u * float(kBins)), 0, kBins - 1)];
-  while (bin > 0 && cdf_[bin] > u) --bin;
-  while (bin < kBins - 1 && cdf_[bin + 1] <= u) ++bin;
-  const float lo = cdf_[bin], hi = cdf_[bin + 1];
-  const float t = hi > lo ? (u - lo) / (hi - lo) : 0.5f;
+  // The bin b with cdf_[b] <= u < cdf_[b + 1] (the last such b where bins are empty),
+  // then linear inside it. The guide brackets it: bins of the guide cells around u
+  // (one more each side covers rounding in u * kBins). A binary search inside, since a
+  // cell in a filter's faint tails spans hundreds of bins.
+  const int j = std::clamp(int(u * float(kBins)), 0, kBins - 1);
+  int lo = guide_[std::max(0, j - 1)], hi = j + 2 < kBins ? guide_[j + 2] : kBins - 1;  // cdf_[lo] <= u
+  while (lo < hi) {
+    const int mid = (lo + hi + 1) / 2;
+    if (cdf_[mid] <= u) lo = mid;
+    else hi = mid - 1;
+  }
+  const int bin = lo;
+  const float c0 = cdf_[bin], c1 = cdf_[bin + 1];
+  const float t = c1 > c0 ? (u - c0) / (c1 - c0) : 0.5f;
   return ((float(bin) + t) / float(kBins) - 0.5f) * width_;
 }
 

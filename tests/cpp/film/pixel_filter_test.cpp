@@ -3,6 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
 #include "strata/math/rng.h"
 #include "support/chi2.h"
 
@@ -25,6 +29,32 @@ TEST(PixelFilter, SampleIsAMonotoneInverse) {
       ASSERT_GE(x, previous) << "u = " << float(i) / float(n);
       previous = x;
     }
+  }
+}
+
+// sample_1d is the exact inverse of the CDF of pdf_1d, in the faint tails too (where a
+// guide cell spans hundreds of bins and the search is a binary one): the CDF at each
+// sampled offset gives its u back.
+TEST(PixelFilter, SampleInvertsTheCdfOfItsPdfEverywhere) {
+  for (const FilterType type : {FilterType::Box, FilterType::Gaussian, FilterType::BlackmanHarris}) {
+    const PixelFilter filter(type, 1.5f);
+    const int bins = 1024;
+    const double support = filter.support(), w = support / bins;
+    std::vector<double> cdf(bins + 1, 0.0);
+    const auto centre = [&](int k) { return float((k + 0.5) * w - 0.5 * support); };
+    for (int k = 0; k < bins; ++k) cdf[k + 1] = cdf[k] + double(filter.pdf_1d(centre(k))) * w;
+    double worst = 0;
+    const int n = 1 << 20;
+    for (int i = 0; i < n; ++i) {
+      // Uniform u, and u packed into the first and last 1e-3 (the tails).
+      const double v = (i + 0.5) / n;
+      const float u = float(i % 3 == 0 ? v : i % 3 == 1 ? 1e-3 * v : 1 - 1e-3 * v);
+      const float x = filter.sample_1d(u);
+      const int k = std::clamp(int((x / support + 0.5) * bins), 0, bins - 1);
+      const double at = cdf[k] + double(filter.pdf_1d(centre(k))) * (x - (centre(k) - 0.5 * w));
+      worst = std::max(worst, std::abs(at - double(u)));
+    }
+    EXPECT_LT(worst, 2e-6) << int(type);
   }
 }
 
