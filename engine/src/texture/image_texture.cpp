@@ -205,7 +205,9 @@ TextureSet::TextureSet(const std::vector<TextureDesc>& textures, const std::stri
     Impl::Entry& e = impl.entries[i];
     e.options.swrap = e.options.twrap = wrap_of(d.extension);
     e.options.interpmode = interp_of(d.interpolation);
-    e.options.mipmode = OIIO::TextureOpt::MipModeTrilinear;
+    // Anisotropic: the MIP level from the footprint's short axis, up to 32 probes
+    // along its long one, so a floor seen at grazing keeps its detail across the view.
+    e.options.mipmode = OIIO::TextureOpt::MipModeAniso;
     const std::string what = "image " + quoted(d.name);
 
     // A missing file never reaches OIIO, which would probe every format plugin for it.

@@ -34,6 +34,19 @@ std::string write_checker(int size) {
   return path.string();
 }
 
+/// A size x size 8-bit image of vertical stripes `width` texels wide, black first.
+std::string write_stripes(int size, int width) {
+  const auto path = std::filesystem::temp_directory_path() / ("strata_stripes_" + std::to_string(size) + ".png");
+  std::vector<unsigned char> pixels(std::size_t(size) * size);
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x) pixels[std::size_t(y) * size + x] = (x / width) % 2 ? 255 : 0;
+  auto out = OIIO::ImageOutput::create(path.string());
+  OIIO::ImageSpec spec(size, size, 1, OIIO::TypeDesc::UINT8);
+  EXPECT_TRUE(out && out->open(path.string(), spec) && out->write_image(OIIO::TypeDesc::UINT8, pixels.data()));
+  out->close();
+  return path.string();
+}
+
 TextureDesc checker_desc(int size, TextureInterpolation interpolation) {
   TextureDesc d;
   d.name = "Checker";
@@ -159,6 +172,27 @@ TEST(TextureFiltering, MagnifiedLookupsMatchTheFinestLevel) {
   // A footprint of several texels does average (the same lookup code sees it).
   const UvFootprint wide{4.0f / 8, 0, 0, 4.0f / 8};
   EXPECT_NEAR(set.lookup(0, 0.3f, 0.3f, wide).color.x, 0.5f, 0.02f);
+}
+
+// Anisotropic filtering: a footprint 16 texels long along a stripe and half a texel
+// across it (a floor seen at grazing, the stripes running away from the viewer) keeps
+// the stripe, as the many finest-level samples under it would; an isotropic filter
+// sized by the long axis would blur the stripes to grey (0.5).
+TEST(TextureFiltering, ElongatedFootprintsBlurOnlyAlongTheirLength) {
+  std::vector<std::string> warnings;
+  TextureDesc d = checker_desc(64, TextureInterpolation::Linear);
+  d.name = "Stripes";
+  d.path = write_stripes(64, 4);
+  const TextureSet set({d}, "", warnings);
+  for (int i = 0; i < 16; ++i) {
+    const float tilt = 0.002f * float(i - 8);  // the long axis within 1 degree of the stripes
+    const float along = 16.0f / 64, across = 0.5f / 64;
+    // d(u, v)/dx along the stripe (v), d(u, v)/dy across it (u).
+    const UvFootprint f{along * tilt, along, across, -across * tilt};
+    const float v = 0.3f + 0.02f * float(i);
+    EXPECT_GT(set.lookup(0, 6.0f / 64, v, f).color.x, 0.9f) << "white stripe, footprint " << i;
+    EXPECT_LT(set.lookup(0, 10.0f / 64, v, f).color.x, 0.1f) << "black stripe, footprint " << i;
+  }
 }
 
 // An 8-bit sRGB image interpolates its stored values at the finest level, then
