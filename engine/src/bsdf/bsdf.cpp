@@ -50,15 +50,26 @@ float SampleScale::at(float cos_o) const {
   return 1.0f;
 }
 
-void Bsdf::add(const AnyLobe& lobe, const Rgb& weight, const SampleScale& scale, const std::optional<Rgb>& pass_color) {
+float ViewWeight::at(float cos_o) const {
+  switch (kind) {
+    case Kind::None: return 1.0f;
+    case Kind::Fresnel: return fresnel_dielectric(std::abs(cos_o), eta);
+    case Kind::OneMinusFresnel: return std::max(1e-4f, 1.0f - fresnel_dielectric(std::abs(cos_o), eta));
+  }
+  return 1.0f;
+}
+
+void Bsdf::add(const AnyLobe& lobe, const Rgb& weight, const SampleScale& scale, const std::optional<Rgb>& pass_color,
+               const ViewWeight& view) {
   if (count_ >= kMaxClosures || is_black(weight)) return;
   const float sw = std::abs(weight.x + weight.y + weight.z) / 3.0f;  // Cycles: |average(weight)|
   if (!(sw > 0)) return;
-  closures_[count_++] = {lobe, weight, sw, scale, is_dielectric(lobe), pass_color.value_or(weight)};
+  closures_[count_++] = {lobe, weight, sw, scale, is_dielectric(lobe), pass_color.value_or(weight), view};
   if (!is_delta_lobe(lobe)) non_delta_weight_ += sw;
   has_reflection_lobes_ |= in_reflection_frame(lobe);
   has_transmission_lobes_ |= is_dielectric(lobe) || std::holds_alternative<TranslucentLobe>(lobe);
-  single_lambert_ = count_ == 1 && std::holds_alternative<LambertLobe>(lobe) && scale.kind == SampleScale::Kind::None;
+  single_lambert_ = count_ == 1 && std::holds_alternative<LambertLobe>(lobe) && scale.kind == SampleScale::Kind::None &&
+                    view.kind == ViewWeight::Kind::None;
   has_stochastic_lobes_ |= is_stochastic(lobe);
 }
 
@@ -66,12 +77,16 @@ float Bsdf::sample_weights(float cos_d, float cos_g, std::array<float, kMaxClosu
   float total = 0;
   for (int i = 0; i < count_; ++i) {
     const BsdfClosure& c = closures_[i];
-    total += w[i] = c.sample_weight * c.scale.at(in_reflection_frame(c.lobe) ? cos_g : cos_d);
+    const float cos_o = in_reflection_frame(c.lobe) ? cos_g : cos_d;
+    total += w[i] = c.sample_weight * c.scale.at(cos_o) * c.view.at(cos_o);
   }
   if (!(total > 0)) {
     // Every viewer-scaled weight vanished (a grazing or back-facing viewer): unscaled.
     total = 0;
-    for (int i = 0; i < count_; ++i) total += w[i] = closures_[i].sample_weight;
+    for (int i = 0; i < count_; ++i) {
+      const BsdfClosure& c = closures_[i];
+      total += w[i] = c.sample_weight * c.view.at(in_reflection_frame(c.lobe) ? cos_g : cos_d);
+    }
   }
   if (defensive_ && count_ > 1) {
     const float floor = 0.125f * total;
@@ -108,6 +123,10 @@ void Bsdf::split_colors(float cos_o, Rgb& diffuse, Rgb& glossy, Rgb& transmissio
       diffuse += c.pass_color;
       continue;
     }
+    if (c.view.kind != ViewWeight::Kind::None) {  // one side of Cycles' split glass
+      (c.view.kind == ViewWeight::Kind::Fresnel ? glossy : transmission) += c.pass_color * c.view.at(cos_o);
+      continue;
+    }
     float eta = 0;
     bool reflect = true, refract = true;
     if (const auto* d = std::get_if<MicrofacetDielectricLobe>(&c.lobe)) eta = d->eta, reflect = d->reflect, refract = d->refract;
@@ -136,6 +155,14 @@ void Bsdf::set_exiting(bool exiting) {
       d->eta = 1.0f / d->eta;
       closures_[i].scale.fresnel.ior = d->eta;  // Cycles' sample weight sees the relative index
     }
+    BsdfClosure& c = closures_[i];
+    if (c.view.kind == ViewWeight::Kind::None) continue;
+    c.view.eta = 1.0f / c.view.eta;
+    // The Principled glass's reflection closure: its Fresnel has the relative index too.
+    if (auto* r = std::get_if<MicrofacetReflectionLobe>(&c.lobe); r && r->fresnel.mode != Fresnel::Mode::One)
+      r->fresnel.ior = c.scale.fresnel.ior = c.view.eta;
+    if (auto* r = std::get_if<SpecularReflectionLobe>(&c.lobe); r && r->fresnel.mode != Fresnel::Mode::One)
+      r->fresnel.ior = c.scale.fresnel.ior = c.view.eta;
   }
 }
 
@@ -178,7 +205,7 @@ BsdfEval Bsdf::eval_except(const ShadingFrames& frames, const Vec3& wo_world, co
     const bool reflection_frame = in_reflection_frame(c.lobe);
     const Vec3& wo = reflection_frame ? d.wo_g : d.wo_d;
     const Vec3& wi = reflection_frame ? d.wi_g : d.wi_d;
-    const Rgb f = std::visit([&](const auto& l) { return l.eval(wo, wi); }, c.lobe) * c.weight;
+    const Rgb f = std::visit([&](const auto& l) { return l.eval(wo, wi); }, c.lobe) * c.weight * c.view.at(wo.z);
     if (w[i] > 0) pdf += w[i] * std::visit([&](const auto& l) { return l.pdf(wo, wi); }, c.lobe);
     if (diffuse)
       e.diffuse += f;
@@ -232,7 +259,8 @@ std::optional<BsdfSample> Bsdf::sample(const ShadingFrames& frames, const Vec3& 
   }
   const BsdfClosure& c = closures_[pick];
   const Frame& frame = in_reflection_frame(c.lobe) ? frames.glossy : frames.diffuse;
-  const auto s = std::visit([&](const auto& l) { return l.sample(frame.to_local(wo_world), u1, u2, uc); }, c.lobe);
+  const Vec3 wo_local = frame.to_local(wo_world);
+  const auto s = std::visit([&](const auto& l) { return l.sample(wo_local, u1, u2, uc); }, c.lobe);
   if (!s) return std::nullopt;
   const Vec3 wi = frame.to_world(s->wi);
   const bool transmission = s->wi.z < 0;
@@ -243,8 +271,8 @@ std::optional<BsdfSample> Bsdf::sample(const ShadingFrames& frames, const Vec3& 
     if (const auto* d = std::get_if<SpecularDielectricLobe>(&c.lobe)) eta = d->eta;
   }
   if (s->delta)
-    return BsdfSample{wi, s->weight * c.weight / pick_probability, pick_probability, s->scatter, true, transmission,
-                      eta};
+    return BsdfSample{wi, s->weight * c.weight * (c.view.at(wo_local.z) / pick_probability), pick_probability,
+                      s->scatter, true, transmission, eta};
   // A non-delta direction: the whole mixture's f and pdf (one-sample MIS over lobes).
   if (!is_stochastic(c.lobe)) {
     const BsdfEval e = eval(frames, wo_world, wi);
@@ -256,7 +284,7 @@ std::optional<BsdfSample> Bsdf::sample(const ShadingFrames& frames, const Vec3& 
   const BsdfEval others = eval_except(frames, wo_world, wi, pick);
   const float pdf = others.pdf + pick_probability * s->pdf;
   if (!(pdf > 0)) return std::nullopt;
-  const Rgb f = others.total() + s->weight * (s->pdf * c.weight);
+  const Rgb f = others.total() + s->weight * (s->pdf * c.view.at(wo_local.z)) * c.weight;
   return BsdfSample{wi, f / pdf, pdf, s->scatter, false, transmission, eta};
 }
 
@@ -302,14 +330,15 @@ SampleScale view_scale(const Fresnel& f) {
 }
 
 /// `rotation`: Anisotropic Rotation (turns of the tangent about the normal).
-void add_reflection(Bsdf& b, const MicrofacetDistribution& d, const Fresnel& f, const Rgb& weight, float rotation = 0) {
+void add_reflection(Bsdf& b, const MicrofacetDistribution& d, const Fresnel& f, const Rgb& weight, float rotation = 0,
+                    const ViewWeight& view = {}) {
   if (d.effectively_smooth()) {
-    b.add(SpecularReflectionLobe{f}, weight, view_scale(f));
+    b.add(SpecularReflectionLobe{f}, weight, view_scale(f), std::nullopt, view);
     return;
   }
   MicrofacetReflectionLobe lobe{d, f};
   if (d.alpha_x != d.alpha_y && rotation != 0) lobe.set_rotation(2.0f * kPi * rotation);
-  b.add(lobe, weight, view_scale(f));
+  b.add(lobe, weight, view_scale(f), std::nullopt, view);
 }
 
 /// Cycles' Multiscatter GGX closures clamp alpha to [1e-4, 1] and are a mirror or a
@@ -338,13 +367,27 @@ void add_multiscatter_reflection(Bsdf& b, const MicrofacetDistribution& d, const
   b.add(lobe, weight, view_scale(scale));
 }
 
-void add_dielectric(Bsdf& b, const MicrofacetDistribution& d, float ior, bool reflect, bool refract,
-                    const Rgb& weight) {
+/// A refraction closure as Cycles 3.4's (Refraction BSDF, and the refraction half of
+/// split glass): no Fresnel of its own, `view` holds the split's.
+void add_refraction(Bsdf& b, const MicrofacetDistribution& d, float ior, const Rgb& weight, const ViewWeight& view = {}) {
   const float eta = std::max(ior, 1e-5f);
   if (d.effectively_smooth())
-    b.add(SpecularDielectricLobe{eta, reflect, refract}, weight);
+    b.add(SpecularDielectricLobe{eta, false, true, false}, weight, {}, std::nullopt, view);
   else
-    b.add(MicrofacetDielectricLobe{d, eta, reflect, refract}, weight);
+    b.add(MicrofacetDielectricLobe{d, eta, false, true, false}, weight, {}, std::nullopt, view);
+}
+
+/// Glass as Cycles 3.4 builds it from the Glass BSDF (Sharp, Beckmann, GGX) and the
+/// Principled BSDF (GGX, and Multiscatter GGX up to roughness 0.05): a reflection
+/// closure of weight Fresnel(N.I) x `reflection_weight` and a refraction closure of
+/// weight max(1e-4, 1 - Fresnel(N.I)) x `refraction_weight`, each with its own
+/// roughness (`reflection`, `refraction`) and no Fresnel of its own over the facets
+/// but `f` (Principled: its Fresnel colour towards cspec0).
+void add_split_glass(Bsdf& b, const MicrofacetDistribution& reflection, const MicrofacetDistribution& refraction,
+                     float ior, const Fresnel& f, const Rgb& reflection_weight, const Rgb& refraction_weight) {
+  const float eta = std::max(ior, 1e-5f);
+  add_reflection(b, reflection, f, reflection_weight, 0, {ViewWeight::Kind::Fresnel, eta});
+  add_refraction(b, refraction, eta, refraction_weight, {ViewWeight::Kind::OneMinusFresnel, eta});
 }
 
 /// Multiscatter GGX glass: the Glass node's (`colour` on every bounce after the first)
@@ -420,10 +463,19 @@ void add_principled(Bsdf& b, const ClosureDesc& c) {
     const Rgb cspec0 = base * c.specular_tint + Rgb(1.0f - c.specular_tint);
     add_multiscatter_glass(b, roughness * roughness, c.ior, true, base, cspec0, w * final_transmission);
   } else if (final_transmission > 1e-5f) {
+    // Cycles' single-scattering glass: reflection of Roughness, white unless tinted
+    // (cspec0), refraction of the base colour and, for GGX, Roughness combined with
+    // Transmission Roughness (Multiscatter GGX up to 0.05: Roughness).
     const float refraction_roughness =
-        1.0f - (1.0f - std::clamp(c.roughness, 0.0f, 1.0f)) * (1.0f - std::clamp(c.transmission_roughness, 0.0f, 1.0f));
-    add_dielectric(b, distribution(c.distribution, refraction_roughness), c.ior, true, true,
-                   w * base * final_transmission);
+        c.distribution == Distribution::GGX
+            ? 1.0f - (1.0f - roughness) * (1.0f - std::clamp(c.transmission_roughness, 0.0f, 1.0f))
+            : roughness;
+    Fresnel f;
+    f.mode = Fresnel::Mode::Principled;
+    f.f0 = min(max(base * c.specular_tint + Rgb(1.0f - c.specular_tint), Rgb(0.0f)), Rgb(1.0f));
+    f.ior = std::max(c.ior, 1e-5f);
+    add_split_glass(b, distribution(Distribution::GGX, roughness), distribution(Distribution::GGX, refraction_roughness),
+                    c.ior, f, w * final_transmission, w * base * final_transmission);
   }
   if (c.clearcoat > 1e-5f) {
     Fresnel f;
@@ -469,11 +521,12 @@ Bsdf build_bsdf(const ClosureDesc* closures, std::size_t count) {
           const float r = std::clamp(c.roughness, 0.0f, 1.0f);
           add_multiscatter_glass(b, r * r, c.ior, false, rgb(c.color), Rgb(0.0f), weight);
         } else {
-          add_dielectric(b, distribution(c.distribution, c.roughness), c.ior, true, true, weight);
+          const MicrofacetDistribution d = distribution(c.distribution, c.roughness);
+          add_split_glass(b, d, d, c.ior, Fresnel{}, weight, weight);
         }
         break;
       case ClosureType::Refraction:
-        add_dielectric(b, distribution(c.distribution, c.roughness), c.ior, false, true, weight);
+        add_refraction(b, distribution(c.distribution, c.roughness), c.ior, weight);
         break;
       case ClosureType::Translucent:
         b.add(TranslucentLobe{}, weight);

@@ -257,6 +257,12 @@ bool dielectric_half_vector(const Vec3& wo, const Vec3& wi, float eta, Vec3& h, 
 
 }  // namespace
 
+void MicrofacetDielectricLobe::split_probabilities(float cos_h, float& pr, float& pt) const {
+  const float R = fresnel_dielectric(cos_h, eta);
+  pr = reflect ? (fresnel ? R : 1.0f) : 0.0f;
+  pt = refract && R < 1.0f ? (fresnel ? 1.0f - R : 1.0f) : 0.0f;
+}
+
 Rgb MicrofacetDielectricLobe::eval(const Vec3& wo, const Vec3& wi) const {
   if (wo.z <= 0) return Rgb(0.0f);
   Vec3 h;
@@ -265,11 +271,11 @@ Rgb MicrofacetDielectricLobe::eval(const Vec3& wo, const Vec3& wi) const {
   const float F = fresnel_dielectric(dot(wo, h), eta);
   if (wi.z > 0) {
     if (!reflect) return Rgb(0.0f);
-    return Rgb(dist.D(h) * dist.G(wo, wi) * F / (4.0f * wo.z));
+    return Rgb(dist.D(h) * dist.G(wo, wi) * (fresnel ? F : 1.0f) / (4.0f * wo.z));
   }
-  if (!refract) return Rgb(0.0f);
+  if (!refract || F >= 1.0f) return Rgb(0.0f);
   const float denom = dot(wi, h) + dot(wo, h) / etap;
-  const float ft = dist.D(h) * (1.0f - F) * dist.G(wo, wi) *
+  const float ft = dist.D(h) * (fresnel ? 1.0f - F : 1.0f) * dist.G(wo, wi) *
                    std::abs(dot(wi, h) * dot(wo, h) / (wo.z * denom * denom));
   return Rgb(ft / (etap * etap));  // radiance is compressed entering a denser medium
 }
@@ -279,8 +285,8 @@ float MicrofacetDielectricLobe::pdf(const Vec3& wo, const Vec3& wi) const {
   Vec3 h;
   float etap;
   if (!dielectric_half_vector(wo, wi, eta, h, etap)) return 0.0f;
-  const float R = fresnel_dielectric(dot(wo, h), eta), T = 1.0f - R;
-  const float pr = reflect ? R : 0.0f, pt = refract ? T : 0.0f;
+  float pr, pt;
+  split_probabilities(dot(wo, h), pr, pt);
   if (!(pr + pt > 0)) return 0.0f;
   if (wi.z > 0) return reflect ? dist.normal_pdf(wo, h) / (4.0f * std::abs(dot(wo, h))) * pr / (pr + pt) : 0.0f;
   if (!refract) return 0.0f;
@@ -291,8 +297,8 @@ float MicrofacetDielectricLobe::pdf(const Vec3& wo, const Vec3& wi) const {
 std::optional<LobeSample> MicrofacetDielectricLobe::sample(const Vec3& wo, float u1, float u2, float uc) const {
   if (wo.z <= 0) return std::nullopt;
   const Vec3 h = dist.sample_normal(wo, u1, u2);
-  const float R = fresnel_dielectric(dot(wo, h), eta), T = 1.0f - R;
-  const float pr = reflect ? R : 0.0f, pt = refract ? T : 0.0f;
+  float pr, pt;
+  split_probabilities(dot(wo, h), pr, pt);
   if (!(pr + pt > 0)) return std::nullopt;
   Vec3 wi;
   if (uc < pr / (pr + pt)) {
@@ -372,16 +378,19 @@ std::optional<LobeSample> SpecularReflectionLobe::sample(const Vec3& wo, float, 
 std::optional<LobeSample> SpecularDielectricLobe::sample(const Vec3& wo, float, float, float uc) const {
   if (wo.z <= 0) return std::nullopt;
   const float R = fresnel_dielectric(wo.z, eta), T = 1.0f - R;
-  const float pr = reflect ? R : 0.0f, pt = refract ? T : 0.0f;
+  // Without `fresnel`, each side that is allowed (and refraction outside total
+  // internal reflection) carries all light: the closure's weight holds the Fresnel.
+  const float fr = fresnel ? R : 1.0f, ft = fresnel ? T : (R < 1.0f ? 1.0f : 0.0f);
+  const float pr = reflect ? fr : 0.0f, pt = refract ? ft : 0.0f;
   if (!(pr + pt > 0)) return std::nullopt;
   if (uc < pr / (pr + pt)) {
     // Weight R / P(reflect): 1 for glass, the Fresnel loss when refraction is off.
-    return LobeSample{{-wo.x, -wo.y, wo.z}, Rgb(R / (pr / (pr + pt))), pr / (pr + pt), Scatter::Singular, true};
+    return LobeSample{{-wo.x, -wo.y, wo.z}, Rgb(fr / (pr / (pr + pt))), pr / (pr + pt), Scatter::Singular, true};
   }
   Vec3 wi;
   if (!strata::refract(wo, {0, 0, 1}, eta, wi)) return std::nullopt;
   const float p = pt / (pr + pt);
-  return LobeSample{wi, Rgb(T / p / (eta * eta)), p, Scatter::Singular, true};
+  return LobeSample{wi, Rgb(ft / p / (eta * eta)), p, Scatter::Singular, true};
 }
 
 }  // namespace strata

@@ -378,6 +378,25 @@ TEST(Lobes, RoughDielectric) {
     }
 }
 
+TEST(Lobes, RoughRefractionWithoutFresnel) {
+  // Cycles' refraction closure: all light refracted (up to masking and total internal
+  // reflection), energy counted without radiance's 1 / eta^2.
+  for (float eta : {1.5f, 1.0f / 1.5f})
+    for (float a : {0.1f, 0.4f}) {
+      check_lobe({"refraction without Fresnel, eta " + std::to_string(eta) + " alpha " + std::to_string(a),
+                  MicrofacetDielectricLobe{dist(MicrofacetModel::GGX, a, a), eta, false, true, false}, false, false,
+                  true, 1.0, 2.0f, eta * eta});
+    }
+  // Without the facets' Fresnel it passes the light a Fresnel-weighted refraction
+  // reflects: at 63 degrees onto glass of 1.5, about 10 % more.
+  const Vec3 wo = direction(1.1f, 0.3f);
+  double t_off = 0, t_on = 0;
+  walk_albedo(MicrofacetDielectricLobe{dist(MicrofacetModel::GGX, 0.1f, 0.1f), 1.5f, false, true, false}, wo, &t_off);
+  walk_albedo(MicrofacetDielectricLobe{dist(MicrofacetModel::GGX, 0.1f, 0.1f), 1.5f, false, true, true}, wo, &t_on);
+  EXPECT_GT(t_off, t_on * 1.08);
+  EXPECT_LT(t_off * 2.25, 1.0);
+}
+
 TEST(Lobes, SmoothDielectricAndMirror) {
   Pcg32 rng(3, 3);
   for (const float eta : {1.5f, 1.0f / 1.5f}) {
@@ -553,8 +572,10 @@ TEST(Bsdf, MetallicPrincipledIsGlossyOnlyAndTransmissionIsGlass) {
   c.transmission = 1;
   c.roughness = 0;
   b = build_bsdf({c});
-  ASSERT_EQ(b.size(), 1);  // full transmission: the glass lobe reflects too, no separate specular
-  EXPECT_TRUE(b.closure(0).dielectric);
+  // Full transmission: Cycles' glass, a mirror and a refraction closure, no separate specular.
+  ASSERT_EQ(b.size(), 2);
+  EXPECT_TRUE(std::holds_alternative<SpecularReflectionLobe>(b.closure(0).lobe));
+  EXPECT_TRUE(b.closure(1).dielectric);
   EXPECT_FALSE(b.has_non_delta());
 }
 
@@ -578,6 +599,77 @@ TEST(Bsdf, ColorPassesWeighTheClearcoatAsCycles) {
     // Its share of the light stays 0.25 x Clearcoat: the closure's weight.
     EXPECT_FLOAT_EQ(b.closure(b.size() - 1).weight.x, 0.25f * clearcoat);
   }
+}
+
+// Cycles 3.4 builds rough glass (Glass BSDF, Principled GGX transmission) as two
+// closures: reflection weighted by the Fresnel at the shading normal, refraction by
+// max(1e-4, 1 - that), neither with a Fresnel over its facets; Principled's
+// refraction takes Roughness combined with Transmission Roughness, its reflection
+// Roughness and no base colour.
+TEST(Bsdf, RoughGlassIsCyclesSplitOfReflectionAndRefraction) {
+  ClosureDesc p;
+  p.type = ClosureType::Principled;
+  p.transmission = 1;
+  p.roughness = 0.3f;
+  p.transmission_roughness = 0.5f;
+  p.ior = 1.45f;
+  p.color = {0.5f, 1.0f, 1.0f};
+  Bsdf b = build_bsdf({p});
+  ASSERT_EQ(b.size(), 2);
+  const auto* refl = std::get_if<MicrofacetReflectionLobe>(&b.closure(0).lobe);
+  const auto* refr = std::get_if<MicrofacetDielectricLobe>(&b.closure(1).lobe);
+  ASSERT_TRUE(refl && refr);
+  EXPECT_FLOAT_EQ(refl->dist.alpha_x, 0.09f);
+  EXPECT_FLOAT_EQ(refr->dist.alpha_x, 0.65f * 0.65f);
+  EXPECT_TRUE(!refr->reflect && refr->refract && !refr->fresnel);
+  EXPECT_FLOAT_EQ(b.closure(0).weight.x, 1.0f);  // no base colour on the reflection
+  EXPECT_FLOAT_EQ(b.closure(1).weight.x, 0.5f);
+  for (const float theta : {0.2f, 0.9f, 1.3f}) {
+    const Vec3 wo = direction(theta, 0.4f);
+    const float F = fresnel_dielectric(wo.z, 1.45f);
+    Pcg32 rng(4, 4);
+    for (int k = 0; k < 500; ++k) {
+      const Vec3 wi = direction(std::acos(1 - 2 * rng.next_float()), 6.3f * rng.next_float());
+      const BsdfEval e = b.eval(wo, wi);
+      const Rgb r = refl->eval(wo, wi) * F, t = refr->eval(wo, wi) * std::max(1e-4f, 1.0f - F) * Rgb(0.5f, 1, 1);
+      ASSERT_NEAR(e.glossy.y, r.y, 1e-5f + 1e-4f * r.y) << theta;
+      ASSERT_NEAR(e.transmission.x, t.x, 1e-5f + 1e-4f * t.x) << theta;
+    }
+    // The mixture samples its own pdf (lobes picked by Cycles' sample weights).
+    const int tb = 32, pb = 32;
+    const auto expected = test::integrate_sphere_bins(
+        [&](double x, double y, double z) { return double(b.pdf(wo, Vec3{float(x), float(y), float(z)})); }, tb, pb, 8);
+    const auto r = test::chi2_test(
+        [&]() -> int {
+          const auto s = b.sample(wo, rng.next_float(), rng.next_float(), rng.next_float(), rng.next_float());
+          if (!s) return -2;
+          EXPECT_NEAR(b.pdf(wo, s->wi), s->pdf, 1e-3f * s->pdf);
+          return test::sphere_bin(s->wi.x, s->wi.y, s->wi.z, tb, pb);
+        },
+        expected, 100000);
+    EXPECT_GT(r.p_value, 1e-4) << "theta " << theta << ": " << r.summary();
+  }
+  // From inside, the split and the reflection's Fresnel see the inverted index.
+  b.set_exiting(true);
+  EXPECT_FLOAT_EQ(b.closure(0).view.eta, 1.0f / 1.45f);
+  EXPECT_FLOAT_EQ(std::get<MicrofacetReflectionLobe>(b.closure(0).lobe).fresnel.ior, 1.0f / 1.45f);
+  EXPECT_FLOAT_EQ(std::get<MicrofacetDielectricLobe>(b.closure(1).lobe).eta, 1.0f / 1.45f);
+  // The Glass BSDF's GGX: the same split, one roughness, no Fresnel colour; the
+  // Refraction BSDF: the refraction closure alone, without Fresnel.
+  ClosureDesc g;
+  g.type = ClosureType::Glass;
+  g.roughness = 0.4f;
+  g.ior = 1.45f;
+  b = build_bsdf({g});
+  ASSERT_EQ(b.size(), 2);
+  EXPECT_EQ(std::get<MicrofacetReflectionLobe>(b.closure(0).lobe).fresnel.mode, Fresnel::Mode::One);
+  EXPECT_EQ(b.closure(0).view.kind, ViewWeight::Kind::Fresnel);
+  EXPECT_EQ(b.closure(1).view.kind, ViewWeight::Kind::OneMinusFresnel);
+  g.type = ClosureType::Refraction;
+  b = build_bsdf({g});
+  ASSERT_EQ(b.size(), 1);
+  EXPECT_FALSE(std::get<MicrofacetDielectricLobe>(b.closure(0).lobe).fresnel);
+  EXPECT_EQ(b.closure(0).view.kind, ViewWeight::Kind::None);
 }
 
 TEST(Bsdf, MultiscatterGgxGlassIsTheWalkWhereCyclesUsesIt) {

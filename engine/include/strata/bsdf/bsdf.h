@@ -56,15 +56,26 @@ struct SampleScale {
   float at(float cos_o) const;
 };
 
+/// A factor of a closure's weight that depends on the viewer: Cycles 3.4 splits rough
+/// glass (Glass BSDF, Principled transmission) into a reflection closure of weight
+/// Fresnel(N.I) and a refraction closure of weight max(1e-4, 1 - Fresnel(N.I)), with
+/// N the lobe's normal and I the viewer.
+struct ViewWeight {
+  enum class Kind { None, Fresnel, OneMinusFresnel } kind = Kind::None;
+  float eta = 1.5f;  ///< relative index seen from the viewer's side
+  float at(float cos_o) const;
+};
+
 struct BsdfClosure {
   AnyLobe lobe;
-  Rgb weight;           ///< colour x mix factor
+  Rgb weight;           ///< colour x mix factor (x view.at(cos_o) wherever it is used)
   float sample_weight;  ///< average of weight; times scale.at(cos_o) when sampling
   SampleScale scale;
   bool dielectric;      ///< its eta depends on which side the ray arrives from
   /// What it adds to its Color pass: Cycles' closure weight, without the factors
   /// Cycles folds into the closure's value (the clearcoat's 0.25 x Clearcoat).
   Rgb pass_color;
+  ViewWeight view;
 };
 
 class Bsdf {
@@ -73,7 +84,7 @@ class Bsdf {
 
   /// `pass_color`: its Color pass weight when not `weight` (BsdfClosure::pass_color).
   void add(const AnyLobe& lobe, const Rgb& weight, const SampleScale& scale = {},
-           const std::optional<Rgb>& pass_color = std::nullopt);
+           const std::optional<Rgb>& pass_color = std::nullopt, const ViewWeight& view = {});
   int size() const { return count_; }
   const BsdfClosure& closure(int i) const { return closures_[i]; }
   bool has_non_delta() const { return non_delta_weight_ > 0; }
@@ -92,7 +103,8 @@ class Bsdf {
   /// dielectric: its weight times Fresnel is glossy, the rest transmission.
   void split_colors(float cos_o, Rgb& diffuse, Rgb& glossy, Rgb& transmission) const;
 
-  /// For a ray arriving at the back of a dielectric interface: invert eta.
+  /// For a ray arriving at the back of a dielectric interface: invert eta (and the
+  /// index of the view weights and of the Fresnel of their reflection closures).
   void set_exiting(bool exiting);
   /// Cycles' defensive sampling at the camera vertex: with more than one closure,
   /// each is picked (and counted in the mixture's pdf) with a sample weight of at

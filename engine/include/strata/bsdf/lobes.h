@@ -107,16 +107,24 @@ struct ClearcoatLobe final {
   Scatter scatter() const { return Scatter::Glossy; }
 };
 
-/// Rough dielectric interface: reflection and refraction (Glass / Refraction BSDF).
-/// `eta` is the relative index across the interface seen from wo's side.
+/// Rough dielectric interface: reflection and refraction. `eta` is the relative index
+/// across the interface seen from wo's side. Without `fresnel` (Cycles 3.4's separate
+/// refraction closure of Glass, Refraction and Principled BSDFs, whose weight carries
+/// the Fresnel at the shading normal) refraction is not scaled by 1 - F of the facet,
+/// only lost to total internal reflection.
 struct MicrofacetDielectricLobe final {
   MicrofacetDistribution dist;
   float eta = 1.5f;
-  bool reflect = true, refract = true;  ///< Refraction BSDF: refraction only
+  bool reflect = true, refract = true;
+  bool fresnel = true;
   Rgb eval(const Vec3& wo, const Vec3& wi) const;
   float pdf(const Vec3& wo, const Vec3& wi) const;
   std::optional<LobeSample> sample(const Vec3& wo, float u1, float u2, float uc) const;
   Scatter scatter() const { return Scatter::Glossy; }
+
+ private:
+  /// How often sample() reflects / refracts at a facet of cosine cos_h to wo.
+  void split_probabilities(float cos_h, float& pr, float& pt) const;
 };
 
 /// Multiscatter GGX reflection as Cycles 3.4 renders it: the random walk of
@@ -168,10 +176,11 @@ struct SpecularReflectionLobe final {
   Scatter scatter() const { return Scatter::Singular; }
 };
 
-/// Smooth dielectric interface (glass with roughness 0).
+/// Smooth dielectric interface (glass with roughness 0); `fresnel` as MicrofacetDielectricLobe's.
 struct SpecularDielectricLobe final {
   float eta = 1.5f;
   bool reflect = true, refract = true;
+  bool fresnel = true;
   Rgb eval(const Vec3&, const Vec3&) const { return Rgb(0.0f); }
   float pdf(const Vec3&, const Vec3&) const { return 0.0f; }
   std::optional<LobeSample> sample(const Vec3& wo, float u1, float u2, float uc) const;
