@@ -200,12 +200,24 @@ std::size_t add_material(SceneDesc& scene, const std::string& name, py::handle b
 
 std::size_t add_texture(SceneDesc& scene, const std::string& name, const std::string& path,
                         py::handle data, const std::string& colorspace, const std::string& extension,
-                        const std::string& interpolation) {
+                        const std::string& interpolation, py::handle udim_tiles) {
   check_name(name, "image");
   TextureDesc t;
   t.name = name;
   t.path = path;
-  if (!data.is_none()) {
+  if (!udim_tiles.is_none()) {
+    for (const auto& [number, texture] : py::cast<std::vector<std::pair<std::int64_t, std::int64_t>>>(udim_tiles)) {
+      if (number < 1001 || number > 1000000)
+        throw py::value_error("image '" + name + "': UDIM tile " + std::to_string(number) + " is not a tile number");
+      const bool plain = texture >= 0 && std::size_t(texture) < scene.textures.size() &&
+                         scene.textures[std::size_t(texture)].udim_tiles.empty();
+      if (!plain)
+        throw py::value_error("image '" + name + "': UDIM tile " + std::to_string(number) +
+                              " must name an image texture added before it");
+      t.udim_tiles.push_back({std::uint32_t(number), std::uint32_t(texture)});
+    }
+    if (t.udim_tiles.empty()) throw py::value_error("image '" + name + "': udim_tiles is empty");
+  } else if (!data.is_none()) {
     if (!PyObject_CheckBuffer(data.ptr()) || py::isinstance<py::str>(data))
       throw py::type_error("image '" + name + "': data must be bytes-like (the packed file)");
     const py::buffer_info info = py::reinterpret_borrow<py::buffer>(data).request();
@@ -519,10 +531,13 @@ void bind_scene_desc(py::module_& m) {
            "Cycles' default); returns its index.")
       .def("add_texture", &add_texture, "name"_a, "path"_a = "", "data"_a = py::none(),
            "colorspace"_a = "sRGB", "extension"_a = "REPEAT", "interpolation"_a = "Linear",
+           "udim_tiles"_a = py::none(),
            "Adds an image texture: read from `path`, or from `data` (the bytes of a packed\n"
            "file, decoded in memory); colorspace: an OCIO colour space of color_config;\n"
            "extension: 'REPEAT', 'EXTEND', 'CLIP'; interpolation: 'Linear', 'Closest',\n"
-           "'Cubic', 'Smart' (as Cubic). Returns its index for closure and normal-map bindings.")
+           "'Cubic', 'Smart' (as Cubic). udim_tiles: a UDIM image instead, [(tile number,\n"
+           "index of the image texture holding that tile), ...]. Returns its index for\n"
+           "closure and normal-map bindings.")
       .def("texture_info", &texture_info, "index"_a)
       .def_property_readonly("texture_count", [](const SceneDesc& s) { return s.textures.size(); })
       .def_property(

@@ -33,7 +33,8 @@ set(strata_blender_tests
   hard_terminator 300
   hard_terminator_shading 300
   hard_normalmap_furnace 300
-  rough_glass 300)
+  rough_glass 300
+  udim 300)
 
 while(strata_blender_tests)
   list(POP_FRONT strata_blender_tests name timeout)

@@ -175,6 +175,15 @@ def test_bad_texture_bindings_raise(core, checker_png):
         scene.add_texture("U")
     with pytest.raises(ValueError, match="corner_tangents"):
         scene.add_mesh("m", POSITIONS, QUAD_TRIANGLES, corner_tangents=np.zeros((2, 3, 3), np.float32))
+    with pytest.raises(ValueError, match="not a tile number"):
+        scene.add_texture("U", udim_tiles=[(1000, tex)])
+    with pytest.raises(ValueError, match="added before it"):
+        scene.add_texture("U", udim_tiles=[(1001, tex + 1)])
+    udim = scene.add_texture("U", udim_tiles=[(1001, tex)])
+    with pytest.raises(ValueError, match="added before it"):  # a UDIM image is no tile
+        scene.add_texture("V", udim_tiles=[(1002, udim)])
+    with pytest.raises(ValueError, match="empty"):
+        scene.add_texture("V", udim_tiles=[])
     info = scene.texture_info(0)
     assert info["name"] == "T" and info["colorspace"] == "sRGB" and info["extension"] == "REPEAT"
 

@@ -89,10 +89,12 @@ class TextureTable:
             # Cycles renders an Image Texture without an image in pink, as a missing file.
             self._warn(f"{where}: no image; rendering it pink")
             index = self._scene.add_texture(node.name or "Image Texture", path="<no image>", **kwargs)
+        elif image.source == 'TILED':
+            index = self._udim(image, kwargs)
         else:
             if image.source not in {'FILE', 'GENERATED'} or image.source == 'GENERATED' and not image.packed_file:
                 self._warn(f"image '{image.name}': source '{image.source}' is not supported "
-                           f"(files and packed images are); rendering it pink")
+                           f"(files, tiles and packed images are); rendering it pink")
             packed = image.packed_file
             data = bytes(packed.data) if packed is not None else None
             path = bpy.path.abspath(image.filepath, library=image.library) if image.filepath else ""
@@ -101,6 +103,26 @@ class TextureTable:
                                             colorspace=colorspace, **kwargs)
         self._ids[key] = index
         return index
+
+    def _udim(self, image, kwargs):
+        """A UDIM image: one texture per tile (its file from the <UDIM> or <UVTILE>
+        token of the path, or its packed bytes), then the tiled texture over them."""
+        colorspace = image.colorspace_settings.name or "sRGB"
+        packed = {p.tile_number: p for p in image.packed_files}
+        pattern = bpy.path.abspath(image.filepath, library=image.library) if image.filepath else ""
+        tiles = []
+        for tile in image.tiles:
+            n = tile.number
+            uvtile = f"u{(n - 1001) % 10 + 1}_v{(n - 1001) // 10 + 1}"
+            path = pattern.replace("<UDIM>", str(n)).replace("<UVTILE>", uvtile)
+            p = packed.get(n)
+            data = bytes(p.packed_file.data) if p is not None and p.packed_file is not None else None
+            tiles.append((n, self._scene.add_texture(f"{image.name}.{n}", path=path or f"{image.name}.{n}",
+                                                     data=data, colorspace=colorspace, **kwargs)))
+        if not tiles:
+            self._warn(f"image '{image.name}': a tiled image without tiles; rendering it pink")
+            return self._scene.add_texture(image.name, path="<no tiles>", **kwargs)
+        return self._scene.add_texture(image.name, udim_tiles=tiles, **kwargs)
 
     @property
     def count(self):

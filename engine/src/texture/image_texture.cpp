@@ -18,6 +18,8 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "strata/core/error.h"
+
 namespace strata {
 
 namespace OCIO = OCIO_NAMESPACE;
@@ -147,6 +149,8 @@ struct TextureSet::Impl {
     OIIO::TextureSystem::TextureHandle* linear_handle = nullptr;
     int width = 0, height = 0;
     std::size_t bytes = 0;
+    /// A UDIM image: (tile number, entry of the tile), sorted by tile number.
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> udim_tiles;
   };
   std::vector<Entry> entries;
   std::vector<std::string> files;
@@ -209,6 +213,17 @@ TextureSet::TextureSet(const std::vector<TextureDesc>& textures, const std::stri
     // along its long one, so a floor seen at grazing keeps its detail across the view.
     e.options.mipmode = OIIO::TextureOpt::MipModeAniso;
     const std::string what = "image " + quoted(d.name);
+    if (!d.udim_tiles.empty()) {
+      for (const auto& [number, texture] : d.udim_tiles) {
+        if (number < 1001 || texture >= textures.size() || !textures[texture].udim_tiles.empty())
+          throw Error(what + ": UDIM tile " + std::to_string(number) + " must be a number from 1001 and name a " +
+                      "plain image texture");
+        e.udim_tiles.push_back({number, texture});
+      }
+      std::sort(e.udim_tiles.begin(), e.udim_tiles.end());
+      e.missing = false;  // each tile reports its own file
+      continue;
+    }
 
     // A missing file never reaches OIIO, which would probe every format plugin for it.
     std::error_code exists_error;
@@ -314,6 +329,16 @@ bool TextureSet::missing(std::uint32_t texture) const { return impl_->entries[te
 
 TextureSample TextureSet::lookup(std::uint32_t texture, float u, float v, const UvFootprint& footprint) const {
   const Impl::Entry& e = impl_->entries[texture];
+  if (!e.udim_tiles.empty()) {
+    // Cycles' tile choice (svm_node_tex_image): truncated UV, columns 0-9; the tile's
+    // own extension applies to the UV made relative to it; no tile there: pink.
+    if (!(u >= 0 && v >= 0 && u < 10 && v < 1e4f)) return {Rgb(1.0f, 0.0f, 1.0f), 1.0f};
+    const int tu = int(u), tv = int(v);
+    const std::uint32_t number = 1001u + std::uint32_t(tu) + 10u * std::uint32_t(tv);
+    const auto it = std::lower_bound(e.udim_tiles.begin(), e.udim_tiles.end(), std::make_pair(number, 0u));
+    if (it == e.udim_tiles.end() || it->first != number) return {Rgb(1.0f, 0.0f, 1.0f), 1.0f};
+    return lookup(it->second, u - float(tu), v - float(tv), footprint);
+  }
   if (e.missing) return {Rgb(1.0f, 0.0f, 1.0f), 1.0f};
   float result[4] = {1.0f, 0.0f, 1.0f, 1.0f};
   OIIO::TextureOpt options = e.options;  // the system may write into it

@@ -99,5 +99,36 @@ TEST(ImageTexture, MissingFileIsPinkWithAWarning) {
   EXPECT_EQ(s.color.z, 1.0f);
 }
 
+// UDIM: tile 1001 + u + 10 v holds [u, u + 1) x [v, v + 1), looked up relative to
+// it; where there is no tile (none at 1011 here, or u outside 0-9) it is pink, as in
+// Cycles. The 2 x 2 image's top-left texel is red, its top-right green.
+TEST(ImageTexture, UdimTilesCoverTheirUnitSquares) {
+  const std::string png = write_png();
+  std::vector<std::string> warnings;
+  TextureDesc tile_a = desc(png, "Non-Color", TextureExtension::Repeat), tile_b = tile_a, udim = tile_a;
+  tile_b.path = "/nonexistent/strata/tile.1012.png";  // a tile whose file is missing: pink, named
+  udim.path.clear();
+  udim.udim_tiles = {{1012, 1}, {1002, 0}};
+  const TextureSet set({tile_a, tile_b, udim}, "", warnings);
+  const auto is_pink = [](const TextureSample& s) { return s.color.x == 1 && s.color.y == 0 && s.color.z == 1; };
+  EXPECT_NEAR(set.lookup(2, 1.25f, 0.75f).color.x, 1.0f, 1e-4f);  // tile 1002, its top-left: red
+  EXPECT_NEAR(set.lookup(2, 1.75f, 0.75f).color.y, 1.0f, 1e-4f);  // its top-right: green
+  EXPECT_NEAR(set.lookup(2, 1.75f, 0.75f).color.x, 0.0f, 1e-4f);
+  EXPECT_TRUE(is_pink(set.lookup(2, 0.25f, 0.75f)));   // tile 1001: none
+  EXPECT_TRUE(is_pink(set.lookup(2, 1.25f, 1.75f)));   // tile 1012: its file is missing
+  EXPECT_TRUE(is_pink(set.lookup(2, -0.25f, 0.75f)));  // left of the tiles
+  EXPECT_TRUE(is_pink(set.lookup(2, 11.25f, 0.75f)));  // u past column 9 is no tile
+  EXPECT_FALSE(set.missing(2));
+  int named = 0;
+  for (const auto& w : warnings) named += w.find("tile.1012.png") != std::string::npos;
+  EXPECT_EQ(named, 1);
+  // Tiles must be plain images and numbers from 1001.
+  TextureDesc bad = udim;
+  bad.udim_tiles = {{1000, 0}};
+  EXPECT_THROW(TextureSet({tile_a, bad}, "", warnings), std::exception);
+  bad.udim_tiles = {{1001, 1}};
+  EXPECT_THROW(TextureSet({tile_a, bad}, "", warnings), std::exception);
+}
+
 }  // namespace
 }  // namespace strata

@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace strata {
@@ -111,6 +112,10 @@ struct TextureDesc {
   std::string colorspace = "sRGB"; ///< OCIO colour space of the stored values ("Non-Color": none)
   TextureExtension extension = TextureExtension::Repeat;
   TextureInterpolation interpolation = TextureInterpolation::Linear;
+  /// A UDIM image (Blender's Tiled source): (tile number, index of the plain texture in
+  /// SceneDesc::textures that holds the tile), tile 1001 + u + 10 v covering
+  /// [u, u + 1) x [v, v + 1). Non-empty: `path` and `data` are unused.
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> udim_tiles;
 };
 
 enum class NormalMapSpace { Tangent, Object, World };
