@@ -252,7 +252,7 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
 
     // Next-event estimation: one emitter sample, MIS against BSDF sampling.
     if (features.has_lights && (facets || bsdf->has_non_delta())) {
-      const float u_select = rng.at(bounces, PathSlot::LightSelect).x;
+      const float u_select = rng.at_1d(bounces, PathSlot::LightSelect);
       const Point2 u = rng.at(bounces, PathSlot::LightPosition);
       const auto es = lights.sample(sp.p, n_diffuse, u_select, u.x, u.y);
       if (es && es->sample.pdf > 0 && !is_black(es->sample.radiance)) {
@@ -359,7 +359,7 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     if (bounces >= kRouletteStart) {
       // Cycles' rule: survive with sqrt(max throughput), ending paths later on average.
       const float survive = std::min(1.0f, std::sqrt(max_component(beta) * eta_scale));
-      if (!(rng.at(bounces, PathSlot::Roulette).x < survive)) break;
+      if (!(rng.at_1d(bounces, PathSlot::Roulette) < survive)) break;
       beta = beta / survive;
     }
     ray = Ray{offset_ray_origin(sp.p, sp.p_error, transmit ? -sp.ng : sp.ng), wi, 0.0f, std::numeric_limits<float>::infinity()};

@@ -86,6 +86,15 @@ TEST(Sobol, DeterministicAndInRange) {
       ASSERT_LT(p.y, 1.0f);
     }
   }
+  // The one-number draw is the pair's first number, bit for bit, for both samplers.
+  for (const SamplerType type : {SamplerType::Sobol, SamplerType::Independent})
+    for (std::uint32_t s = 0; s < 256; ++s)
+      for (std::uint32_t bounce = 0; bounce < 6; ++bounce)
+        for (const PathSlot slot : {PathSlot::LightSelect, PathSlot::Roulette, PathSlot::BsdfLobe}) {
+          SampleStream a(type, 3, 9, s, 11), b(type, 3, 9, s, 11);
+          ASSERT_EQ(a.at_1d(bounce, slot), b.at(bounce, slot).x);
+          ASSERT_EQ(a.at(bounce, slot).x, b.at(bounce, slot).x);  // and the streams stay in step
+        }
   // Another pixel or seed gives another scramble.
   SampleStream a(SamplerType::Sobol, 5, 6, 0, 7), b(SamplerType::Sobol, 6, 6, 0, 7), c(SamplerType::Sobol, 5, 6, 0, 8);
   const Point2 pa = a.next_2d(), pb = b.next_2d(), pc = c.next_2d();

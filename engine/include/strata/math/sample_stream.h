@@ -45,6 +45,11 @@ class SampleStream {
     if (!sobol_) return next_2d();  // independent numbers: any order is as good
     return ld_.pair(kCameraPairs + bounce * kSlotsPerBounce + std::uint32_t(slot));
   }
+  /// at(bounce, slot).x alone, without computing y.
+  float at_1d(std::uint32_t bounce, PathSlot slot) {
+    if (!sobol_) return next_2d().x;
+    return ld_.first(kCameraPairs + bounce * kSlotsPerBounce + std::uint32_t(slot));
+  }
 
  private:
   bool sobol_;

@@ -79,6 +79,14 @@ class SobolSampler {
     const std::uint32_t y = reverse_bits(laine_karras(sobol_dim1_reversed(index), pair_seed ^ 0x02e5be93u));
     return {to_unit(x), to_unit(y)};
   }
+  /// The first dimension of pair `index_of_pair` alone (pair(i).x, a third cheaper),
+  /// for purposes that use one number (light selection, Russian roulette).
+  float first(std::uint32_t index_of_pair) const {
+    using namespace sobol_detail;
+    const std::uint32_t pair_seed = hash32(pixel_, index_of_pair);
+    const std::uint32_t index = reverse_bits(laine_karras(sample_reversed_, pair_seed));
+    return to_unit(reverse_bits(laine_karras(index, pair_seed ^ 0x68bc21ebu)));
+  }
   /// One dimension: the first of a fresh pair.
   float next_1d() { return next_2d().x; }
   std::uint32_t pairs_used() const { return pair_; }
