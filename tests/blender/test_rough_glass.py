@@ -31,12 +31,13 @@ Cycles' mf_eval_glass), the remaining gap is open (README: with the lamp off it 
 still 7.6 / 8.9 % at 64 bounces of every kind, and a white furnace sphere gives 1.000
 in both engines at 64 bounces). Shown to fail: single-scattering GGX glass in
 Strata's place (what main rendered before the walk) gives 35.0 % and 50.4 %.
-Principled GGX glass, rendered without the lamp: largest block 1.4 % (the wrong
-variant 6.9 %), tolerance BLOCK_TOLERANCE_GGX. With the lamp, Strata's highlight
-block is now Cycles' (0.994; 0.371 with Strata's one microfacet dielectric of the
-combined roughness before the split), but the blocks that see the lamp through the
-sphere are 0.68-0.71 of Cycles', as they were before the split (0.69-0.73): rough
-refraction lit by a lamp is open (README).
+Principled GGX glass: largest block 3.6 % (Cycles against itself 3.6 %), hence
+BLOCK_TOLERANCE_GGX 6 %. Shown to fail: Strata's one microfacet dielectric of the
+combined roughness with the facets' Fresnel (before the split) 62.9 % (its highlight
+block 0.371); the split with its refraction evaluated only through facets facing
+both directions (physically right, but not Cycles 3.4's eval_transmit) 31.6 % (the
+blocks that see the lamp through the sphere 0.68-0.71); Transmission Roughness
+ignored 27.9 % (measured with the lamp off).
 
     blender -b --factory-startup --addons strata --python-exit-code 1 \\
         --python test_rough_glass.py [-- CYCLES]
@@ -58,8 +59,8 @@ BLOCKS = 4
 SAMPLES = 256
 BLOCK_TOLERANCE = 0.2
 MIN_WRONG_DEVIATION = 0.25
-BLOCK_TOLERANCE_GGX = 0.03
-MIN_WRONG_DEVIATION_GGX = 0.05
+BLOCK_TOLERANCE_GGX = 0.06
+MIN_WRONG_DEVIATION_GGX = 0.3
 
 # name: (material, wrong variant); a material is (node, distribution, inputs).
 GLASS = {"Color": (0.9, 0.8, 0.7, 1), "Roughness": 0.6, "IOR": 1.45}
@@ -73,8 +74,7 @@ CASES = {
     "principled ggx": (('PRINCIPLED', 'GGX', PRINCIPLED_GGX),
                        ('GLASS', 'GGX', {"Color": (1, 1, 1, 1), "Roughness": 1 - 0.7 * 0.5, "IOR": 1.45})),
 }
-# The Principled GGX case renders with the lamp off (see the measured figures).
-WITHOUT_LAMP = {"principled ggx"}
+
 
 
 def build_scene():
@@ -133,9 +133,7 @@ engine = (U.args() or ["STRATA"])[0]
 scene, sphere = build_scene()
 U.log("settings: " + U.matched_settings.describe(scene))
 failures = []
-lamp_energy = bpy.data.objects["Lamp"].data.energy
 for name, (case, wrong) in CASES.items():
-    bpy.data.objects["Lamp"].data.energy = 0.0 if name in WITHOUT_LAMP else lamp_energy
     set_material(sphere, case)
     scene.cycles.seed = 0
     cycles, test = U.render_against_cycles(scene, engine)

@@ -255,6 +255,20 @@ bool dielectric_half_vector(const Vec3& wo, const Vec3& wi, float eta, Vec3& h, 
   return !(dot(h, wi) * wi.z < 0 || dot(h, wo) * wo.z < 0);
 }
 
+/// Cycles 3.4's refraction closure (bsdf_microfacet_*_eval_transmit) evaluates every
+/// pair on opposite sides through their generalised half vector, also where a facet
+/// faces away from one of them or the facet reflects totally, which sample() never
+/// produces: its value and pdf there, to match Cycles' next-event estimates.
+bool cycles_refraction_half_vector(const Vec3& wo, const Vec3& wi, float eta, Vec3& h, float& denom) {
+  if (wo.z <= 0 || wi.z >= 0) return false;
+  const Vec3 ht = wi * eta + wo;
+  if (length_squared(ht) == 0) return false;
+  h = normalize(ht);
+  if (h.z < 0) h = -h;
+  denom = dot(wi, h) + dot(wo, h) / eta;
+  return denom != 0;
+}
+
 }  // namespace
 
 void MicrofacetDielectricLobe::split_probabilities(float cos_h, float& pr, float& pt) const {
@@ -265,6 +279,13 @@ void MicrofacetDielectricLobe::split_probabilities(float cos_h, float& pr, float
 
 Rgb MicrofacetDielectricLobe::eval(const Vec3& wo, const Vec3& wi) const {
   if (wo.z <= 0) return Rgb(0.0f);
+  if (!fresnel && !reflect) {
+    Vec3 h;
+    float denom;
+    if (!cycles_refraction_half_vector(wo, wi, eta, h, denom)) return Rgb(0.0f);
+    const float ft = dist.D(h) * dist.G(wo, wi) * std::abs(dot(wi, h) * dot(wo, h) / (wo.z * denom * denom));
+    return Rgb(ft / (eta * eta));
+  }
   Vec3 h;
   float etap;
   if (!dielectric_half_vector(wo, wi, eta, h, etap)) return Rgb(0.0f);
@@ -282,6 +303,13 @@ Rgb MicrofacetDielectricLobe::eval(const Vec3& wo, const Vec3& wi) const {
 
 float MicrofacetDielectricLobe::pdf(const Vec3& wo, const Vec3& wi) const {
   if (wo.z <= 0) return 0.0f;
+  if (!fresnel && !reflect) {
+    Vec3 h;
+    float denom;
+    if (!cycles_refraction_half_vector(wo, wi, eta, h, denom)) return 0.0f;
+    if (dist.model == MicrofacetModel::Beckmann) return dist.D(h) * h.z * std::abs(dot(wi, h)) / (denom * denom);
+    return dist.G1(wo) * std::abs(dot(wo, h)) * dist.D(h) / wo.z * std::abs(dot(wi, h)) / (denom * denom);
+  }
   Vec3 h;
   float etap;
   if (!dielectric_half_vector(wo, wi, eta, h, etap)) return 0.0f;

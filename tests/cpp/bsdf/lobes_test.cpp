@@ -380,13 +380,26 @@ TEST(Lobes, RoughDielectric) {
 
 TEST(Lobes, RoughRefractionWithoutFresnel) {
   // Cycles' refraction closure: all light refracted (up to masking and total internal
-  // reflection), energy counted without radiance's 1 / eta^2.
+  // reflection), energy counted without radiance's 1 / eta^2. Its pdf also covers
+  // pairs sample() never makes (facets facing away, as Cycles evaluates them): no χ².
   for (float eta : {1.5f, 1.0f / 1.5f})
     for (float a : {0.1f, 0.4f}) {
       check_lobe({"refraction without Fresnel, eta " + std::to_string(eta) + " alpha " + std::to_string(a),
                   MicrofacetDielectricLobe{dist(MicrofacetModel::GGX, a, a), eta, false, true, false}, false, false,
-                  true, 1.0, 2.0f, eta * eta});
+                  false, 1.0, 2.0f, eta * eta});
     }
+  // Cycles 3.4's bsdf_microfacet_ggx_eval_transmit leaving glass of 1.45 along the
+  // normal (alpha 0.25): 0.20686 at 20 degrees outside, where the facet faces both
+  // directions, and 0.00726 at 59 degrees, where it faces away (the importance form:
+  // Strata's value times eta^2).
+  const float eta_out = 1.0f / 1.45f;
+  const MicrofacetDielectricLobe out{dist(MicrofacetModel::GGX, 0.25f, 0.25f), eta_out, false, true, false};
+  const auto cycles = [&](float degrees) {
+    const float t = degrees * kPi / 180.0f;
+    return out.eval({0, 0, 1}, {std::sin(t), 0, -std::cos(t)}).x * eta_out * eta_out;
+  };
+  EXPECT_NEAR(cycles(20.0f), 0.20686f, 2e-4f);
+  EXPECT_NEAR(cycles(59.0f), 0.00726f, 2e-5f);
   // Without the facets' Fresnel it passes the light a Fresnel-weighted refraction
   // reflects: at 63 degrees onto glass of 1.5, about 10 % more.
   const Vec3 wo = direction(1.1f, 0.3f);
@@ -635,19 +648,13 @@ TEST(Bsdf, RoughGlassIsCyclesSplitOfReflectionAndRefraction) {
       ASSERT_NEAR(e.glossy.y, r.y, 1e-5f + 1e-4f * r.y) << theta;
       ASSERT_NEAR(e.transmission.x, t.x, 1e-5f + 1e-4f * t.x) << theta;
     }
-    // The mixture samples its own pdf (lobes picked by Cycles' sample weights).
-    const int tb = 32, pb = 32;
-    const auto expected = test::integrate_sphere_bins(
-        [&](double x, double y, double z) { return double(b.pdf(wo, Vec3{float(x), float(y), float(z)})); }, tb, pb, 8);
-    const auto r = test::chi2_test(
-        [&]() -> int {
-          const auto s = b.sample(wo, rng.next_float(), rng.next_float(), rng.next_float(), rng.next_float());
-          if (!s) return -2;
-          EXPECT_NEAR(b.pdf(wo, s->wi), s->pdf, 1e-3f * s->pdf);
-          return test::sphere_bin(s->wi.x, s->wi.y, s->wi.z, tb, pb);
-        },
-        expected, 100000);
-    EXPECT_GT(r.p_value, 1e-4) << "theta " << theta << ": " << r.summary();
+    // The mixture's pdf is the one its samples state (no χ²: the refraction closure's
+    // pdf also covers pairs its sampling never makes, as Cycles', Lobes.RoughRefractionWithoutFresnel).
+    for (int k = 0; k < 20000; ++k) {
+      const auto s = b.sample(wo, rng.next_float(), rng.next_float(), rng.next_float(), rng.next_float());
+      if (!s) continue;
+      ASSERT_NEAR(b.pdf(wo, s->wi), s->pdf, 1e-3f * s->pdf) << theta;
+    }
   }
   // From inside, the split and the reflection's Fresnel see the inverted index.
   b.set_exiting(true);

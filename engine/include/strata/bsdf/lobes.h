@@ -111,7 +111,9 @@ struct ClearcoatLobe final {
 /// across the interface seen from wo's side. Without `fresnel` (Cycles 3.4's separate
 /// refraction closure of Glass, Refraction and Principled BSDFs, whose weight carries
 /// the Fresnel at the shading normal) refraction is not scaled by 1 - F of the facet,
-/// only lost to total internal reflection.
+/// and, refraction only, eval() and pdf() are Cycles' for every pair on opposite sides,
+/// also through facets that face away from one of them or reflect totally: sample()
+/// never goes there (a Cycles bias its next-event estimates carry, so Strata's do).
 struct MicrofacetDielectricLobe final {
   MicrofacetDistribution dist;
   float eta = 1.5f;
