@@ -325,15 +325,18 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     const bool split_here = kSplit && from_camera && !bs->delta && (facets || bsdf->size() > 1);
     const bool scaled = (bump_shadowing || terminator_frequency > 1) && !bs->delta;
     if (split_here || scaled) {
-      BsdfEval e = facets ? facets->eval(wi) : bsdf->eval(frames, wo, wi);
-      if (scaled)
-        e.diffuse *= (bump_shadowing ? bump_shadowing_term(sp.ng, n_diffuse, wi) : 1.0f) *
-                     terminator_shading_factor(dot(n_diffuse, wi), terminator_frequency);
-      if (split_here) first_split = PassSplit::of(e.diffuse, e.glossy, e.transmission);
+      const BsdfEval e = facets ? facets->eval(wi) : bsdf->eval(frames, wo, wi);
+      const float diffuse_factor = scaled ? (bump_shadowing ? bump_shadowing_term(sp.ng, n_diffuse, wi) : 1.0f) *
+                                                terminator_shading_factor(dot(n_diffuse, wi), terminator_frequency)
+                                          : 1.0f;
+      if (split_here) first_split = PassSplit::of(e.diffuse * diffuse_factor, e.glossy, e.transmission);
       if (scaled) {
-        const Rgb f = e.total();
-        if (!(e.pdf > 0) || is_black(f)) break;
-        beta *= f / e.pdf;
+        // The sample's own value (a random walk's is not its eval: another estimate of
+        // another expectation) less what the factor takes from the diffuse lobes'.
+        if (!(bs->pdf > 0)) break;
+        const Rgb w = bs->weight - e.diffuse * ((1.0f - diffuse_factor) / bs->pdf);
+        if (is_black(w)) break;
+        beta *= max(w, Rgb(0.0f));
       } else {
         beta *= bs->weight;
       }

@@ -3,9 +3,12 @@
 // closed form.
 #include <gtest/gtest.h>
 
+#include <OpenImageIO/imageio.h>
+
 #include <cstdio>
 #include <initializer_list>
 #include <cmath>
+#include <filesystem>
 #include <chrono>
 #include <memory>
 #include <vector>
@@ -694,6 +697,57 @@ TEST(CyclesPasses, FirstBounceLightIsSplitByTheLobesValuesNotByTheLobeSampled) {
   }
   std::printf("DiffDir mean %.4f (exact 1)\n", diffuse_direct);
   EXPECT_NEAR(diffuse_direct, 1.0, 0.01);
+}
+
+TEST(PathTracer, NormalMappedRandomWalkLobesKeepTheirSamplesWeight) {
+  // A flat normal map (object space, every texel (0.5, 0.5, 1): the mapped normal is the
+  // plane's) on a Multiscatter GGX metal must render as the plane without it: bump
+  // shadowing is 1 there. At normal-mapped points Strata re-evaluated the BSDF for the
+  // sample's weight (to scale its diffuse lobes), and a random walk's eval is another
+  // estimate, of another expectation (Cycles' walk counts later bounces' colour twice
+  // in eval), so the mapped plane came out brighter.
+  const auto path = std::filesystem::temp_directory_path() / "strata_flat_normal_map.exr";
+  {
+    const float texels[4 * 3] = {0.5f, 0.5f, 1.0f, 0.5f, 0.5f, 1.0f, 0.5f, 0.5f, 1.0f, 0.5f, 0.5f, 1.0f};
+    auto out = OIIO::ImageOutput::create(path.string());
+    const OIIO::ImageSpec spec(2, 2, 3, OIIO::TypeDesc::FLOAT);
+    ASSERT_TRUE(out && out->open(path.string(), spec) && out->write_image(OIIO::TypeDesc::FLOAT, texels));
+    out->close();
+  }
+  const auto render_plane = [&](bool mapped) {
+    SceneDesc s;
+    MeshDesc plane = test::plane_mesh("Plane", 20.0f);
+    plane.corner_uvs = {0, 0, 1, 0, 1, 1, 0, 0, 1, 1, 0, 1};
+    s.meshes.push_back(plane);
+    MaterialDesc m;
+    m.name = "Metal";
+    ClosureDesc glossy;
+    glossy.type = ClosureType::Glossy;
+    glossy.distribution = Distribution::MultiscatterGGX;
+    glossy.color = {0.5f, 0.5f, 0.5f};
+    glossy.roughness = 0.8f;
+    m.closures = {glossy};
+    if (mapped) {
+      TextureDesc t;
+      t.name = "Flat";
+      t.path = path.string();
+      t.colorspace = "Non-Color";
+      s.textures.push_back(t);
+      m.normal_map.texture = 0;
+      m.normal_map.space = NormalMapSpace::Object;
+    }
+    s.materials.push_back(m);
+    s.instances.push_back({"Plane", 0, identity_matrix(), {0}});
+    s.camera = test::camera_looking_down(0, 0, 2, Projection::Perspective, 0.5);
+    s.world.background = {1, 1, 1};
+    RenderSettings rs;
+    rs.samples = 128;
+    return mean_red(render(s, rs, test::film(16, 16)));
+  };
+  const double plain = render_plane(false), mapped = render_plane(true);
+  std::printf("Multiscatter GGX metal under a white world: %.4f without, %.4f with the flat normal map\n", plain,
+              mapped);
+  EXPECT_NEAR(mapped / plain, 1.0, 0.005);
 }
 
 }  // namespace
