@@ -96,6 +96,7 @@ void bind_session(py::module_& m) {
       .def_readonly("rays_traced", &Progress::rays_traced)
       .def_readonly("memory_bytes", &Progress::memory_bytes)
       .def_readonly("peak_memory_bytes", &Progress::peak_memory_bytes)
+      .def_readonly("bvh_memory_bytes", &Progress::bvh_memory_bytes)
       .def_readonly("relmse_estimate", &Progress::relmse_estimate)
       .def_readonly("finished", &Progress::finished)
       .def_readonly("cancelled", &Progress::cancelled)
@@ -107,6 +108,7 @@ void bind_session(py::module_& m) {
                              "elapsed_seconds"_a = p.elapsed_seconds,
                              "rays_traced"_a = p.rays_traced, "memory_bytes"_a = p.memory_bytes,
                              "peak_memory_bytes"_a = p.peak_memory_bytes,
+                             "bvh_memory_bytes"_a = p.bvh_memory_bytes,
                              "relmse_estimate"_a = p.relmse_estimate,
                              "finished"_a = p.finished, "cancelled"_a = p.cancelled);
            })

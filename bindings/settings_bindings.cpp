@@ -43,9 +43,10 @@ RenderSettings make_settings(std::int64_t samples, std::int64_t seed, int max_bo
                              double adaptive_threshold, std::int64_t adaptive_min_samples,
                              bool consistent_normals, const std::string& light_sampling,
                              const std::string& normal_map_mode, bool general_kernel,
-                             bool watertight_intersection) {
+                             bool watertight_intersection, bool flatten_meshes) {
   RenderSettings s;
   s.general_kernel = general_kernel;
+  s.flatten_meshes = flatten_meshes;
   s.watertight_intersection = watertight_intersection;
   s.normal_map_mode = to_enum<NormalMapMode>(normal_map_mode, {"render settings", "", "normal_map_mode"},
                                              {{"CYCLES", NormalMapMode::Cycles},
@@ -171,7 +172,8 @@ void bind_settings(py::module_& m) {
            "adaptive_threshold"_a = static_cast<double>(d.adaptive_threshold),
            "adaptive_min_samples"_a = d.adaptive_min_samples, "consistent_normals"_a = d.consistent_normals,
            "light_sampling"_a = "TREE", "normal_map_mode"_a = "CYCLES",
-           "general_kernel"_a = d.general_kernel, "watertight_intersection"_a = d.watertight_intersection)
+           "general_kernel"_a = d.general_kernel, "watertight_intersection"_a = d.watertight_intersection,
+           "flatten_meshes"_a = d.flatten_meshes)
       .def_readonly("samples", &RenderSettings::samples)
       .def_readonly("seed", &RenderSettings::seed)
       .def_readonly("max_bounces", &RenderSettings::max_bounces)
@@ -189,6 +191,7 @@ void bind_settings(py::module_& m) {
       .def_readonly("consistent_normals", &RenderSettings::consistent_normals)
       .def_readonly("general_kernel", &RenderSettings::general_kernel)
       .def_readonly("watertight_intersection", &RenderSettings::watertight_intersection)
+      .def_readonly("flatten_meshes", &RenderSettings::flatten_meshes)
       .def_property_readonly("light_sampling",
                              [](const RenderSettings& s) {
                                return s.light_sampling == LightSampling::Tree ? "TREE" : "POWER";

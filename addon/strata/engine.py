@@ -197,7 +197,8 @@ def render_settings(scene, passes=()):
         consistent_normals=s.use_consistent_normals,
         normal_map_mode=s.normal_map_mode,
         general_kernel=s.debug_general_kernel,
-        watertight_intersection=s.watertight_intersection)
+        watertight_intersection=s.watertight_intersection,
+        flatten_meshes=s.debug_flatten_meshes)
 
 
 # ---- pixels ---------------------------------------------------------------------
@@ -268,6 +269,7 @@ def render_metadata(progress, width, height, layer_name, kernel):
         ("rays_per_second", f"{progress.rays_traced / seconds:.6g}"),
         ("memory_bytes", str(progress.memory_bytes)),
         ("peak_memory_bytes", str(progress.peak_memory_bytes)),
+        ("bvh_memory_bytes", str(progress.bvh_memory_bytes)),
         ("relmse_estimate", f"{progress.relmse_estimate:.6g}"),
         ("kernel", kernel),
     )]

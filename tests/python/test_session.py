@@ -33,6 +33,7 @@ def test_minimal_scene_renders(core, quad):
     assert progress.finished and not progress.cancelled
     assert progress.samples_done == progress.samples_total == 4
     assert progress.rays_traced > 0 and progress.memory_bytes > 0
+    assert 0 < progress.bvh_memory_bytes < progress.memory_bytes
     # The peak adds the scene description (its mesh arrays) held while building.
     mesh_bytes = np.asarray(QUAD_POSITIONS, np.float32).nbytes + np.asarray(QUAD_TRIANGLES, np.uint32).nbytes
     assert progress.peak_memory_bytes >= progress.memory_bytes + mesh_bytes

@@ -55,6 +55,14 @@ class StrataSceneSettings(bpy.types.PropertyGroup):
                     "scene. The image is the same; only benchmarks need it",
         default=False,
     )
+    debug_flatten_meshes: BoolProperty(
+        name="Flatten Meshes",
+        description="Debug: trace a mesh that only one object uses in world space in the "
+                    "top-level BVH (one-level traversal, faster); off: every object is an "
+                    "instance. The image differs only by float rounding; only benchmarks "
+                    "and tests need it",
+        default=True,
+    )
     use_consistent_normals: BoolProperty(
         name="Consistent Normals",
         description="Bend the interpolated normals of smooth meshes so that mirror and "

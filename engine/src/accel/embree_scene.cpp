@@ -180,18 +180,23 @@ EmbreeScene::EmbreeScene(int threads, TriangleTest test) : test_(test) {
       device_, [](void* self, ssize_t bytes, bool post) { return on_memory(self, bytes, post); }, this);
   top_ = rtcNewScene(device_);
   rtcSetSceneFlags(top_, RTC_SCENE_FLAG_ROBUST);
+  rtcSetSceneBuildQuality(top_, RTC_BUILD_QUALITY_HIGH);  // spatial splits for world meshes' triangles
 }
 
 EmbreeScene::~EmbreeScene() {
   if (top_) rtcReleaseScene(top_);
-  for (RTCScene s : meshes_) rtcReleaseScene(s);
+  for (RTCScene s : mesh_scenes_)
+    if (s) rtcReleaseScene(s);
   if (device_) rtcReleaseDevice(device_);
 }
 
 void EmbreeScene::add_mesh(const EmbreeMeshInput& mesh) {
-  RTCScene scene = rtcNewScene(device_);
-  rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST);
-  rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
+  meshes_.push_back(mesh);
+  mesh_scenes_.push_back(nullptr);
+  mesh_clusters_.push_back(nullptr);
+}
+
+ClusteredMesh* EmbreeScene::attach_triangles(RTCScene scene, const EmbreeMeshInput& mesh, unsigned geom_id) {
   auto clustered = std::make_unique<ClusteredMesh>();
   if (test_ == TriangleTest::Embree) {
     if (mesh.triangle_count > 0) {
@@ -201,7 +206,7 @@ void EmbreeScene::add_mesh(const EmbreeMeshInput& mesh) {
       rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, mesh.triangles, 0,
                                  sizeof(std::array<std::uint32_t, 3>), mesh.triangle_count);
       rtcCommitGeometry(geom);
-      rtcAttachGeometry(scene, geom);
+      rtcAttachGeometryByID(scene, geom, geom_id);
       rtcReleaseGeometry(geom);
     }
   } else {
@@ -222,24 +227,43 @@ void EmbreeScene::add_mesh(const EmbreeMeshInput& mesh) {
     rtcSetGeometryIntersectFunction(geom, cluster_intersect);
     rtcSetGeometryOccludedFunction(geom, cluster_occluded);
     rtcCommitGeometry(geom);
-    rtcAttachGeometry(scene, geom);
+    rtcAttachGeometryByID(scene, geom, geom_id);
     rtcReleaseGeometry(geom);
   }
-  meshes_.push_back(scene);
   on_memory(this, (long long)(clustered->clusters.capacity() * sizeof(TriangleCluster)), true);
   clustered_.push_back(std::move(clustered));
-  throw_if_error("mesh set-up");
+  return clustered_.back().get();
+}
+
+RTCScene EmbreeScene::mesh_scene(std::uint32_t mesh) {
+  if (!mesh_scenes_.at(mesh)) {
+    RTCScene scene = rtcNewScene(device_);
+    rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST);
+    rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
+    mesh_scenes_[mesh] = scene;
+    mesh_clusters_[mesh] = attach_triangles(scene, meshes_[mesh], 0);
+    throw_if_error("mesh set-up");
+  }
+  return mesh_scenes_[mesh];
 }
 
 void EmbreeScene::add_instance(std::uint32_t mesh, const Affine& to_world) {
+  RTCScene scene = mesh_scene(mesh);
   RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_INSTANCE);
-  rtcSetGeometryInstancedScene(geom, meshes_.at(mesh));
+  rtcSetGeometryInstancedScene(geom, scene);
   rtcSetGeometryTransform(geom, 0, RTC_FORMAT_FLOAT3X4_ROW_MAJOR, to_world.m.data());
   rtcCommitGeometry(geom);
-  rtcAttachGeometry(top_, geom);
+  rtcAttachGeometryByID(top_, geom, unsigned(objects_.size()));
   rtcReleaseGeometry(geom);
-  instances_.push_back({mesh, to_world});
+  objects_.push_back({mesh_clusters_[mesh], to_world});
   throw_if_error("instance set-up");
+}
+
+void EmbreeScene::add_world_mesh(const EmbreeMeshInput& mesh) {
+  // Its geometry id in the top-level scene is its object id (Hit::instance).
+  ClusteredMesh* clusters = attach_triangles(top_, mesh, unsigned(objects_.size()));
+  objects_.push_back({clusters, Affine{}});
+  throw_if_error("world mesh set-up");
 }
 
 namespace {
@@ -257,8 +281,8 @@ void EmbreeScene::commit() {
   // How far from each mesh's origin rays may start, in its own space (the box padding
   // of cluster_bounds): at the camera (world origin) or anywhere in the scene's box.
   Vec3d world_lo(0.0), world_hi(0.0);
-  for (const auto& [mesh, to_world] : instances_) {
-    const ClusteredMesh& m = *clustered_[mesh];
+  for (const auto& [clusters, to_world] : objects_) {
+    const ClusteredMesh& m = *clusters;
     if (m.clusters.empty()) continue;
     const Affined xf = Affined::from(to_world);
     for (const Vec3d& c : corners(Vec3d(m.lo), Vec3d(m.hi))) {
@@ -268,17 +292,18 @@ void EmbreeScene::commit() {
   }
   for (auto& m : clustered_)
     if (!m->clusters.empty()) m->reach = max_component(max(abs(m->lo), abs(m->hi)));
-  for (const auto& [mesh, to_world] : instances_) {
+  for (const auto& [clusters, to_world] : objects_) {
     const Affined xf = Affined::from(to_world), n = xf.normal_matrix();  // n = inverse transposed
     const Vec3d t = xf.translation();
-    ClusteredMesh& m = *clustered_[mesh];
+    ClusteredMesh& m = *clusters;
     for (const Vec3d& c : corners(world_lo, world_hi)) {
       const Vec3d d = c - t;
       const Vec3d local{dot(n.column(0), d), dot(n.column(1), d), dot(n.column(2), d)};
       if (is_finite(local)) m.reach = std::max(m.reach, float(max_component(abs(local))));
     }
   }
-  for (RTCScene s : meshes_) rtcCommitScene(s);
+  for (RTCScene s : mesh_scenes_)
+    if (s) rtcCommitScene(s);
   rtcCommitScene(top_);
   throw_if_error("BVH build");
 }
@@ -315,7 +340,9 @@ bool EmbreeScene::intersect(const Ray& ray, Hit& hit) const {
   hit.t = rh.ray.tfar;
   hit.u = rh.hit.u;
   hit.v = rh.hit.v;
-  hit.instance = rh.hit.instID[0];
+  // A world mesh's geometry id is its object id; an instance's id is its geometry id
+  // in the top-level scene.
+  hit.instance = rh.hit.instID[0] != RTC_INVALID_GEOMETRY_ID ? rh.hit.instID[0] : rh.hit.geomID;
   hit.primitive = rh.hit.primID;
   return true;
 }

@@ -398,6 +398,7 @@ Progress Session::progress() const {
   p.rays_traced = s.rays.load();
   p.relmse_estimate = s.relmse_estimate.load();
   p.memory_bytes = s.scene->memory_bytes() + s.film.memory_bytes();
+  p.bvh_memory_bytes = s.scene->bvh_memory_bytes();
   p.peak_memory_bytes = s.desc_bytes + s.scene->peak_memory_bytes() + s.film.memory_bytes();
   std::lock_guard lock(s.mutex);
   p.finished = s.finished;

@@ -324,7 +324,30 @@ RenderScene::RenderScene(const SceneDesc& desc, const FilmDesc& film, const Rend
   // BVH.
   for (const RenderMesh& m : meshes_)
     accel_.add_mesh({m.positions.data(), m.vertex_count(), m.triangles.data(), m.triangles.size()});
-  for (const RenderInstance& inst : instances_) accel_.add_instance(inst.mesh, inst.to_world);
+  // A mesh only one object uses goes into the top-level BVH in world space: rays then
+  // traverse one BVH instead of two and skip the per-instance ray transform. Its
+  // vertices are transformed by the very float operations hit points are rebuilt with
+  // (make_surface_point, emissive triangles: to_world.point), so the traced triangle
+  // and the rebuilt one are the same bit for bit.
+  // Not with the watertight test: its t in world coordinates errs by more than the
+  // origin offset on anisotropically scaled triangles (math/ray_offset.h bounds the
+  // hit point per axis; the test's shear mixes the axes), so spawned rays can re-hit.
+  const bool flatten = settings.flatten_meshes && !settings.watertight_intersection;
+  std::vector<std::uint32_t> mesh_users(meshes_.size(), 0);
+  for (const RenderInstance& inst : instances_) ++mesh_users[inst.mesh];
+  flattened_positions_.resize(instances_.size());
+  for (std::size_t i = 0; i < instances_.size(); ++i) {
+    const RenderInstance& inst = instances_[i];
+    const RenderMesh& m = meshes_[inst.mesh];
+    if (!flatten || mesh_users[inst.mesh] != 1) {
+      accel_.add_instance(inst.mesh, inst.to_world);
+      continue;
+    }
+    std::vector<Vec3>& world = flattened_positions_[i];
+    world.resize(m.positions.size());  // the padding element stays zero
+    for (std::size_t v = 0; v < m.vertex_count(); ++v) world[v] = inst.to_world.point(m.positions[v]);
+    accel_.add_world_mesh({world.data(), m.vertex_count(), m.triangles.data(), m.triangles.size()});
+  }
   accel_.commit();
 
   // Scene radius around the camera (the sun's selection weight needs one).
@@ -359,8 +382,14 @@ const RenderMaterial& RenderScene::material_of(const RenderInstance& inst, std::
   return materials_[material_map_[inst.material_offset + slot]];
 }
 
+std::size_t RenderScene::bvh_memory_bytes() const {
+  std::size_t bytes = accel_.memory_bytes();
+  for (const std::vector<Vec3>& w : flattened_positions_) bytes += w.capacity() * sizeof(Vec3);
+  return bytes;
+}
+
 std::size_t RenderScene::memory_bytes() const {
-  std::size_t bytes = accel_.memory_bytes() + lights_.memory_bytes() + textures_.memory_bytes();
+  std::size_t bytes = bvh_memory_bytes() + lights_.memory_bytes() + textures_.memory_bytes();
   for (const RenderMesh& m : meshes_)
     bytes += m.positions.capacity() * sizeof(Vec3) + m.triangles.capacity() * sizeof(m.triangles[0]) +
              m.corner_normals.capacity() * sizeof(std::uint32_t) + m.material_slots.capacity() * sizeof(std::uint32_t) +

@@ -3,7 +3,11 @@
 //    coordinates 10^U(-8, 8) under random transforms, 1000 rays spawned from each hit
 //    towards both sides and towards random points: Strata's origin offset (past the
 //    hit point's error bound, the point rebuilt from barycentrics) may never re-hit; the
-//    lecture's cos-blended epsilon and a fixed epsilon are measured beside it;
+//    lecture's cos-blended epsilon and a fixed epsilon are measured beside it; each
+//    triangle is traced as an Embree instance and as a world mesh (a flattened
+//    object: its vertices transformed as the renderer rebuilds hit points; the
+//    watertight test there is only measured: it is why only Embree's triangles are
+//    flattened);
 //  - watertightness (Embree's verify): rays from inside a finely tessellated sphere,
 //    far from the origin and at it, aimed exactly at its vertices, at its edge
 //    midpoints or anywhere, must never escape with watertight_intersection.
@@ -67,7 +71,7 @@ Ray spawn(Offset method, const Vec3& p, const Vec3& p_error, const Vec3& ng, con
 
 TEST(Robustness, SpawnedRaysNeverReintersectTheirTriangle) {
   Pcg32 rng(2026, 1);
-  long failures[3] = {0, 0, 0}, rays = 0, strata_failures_embree = 0;
+  long failures[3] = {0, 0, 0}, rays = 0, strata_failures_embree = 0, strata_failures_world[2] = {0, 0};
   int triangles = 0;
   std::vector<double> offset_ratio;  ///< Strata's |origin - p| / |p| per ray
   for (int trial = 0; trial < 120; ++trial) {
@@ -85,6 +89,13 @@ TEST(Robustness, SpawnedRaysNeverReintersectTheirTriangle) {
     for (EmbreeScene* s : {&scene, &embree}) {
       s->add_mesh({pos.data(), 3, &tri, 1});
       s->add_instance(0, xf);
+      s->commit();
+    }
+    // The same triangle flattened: world vertices as RenderScene makes them.
+    const std::vector<Vec3> world_pos = {xf.point(pos[0]), xf.point(pos[1]), xf.point(pos[2]), Vec3(0.0f)};
+    EmbreeScene world_watertight(1, TriangleTest::Watertight), world_embree(1, TriangleTest::Embree);
+    for (EmbreeScene* s : {&world_watertight, &world_embree}) {
+      s->add_world_mesh({world_pos.data(), 3, &tri, 1});
       s->commit();
     }
     ++triangles;
@@ -111,6 +122,8 @@ TEST(Robustness, SpawnedRaysNeverReintersectTheirTriangle) {
           if (m == 0) offset_ratio.push_back(double(length(ray.origin - p)) / double(length(p)));
           if (scene.intersect(ray, hit)) ++failures[m];
           if (m == 0 && embree.intersect(ray, hit)) ++strata_failures_embree;
+          if (m == 0 && world_watertight.intersect(ray, hit)) ++strata_failures_world[0];
+          if (m == 0 && world_embree.intersect(ray, hit)) ++strata_failures_world[1];
         }
       }
     }
@@ -132,6 +145,13 @@ TEST(Robustness, SpawnedRaysNeverReintersectTheirTriangle) {
   std::printf("with Embree's triangle test, Strata's offset: %ld self-intersections\n", strata_failures_embree);
   EXPECT_EQ(failures[0], 0);
   EXPECT_EQ(strata_failures_embree, 0);
+  std::printf("the triangle as a world mesh, Strata's offset: %ld (watertight) / %ld (Embree's) self-intersections\n",
+              strata_failures_world[0], strata_failures_world[1]);
+  EXPECT_EQ(strata_failures_world[1], 0);
+  // The watertight test's t in world space errs by more than the offset on
+  // anisotropically scaled triangles (its shear mixes the axes the hit point's error is
+  // bounded per), so RenderScene keeps instances with it.
+  EXPECT_GT(strata_failures_world[0], 0) << "the watertight test no longer re-hits world meshes: flatten with it too";
   EXPECT_GT(failures[1] + failures[2], 0) << "the naive offsets should fail somewhere in 10^-8..10^8";
 }
 
@@ -152,6 +172,13 @@ TEST(Robustness, OffsetsResolveAThinGapNearTheOrigin) {
     s->add_instance(0, xf);
     s->commit();
   }
+  std::vector<Vec3> world_pos(pos.size());  // flattened, as RenderScene does it
+  for (std::size_t i = 0; i + 1 < pos.size(); ++i) world_pos[i] = xf.point(pos[i]);
+  EmbreeScene world_watertight(1, TriangleTest::Watertight), world_embree(1, TriangleTest::Embree);
+  for (EmbreeScene* s : {&world_watertight, &world_embree}) {
+    s->add_world_mesh({world_pos.data(), 8, tris, 4});
+    s->commit();
+  }
   Pcg32 rng(7, 3);
   const Vec3 ng{0, 0, 1};
   const Vec3 p_error = triangle_point_error(xf, pos[0], pos[1], pos[2]);
@@ -169,12 +196,12 @@ TEST(Robustness, OffsetsResolveAThinGapNearTheOrigin) {
     largest = std::max(largest, origin.z - p.z);
     Hit hit;
     ++rays;
-    for (const EmbreeScene* s : {&scene, &embree})
+    for (const EmbreeScene* s : {&scene, &embree, &world_watertight, &world_embree})
       if (!s->intersect({origin, dir, 0.0f, std::numeric_limits<float>::infinity()}, hit) || hit.primitive < 2)
         ++escaped;
   }
   std::printf("thin gap %.0e: largest offset along the normal %.3g (%.3g of the gap); %ld of %ld rays missed the "
-              "upper square (both triangle tests)\n", double(gap), double(largest), double(largest / gap), escaped, rays);
+              "upper square (both triangle tests, instanced and flattened)\n", double(gap), double(largest), double(largest / gap), escaped, rays);
   EXPECT_EQ(escaped, 0);
   EXPECT_LT(largest, 0.25f * gap);
 }
@@ -246,7 +273,7 @@ TEST(Robustness, RaysLeavingTheMiddleOfHugeTrianglesNeverFindThemAgain) {
 /// origin so the sphere keeps its coordinates): a third aimed exactly at a vertex, a
 /// third at an edge midpoint, a third in random directions, with the watertight or
 /// Embree's triangle test. Returns the escapes of each kind.
-std::array<long, 3> watertight_sphere_escapes(const Vec3d& centre, bool watertight, long& rays) {
+std::array<long, 3> watertight_sphere_escapes(const Vec3d& centre, bool watertight, bool flatten, long& rays) {
   const double radius = 50.0;
   const int segments = 500, rings = 250;
   SceneDesc desc;
@@ -274,6 +301,7 @@ std::array<long, 3> watertight_sphere_escapes(const Vec3d& centre, bool watertig
   FilmDesc film;
   RenderSettings settings;
   settings.watertight_intersection = watertight;
+  settings.flatten_meshes = flatten;
   std::vector<std::string> warnings;
   const RenderScene scene(desc, film, settings, warnings);
 
@@ -298,9 +326,11 @@ std::array<long, 3> watertight_sphere_escapes(const Vec3d& centre, bool watertig
     if (!scene.accel().intersect(Ray{origin, dir, 0.0f, std::numeric_limits<float>::infinity()}, hit))
       ++escaped[i % 3];
   }
-  std::printf("sphere at (%g, %g, %g), %s triangles: %ld of %ld rays escaped (vertex %ld, edge %ld, random %ld)\n",
-              centre.x, centre.y, centre.z, watertight ? "watertight" : "Embree's", escaped[0] + escaped[1] + escaped[2],
-              rays, escaped[0], escaped[1], escaped[2]);
+  const bool flattened = !scene.flattened_positions(0).empty();
+  EXPECT_EQ(flattened, flatten && !watertight);  // the watertight test keeps instances
+  std::printf("sphere at (%g, %g, %g), %s triangles, %s: %ld of %ld rays escaped (vertex %ld, edge %ld, random %ld)\n",
+              centre.x, centre.y, centre.z, watertight ? "watertight" : "Embree's", flattened ? "flattened" : "instanced",
+              escaped[0] + escaped[1] + escaped[2], rays, escaped[0], escaped[1], escaped[2]);
   return escaped;
 }
 
@@ -308,13 +338,15 @@ std::array<long, 3> watertight_sphere_escapes(const Vec3d& centre, bool watertig
 // where the triangles of a fan meet in a point. Embree 3's own robust triangle test
 // (the default, faster) loses some of those, counted for the README.
 void check_watertight_sphere(const Vec3d& centre) {
-  long rays = 0;
-  const std::array<long, 3> escaped = watertight_sphere_escapes(centre, true, rays);
-  EXPECT_GT(rays, 199000);
-  EXPECT_EQ(escaped, (std::array<long, 3>{0, 0, 0})) << "escapes aimed at vertices, edges, random";
-  const std::array<long, 3> embree = watertight_sphere_escapes(centre, false, rays);
-  EXPECT_GT(embree[0], 0) << "Embree's triangles should lose rays through vertices (else drop the option)";
-  EXPECT_EQ(embree[1] + embree[2], 0);
+  for (const bool flatten : {true, false}) {
+    long rays = 0;
+    const std::array<long, 3> escaped = watertight_sphere_escapes(centre, true, flatten, rays);
+    EXPECT_GT(rays, 199000);
+    EXPECT_EQ(escaped, (std::array<long, 3>{0, 0, 0})) << "escapes aimed at vertices, edges, random; flatten " << flatten;
+    const std::array<long, 3> embree = watertight_sphere_escapes(centre, false, flatten, rays);
+    EXPECT_GT(embree[0], 0) << "Embree's triangles should lose rays through vertices (else drop the option)";
+    EXPECT_EQ(embree[1] + embree[2], 0) << "flatten " << flatten;
+  }
 }
 
 TEST(Robustness, WatertightSphereFarFromTheOrigin) { check_watertight_sphere({148376.0, 1234.0, -223423.0}); }

@@ -866,7 +866,7 @@ def check_render_metadata():
             fields[key] = value.strip('"')
     prefix = f"strata.{scene.view_layers[0].name}."
     for name in ("render_time", "samples", "samples_per_second", "rays_traced",
-                 "rays_per_second", "memory_bytes", "relmse_estimate", "kernel"):
+                 "rays_per_second", "memory_bytes", "bvh_memory_bytes", "relmse_estimate", "kernel"):
         check(prefix + name in fields, f"EXR header lacks {prefix + name}: {sorted(fields)}")
     if prefix + "samples" in fields:
         check(fields[prefix + "samples"] == "8", f"samples in the header: {fields[prefix + 'samples']}")

@@ -1,5 +1,8 @@
-// The ray-query back end: one Embree BVH per unique mesh, instanced into a top-level
-// scene, all built with RTC_SCENE_FLAG_ROBUST. Watertight queries make triangles
+// The ray-query back end: Embree BVHs built with RTC_SCENE_FLAG_ROBUST. A mesh that
+// several objects share has one BVH of its own, instanced into the top-level scene
+// (two-level traversal); a mesh given in world space (one object's, flattened by the
+// caller) goes straight into the top-level BVH, as Cycles builds one BVH over the
+// meshes it does not instance (one-level traversal). Watertight queries make triangles
 // Embree user geometry: clusters of up to four neighbouring triangles, tested by
 // Strata's watertight test (math/watertight_triangle.h), in boxes padded past the
 // rounding of Embree's box test, so no ray slips between triangles, not even through a
@@ -53,8 +56,14 @@ class EmbreeScene {
   EmbreeScene(const EmbreeScene&) = delete;
   EmbreeScene& operator=(const EmbreeScene&) = delete;
 
-  void add_mesh(const EmbreeMeshInput& mesh);  ///< meshes get ids 0, 1, ... in order
-  void add_instance(std::uint32_t mesh, const Affine& to_world);  ///< ids 0, 1, ... = Hit::instance
+  /// Meshes get ids 0, 1, ... in order; a mesh's BVH is built only if an instance uses it.
+  void add_mesh(const EmbreeMeshInput& mesh);
+  /// Objects get ids 0, 1, ... in the order of add_instance and add_world_mesh calls
+  /// (= Hit::instance). An instance traces `mesh` through `to_world` (two-level);
+  /// a world mesh is traced as given, in the top-level BVH (its buffers, like those of
+  /// add_mesh, stay owned by the caller).
+  void add_instance(std::uint32_t mesh, const Affine& to_world);
+  void add_world_mesh(const EmbreeMeshInput& mesh);
   void commit();  ///< builds every BVH; throws strata::Error on an Embree error
 
   bool intersect(const Ray& ray, Hit& hit) const;
@@ -65,12 +74,25 @@ class EmbreeScene {
   std::size_t peak_memory_bytes() const { return std::size_t(std::max<long long>(0, peak_.load())); }
 
  private:
+  /// An object of the top-level scene: its triangle clusters (none with Embree's
+  /// triangles) and where they are placed (identity for a world mesh).
+  struct Placement {
+    ClusteredMesh* clusters;
+    Affine to_world;
+  };
+
   TriangleTest test_;
   RTCDeviceTy* device_ = nullptr;
   RTCSceneTy* top_ = nullptr;
-  std::vector<RTCSceneTy*> meshes_;
-  std::vector<std::unique_ptr<ClusteredMesh>> clustered_;  ///< per mesh; Embree holds pointers to them
-  std::vector<std::pair<std::uint32_t, Affine>> instances_;  ///< mesh, to_world
+  std::vector<EmbreeMeshInput> meshes_;
+  std::vector<RTCSceneTy*> mesh_scenes_;        ///< per mesh, made by its first instance (else null)
+  std::vector<ClusteredMesh*> mesh_clusters_;  ///< per mesh with a scene
+  std::vector<std::unique_ptr<ClusteredMesh>> clustered_;  ///< Embree holds pointers to them
+  std::vector<Placement> objects_;              ///< per object id
+
+  RTCSceneTy* mesh_scene(std::uint32_t mesh);
+  /// Attaches `mesh`'s triangles to `scene` under `geom_id`; returns its clusters.
+  ClusteredMesh* attach_triangles(RTCSceneTy* scene, const EmbreeMeshInput& mesh, unsigned geom_id);
   std::atomic<long long> memory_{0}, peak_{0};
   mutable std::mutex error_mutex_;
   std::string error_;

@@ -27,6 +27,9 @@ struct Progress {
   /// The most the engine held at once: while the session is built, the SceneDesc it
   /// was given, the scene with the BVH at its build peak, and the film.
   std::size_t peak_memory_bytes = 0;
+  /// Of memory_bytes, the ray-query structures: Embree's BVHs, triangle clusters and
+  /// flattened meshes' world positions.
+  std::size_t bvh_memory_bytes = 0;
   /// Remaining relMSE of Combined estimated from its even/odd half images (no
   /// reference needed); updated after every round; NaN until two samples exist.
   double relmse_estimate = 0;

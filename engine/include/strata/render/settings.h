@@ -54,6 +54,14 @@ struct RenderSettings {
   /// triangles, faster (up to ~15 % of the render on small scenes) but lose ~0.5-1 % of
   /// the rays aimed exactly at a vertex.
   bool watertight_intersection = false;
+  /// A mesh that only one object uses is traced in world space in the top-level BVH
+  /// (one-level traversal, as Cycles does); meshes several objects share stay Embree
+  /// instances. Off: every object is an instance (for tests and the bench; the image
+  /// differs only by the rounding of ray/triangle tests in another space). Only with
+  /// Embree's triangles: the watertight test in world space can re-hit the triangle a
+  /// ray leaves (Robustness.SpawnedRaysNeverReintersectTheirTriangle), so with
+  /// watertight_intersection every object stays an instance.
+  bool flatten_meshes = true;
   /// Adaptive sampling, as Cycles names it: a pixel stops once the error estimated
   /// from its two half images falls below the threshold (and its neighbours' too).
   bool use_adaptive_sampling = false;

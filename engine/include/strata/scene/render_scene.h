@@ -118,6 +118,10 @@ class RenderScene {
 
   const RenderInstance& instance(std::uint32_t i) const { return instances_[i]; }
   const RenderMesh& mesh(std::uint32_t i) const { return meshes_[i]; }
+  /// The camera-relative world positions a flattened object is traced with (with
+  /// Embree's padding element), to_world.point() of its mesh's positions bit for bit, as
+  /// hit points are rebuilt; empty for an object traced as an Embree instance.
+  const std::vector<Vec3>& flattened_positions(std::uint32_t instance) const { return flattened_positions_[instance]; }
   const RenderMaterial& material_of(const RenderInstance& inst, std::uint32_t primitive) const;
   /// The light sampler's emitter index of an emissive triangle hit by a ray;
   /// LightTree::kNone for a triangle next-event estimation cannot pick (no area).
@@ -126,6 +130,8 @@ class RenderScene {
     return first == LightTree::kNone ? LightTree::kNone : triangle_emitter_[first + primitive];
   }
   std::size_t memory_bytes() const;
+  /// Of memory_bytes(): Embree's BVHs, triangle clusters, flattened world positions.
+  std::size_t bvh_memory_bytes() const;
   /// memory_bytes() with the BVH at its build peak (Embree's temporaries included).
   std::size_t peak_memory_bytes() const;
   /// Meshes that had triangles dropped or corner normals replaced (scene/mesh_repair.h).
@@ -136,6 +142,7 @@ class RenderScene {
   Camera camera_;
   std::vector<RenderMesh> meshes_;
   std::vector<RenderInstance> instances_;
+  std::vector<std::vector<Vec3>> flattened_positions_;  ///< per instance (RenderSettings::flatten_meshes)
   float texture_footprint_scale_ = 1.0f;
   std::vector<RenderMaterial> materials_;     ///< [0] is the default material
   std::vector<std::uint32_t> material_map_;   ///< per instance slot -> materials_ index
