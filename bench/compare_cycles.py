@@ -57,6 +57,10 @@ outputs get a _<sampler> suffix. It compares the samplers on the same machine lo
 scene (outputs get a _<mode> suffix), to compare the light tree with selection by
 power alone (what Cycles 3.4 does) against the same cached reference.
 
+--strata-instanced sets scene.strata.debug_flatten_meshes off: every object an Embree
+instance (two-level traversal), as before meshes were flattened; outputs get an
+_instanced suffix. Run with and without it for before/after ratios against Cycles.
+
 --quick (for CI, ctest bench_quick): 64 x 64 pixels, samples 16 and 64 (the bottom of
 the full ladder), reference 1024 samples. It checks that the harness runs end to end and writes its outputs, and
 fails if Strata's relMSE estimate is outside a factor 2 of the true relMSE at any
@@ -132,6 +136,9 @@ def parse_args():
                    help="Strata's scene.strata.light_sampling for every scene (default: "
                         "each file's own, TREE unless saved otherwise); outputs get a "
                         "_<mode> suffix")
+    p.add_argument("--strata-instanced", action="store_true",
+                   help="every object an Embree instance (scene.strata.debug_flatten_meshes off); "
+                        "outputs get an _instanced suffix")
     p.add_argument("--embree-limit", metavar="PATH",
                    help="strata_embree_limit binary: run it first and report Strata's rays "
                         "per second as a fraction of its intersect/occluded rates")
@@ -198,6 +205,7 @@ def prepare(scene_path, args, samples, seed):
         setattr(bpy.context.view_layer, toggle, True)
     if getattr(args, "light_sampling", None):   # other benches' args may not have it
         scene.strata.light_sampling = args.light_sampling
+    scene.strata.debug_flatten_meshes = not getattr(args, "strata_instanced", False)
     return scene
 
 
@@ -619,6 +627,7 @@ def main():
     suffix = (f"_{args.filter_type.lower()}" if args.filter_type else "") \
         + (f"_{args.strata_sampler.lower()}" if args.strata_sampler else "") \
         + (f"_{args.light_sampling.lower()}" if args.light_sampling else "") \
+        + ("_instanced" if args.strata_instanced else "") \
         + ("_quick" if args.quick else "")
     lines = ["## Strata against Cycles: speed and error", "",
              f"Command: `{args.command}`", "", f"Machine: {machine()}.", "",

@@ -1,11 +1,14 @@
 // The limit: raw Embree throughput on this machine for incoherent rays (random
 // origins inside the scene's box, random directions), closest-hit (rtcIntersect1)
 // and any-hit (rtcOccluded1) queries, all threads, through the same EmbreeScene the
-// renderer uses (robust flag, one instance). The scene is a 1M-triangle sphere, or,
+// renderer uses (robust flag; the triangles as one world mesh in the top-level BVH, as
+// the renderer traces meshes only one object uses; --instanced 1: as one instance,
+// two-level, as every object was traced before). The scene is a 1M-triangle sphere, or,
 // with --mesh, a bench scene's own triangles, so that Strata's rays per second in a
 // render of that scene can be set against the limit on the same geometry.
 //
 //   strata_embree_limit [--triangles N] [--mesh FILE] [--rays N] [--threads N] [--watertight 0|1]
+//                       [--instanced 0|1]
 // --watertight 1: the triangle test of RenderSettings::watertight_intersection (the
 // renderer's default, 0, is Embree's own).
 // FILE: uint64 vertex count V, uint64 triangle count T, V x 3 float32 positions,
@@ -75,6 +78,7 @@ int main(int argc, char** argv) {
   std::size_t triangles = 1'000'000, rays = 20'000'000;
   int threads = 0;
   bool watertight = RenderSettings{}.watertight_intersection;
+  bool instanced = false;
   std::string mesh;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--mesh")) mesh = argv[i + 1];
@@ -82,6 +86,7 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--rays")) rays = std::strtoull(argv[i + 1], nullptr, 10);
     if (!std::strcmp(argv[i], "--threads")) threads = std::atoi(argv[i + 1]);
     if (!std::strcmp(argv[i], "--watertight")) watertight = std::atoi(argv[i + 1]) != 0;
+    if (!std::strcmp(argv[i], "--instanced")) instanced = std::atoi(argv[i + 1]) != 0;
   }
   std::unique_ptr<tbb::global_control> limit;
   if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
@@ -109,13 +114,19 @@ int main(int argc, char** argv) {
   lo = centre - quarter;
   hi = centre + quarter;
   EmbreeScene scene(threads, watertight ? TriangleTest::Watertight : TriangleTest::Embree);
-  scene.add_mesh({positions.data(), positions.size() - 1, tris.data(), tris.size()});
-  scene.add_instance(0, Affine{});
+  // The renderer flattens only with Embree's triangles (RenderSettings::flatten_meshes).
+  if (instanced || watertight) {
+    scene.add_mesh({positions.data(), positions.size() - 1, tris.data(), tris.size()});
+    scene.add_instance(0, Affine{});
+  } else {
+    scene.add_world_mesh({positions.data(), positions.size() - 1, tris.data(), tris.size()});
+  }
   const auto t_build = std::chrono::steady_clock::now();
   scene.commit();
   const double build = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_build).count();
-  std::printf("triangles %zu build_seconds %.3f bvh_bytes %zu triangle_test %s\n", tris.size(), build,
-              scene.memory_bytes(), watertight ? "watertight" : "embree");
+  std::printf("triangles %zu build_seconds %.3f bvh_bytes %zu triangle_test %s %s\n", tris.size(), build,
+              scene.memory_bytes(), watertight ? "watertight" : "embree",
+              instanced || watertight ? "instanced" : "world mesh");
 
   for (const bool occlusion : {false, true}) {
     const std::size_t chunk = 4096;

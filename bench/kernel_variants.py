@@ -11,7 +11,10 @@ settings) renders once per engine to warm up, then --repeats times in turn:
 Strata with the kernel its scene gets (the render's metadata names the variant,
 strata.<layer>.kernel), Strata with scene.strata.debug_general_kernel (every scene
 feature compiled in: textures, normal maps, dielectrics, first-hit data; the same
-image), and Cycles, so all three see the same machine load. Combined only by
+image), and Cycles, so all three see the same machine load. --instanced adds the
+specialised kernel with every object an Embree instance
+(scene.strata.debug_flatten_meshes off: two-level traversal, as before single-user
+meshes were flattened). Combined only by
 default (the variant then also drops the first-hit data); --passes turns on the
 passes compare_cycles.py matches. With --embree-limit, the limit is measured on the
 scene's triangles once per round, and its median is the one rays/s are compared with. Reported per configuration: median wall time of
@@ -34,7 +37,9 @@ sys.path.insert(0, HERE)
 import compare_cycles as C  # noqa: E402  (scene list, matched preparation, Embree limit)
 
 U = C.U
-CONFIGS = (("specialised", "STRATA", False), ("general", "STRATA", True), ("Cycles", "CYCLES", False))
+# (label, engine, general kernel, flatten single-user meshes)
+CONFIGS = (("specialised", "STRATA", False, True), ("general", "STRATA", True, True), ("Cycles", "CYCLES", False, True))
+INSTANCED = ("instanced", "STRATA", False, False)
 
 
 def parse_args():
@@ -48,6 +53,8 @@ def parse_args():
     p.add_argument("--threads", type=int, default=2)
     p.add_argument("--passes", action="store_true", help="the matched passes on, as compare_cycles.py")
     p.add_argument("--embree-limit", metavar="PATH")
+    p.add_argument("--instanced", action="store_true",
+                   help="also the specialised kernel with every object an Embree instance")
     p.add_argument("--out", default=os.path.join(HERE, "results"))
     a = p.parse_args(argv)
     quick = dict(scenes="cornell", resolution=32, samples=8, repeats=1)
@@ -62,7 +69,7 @@ def parse_args():
     return a
 
 
-def prepare(path, args, general):
+def prepare(path, args, general, flatten=True):
     scene = C.prepare(path, args, args.samples, 0)
     if not args.passes:
         layer = bpy.context.view_layer
@@ -71,17 +78,19 @@ def prepare(path, args, general):
         layer.strata.use_pass_path_classes = False
         layer.strata.light_path_passes.clear()
     scene.strata.debug_general_kernel = general
+    scene.strata.debug_flatten_meshes = flatten
     return scene
 
 
-def render(path, args, name, engine, general):
-    scene = prepare(path, args, general)
+def render(path, args, name, engine, general, flatten=True):
+    scene = prepare(path, args, general, flatten)
     pixels, seconds = U.render(scene, engine)
     U.check_finite(pixels, f"{name} render")
     row = dict(seconds=seconds, msps=pixels.shape[0] * pixels.shape[1] * args.samples / seconds / 1e6)
     if engine == "STRATA":
         meta = U.render_metadata()
-        row.update(core=float(meta["render_time"]), rays=float(meta["rays_per_second"]), kernel=meta["kernel"])
+        row.update(core=float(meta["render_time"]), rays=float(meta["rays_per_second"]), kernel=meta["kernel"],
+                   bvh=int(meta["bvh_memory_bytes"]))
         U.check(general == ("surface detail" in row["kernel"] and "dielectrics" in row["kernel"]),
                 f"{name}: kernel '{row['kernel']}'")
     return row
@@ -92,6 +101,7 @@ def main():
     U.require_strata()
     os.makedirs(args.out, exist_ok=True)
     scenes = C.bench_scenes(args.scenes)
+    configs = CONFIGS + ((INSTANCED,) if args.instanced else ())
     lines = ["## The lean kernel: specialised against general, and Cycles", "",
              f"Command: `{args.command}`", "", f"Machine: {C.machine()}.", "",
              f"{args.resolution}x{args.resolution} px, {args.samples} samples, {args.threads} threads, "
@@ -102,15 +112,15 @@ def main():
         name = os.path.splitext(os.path.basename(path))[0]
         sargs = C.scene_args(name, args)
         sargs.samples = args.samples
-        for label, engine, general in CONFIGS:
-            render(path, sargs, label, engine, general)   # warm-up
-        runs = {label: [] for label, _, _ in CONFIGS}
+        for label, engine, general, flatten in configs:
+            render(path, sargs, label, engine, general, flatten)   # warm-up
+        runs = {label: [] for label, _, _, _ in configs}
         limits = []   # measured in every round too, so it sees the renders' machine load
         for _ in range(args.repeats):
             if args.embree_limit:
                 limits.append(C.scene_limit(args.embree_limit, path, sargs))
-            for label, engine, general in CONFIGS:
-                runs[label].append(render(path, sargs, label, engine, general))
+            for label, engine, general, flatten in configs:
+                runs[label].append(render(path, sargs, label, engine, general, flatten))
         limit = None
         if limits:
             limit = {k: statistics.median(x[k] for x in limits) for k in ("intersect", "occluded")}
@@ -122,21 +132,24 @@ def main():
                for label, rows in runs.items()}
         lines += [f"### {name}", "",
                   "| configuration | kernel | wall (s) | Msamples/s | core (s) | Mrays/s | "
-                  "of the Embree limit (intersect / occluded) |", "|---|---|---:|---:|---:|---:|---:|"]
-        for label, _, _ in CONFIGS:
+                  "of the Embree limit (intersect / occluded) | BVH bytes |", "|---|---|---:|---:|---:|---:|---:|---:|"]
+        for label, _, _, _ in configs:
             rows = runs[label]
             if "kernel" in rows[0]:
                 rays = statistics.median(r["rays"] for r in rows)
                 frac = (f"{rays / limit['intersect']:.0%} / {rays / limit['occluded']:.0%}" if limit else "n/a")
                 strata = (f"{rows[0]['kernel']} | {med[label]['seconds']:.3f} | {med[label]['msps']:.3f} | "
-                          f"{statistics.median(r['core'] for r in rows):.3f} | {rays / 1e6:.2f} | {frac} |")
+                          f"{statistics.median(r['core'] for r in rows):.3f} | {rays / 1e6:.2f} | {frac} | "
+                          f"{rows[0]['bvh']} |")
             else:
-                strata = f"(Cycles) | {med[label]['seconds']:.3f} | {med[label]['msps']:.3f} | n/a | n/a | n/a |"
+                strata = f"(Cycles) | {med[label]['seconds']:.3f} | {med[label]['msps']:.3f} | n/a | n/a | n/a | n/a |"
             lines.append(f"| {label} | {strata}")
         ratio = lambda a, b: statistics.median(x["seconds"] / y["seconds"] for x, y in zip(runs[a], runs[b]))
         lines += ["", f"Time ratios (median over adjacent runs): specialised / general "
                   f"{ratio('specialised', 'general'):.3f}, specialised / Cycles {ratio('specialised', 'Cycles'):.3f}, "
-                  f"general / Cycles {ratio('general', 'Cycles'):.3f}."]
+                  f"general / Cycles {ratio('general', 'Cycles'):.3f}"
+                  + (f", specialised / instanced {ratio('specialised', 'instanced'):.3f}, "
+                     f"instanced / Cycles {ratio('instanced', 'Cycles'):.3f}" if args.instanced else "") + "."]
         if limit:
             lines += ["", f"Embree limit on this scene's {limit['triangles']} triangles: {limit['output']}."]
         lines.append("")
