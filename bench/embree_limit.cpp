@@ -114,8 +114,7 @@ int main(int argc, char** argv) {
   lo = centre - quarter;
   hi = centre + quarter;
   EmbreeScene scene(threads, watertight ? TriangleTest::Watertight : TriangleTest::Embree);
-  // The renderer flattens only with Embree's triangles (RenderSettings::flatten_meshes).
-  if (instanced || watertight) {
+  if (instanced) {
     scene.add_mesh({positions.data(), positions.size() - 1, tris.data(), tris.size()});
     scene.add_instance(0, Affine{});
   } else {
@@ -126,7 +125,7 @@ int main(int argc, char** argv) {
   const double build = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_build).count();
   std::printf("triangles %zu build_seconds %.3f bvh_bytes %zu triangle_test %s %s\n", tris.size(), build,
               scene.memory_bytes(), watertight ? "watertight" : "embree",
-              instanced || watertight ? "instanced" : "world mesh");
+              instanced ? "instanced" : "world mesh");
 
   for (const bool occlusion : {false, true}) {
     const std::size_t chunk = 4096;

@@ -329,17 +329,13 @@ RenderScene::RenderScene(const SceneDesc& desc, const FilmDesc& film, const Rend
   // vertices are transformed by the very float operations hit points are rebuilt with
   // (make_surface_point, emissive triangles: to_world.point), so the traced triangle
   // and the rebuilt one are the same bit for bit.
-  // Not with the watertight test: its t in world coordinates errs by more than the
-  // origin offset on anisotropically scaled triangles (math/ray_offset.h bounds the
-  // hit point per axis; the test's shear mixes the axes), so spawned rays can re-hit.
-  const bool flatten = settings.flatten_meshes && !settings.watertight_intersection;
   std::vector<std::uint32_t> mesh_users(meshes_.size(), 0);
   for (const RenderInstance& inst : instances_) ++mesh_users[inst.mesh];
   flattened_positions_.resize(instances_.size());
   for (std::size_t i = 0; i < instances_.size(); ++i) {
     const RenderInstance& inst = instances_[i];
     const RenderMesh& m = meshes_[inst.mesh];
-    if (!flatten || mesh_users[inst.mesh] != 1) {
+    if (!settings.flatten_meshes || mesh_users[inst.mesh] != 1) {
       accel_.add_instance(inst.mesh, inst.to_world);
       continue;
     }

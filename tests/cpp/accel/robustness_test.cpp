@@ -5,9 +5,7 @@
 //    hit point's error bound, the point rebuilt from barycentrics) may never re-hit; the
 //    lecture's cos-blended epsilon and a fixed epsilon are measured beside it; each
 //    triangle is traced as an Embree instance and as a world mesh (a flattened
-//    object: its vertices transformed as the renderer rebuilds hit points; the
-//    watertight test there is only measured: it is why only Embree's triangles are
-//    flattened);
+//    object: its vertices transformed as the renderer rebuilds hit points);
 //  - watertightness (Embree's verify): rays from inside a finely tessellated sphere,
 //    far from the origin and at it, aimed exactly at its vertices, at its edge
 //    midpoints or anywhere, must never escape with watertight_intersection.
@@ -147,11 +145,8 @@ TEST(Robustness, SpawnedRaysNeverReintersectTheirTriangle) {
   EXPECT_EQ(strata_failures_embree, 0);
   std::printf("the triangle as a world mesh, Strata's offset: %ld (watertight) / %ld (Embree's) self-intersections\n",
               strata_failures_world[0], strata_failures_world[1]);
+  EXPECT_EQ(strata_failures_world[0], 0);
   EXPECT_EQ(strata_failures_world[1], 0);
-  // The watertight test's t in world space errs by more than the offset on
-  // anisotropically scaled triangles (its shear mixes the axes the hit point's error is
-  // bounded per), so RenderScene keeps instances with it.
-  EXPECT_GT(strata_failures_world[0], 0) << "the watertight test no longer re-hits world meshes: flatten with it too";
   EXPECT_GT(failures[1] + failures[2], 0) << "the naive offsets should fail somewhere in 10^-8..10^8";
 }
 
@@ -327,7 +322,7 @@ std::array<long, 3> watertight_sphere_escapes(const Vec3d& centre, bool watertig
       ++escaped[i % 3];
   }
   const bool flattened = !scene.flattened_positions(0).empty();
-  EXPECT_EQ(flattened, flatten && !watertight);  // the watertight test keeps instances
+  EXPECT_EQ(flattened, flatten);
   std::printf("sphere at (%g, %g, %g), %s triangles, %s: %ld of %ld rays escaped (vertex %ld, edge %ld, random %ld)\n",
               centre.x, centre.y, centre.z, watertight ? "watertight" : "Embree's", flattened ? "flattened" : "instanced",
               escaped[0] + escaped[1] + escaped[2], rays, escaped[0], escaped[1], escaped[2]);

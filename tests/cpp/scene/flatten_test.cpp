@@ -84,8 +84,7 @@ TEST(Flatten, SingleUserMeshesAreTracedInWorldSpaceAsHitPointsAreRebuilt) {
     const RenderScene inst(desc, film, flatten_settings(false, watertight), warnings);
     for (std::uint32_t i = 0; i < desc.instances.size(); ++i) {
       EXPECT_TRUE(inst.flattened_positions(i).empty()) << i;
-      // The watertight test keeps every object an instance (RenderSettings::flatten_meshes).
-      const bool single_user = desc.instances[i].mesh != 1 && !watertight;
+      const bool single_user = desc.instances[i].mesh != 1;
       const std::vector<Vec3>& world = flat.flattened_positions(i);
       ASSERT_EQ(world.empty(), !single_user) << desc.instances[i].name;
       if (!single_user) continue;
@@ -106,7 +105,7 @@ TEST(Flatten, SingleUserMeshesAreTracedInWorldSpaceAsHitPointsAreRebuilt) {
 TEST(Flatten, HitsNameTheSameObjectAndTriangleAsInstances) {
   const SceneDesc desc = mixed_scene();
   const FilmDesc film = test::film(32, 24);
-  for (const bool watertight : {false}) {
+  for (const bool watertight : {false, true}) {
     std::vector<std::string> warnings;
     const RenderScene flat(desc, film, flatten_settings(true, watertight), warnings);
     const RenderScene inst(desc, film, flatten_settings(false, watertight), warnings);
@@ -192,7 +191,7 @@ std::vector<float> render_combined(const SceneDesc& s, const RenderSettings& rs,
 // tenth (one flipped sample of 16).
 TEST(Flatten, FlattenedAndInstancedRendersAgree) {
   const SceneDesc desc = mixed_scene();
-  for (const bool watertight : {false}) {
+  for (const bool watertight : {false, true}) {
     std::size_t bytes_flat = 0, bytes_inst = 0;
     const std::vector<float> a = render_combined(desc, flatten_settings(true, watertight), &bytes_flat);
     const std::vector<float> b = render_combined(desc, flatten_settings(false, watertight), &bytes_inst);

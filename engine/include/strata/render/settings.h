@@ -57,10 +57,7 @@ struct RenderSettings {
   /// A mesh that only one object uses is traced in world space in the top-level BVH
   /// (one-level traversal, as Cycles does); meshes several objects share stay Embree
   /// instances. Off: every object is an instance (for tests and the bench; the image
-  /// differs only by the rounding of ray/triangle tests in another space). Only with
-  /// Embree's triangles: the watertight test in world space can re-hit the triangle a
-  /// ray leaves (Robustness.SpawnedRaysNeverReintersectTheirTriangle), so with
-  /// watertight_intersection every object stays an instance.
+  /// differs only by the rounding of ray/triangle tests in another space).
   bool flatten_meshes = true;
   /// Adaptive sampling, as Cycles names it: a pixel stops once the error estimated
   /// from its two half images falls below the threshold (and its neighbours' too).
