@@ -246,7 +246,18 @@ RenderScene::RenderScene(const SceneDesc& desc, const FilmDesc& film, const Rend
     meshes_.push_back(convert_mesh(repaired ? *repaired : desc.meshes[i], mesh_uvs[i], mesh_tangents[i],
                                    mesh_generated[i], settings.consistent_normals, warnings));
   }
-  if (any_texture_use) textures_ = TextureSet(desc.textures, desc.color_config, warnings);
+  if (any_texture_use) {
+    // Normal maps are read at the finest level (scene/surface_point.cpp), unfiltered.
+    std::vector<bool> finest_level_reads(desc.textures.size(), false);
+    for (const RenderMaterial& m : materials_)
+      if (m.normal_map.texture >= 0 && std::size_t(m.normal_map.texture) < desc.textures.size())
+        finest_level_reads[std::size_t(m.normal_map.texture)] = true;
+    for (std::size_t t = 0; t < desc.textures.size(); ++t)  // a UDIM image reads its tiles
+      if (finest_level_reads[t])
+        for (const auto& tile : desc.textures[t].udim_tiles)
+          if (tile.second < desc.textures.size()) finest_level_reads[tile.second] = true;
+    textures_ = TextureSet(desc.textures, desc.color_config, warnings, finest_level_reads);
+  }
 
   // Instances: camera-relative transforms (translate in double, then round to float).
   std::vector<EmissiveTriangle> emitters;

@@ -19,6 +19,7 @@
 #include <system_error>
 
 #include "strata/core/error.h"
+#include "strata/texture/finest_level_image.h"
 
 namespace strata {
 
@@ -147,6 +148,8 @@ struct TextureSet::Impl {
     /// alone lack Cycles' darker edges (3.6-5 % too bright).
     bool srgb_after_lookup = false;
     OIIO::TextureSystem::TextureHandle* linear_handle = nullptr;
+    /// The finest level in memory, for lookups without a footprint (finest_level_reads).
+    std::unique_ptr<FinestLevelImage> finest;
     int width = 0, height = 0;
     std::size_t bytes = 0;
     /// A UDIM image: (tile number, entry of the tile), sorted by tile number.
@@ -179,7 +182,7 @@ TextureSet::TextureSet(TextureSet&&) noexcept = default;
 TextureSet& TextureSet::operator=(TextureSet&&) noexcept = default;
 
 TextureSet::TextureSet(const std::vector<TextureDesc>& textures, const std::string& color_config,
-                       std::vector<std::string>& warnings)
+                       std::vector<std::string>& warnings, const std::vector<bool>& finest_level_reads)
     : impl_(std::make_unique<Impl>()) {
   if (textures.empty()) return;
   Impl& impl = *impl_;
@@ -312,6 +315,12 @@ TextureSet::TextureSet(const std::vector<TextureDesc>& textures, const std::stri
     e.width = rgba.spec().width;
     e.height = rgba.spec().height;
     e.bytes = std::size_t(e.width) * e.height * 4 * sizeof(float) * 4 / 3;
+    if (i < finest_level_reads.size() && finest_level_reads[i] && e.options.interpmode == OIIO::TextureOpt::InterpBilinear) {
+      // Level 0 of the MIP file is these texels unchanged (before the linear pyramid).
+      e.finest = std::make_unique<FinestLevelImage>(e.width, e.height, static_cast<const float*>(rgba.localpixels()),
+                                                    d.extension);
+      e.bytes += e.finest->memory_bytes();
+    }
     if (e.srgb_after_lookup) {
       // Minified lookups average light: a second pyramid, of linear values.
       linearise_as_cycles_samples(rgba, d.extension == TextureExtension::Repeat);
@@ -357,7 +366,9 @@ TextureSample TextureSet::lookup(std::uint32_t texture, float u, float v, const 
       f = {};  // under a texel: the finest level, as Cycles interpolates it
     }
   }
-  if (!impl_->system->texture(handle, nullptr, options, u, 1.0f - v, f.du_dx, -f.dv_dx, f.du_dy, -f.dv_dy, 4,
+  const bool point = f.du_dx == 0 && f.dv_dx == 0 && f.du_dy == 0 && f.dv_dy == 0;
+  if (!(point && e.finest && e.finest->bilinear(u, 1.0f - v, result)) &&
+      !impl_->system->texture(handle, nullptr, options, u, 1.0f - v, f.du_dx, -f.dv_dx, f.du_dy, -f.dv_dy, 4,
                               result))
     return {Rgb(1.0f, 0.0f, 1.0f), 1.0f};
   if (linearise)

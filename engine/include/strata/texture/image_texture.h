@@ -33,8 +33,11 @@ class TextureSet {
  public:
   TextureSet();
   /// Loads every texture; problems become warnings ("image 'name': ..."), never errors.
+  /// `finest_level_reads[i]` (when given): texture i is looked up at its finest level
+  /// (normal maps), so a Linear one keeps that level in memory and its footprint-free
+  /// lookups skip the texture system (texture/finest_level_image.h: the same values).
   TextureSet(const std::vector<TextureDesc>& textures, const std::string& color_config,
-             std::vector<std::string>& warnings);
+             std::vector<std::string>& warnings, const std::vector<bool>& finest_level_reads = {});
   ~TextureSet();
   TextureSet(TextureSet&&) noexcept;
   TextureSet& operator=(TextureSet&&) noexcept;
