@@ -8,6 +8,7 @@ import os
 import sys
 
 import bpy
+from mathutils import Vector
 
 
 def clear_file():
@@ -64,6 +65,29 @@ def camera(scene, location, pitch, lens):
     cam.data.lens = lens
     cam.location = location
     cam.rotation_euler = (pitch, 0.0, 0.0)
+    scene.collection.objects.link(cam)
+    scene.camera = cam
+    return cam
+
+
+def aimed_area_lamp(scene, location, target, size, energy, name="Lamp"):
+    """A square area lamp at `location` facing `target` (its -Z towards it)."""
+    lamp = bpy.data.objects.new(name, bpy.data.lights.new(name, 'AREA'))
+    lamp.data.shape = 'SQUARE'
+    lamp.data.size = size
+    lamp.data.energy = energy
+    lamp.location = location
+    lamp.rotation_euler = (Vector(target) - lamp.location).to_track_quat('-Z', 'Y').to_euler()
+    scene.collection.objects.link(lamp)
+    return lamp
+
+
+def aimed_camera(scene, location, target, lens):
+    """A camera at `location` looking at `target` (+Y up), made the scene's camera."""
+    cam = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
+    cam.data.lens = lens
+    cam.location = location
+    cam.rotation_euler = (Vector(target) - cam.location).to_track_quat('-Z', 'Y').to_euler()
     scene.collection.objects.link(cam)
     scene.camera = cam
     return cam

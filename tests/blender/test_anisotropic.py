@@ -30,10 +30,10 @@ import sys
 
 import bpy
 import numpy as np
-from mathutils import Vector
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import strata_test_utils as U  # noqa: E402
+from scene_parts import aimed_area_lamp, aimed_camera  # noqa: E402
 
 RESOLUTION = 64
 BLOCKS = 4
@@ -56,19 +56,8 @@ def build_scene():
     sphere = bpy.context.object
     sphere.name = "Sphere"
     bpy.ops.object.shade_smooth()
-    lamp = bpy.data.objects.new("Lamp", bpy.data.lights.new("Lamp", 'AREA'))
-    lamp.data.shape = 'SQUARE'
-    lamp.data.size = 1.0
-    lamp.data.energy = 300.0
-    lamp.location = (-1.0, -3.0, 3.0)
-    lamp.rotation_euler = (Vector((0, 0, 0.4)) - lamp.location).to_track_quat('-Z', 'Y').to_euler()
-    scene.collection.objects.link(lamp)
-    cam = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
-    cam.data.lens = 100.0
-    cam.location = (0.0, -3.0, 0.7)
-    cam.rotation_euler = (Vector((0, 0, 0.4)) - cam.location).to_track_quat('-Z', 'Y').to_euler()
-    scene.collection.objects.link(cam)
-    scene.camera = cam
+    aimed_area_lamp(scene, (-1.0, -3.0, 3.0), (0, 0, 0.4), size=1.0, energy=300.0)
+    aimed_camera(scene, (0.0, -3.0, 0.7), (0, 0, 0.4), lens=100.0)
     U.matched_settings.apply(scene, samples=SAMPLES, seed=0, resolution=(RESOLUTION, RESOLUTION), threads=2)
     return scene, sphere
 

@@ -49,10 +49,10 @@ import sys
 
 import bpy
 import numpy as np
-from mathutils import Vector
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import strata_test_utils as U  # noqa: E402
+from scene_parts import aimed_area_lamp, aimed_camera  # noqa: E402
 
 RESOLUTION = 64
 BLOCKS = 4
@@ -88,19 +88,8 @@ def build_scene():
     bpy.context.object.data.materials.append(U.diffuse_material("Floor", (0.5, 0.5, 0.5)))
     bpy.ops.mesh.primitive_plane_add(size=0.8, location=(0, 0.9, 0.4), rotation=(1.5708, 0, 0))
     bpy.context.object.data.materials.append(U.diffuse_material("Backdrop", (0.8, 0.2, 0.1)))
-    lamp = bpy.data.objects.new("Lamp", bpy.data.lights.new("Lamp", 'AREA'))
-    lamp.data.shape = 'SQUARE'
-    lamp.data.size = 1.0
-    lamp.data.energy = 300.0
-    lamp.location = (0.8, 2.0, 2.0)
-    lamp.rotation_euler = (Vector((0, 0, 0.4)) - lamp.location).to_track_quat('-Z', 'Y').to_euler()
-    scene.collection.objects.link(lamp)
-    cam = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
-    cam.data.lens = 100.0
-    cam.location = (0.0, -3.0, 0.9)
-    cam.rotation_euler = (Vector((0, 0, 0.4)) - cam.location).to_track_quat('-Z', 'Y').to_euler()
-    scene.collection.objects.link(cam)
-    scene.camera = cam
+    aimed_area_lamp(scene, (0.8, 2.0, 2.0), (0, 0, 0.4), size=1.0, energy=300.0)
+    aimed_camera(scene, (0.0, -3.0, 0.9), (0, 0, 0.4), lens=100.0)
     U.matched_settings.apply(scene, samples=SAMPLES, seed=0, resolution=(RESOLUTION, RESOLUTION), threads=2)
     return scene, sphere
 
