@@ -105,6 +105,19 @@ void shoot(const std::vector<std::array<Vec3, 3>>& tris, const Vec3& target, con
 
 const Vec3 kFar{148376.0f, 1234.0f, -223423.0f};  // the robustness sphere's centre
 
+/// Prints the counts (for the README), checks that the watertight test missed none
+/// of at least 99 900 rays; returns the control's misses.
+long check_no_misses(const char* what, const Vec3& centre, const Counts& counts) {
+  std::printf("%s %g %g %g: %ld rays, missed one by one %ld, by 4-lane clusters %ld, by float "
+              "Moller-Trumbore %ld\n",
+              what, centre.x, centre.y, centre.z, counts.rays, counts.missed_one_by_one, counts.missed_by_clusters,
+              counts.missed_by_moller_trumbore);
+  EXPECT_GT(counts.rays, 99900);
+  EXPECT_EQ(counts.missed_one_by_one, 0);
+  EXPECT_EQ(counts.missed_by_clusters, 0);
+  return counts.missed_by_moller_trumbore;
+}
+
 TEST(WatertightTriangle, RaysThroughASharedVertexAlwaysHitItsFan) {
   long control_misses = 0;
   for (const Vec3 centre : {Vec3(0.0f), Vec3(0.37f, -0.21f, 0.05f), kFar}) {
@@ -125,14 +138,7 @@ TEST(WatertightTriangle, RaysThroughASharedVertexAlwaysHitItsFan) {
       for (int i = 0; i < n; ++i) tris.push_back({centre, ring[i], ring[(i + 1) % n]});
       shoot(tris, centre, steep_origins(rng, field, 0.1f, 500), counts);
     }
-    std::printf("vertex %g %g %g: %ld rays, missed one by one %ld, by 4-lane clusters %ld, by float "
-                "Moller-Trumbore %ld\n",
-                centre.x, centre.y, centre.z, counts.rays, counts.missed_one_by_one, counts.missed_by_clusters,
-                counts.missed_by_moller_trumbore);
-    EXPECT_GT(counts.rays, 99900);
-    EXPECT_EQ(counts.missed_one_by_one, 0);
-    EXPECT_EQ(counts.missed_by_clusters, 0);
-    control_misses += counts.missed_by_moller_trumbore;
+    control_misses += check_no_misses("vertex", centre, counts);
   }
   EXPECT_GT(control_misses, 0) << "the rays should be hard: a non-watertight test loses some";
 }
@@ -155,14 +161,7 @@ TEST(WatertightTriangle, RaysThroughASharedEdgeHitOneOfItsTriangles) {
         shoot(tris, target, steep_origins(rng, field, 0.1f, 25), counts);
       }
     }
-    std::printf("edge near %g %g %g: %ld rays, missed one by one %ld, by 4-lane clusters %ld, by float "
-                "Moller-Trumbore %ld\n",
-                centre.x, centre.y, centre.z, counts.rays, counts.missed_one_by_one, counts.missed_by_clusters,
-                counts.missed_by_moller_trumbore);
-    EXPECT_GT(counts.rays, 99900);
-    EXPECT_EQ(counts.missed_one_by_one, 0);
-    EXPECT_EQ(counts.missed_by_clusters, 0);
-    control_misses += counts.missed_by_moller_trumbore;
+    control_misses += check_no_misses("edge near", centre, counts);
   }
   EXPECT_GT(control_misses, 0) << "the rays should be hard: a non-watertight test loses some";
 }
