@@ -67,6 +67,10 @@ Camera::Camera(const CameraDesc& d, const FilmDesc& film, const Vec3d& world_off
     m.m[4 + c] = axis.y;
     m.m[8 + c] = axis.z;
   }
+  // Orthogonal unit axes (every camera but a sheared one; Blender's float matrices are
+  // orthogonal to about 1e-7) keep a unit direction unit to float precision.
+  orthonormal_ = std::abs(dot(m.column(0), m.column(1))) < 1e-6 && std::abs(dot(m.column(0), m.column(2))) < 1e-6 &&
+                 std::abs(dot(m.column(1), m.column(2))) < 1e-6;
   m.translate(-world_offset);
   to_world_ = Affine::from(m);
   forward_ = normalize(-to_world_.column(2));
@@ -104,11 +108,12 @@ Ray Camera::generate_ray(float fx, float fy, float u1, float u2) const {
     tmax = clip_end_;
   } else {
     origin = {0, 0, 0};
-    dir = normalize(Vec3{sx, sy, -1.0f});
-    // Clipping distances are depths along the view axis, not ray lengths.
-    const float inv_depth = 1.0f / -dir.z;
-    tmin = clip_start_ * inv_depth;
-    tmax = clip_end_ * inv_depth;
+    // Clipping distances are depths along the view axis, not ray lengths: the ray
+    // through the frame point at depth 1 is `len` long there.
+    const float len = std::sqrt(sx * sx + sy * sy + 1.0f), inv_len = 1.0f / len;
+    dir = {sx * inv_len, sy * inv_len, -inv_len};
+    tmin = clip_start_ * len;
+    tmax = clip_end_ * len;
   }
 
   if (aperture_radius_ > 0) {
@@ -129,7 +134,7 @@ Ray Camera::generate_ray(float fx, float fy, float u1, float u2) const {
 
   Ray ray;
   ray.origin = to_world_.point(origin);
-  ray.direction = normalize(to_world_.vector(dir));
+  ray.direction = orthonormal_ ? to_world_.vector(dir) : normalize(to_world_.vector(dir));
   ray.tmin = tmin;
   ray.tmax = tmax;
   return ray;

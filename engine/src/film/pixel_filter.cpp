@@ -54,10 +54,10 @@ PixelFilter::PixelFilter(FilterType type, float width) : type_(type), width_(fil
   }
   for (int i = 0; i <= kBins; ++i) cdf_[i] = float(acc[i] / sum);
   cdf_[kBins] = 1.0f;
-  guide_.resize(kBins);
+  guide_.resize(kCells + 1);
   int bin = 0;
-  for (int j = 0; j < kBins; ++j) {
-    const float u = float(j) / float(kBins);
+  for (int j = 0; j <= kCells; ++j) {
+    const float u = float(j) / float(kCells);
     while (bin < kBins - 1 && cdf_[bin + 1] <= u) ++bin;
     guide_[j] = std::uint16_t(bin);
   }
@@ -65,15 +65,19 @@ PixelFilter::PixelFilter(FilterType type, float width) : type_(type), width_(fil
 
 float PixelFilter::sample_1d(float u) const {
   // The bin b with cdf_[b] <= u < cdf_[b + 1] (the last such b where bins are empty),
-  // then linear inside it. The guide brackets it: bins of the guide cells around u
-  // (one more each side covers rounding in u * kBins). A binary search inside, since a
-  // cell in a filter's faint tails spans hundreds of bins.
-  const int j = std::clamp(int(u * float(kBins)), 0, kBins - 1);
-  int lo = guide_[std::max(0, j - 1)], hi = j + 2 < kBins ? guide_[j + 2] : kBins - 1;  // cdf_[lo] <= u
-  while (lo < hi) {
-    const int mid = (lo + hi + 1) / 2;
-    if (cdf_[mid] <= u) lo = mid;
-    else hi = mid - 1;
+  // then linear inside it. The bin is monotone in u, so it lies between the guide's
+  // picks at the ends of u's cell; a binary search only where a cell spans several
+  // bins (the filter's faint tails).
+  const int j = std::clamp(int(u * float(kCells)), 0, kCells - 1);
+  int lo = guide_[j], hi = guide_[j + 1];  // cdf_[lo] <= u
+  if (hi - lo <= 1) {
+    lo += int(hi > lo && cdf_[hi] <= u);
+  } else {
+    while (lo < hi) {
+      const int mid = (lo + hi + 1) / 2;
+      if (cdf_[mid] <= u) lo = mid;
+      else hi = mid - 1;
+    }
   }
   const int bin = lo;
   const float c0 = cdf_[bin], c1 = cdf_[bin + 1];

@@ -83,6 +83,30 @@ TEST(Camera, ScaledCameraObjectDoesNotScaleTheFrame) {
   EXPECT_NEAR(cam.generate_ray(10, 10, 0.5f, 0.5f).origin.x, 1.0f, 1e-6f);
 }
 
+// Ray directions are unit length: for a rotation given in floats (as Blender's matrices
+// are, so its axes are orthogonal only to ~1e-7) and for a sheared camera (a parent
+// with non-uniform scale), whose directions must be normalised again in world space.
+TEST(Camera, RayDirectionsAreUnitForRotatedAndShearedCameras) {
+  const float c = std::cos(0.7f), s = std::sin(0.7f), a = std::cos(1.1f), b = std::sin(1.1f);
+  // Rows of Rz(0.7) * Rx(1.1), each entry rounded to float.
+  const Matrix4d rotated = {double(c), double(-s * a), double(s * b), 1.0,  double(s), double(c * a),
+                            double(-c * b), 2.0, 0.0, double(b), double(a), 3.0, 0, 0, 0, 1};
+  Matrix4d sheared = identity_matrix();
+  sheared[1] = 0.6;  // camera Y leans towards world X
+  for (const Matrix4d& m : {rotated, sheared}) {
+    CameraDesc d = test::camera_looking_down(0, 0, 0, Projection::Perspective, 0.9);
+    d.camera_to_world = m;
+    const Camera cam(d, test::film(64, 48), {});
+    Pcg32 rng(5, 6);
+    double worst = 0;
+    for (int i = 0; i < 10000; ++i) {
+      const Ray r = cam.generate_ray(64 * rng.next_float(), 48 * rng.next_float(), 0.5f, 0.5f);
+      worst = std::max(worst, std::abs(double(length(r.direction)) - 1.0));
+    }
+    EXPECT_LT(worst, 4e-7) << (&m == &rotated ? "rotated" : "sheared");
+  }
+}
+
 TEST(Camera, InvalidDescriptionsAreRejected) {
   CameraDesc d = test::camera_looking_down(0, 0, 0, Projection::Perspective, 0.5);
   d.half_width = 0;

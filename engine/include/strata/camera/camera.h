@@ -44,6 +44,7 @@ class Camera {
   Projection projection_;
   Affine to_world_;  ///< camera -> camera-relative world, scale removed
   Vec3 forward_;     ///< unit view axis (-Z of the camera)
+  bool orthonormal_ = true;  ///< to_world_ is a rotation (no shear left)
   float inv_width_, inv_height_;
   float half_width_, half_height_, shift_x_, shift_y_;
   float pixel_step_x_, pixel_step_y_;  ///< frame units per pixel (at depth 1 for perspective)

@@ -29,11 +29,15 @@ class PixelFilter {
 
  private:
   static constexpr int kBins = 1024;
+  /// Guide cells: u in [j / kCells, (j + 1) / kCells) picks a bin between guide_[j] and
+  /// guide_[j + 1]. Finer than the bins, so that where most samples land a cell spans
+  /// one or two bins and the pick is a compare, not a search (a power of two: u * kCells
+  /// is exact).
+  static constexpr int kCells = 4096;
   FilterType type_;
   float width_;  ///< the support
   std::vector<float> cdf_;  ///< kBins + 1 entries, piecewise-constant density per bin
-  /// Per u in [j / kBins, (j + 1) / kBins): the first bin sample_1d can pick, so the
-  /// search is a step or two instead of a binary search per camera sample.
+  /// kCells + 1 entries: the bin sample_1d picks at u = j / kCells.
   std::vector<std::uint16_t> guide_;
 };
 
