@@ -305,6 +305,7 @@ struct Session::Impl {
     tbb::task_arena arena(settings.threads > 0 ? settings.threads : tbb::task_arena::automatic);
     tbb::enumerable_thread_specific<TileBuffer> buffers;
 
+    double next_estimate_at = 0;
     const AdaptiveSchedule adaptive(settings.adaptive_threshold, settings.adaptive_min_samples, settings.samples);
     if (settings.use_adaptive_sampling) active.assign(std::size_t(film_desc.width) * film_desc.height, 1);
     std::uint32_t s0 = 0;
@@ -320,7 +321,14 @@ struct Session::Impl {
         });
       });
       if (should_stop()) break;
-      relmse_estimate = film.estimate_relmse();
+      // The live estimate is for the status line: refreshed at most once a second and
+      // never for more than 2 % of the time, since it runs on one thread between rounds.
+      if (elapsed() >= next_estimate_at) {
+        const double t0 = elapsed();
+        relmse_estimate = film.estimate_relmse();
+        const double t1 = elapsed();
+        if (std::isfinite(relmse_estimate.load())) next_estimate_at = t1 + std::max(1.0, 50.0 * (t1 - t0));
+      }
       samples_done = s1;
       s0 = s1;
       // Between rounds only: the decision depends on the image, never on timing.
@@ -328,7 +336,7 @@ struct Session::Impl {
           film.update_active_pixels(adaptive.error_limit(), active) == 0)
         break;
     }
-    relmse_estimate = film.estimate_relmse();  // also after a cancelled or timed-out round
+    relmse_estimate = film.estimate_relmse();  // the final one, also after a cancelled or timed-out round
     if (dropped_samples > 0) {
       std::lock_guard lock(mutex);
       warnings.push_back(std::to_string(dropped_samples.load()) +
