@@ -23,23 +23,18 @@
 #include "strata/math/ray_offset.h"
 #include "strata/math/rng.h"
 #include "strata/scene/render_scene.h"
+#include "support/test_scenes.h"
 
 namespace strata {
 namespace {
 
-Vec3 random_direction(Pcg32& rng) {
-  const float z = 1 - 2 * rng.next_float(), phi = 2 * float(M_PI) * rng.next_float();
-  const float r = std::sqrt(std::max(0.0f, 1 - z * z));
-  return {r * std::cos(phi), r * std::sin(phi), z};
-}
-
 /// A random rotation x per-axis scale, and a translation of magnitude 10^U(-8, 8).
 Affine random_transform(Pcg32& rng) {
-  const Frame f = Frame::from_normal(random_direction(rng));
+  const Frame f = Frame::from_normal(test::random_unit_vector(rng, -1.0f));
   const Vec3 scale{std::pow(10.0f, 2 * rng.next_float() - 1), std::pow(10.0f, 2 * rng.next_float() - 1),
                    std::pow(10.0f, 2 * rng.next_float() - 1)};
   const float magnitude = std::pow(10.0f, 16 * rng.next_float() - 8);
-  const Vec3 t = random_direction(rng) * magnitude;
+  const Vec3 t = test::random_unit_vector(rng, -1.0f) * magnitude;
   Affine a;
   const Vec3 cols[3] = {f.t * scale.x, f.b * scale.y, f.n * scale.z};
   for (int r = 0; r < 3; ++r) {
@@ -106,7 +101,7 @@ TEST(Robustness, SpawnedRaysNeverReintersectTheirTriangle) {
       for (int i = 0; i < 100; ++i) {
         Vec3 dir;
         if (i % 2 == 0) {
-          dir = random_direction(rng);
+          dir = test::random_unit_vector(rng, -1.0f);
         } else {  // towards a random point around the triangle
           const float extent = length(e1) + length(e2);
           const Vec3 target = p + Vec3{rng.next_float() - 0.5f, rng.next_float() - 0.5f, rng.next_float() - 0.5f} * (4 * extent);
@@ -184,7 +179,7 @@ TEST(Robustness, OffsetsResolveAThinGapNearTheOrigin) {
     if (b1 + b2 > 1) b1 = 1 - b1, b2 = 1 - b2;
     const Vec3 w0 = xf.point(pos[0]);
     const Vec3 p = w0 + (xf.point(pos[1]) - w0) * b1 + (xf.point(pos[2]) - w0) * b2;
-    Vec3 dir = random_direction(rng);
+    Vec3 dir = test::random_unit_vector(rng, -1.0f);
     if (dir.z < 0) dir.z = -dir.z;
     if (!(dir.z > 1e-3f)) continue;
     const Vec3 origin = offset_ray_origin(p, p_error, ng);
@@ -304,7 +299,7 @@ std::array<long, 3> watertight_sphere_escapes(const Vec3d& centre, bool watertig
   std::array<long, 3> escaped{0, 0, 0};
   rays = 0;
   for (int i = 0; i < 200000; ++i) {
-    const Vec3 origin(centre + Vec3d(random_direction(rng)) * (radius * 0.9 * rng.next_float()));
+    const Vec3 origin(centre + Vec3d(test::random_unit_vector(rng, -1.0f)) * (radius * 0.9 * rng.next_float()));
     Vec3 target;
     if (i % 3 == 0) {
       target = world[rng.next_u32() % world.size()];  // exactly at a vertex
@@ -312,7 +307,7 @@ std::array<long, 3> watertight_sphere_escapes(const Vec3d& centre, bool watertig
       const std::size_t t = rng.next_u32() % triangle_count;
       target = (world[tris[3 * t]] + world[tris[3 * t + 1]]) * 0.5f;  // an edge midpoint
     } else {
-      target = origin + random_direction(rng);
+      target = origin + test::random_unit_vector(rng, -1.0f);
     }
     const Vec3 dir = normalize(target - origin);
     if (!is_finite(dir)) continue;

@@ -13,15 +13,10 @@
 #include "strata/math/frame.h"
 #include "strata/math/rng.h"
 #include "strata/math/watertight_triangle.h"
+#include "support/test_scenes.h"
 
 namespace strata {
 namespace {
-
-Vec3 random_direction(Pcg32& rng) {
-  const float z = 1 - 2 * rng.next_float(), phi = 2 * float(M_PI) * rng.next_float();
-  const float r = std::sqrt(std::max(0.0f, 1 - z * z));
-  return {r * std::cos(phi), r * std::sin(phi), z};
-}
 
 /// Float Möller–Trumbore, the usual non-watertight test, as a control.
 bool moller_trumbore(const Vec3& o, const Vec3& d, const Vec3& p0, const Vec3& p1, const Vec3& p2) {
@@ -52,7 +47,7 @@ struct HeightField {
 HeightField random_height_field(Pcg32& rng, const Vec3& centre) {
   const float step = std::max(std::nextafter(max_component(abs(centre)), 1e30f) - max_component(abs(centre)), 1e-30f);
   const float size = std::max(std::pow(10.0f, 3 * rng.next_float() - 2), 64 * step);
-  return {Frame::from_normal(random_direction(rng)), centre, size};
+  return {Frame::from_normal(test::random_unit_vector(rng, -1.0f)), centre, size};
 }
 
 /// Origins 1-2 sizes below or above the height field, within `radius` sizes of its
@@ -174,7 +169,7 @@ TEST(WatertightTriangle, HitsAgreeWithADoubleReference) {
     for (Vec3& q : p) q = Vec3{rng.next_float(), rng.next_float(), rng.next_float()} * 2.0f - Vec3(1.0f);
     // Aimed at barycentrics in [-0.25, 1.25]: inside, outside and near the edges.
     const float b1 = 1.5f * rng.next_float() - 0.25f, b2 = 1.5f * rng.next_float() - 0.25f;
-    const Vec3 o = random_direction(rng) * 3.0f;
+    const Vec3 o = test::random_unit_vector(rng, -1.0f) * 3.0f;
     const Vec3 d = normalize(p[0] + (p[1] - p[0]) * b1 + (p[2] - p[0]) * b2 - o);
     // Reference: Cramer's rule in double.
     const Vec3d e1 = Vec3d(p[1]) - Vec3d(p[0]), e2 = Vec3d(p[2]) - Vec3d(p[0]), dd(d), s = Vec3d(o) - Vec3d(p[0]);

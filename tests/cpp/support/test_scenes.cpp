@@ -75,8 +75,8 @@ Matrix4d lamp_pointing(const Vec3d& position, const Vec3d& direction) {
           f.t.z, f.b.z, f.n.z, position.z, 0, 0, 0, 1};
 }
 
-Vec3 random_unit_vector(Pcg32& rng) {
-  const float z = 2 * rng.next_float() - 1, phi = 2 * kPi * rng.next_float();
+Vec3 random_unit_vector(Pcg32& rng, float z_sign) {
+  const float z = z_sign * (2 * rng.next_float() - 1), phi = 2 * kPi * rng.next_float();
   const float r = std::sqrt(std::max(0.0f, 1 - z * z));
   return {r * std::cos(phi), r * std::sin(phi), z};
 }

@@ -27,7 +27,8 @@ Matrix4d lamp_pointing(const Vec3d& position, const Vec3d& direction);
 /// shape, and one sun per 25), random but reproducible from `seed`, with positions in
 /// [-extent, extent]^2 x [height, 2 height] and powers over three decades.
 std::vector<LightDesc> random_lamps(std::uint64_t seed, int count, double extent, double height);
-/// A direction uniform on the unit sphere.
-Vec3 random_unit_vector(Pcg32& rng);
+/// A direction uniform on the unit sphere; z = z_sign (2u - 1). z_sign only picks the
+/// stream: the robustness tests use -1, the one their figures in the README came from.
+Vec3 random_unit_vector(Pcg32& rng, float z_sign = 1.0f);
 
 }  // namespace strata::test
