@@ -27,6 +27,14 @@ bool is_stochastic(const AnyLobe& l) {
   return std::visit([](const auto& lobe) { return is_stochastic_lobe<std::decay_t<decltype(lobe)>>; }, l);
 }
 
+/// A lobe's eval, a random walk drawing from the path vertex's numbers when given.
+template <typename L>
+Rgb lobe_eval(const L& lobe, const Vec3& wo, const Vec3& wi, WalkRandom* walk) {
+  if constexpr (is_stochastic_lobe<L>)
+    if (walk) return lobe.eval(wo, wi, *walk);
+  return lobe.eval(wo, wi);
+}
+
 Rgb rgb(const Color3& c) { return {c.r, c.g, c.b}; }
 
 /// Evaluated around ShadingFrames::glossy (see bsdf.h).
@@ -192,7 +200,7 @@ struct LocalPair {
 
 }  // namespace
 
-BsdfEval Bsdf::eval(const ShadingFrames& frames, const Vec3& wo_world, const Vec3& wi_world) const {
+BsdfEval Bsdf::eval(const ShadingFrames& frames, const Vec3& wo_world, const Vec3& wi_world, WalkRandom* walk) const {
   if (single_lambert_) {
     BsdfEval e;
     const float cos_o = dot(frames.diffuse.n, wo_world), cos_i = dot(frames.diffuse.n, wi_world);
@@ -202,10 +210,11 @@ BsdfEval Bsdf::eval(const ShadingFrames& frames, const Vec3& wo_world, const Vec
     }
     return e;
   }
-  return eval_except(frames, wo_world, wi_world, -1);
+  return eval_except(frames, wo_world, wi_world, -1, walk);
 }
 
-BsdfEval Bsdf::eval_except(const ShadingFrames& frames, const Vec3& wo_world, const Vec3& wi_world, int skip) const {
+BsdfEval Bsdf::eval_except(const ShadingFrames& frames, const Vec3& wo_world, const Vec3& wi_world, int skip,
+                           WalkRandom* walk) const {
   BsdfEval e;
   if (non_delta_weight_ <= 0) return e;
   const LocalPair d(frames, wo_world, wi_world);
@@ -219,7 +228,8 @@ BsdfEval Bsdf::eval_except(const ShadingFrames& frames, const Vec3& wo_world, co
     const bool reflection_frame = in_reflection_frame(c.lobe);
     const Vec3& wo = reflection_frame ? d.wo_g : d.wo_d;
     const Vec3& wi = reflection_frame ? d.wi_g : d.wi_d;
-    const Rgb f = std::visit([&](const auto& l) { return l.eval(wo, wi); }, c.lobe) * c.weight * c.view.at(wo.z);
+    const Rgb f = std::visit([&](const auto& l) { return lobe_eval(l, wo, wi, walk); }, c.lobe) * c.weight *
+                  c.view.at(wo.z);
     if (w[i] > 0) pdf += w[i] * std::visit([&](const auto& l) { return l.pdf(wo, wi); }, c.lobe);
     if (diffuse)
       e.diffuse += f;
@@ -249,7 +259,7 @@ float Bsdf::pdf(const ShadingFrames& frames, const Vec3& wo_world, const Vec3& w
 }
 
 std::optional<BsdfSample> Bsdf::sample(const ShadingFrames& frames, const Vec3& wo_world, float u_lobe, float u1,
-                                       float u2, float uc) const {
+                                       float u2, float uc, WalkRandom* walk) const {
   if (count_ == 0) return std::nullopt;
   if (single_lambert_) {  // cosine-weighted: the weight is the colour itself
     if (!(dot(frames.diffuse.n, wo_world) > 0)) return std::nullopt;
@@ -274,7 +284,13 @@ std::optional<BsdfSample> Bsdf::sample(const ShadingFrames& frames, const Vec3& 
   const BsdfClosure& c = closures_[pick];
   const Frame& frame = in_reflection_frame(c.lobe) ? frames.glossy : frames.diffuse;
   const Vec3 wo_local = frame.to_local(wo_world);
-  const auto s = std::visit([&](const auto& l) { return l.sample(wo_local, u1, u2, uc); }, c.lobe);
+  const auto s = std::visit(
+      [&](const auto& l) {
+        if constexpr (is_stochastic_lobe<std::decay_t<decltype(l)>>)
+          if (walk) return l.sample(wo_local, *walk);
+        return l.sample(wo_local, u1, u2, uc);
+      },
+      c.lobe);
   if (!s) return std::nullopt;
   const Vec3 wi = frame.to_world(s->wi);
   const bool transmission = s->wi.z < 0;
@@ -289,13 +305,13 @@ std::optional<BsdfSample> Bsdf::sample(const ShadingFrames& frames, const Vec3& 
                       s->scatter, true, transmission, eta};
   // A non-delta direction: the whole mixture's f and pdf (one-sample MIS over lobes).
   if (!is_stochastic(c.lobe)) {
-    const BsdfEval e = eval(frames, wo_world, wi);
+    const BsdfEval e = eval(frames, wo_world, wi, walk);
     if (!(e.pdf > 0)) return std::nullopt;
     return BsdfSample{wi, e.total() / e.pdf, e.pdf, s->scatter, false, transmission, eta};
   }
   // A random walk's value is its sample's (its eval is another estimate, of another
   // expectation in Cycles' walk); the other lobes add theirs, as Cycles does.
-  const BsdfEval others = eval_except(frames, wo_world, wi, pick);
+  const BsdfEval others = eval_except(frames, wo_world, wi, pick, walk);
   const float pdf = others.pdf + pick_probability * s->pdf;
   if (!(pdf > 0)) return std::nullopt;
   const Rgb f = others.total() + s->weight * (s->pdf * c.view.at(wo_local.z)) * c.weight;

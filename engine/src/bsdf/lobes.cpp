@@ -355,10 +355,14 @@ void MultiscatterGgxLobe::set_rotation(float radians) {
 }
 
 Rgb MultiscatterGgxLobe::eval(const Vec3& wo, const Vec3& wi) const {
+  WalkRandom walk = WalkRandom::seeded(walk_seed(wo, wi));
+  return eval(wo, wi, walk);
+}
+
+Rgb MultiscatterGgxLobe::eval(const Vec3& wo, const Vec3& wi, WalkRandom& walk) const {
   if (wo.z <= 0 || wi.z <= 0) return Rgb(0.0f);
   if (!(pdf(wo, wi) > 0)) return Rgb(0.0f);
-  return walk_conductor_eval(rotation.to_rotated(wo), rotation.to_rotated(wi), alpha_x, alpha_y, eta, colours,
-                             walk_seed(wo, wi));
+  return walk_conductor_eval(rotation.to_rotated(wo), rotation.to_rotated(wi), alpha_x, alpha_y, eta, colours, walk);
 }
 
 float MultiscatterGgxLobe::pdf(const Vec3& wo, const Vec3& wi) const {
@@ -367,10 +371,14 @@ float MultiscatterGgxLobe::pdf(const Vec3& wo, const Vec3& wi) const {
 }
 
 std::optional<LobeSample> MultiscatterGgxLobe::sample(const Vec3& wo, float u1, float u2, float uc) const {
+  WalkRandom walk = WalkRandom::seeded(sample_seed(u1, u2, uc));
+  return sample(wo, walk);
+}
+
+std::optional<LobeSample> MultiscatterGgxLobe::sample(const Vec3& wo, WalkRandom& walk) const {
   if (wo.z <= 0) return std::nullopt;
   WalkSample s;
-  if (!walk_conductor_sample(rotation.to_rotated(wo), alpha_x, alpha_y, eta, colours, sample_seed(u1, u2, uc), s))
-    return std::nullopt;
+  if (!walk_conductor_sample(rotation.to_rotated(wo), alpha_x, alpha_y, eta, colours, walk, s)) return std::nullopt;
   const Vec3 wi = rotation.from_rotated(s.wi);
   const float p = pdf(wo, wi);
   if (!(wi.z > 0) || !(p > 0) || is_black(s.weight)) return std::nullopt;
@@ -378,8 +386,13 @@ std::optional<LobeSample> MultiscatterGgxLobe::sample(const Vec3& wo, float u1, 
 }
 
 Rgb MultiscatterGgxGlassLobe::eval(const Vec3& wo, const Vec3& wi) const {
+  WalkRandom walk = WalkRandom::seeded(walk_seed(wo, wi));
+  return eval(wo, wi, walk);
+}
+
+Rgb MultiscatterGgxGlassLobe::eval(const Vec3& wo, const Vec3& wi, WalkRandom& walk) const {
   if (wo.z <= 0 || wi.z == 0) return Rgb(0.0f);
-  return walk_dielectric_eval(wo, wi, alpha, eta, colours, walk_seed(wo, wi));
+  return walk_dielectric_eval(wo, wi, alpha, eta, colours, walk);
 }
 
 float MultiscatterGgxGlassLobe::pdf(const Vec3& wo, const Vec3& wi) const {
@@ -388,9 +401,14 @@ float MultiscatterGgxGlassLobe::pdf(const Vec3& wo, const Vec3& wi) const {
 }
 
 std::optional<LobeSample> MultiscatterGgxGlassLobe::sample(const Vec3& wo, float u1, float u2, float uc) const {
+  WalkRandom walk = WalkRandom::seeded(sample_seed(u1, u2, uc));
+  return sample(wo, walk);
+}
+
+std::optional<LobeSample> MultiscatterGgxGlassLobe::sample(const Vec3& wo, WalkRandom& walk) const {
   if (wo.z <= 0) return std::nullopt;
   WalkSample s;
-  if (!walk_dielectric_sample(wo, alpha, eta, colours, sample_seed(u1, u2, uc), s)) return std::nullopt;
+  if (!walk_dielectric_sample(wo, alpha, eta, colours, walk, s)) return std::nullopt;
   const float p = pdf(wo, s.wi);
   if (s.wi.z == 0 || !(p > 0) || is_black(s.weight)) return std::nullopt;
   return LobeSample{s.wi, s.weight, p, Scatter::Glossy, false};

@@ -18,28 +18,6 @@ constexpr int kMaxOrder = 10;
 float saturate(float x) { return std::clamp(x, 0.0f, 1.0f); }
 float safe_sqrt(float x) { return std::sqrt(std::max(0.0f, x)); }
 
-/// PCG32 on a seed: the walk's random numbers (any uniform source gives the same
-/// expected value; the walk only needs them independent of the path's).
-struct WalkRng {
-  std::uint64_t state;
-  explicit WalkRng(std::uint32_t seed) {
-    // splitmix64 of the seed: nearby seeds start far apart.
-    std::uint64_t z = (std::uint64_t(seed) + 1) * 0x9e3779b97f4a7c15ULL;
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    state = z ^ (z >> 31);
-    next();
-  }
-  std::uint32_t next() {
-    const std::uint64_t old = state;
-    state = old * 6364136223846793005ULL + 1442695040888963407ULL;
-    const std::uint32_t xorshifted = std::uint32_t(((old >> 18u) ^ old) >> 27u);
-    const std::uint32_t rot = std::uint32_t(old >> 59u);
-    return (xorshifted >> rot) | (xorshifted << ((32u - rot) & 31u));
-  }
-  float uniform() { return std::min(float(next()) * 0x1p-32f, 0x1.fffffep-1f); }
-};
-
 /// Fresnel of a dielectric for |cos|, 1 under total internal reflection.
 float fresnel(float cos_i, float eta) { return fresnel_dielectric(std::abs(cos_i), eta); }
 
@@ -225,7 +203,7 @@ std::uint32_t walk_seed(const Vec3& wo, const Vec3& wi) {
 // --- Conductor --------------------------------------------------------------------
 
 Rgb walk_conductor_eval(const Vec3& wo_view, const Vec3& wi_light, float ax, float ay, float eta,
-                        const WalkColours& col, std::uint32_t seed) {
+                        const WalkColours& col, WalkRandom& rng) {
   // The walk starts from the shallower direction (less noise); f cos is swapped back.
   Vec3 wi = wo_view, wo = wi_light;  // the walk's names: enters along wi, leaves towards wo
   const bool swapped = wo.z < wi.z;
@@ -244,7 +222,6 @@ Rgb walk_conductor_eval(const Vec3& wo_view, const Vec3& wi_light, float ax, flo
     eval *= throughput;
   }
 
-  WalkRng rng(seed);
   Vec3 wr = -wi;
   float hr = 1.0f, c1_r = 1.0f, g1_r = 0.0f;
   for (int order = 0; order < kMaxOrder; ++order) {
@@ -270,8 +247,7 @@ Rgb walk_conductor_eval(const Vec3& wo_view, const Vec3& wi_light, float ax, flo
 }
 
 bool walk_conductor_sample(const Vec3& wo_view, float ax, float ay, float eta, const WalkColours& col,
-                           std::uint32_t seed, WalkSample& out) {
-  WalkRng rng(seed);
+                           WalkRandom& rng, WalkSample& out) {
   const float f0 = fresnel(1.0f, eta);
   Rgb throughput(1.0f);
   Vec3 wr = -wo_view;
@@ -305,7 +281,7 @@ float walk_conductor_pdf(const Vec3& wo, const Vec3& wi, float ax, float ay) {
 // --- Dielectric -------------------------------------------------------------------
 
 Rgb walk_dielectric_eval(const Vec3& wo_view, const Vec3& wi_light, float alpha, float eta, const WalkColours& col_in,
-                         std::uint32_t seed) {
+                         WalkRandom& rng) {
   const bool outside_o = wi_light.z > 0;  // the light is on the viewer's side: reflection
   // Cycles applies the Principled Fresnel colours to reflection only.
   WalkColours col = col_in;
@@ -337,7 +313,6 @@ Rgb walk_dielectric_eval(const Vec3& wo_view, const Vec3& wi_light, float alpha,
     eval *= throughput;
   }
 
-  WalkRng rng(seed);
   Vec3 wr = -wi;
   float hr = 1.0f, c1_r = 1.0f, g1_r = 0.0f;
   bool outside = true;
@@ -377,9 +352,8 @@ Rgb walk_dielectric_eval(const Vec3& wo_view, const Vec3& wi_light, float alpha,
   return eval;
 }
 
-bool walk_dielectric_sample(const Vec3& wo_view, float alpha, float eta, const WalkColours& col, std::uint32_t seed,
+bool walk_dielectric_sample(const Vec3& wo_view, float alpha, float eta, const WalkColours& col, WalkRandom& rng,
                             WalkSample& out) {
-  WalkRng rng(seed);
   const float f0 = fresnel(1.0f, eta);
   Rgb throughput(1.0f);
   Vec3 wr = -wo_view;

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "strata/bsdf/microfacet_normal_map.h"
+#include "strata/bsdf/microfacet_walk.h"
 #include "strata/integrator/kernel_variant.h"
 #include "strata/math/frame.h"
 #include "strata/scene/shading.h"
@@ -137,6 +138,11 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
   Vec3 prev_p, prev_n;   // the vertex that made `ray` and its light-selection normal, as NEE saw them
   int bounces = 0, diffuse_bounces = 0, glossy_bounces = 0, transmission_bounces = 0;
   PassSplit first_split = PassSplit::only(kDiffuseDirect);
+  // The base of the random-walk lobes' per-vertex streams (WalkRandom::at_vertex),
+  // uniform over the paths: a hash of the first vertex's roulette pair, which
+  // Russian roulette never draws (it starts after the first bounce). Drawn at the
+  // path's first random-walk vertex.
+  std::optional<std::uint32_t> walk_base;
 
   for (;;) {
     Hit hit;
@@ -230,6 +236,16 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     if (microfacet_map && MicrofacetNormalMap::engages(*bsdf, n_macro, sp.n_mapped))
       facets.emplace(*bsdf, n_macro, sp.n_mapped, wo);
     const bool bump_shadowing = kDetail && sp.normal_mapped && !microfacet_map;
+    // This vertex's numbers for random walks, next-event eval first, as Cycles draws them.
+    std::optional<WalkRandom> walk_stream;
+    if (bsdf->has_stochastic_lobes()) {
+      if (!walk_base) {
+        const Point2 u = rng.at(0, PathSlot::Roulette);
+        walk_base = walk_seed(std::bit_cast<std::uint32_t>(u.x), std::bit_cast<std::uint32_t>(u.y), 0x57a1u);
+      }
+      walk_stream = WalkRandom::at_vertex(*walk_base, std::uint32_t(bounces));
+    }
+    WalkRandom* const walk = walk_stream ? &*walk_stream : nullptr;
     // Diffuse and dielectric lobes shade around the shading normal, glossy and mirror
     // reflections around the view's consistent normal (always facing the viewer);
     // each falls back to ng when the viewer is behind it.
@@ -269,7 +285,7 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
         // Elsewhere the lobes' normals must agree with the geometry on the side of wi.
         const bool agree = cos_d != 0 && cos_s != 0 && (cos_d > 0) == shading_above && (cos_s > 0) == shading_above;
         if (agree) {
-          BsdfEval e = facets ? facets->eval(s.wi) : bsdf->eval(frames, wo, s.wi);
+          BsdfEval e = facets ? facets->eval(s.wi) : bsdf->eval(frames, wo, s.wi, walk);
           if (bump_shadowing) e.diffuse *= bump_shadowing_term(sp.ng, n_diffuse, s.wi);
           if (terminator_frequency > 1) e.diffuse *= terminator_shading_factor(cos_d, terminator_frequency);
           if (!is_black(e.total())) {
@@ -315,7 +331,7 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     const Point2 u_facet = facets ? rng.at(bounces, PathSlot::Facet) : Point2{};
     const Point2 u_pick = rng.at(bounces, PathSlot::BsdfLobe), u_dir = rng.at(bounces, PathSlot::BsdfDirection);
     const auto bs = facets ? facets->sample(u_facet, u_pick.x, u_dir.x, u_dir.y, u_pick.y)
-                           : bsdf->sample(frames, wo, u_pick.x, u_dir.x, u_dir.y, u_pick.y);
+                           : bsdf->sample(frames, wo, u_pick.x, u_dir.x, u_dir.y, u_pick.y, walk);
     if (!bs || is_black(bs->weight)) break;
     const Vec3 wi = normalize(bs->wi);
     const bool transmit = bs->transmission;

@@ -122,11 +122,13 @@ class Bsdf {
   std::optional<BsdfSample> sample(const Vec3& wo, float u_lobe, float u1, float u2, float uc) const {
     return sample(ShadingFrames::local(), wo, u_lobe, u1, u2, uc);
   }
-  /// wo, wi in world space, each lobe in its frame of `frames`.
-  BsdfEval eval(const ShadingFrames& frames, const Vec3& wo, const Vec3& wi) const;
+  /// wo, wi in world space, each lobe in its frame of `frames`. `walk`: the path
+  /// vertex's random numbers for random-walk lobes, drawn in Cycles' order (eval,
+  /// then sample; bsdf/microfacet_walk.h); without, each walk seeds from its inputs.
+  BsdfEval eval(const ShadingFrames& frames, const Vec3& wo, const Vec3& wi, WalkRandom* walk = nullptr) const;
   float pdf(const ShadingFrames& frames, const Vec3& wo, const Vec3& wi) const;
   std::optional<BsdfSample> sample(const ShadingFrames& frames, const Vec3& wo, float u_lobe, float u1, float u2,
-                                   float uc) const;
+                                   float uc, WalkRandom* walk = nullptr) const;
 
  private:
   /// Closure sample weights for a viewer at cosine cos_d to the diffuse frame's
@@ -134,7 +136,7 @@ class Bsdf {
   float sample_weights(float cos_d, float cos_g, std::array<float, kMaxClosures>& w) const;
   float compute_sample_weights(float cos_d, float cos_g, std::array<float, kMaxClosures>& w) const;
   /// eval() of every closure but `skip` (value and pdf; the pdf still divided by all weights).
-  BsdfEval eval_except(const ShadingFrames& frames, const Vec3& wo, const Vec3& wi, int skip) const;
+  BsdfEval eval_except(const ShadingFrames& frames, const Vec3& wo, const Vec3& wi, int skip, WalkRandom* walk) const;
 
   std::array<BsdfClosure, kMaxClosures> closures_{};
   int count_ = 0;

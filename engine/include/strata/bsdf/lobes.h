@@ -130,8 +130,8 @@ struct MicrofacetDielectricLobe final {
 };
 
 /// Multiscatter GGX reflection as Cycles 3.4 renders it: the random walk of
-/// bsdf/microfacet_walk.h, so eval() is an estimate (seeded by the two directions:
-/// the same pair gives the same value) and sample() returns the walk's throughput,
+/// bsdf/microfacet_walk.h, so eval() is an estimate (without a path's WalkRandom
+/// seeded by the two directions: the same pair gives the same value) and sample() returns the walk's throughput,
 /// not eval / pdf; pdf() is the walk's stand-in for MIS. Bsdf::sample() takes the
 /// picked lobe's value from its sample (kStochastic), as Cycles does. Rotation as
 /// MicrofacetReflectionLobe's.
@@ -142,9 +142,12 @@ struct MultiscatterGgxLobe final {
   WalkColours colours;
   TangentRotation rotation;
   void set_rotation(float radians);
+  /// The walk seeded by its inputs (seeded), or drawing from a path vertex's `walk`.
   Rgb eval(const Vec3& wo, const Vec3& wi) const;
+  Rgb eval(const Vec3& wo, const Vec3& wi, WalkRandom& walk) const;
   float pdf(const Vec3& wo, const Vec3& wi) const;
   std::optional<LobeSample> sample(const Vec3& wo, float u1, float u2, float uc) const;
+  std::optional<LobeSample> sample(const Vec3& wo, WalkRandom& walk) const;
   Scatter scatter() const { return Scatter::Glossy; }
 };
 
@@ -159,9 +162,12 @@ struct MultiscatterGgxGlassLobe final {
   float alpha = 0.5f;
   float eta = 1.5f;
   WalkColours colours;
+  /// As MultiscatterGgxLobe's.
   Rgb eval(const Vec3& wo, const Vec3& wi) const;
+  Rgb eval(const Vec3& wo, const Vec3& wi, WalkRandom& walk) const;
   float pdf(const Vec3& wo, const Vec3& wi) const;
   std::optional<LobeSample> sample(const Vec3& wo, float u1, float u2, float uc) const;
+  std::optional<LobeSample> sample(const Vec3& wo, WalkRandom& walk) const;
   Scatter scatter() const { return Scatter::Glossy; }
 };
 

@@ -22,9 +22,11 @@
 //    scattering by the walk's first bounce; sample() keeps the height's cumulative
 //    C1 when it crosses the interface (eval recomputes it). So for glass, eval and
 //    sample estimate different functions, as in Cycles (lobes_test.cpp measures them).
-// Random numbers come from a small generator seeded by the caller (walk_seed).
+// Random numbers come from WalkRandom, Cycles' generator: see there why its seeding
+// at path vertices matters.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 
 #include "strata/math/vec.h"
@@ -46,6 +48,41 @@ struct WalkSample {
   Rgb weight;  ///< its throughput: an estimate of f cos / (the walk's density)
 };
 
+/// The walks' random numbers: Cycles 3.4's 32-bit LCG (kernel/sample/lcg.h). At a
+/// path vertex Cycles seeds one stream per shading point with pixel hash + sample x
+/// 0xb4bc3953 + the vertex's Sobol offset, 16 (PRNG_BOUNCE_NUM) per bounce, and
+/// draws the point's walks from it in order: next-event eval, then the sample. The
+/// streams of consecutive vertices are thus seeded 16 apart, and an LCG's outputs
+/// from nearby seeds differ by fixed offsets, so the walks along a path are
+/// correlated. That moves the expected value: a rough glass sphere (roughness 0.6)
+/// showed the floor through itself ~10 % darker than with independent walks
+/// (README, Accuracy). Strata seeds as Cycles does (at_vertex), so renders converge
+/// to Cycles'; lobes evaluated outside a path seed from their inputs (seeded).
+class WalkRandom {
+ public:
+  /// Cycles' lcg_init: one step from the seed.
+  static WalkRandom seeded(std::uint32_t seed) {
+    WalkRandom r(seed);
+    r.step();
+    return r;
+  }
+  /// The stream of path vertex `vertex` (0: the camera ray's hit) of the path whose
+  /// base is `path_base` (Cycles' pixel hash + sample x 0xb4bc3953; any value
+  /// uniform over the paths gives the same expected value).
+  static WalkRandom at_vertex(std::uint32_t path_base, std::uint32_t vertex) {
+    return seeded(path_base + kBounceStride * (vertex + 1u));
+  }
+  /// Cycles' lcg_step_float (1 excluded).
+  float uniform() { return std::min(float(step()) * (1.0f / float(0xFFFFFFFFu)), 0x1.fffffep-1f); }
+
+  static constexpr std::uint32_t kBounceStride = 16;  ///< Cycles 3.4's PRNG_BOUNCE_NUM
+
+ private:
+  explicit WalkRandom(std::uint32_t state) : state_(state) {}
+  std::uint32_t step() { return state_ = 1103515245u * state_ + 12345u; }
+  std::uint32_t state_;
+};
+
 /// A seed for a walk from up to four 32-bit words (float bits of its inputs).
 std::uint32_t walk_seed(std::uint32_t a, std::uint32_t b, std::uint32_t c, std::uint32_t d = 0);
 std::uint32_t walk_seed(const Vec3& wo, const Vec3& wi);
@@ -53,17 +90,17 @@ std::uint32_t walk_seed(const Vec3& wo, const Vec3& wi);
 /// Conductor. wo: towards the viewer, wi: towards the light, both local with z > 0;
 /// eta: the Fresnel's index (Principled); returns f cos(wi) (one estimate).
 Rgb walk_conductor_eval(const Vec3& wo, const Vec3& wi, float alpha_x, float alpha_y, float eta,
-                        const WalkColours& c, std::uint32_t seed);
+                        const WalkColours& c, WalkRandom& rng);
 /// Empty when the walk does not leave within its 10 bounces.
 bool walk_conductor_sample(const Vec3& wo, float alpha_x, float alpha_y, float eta, const WalkColours& c,
-                           std::uint32_t seed, WalkSample& out);
+                           WalkRandom& rng, WalkSample& out);
 float walk_conductor_pdf(const Vec3& wo, const Vec3& wi, float alpha_x, float alpha_y);
 
 /// Dielectric of relative index eta (inside / outside) seen from wo's side (wo.z > 0);
 /// wi on either side. Evaluating a transmission ignores `c.fresnel`, as Cycles' eval does.
 Rgb walk_dielectric_eval(const Vec3& wo, const Vec3& wi, float alpha, float eta, const WalkColours& c,
-                         std::uint32_t seed);
-bool walk_dielectric_sample(const Vec3& wo, float alpha, float eta, const WalkColours& c, std::uint32_t seed,
+                         WalkRandom& rng);
+bool walk_dielectric_sample(const Vec3& wo, float alpha, float eta, const WalkColours& c, WalkRandom& rng,
                             WalkSample& out);
 float walk_dielectric_pdf(const Vec3& wo, const Vec3& wi, float alpha, float eta);
 
