@@ -356,6 +356,48 @@ TEST(Lobes, MultiscatterGgxGlassWalkEvalMatchesSampleAndCycles) {
   }
 }
 
+// Cycles 3.4 draws a shading point's walks from its 32-bit LCG (kernel/sample/lcg.h)
+// seeded with pixel hash + sample x 0xb4bc3953 + 16 per bounce (PRNG_BOUNCE_NUM),
+// so the walks of consecutive path vertices are correlated; that moves the
+// expected value of rough glass (test_rough_glass.py: the floor through the sphere
+// 9.6 % brighter with independent walks), so Strata's streams are seeded alike.
+TEST(Lobes, MultiscatterGgxWalksOfAPathAreCyclesCorrelatedStreams) {
+  const auto cycles_uniform = [](std::uint32_t& state) {
+    state = 1103515245u * state + 12345u;
+    return float(state) * (1.0f / float(0xFFFFFFFFu));
+  };
+  for (std::uint32_t base : {0u, 12345u, 0xdeadbeefu})
+    for (std::uint32_t vertex : {0u, 1u, 7u}) {
+      std::uint32_t state = 1103515245u * (base + 16u * (vertex + 1u)) + 12345u;  // Cycles' lcg_state_init
+      WalkRandom walk = WalkRandom::at_vertex(base, vertex);
+      for (int i = 0; i < 8; ++i) EXPECT_EQ(walk.uniform(), cycles_uniform(state)) << base << " " << vertex << " " << i;
+    }
+  // What the seeding does: of light through a slab of rough glass (roughness 0.6,
+  // eta 1.45, the test scene's), refracted at its top and then at its bottom (two
+  // consecutive vertices), Cycles' seeding lets 1.3 % leave within 8 degrees of the
+  // normal, independent walks 5.7 %.
+  const MultiscatterGgxGlassLobe top = white_glass(0.36f, 1.45f), bottom = white_glass(0.36f, 1.0f / 1.45f);
+  const Vec3 wo = direction(0.3f, 0.2f);
+  Pcg32 rng(7, 3);
+  const int n = 400000;
+  const auto straight_through = [&](bool cycles) {
+    int count = 0;
+    for (int i = 0; i < n; ++i) {
+      const std::uint32_t base = rng.next_u32();
+      WalkRandom first = WalkRandom::at_vertex(base, 0);
+      WalkRandom second = cycles ? WalkRandom::at_vertex(base, 1) : WalkRandom::at_vertex(rng.next_u32(), 1);
+      if (const auto a = top.sample(wo, first); a && a->wi.z < 0)
+        if (const auto b = bottom.sample(-a->wi, second); b && b->wi.z < -0.99f) ++count;
+    }
+    return double(count) / n;
+  };
+  const double cycles = straight_through(true), independent = straight_through(false);
+  std::printf("slab: light leaving within 8 degrees of the normal, Cycles' seeding %.4f, independent walks %.4f\n",
+              cycles, independent);
+  EXPECT_NEAR(cycles, 0.0127, 0.002);
+  EXPECT_NEAR(independent, 0.0571, 0.003);
+}
+
 TEST(Lobes, Clearcoat) {
   Fresnel f;
   f.mode = Fresnel::Mode::Principled;
