@@ -23,14 +23,17 @@ BSDF's GGX of the refraction's roughness, i.e. its reflection as rough as its
 refraction): some block of it must differ from the case's Cycles image by more
 than MIN_WRONG_DEVIATION (walks) or MIN_WRONG_DEVIATION_GGX.
 
-Measured (seed 0): largest block deviation Strata / Cycles 12.8 % (Glass BSDF) and
-16.4 % (Principled), Strata brighter in the blocks that see the floor through the
-sphere; Cycles against itself (`-- CYCLES`) 2.8 / 5.1 %. Hence the tolerance of 20 %
-(BLOCK_TOLERANCE): the walk is Cycles' (lobes_test.cpp, its eval integrals against
-Cycles' mf_eval_glass), the remaining gap is open (README: with the lamp off it is
-still 7.6 / 8.9 % at 64 bounces of every kind, and a white furnace sphere gives 1.000
-in both engines at 64 bounces). Shown to fail: single-scattering GGX glass in
-Strata's place (what main rendered before the walk) gives 35.0 % and 50.4 %.
+Measured (seed 0): largest block deviation Strata / Cycles 6.0 % (Glass BSDF) and
+5.2 % (Principled); Cycles against itself (`-- CYCLES`) 2.8 / 5.1 %. Hence the
+tolerance of 10 % (BLOCK_TOLERANCE). The walk is Cycles' (lobes_test.cpp, its eval
+integrals against Cycles' mf_eval_glass) and draws its random numbers as Cycles'
+does: one LCG stream per path vertex, seeded 16 apart from vertex to vertex
+(bsdf/microfacet_walk.h, WalkRandom), which correlates the walks along a path.
+Shown to fail: walks seeded from their own inputs instead (independent along the
+path) give 16.5 % and 20.0 % (main before this seeding, with PCG numbers: 12.8 and
+16.4 %, Strata brighter where the floor is seen through the sphere); single-
+scattering GGX glass in Strata's place (what main rendered before the walk) 35.0 %
+and 50.4 %.
 Principled GGX glass: largest block 3.6 % (Cycles against itself 3.6 %), hence
 BLOCK_TOLERANCE_GGX 6 %. Shown to fail: Strata's one microfacet dielectric of the
 combined roughness with the facets' Fresnel (before the split) 62.9 % (its highlight
@@ -57,7 +60,7 @@ from scene_parts import aimed_area_lamp, aimed_camera  # noqa: E402
 RESOLUTION = 64
 BLOCKS = 4
 SAMPLES = 256
-BLOCK_TOLERANCE = 0.2
+BLOCK_TOLERANCE = 0.1
 MIN_WRONG_DEVIATION = 0.25
 BLOCK_TOLERANCE_GGX = 0.06
 MIN_WRONG_DEVIATION_GGX = 0.3
