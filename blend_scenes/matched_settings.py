@@ -85,7 +85,9 @@ def apply(scene, *, samples=None, seed=None, resolution=None, percentage=100,
         cycles.direct_light_sampling_type = 'MULTIPLE_IMPORTANCE_SAMPLING'
     if hasattr(cycles, "use_guiding"):
         cycles.use_guiding = False
-    # The world is sampled as a light in both engines (Cycles' default "Auto").
+    # Cycles' default "Auto": a constant world (the only kind Strata renders) is then
+    # no light in Cycles either, which turns background MIS off when the world does
+    # not vary; both engines reach it by BSDF sampling alone.
     if scene.world is not None:
         scene.world.cycles.sampling_method = 'AUTOMATIC'
 
