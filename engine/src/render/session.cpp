@@ -241,6 +241,12 @@ struct Session::Impl {
     }
     std::array<Rgb, LpeAutomaton::kMaxRules> classes;
     const bool pinhole = !scene->camera().has_lens();
+    // A pixel's passes are summed here over its samples, then stored once: the tile's
+    // pass buffers are a cache line apiece per pixel and pass.
+    std::vector<std::size_t> pass_offsets(sources.size() + 1, 0);
+    for (std::size_t k = 0; k < sources.size(); ++k)
+      pass_offsets[k + 1] = pass_offsets[k] + std::size_t(film.passes()[k + 1].channels);
+    std::vector<double> pixel_passes(pass_offsets.back());
     for (int y = 0; y < h; ++y) {
       for (int x = 0; x < w; ++x) {
         // Full-frame pixel coordinates: a region renders the same pixels as a full frame.
@@ -248,6 +254,7 @@ struct Session::Impl {
         if (settings.use_adaptive_sampling && !active[std::size_t(ty + y) * film_desc.width + tx + x]) continue;
         double sum[4] = {0, 0, 0, 0}, odd[3] = {0, 0, 0};
         std::uint32_t odd_count = 0;
+        std::fill(pixel_passes.begin(), pixel_passes.end(), 0.0);
         for (std::uint32_t s = s0; s < s1; ++s) {
           SampleStream rng(settings.sampler, std::uint32_t(px), std::uint32_t(py), s, settings.seed);
           const Point2 u_filter = rng.next_2d();
@@ -268,11 +275,9 @@ struct Session::Impl {
             std::fill_n(classes.begin(), class_count, Rgb(0.0f));
           }
           const Rgb radiance = r.radiance;
-          const std::size_t pixel = std::size_t(y) * w + x;
-          for (std::size_t k = 0; k < sources.size(); ++k) {
-            double* dst = tile.passes[k + 1].data() + std::size_t(film.passes()[k + 1].channels) * pixel;
-            add_pass_value(sources[k], r, std::span<const Rgb>(classes.data(), class_count), s == 0, dst);
-          }
+          for (std::size_t k = 0; k < sources.size(); ++k)
+            add_pass_value(sources[k], r, std::span<const Rgb>(classes.data(), class_count), s == 0,
+                           pixel_passes.data() + pass_offsets[k]);
           sum[0] += radiance.x;
           sum[1] += radiance.y;
           sum[2] += radiance.z;
@@ -285,6 +290,10 @@ struct Session::Impl {
           }
         }
         const std::size_t i = std::size_t(y) * w + x;
+        for (std::size_t k = 0; k < sources.size(); ++k) {
+          const std::size_t channels = pass_offsets[k + 1] - pass_offsets[k];
+          std::copy_n(pixel_passes.data() + pass_offsets[k], channels, tile.passes[k + 1].data() + channels * i);
+        }
         for (int c = 0; c < 4; ++c) combined[4 * i + c] = sum[c];
         for (int c = 0; c < 3; ++c) tile.odd_half[3 * i + c] = odd[c];
         tile.counts[i] = s1 - s0;
