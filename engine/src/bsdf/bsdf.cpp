@@ -73,7 +73,6 @@ void Bsdf::add(const AnyLobe& lobe, const Rgb& weight, const SampleScale& scale,
   const float sw = std::abs(weight.x + weight.y + weight.z) / 3.0f;  // Cycles: |average(weight)|
   if (!(sw > 0)) return;
   closures_[count_++] = {lobe, weight, sw, scale, is_dielectric(lobe), pass_color.value_or(weight), view};
-  cached_ = {};
   if (!is_delta_lobe(lobe)) non_delta_weight_ += sw;
   has_reflection_lobes_ |= in_reflection_frame(lobe);
   has_transmission_lobes_ |= is_dielectric(lobe) || std::holds_alternative<TranslucentLobe>(lobe);
@@ -83,18 +82,6 @@ void Bsdf::add(const AnyLobe& lobe, const Rgb& weight, const SampleScale& scale,
 }
 
 float Bsdf::sample_weights(float cos_d, float cos_g, std::array<float, kMaxClosures>& w) const {
-  // A path vertex asks two or three times for one viewer (light's eval, sample, its
-  // eval): the viewer's Fresnel is computed once.
-  if (cos_d == cached_.cos_d && cos_g == cached_.cos_g) {
-    w = cached_.w;
-    return cached_.total;
-  }
-  const float total = compute_sample_weights(cos_d, cos_g, w);
-  cached_ = {cos_d, cos_g, w, total};
-  return total;
-}
-
-float Bsdf::compute_sample_weights(float cos_d, float cos_g, std::array<float, kMaxClosures>& w) const {
   float total = 0;
   for (int i = 0; i < count_; ++i) {
     const BsdfClosure& c = closures_[i];
@@ -169,7 +156,6 @@ void Bsdf::split_colors(float cos_o, Rgb& diffuse, Rgb& glossy, Rgb& transmissio
 
 void Bsdf::set_exiting(bool exiting) {
   if (!exiting) return;
-  cached_ = {};
   for (int i = 0; i < count_; ++i) {
     if (auto* d = std::get_if<MicrofacetDielectricLobe>(&closures_[i].lobe)) d->eta = 1.0f / d->eta;
     if (auto* d = std::get_if<SpecularDielectricLobe>(&closures_[i].lobe)) d->eta = 1.0f / d->eta;

@@ -11,7 +11,6 @@
 #pragma once
 
 #include <array>
-#include <limits>
 #include <optional>
 
 #include "strata/bsdf/lobes.h"
@@ -111,10 +110,7 @@ class Bsdf {
   /// each is picked (and counted in the mixture's pdf) with a sample weight of at
   /// least 1/8 of their sum. It moves the clearcoat's estimate, which depends on the
   /// weights (bsdf/lobes.h), and steers more samples to rarely picked lobes.
-  void set_defensive_sampling(bool on) {
-    defensive_ = on;
-    cached_ = {};
-  }
+  void set_defensive_sampling(bool on) { defensive_ = on; }
 
   /// wo, wi in the lobes' local frame.
   BsdfEval eval(const Vec3& wo, const Vec3& wi) const { return eval(ShadingFrames::local(), wo, wi); }
@@ -134,7 +130,6 @@ class Bsdf {
   /// Closure sample weights for a viewer at cosine cos_d to the diffuse frame's
   /// normal and cos_g to the other lobes'; returns their sum.
   float sample_weights(float cos_d, float cos_g, std::array<float, kMaxClosures>& w) const;
-  float compute_sample_weights(float cos_d, float cos_g, std::array<float, kMaxClosures>& w) const;
   /// eval() of every closure but `skip` (value and pdf; the pdf still divided by all weights).
   BsdfEval eval_except(const ShadingFrames& frames, const Vec3& wo, const Vec3& wi, int skip, WalkRandom* walk) const;
 
@@ -148,13 +143,6 @@ class Bsdf {
   bool single_lambert_ = false;
   bool has_stochastic_lobes_ = false;
   bool defensive_ = false;
-  /// The last viewer's sample weights (NaN cosines: none yet; equal to nothing).
-  struct CachedWeights {
-    float cos_d = std::numeric_limits<float>::quiet_NaN(), cos_g = 0;
-    std::array<float, kMaxClosures> w{};
-    float total = 0;
-  };
-  mutable CachedWeights cached_;
 };
 
 /// Builds the lobes of a material's closures as Cycles 3.4 builds them (Principled v1
