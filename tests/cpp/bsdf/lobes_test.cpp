@@ -6,10 +6,13 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <functional>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "strata/bsdf/bsdf.h"
 #include "strata/math/rng.h"
@@ -183,6 +186,42 @@ TEST(Lobes, AnisotropicRotationTurnsTheTangentCounterClockwise) {
     ASSERT_NEAR(q, sw, 1e-4f * sw + 1e-6f);
     ASSERT_NEAR(quarter.pdf(o, w), swapped.pdf(o, w), 1e-4f * swapped.pdf(o, w) + 1e-6f);
   }
+}
+
+// The renderer's threads share each material's prebuilt Bsdf: its eval, pdf and sample
+// must not depend on what other threads asked it. Two threads alternate between
+// viewers on one Principled Bsdf (five closures, viewer-dependent sample weights) and
+// must get the single-threaded pdfs bit for bit. Shown failing (thousands of
+// mismatches) with a per-viewer cache of the closures' weights kept in the Bsdf.
+TEST(Bsdf, SharedBsdfGivesTheSameValuesOnManyThreads) {
+  ClosureDesc p;
+  p.type = ClosureType::Principled;
+  p.roughness = 0.3f;
+  p.metallic = 0.3f;
+  p.sheen = 0.8f;
+  p.clearcoat = 1.0f;
+  p.transmission = 0.2f;
+  const Bsdf bsdf = build_bsdf({p});
+  ASSERT_GT(bsdf.size(), 2);
+  Pcg32 rng(3, 4);
+  std::vector<std::pair<Vec3, Vec3>> pairs(64);
+  for (auto& [wo, wi] : pairs) {
+    wo = direction(1.4f * rng.next_float(), 6.28f * rng.next_float());
+    wi = direction(1.4f * rng.next_float(), 6.28f * rng.next_float());
+  }
+  std::vector<float> expected;
+  for (const auto& [wo, wi] : pairs) expected.push_back(bsdf.pdf(wo, wi));
+  std::atomic<int> mismatches{0};
+  const auto hammer = [&](int offset) {
+    for (int round = 0; round < 10000; ++round)
+      for (std::size_t k = offset; k < pairs.size(); k += 2)
+        for (int ask = 0; ask < 3; ++ask)  // as a path vertex asks: light's eval, sample, its eval
+          if (bsdf.pdf(pairs[k].first, pairs[k].second) != expected[k]) ++mismatches;
+  };
+  std::thread a(hammer, 0), b(hammer, 1);
+  a.join();
+  b.join();
+  EXPECT_EQ(mismatches.load(), 0);
 }
 
 TEST(Bsdf, AnisotropyMapsToAlphaAsCycles) {
