@@ -350,11 +350,16 @@ TextureSample TextureSet::lookup(std::uint32_t texture, float u, float v, const 
   }
   if (e.missing) return {Rgb(1.0f, 0.0f, 1.0f), 1.0f};
   float result[4] = {1.0f, 0.0f, 1.0f, 1.0f};
-  OIIO::TextureOpt options = e.options;  // the system may write into it
   // OIIO's (s, t) has t down the image: t = 1 - v, so dt = -dv. Closest stays a point
   // lookup at the finest level, as Cycles' Closest is.
   UvFootprint f = e.options.interpmode == OIIO::TextureOpt::InterpClosest ? UvFootprint{} : footprint;
   bool linearise = e.srgb_after_lookup;
+  // A point lookup of a texture kept at its finest level (normal maps): no texture
+  // system call, and none of its per-lookup set-up.
+  if (!linearise && e.finest && f.du_dx == 0 && f.dv_dx == 0 && f.du_dy == 0 && f.dv_dy == 0 &&
+      e.finest->bilinear(u, 1.0f - v, result))
+    return {Rgb(result[0], result[1], result[2]), result[3]};
+  OIIO::TextureOpt options = e.options;  // the system may write into it
   OIIO::TextureSystem::TextureHandle* handle = e.handle;
   if (linearise) {
     const float texels = std::max(std::hypot(f.du_dx * e.width, f.dv_dx * e.height),
