@@ -354,12 +354,6 @@ TextureSample TextureSet::lookup(std::uint32_t texture, float u, float v, const 
   // lookup at the finest level, as Cycles' Closest is.
   UvFootprint f = e.options.interpmode == OIIO::TextureOpt::InterpClosest ? UvFootprint{} : footprint;
   bool linearise = e.srgb_after_lookup;
-  // A point lookup of a texture kept at its finest level (normal maps): no texture
-  // system call, and none of its per-lookup set-up.
-  if (!linearise && e.finest && f.du_dx == 0 && f.dv_dx == 0 && f.du_dy == 0 && f.dv_dy == 0 &&
-      e.finest->bilinear(u, 1.0f - v, result))
-    return {Rgb(result[0], result[1], result[2]), result[3]};
-  OIIO::TextureOpt options = e.options;  // the system may write into it
   OIIO::TextureSystem::TextureHandle* handle = e.handle;
   if (linearise) {
     const float texels = std::max(std::hypot(f.du_dx * e.width, f.dv_dx * e.height),
@@ -372,10 +366,14 @@ TextureSample TextureSet::lookup(std::uint32_t texture, float u, float v, const 
     }
   }
   const bool point = f.du_dx == 0 && f.dv_dx == 0 && f.du_dy == 0 && f.dv_dy == 0;
-  if (!(point && e.finest && e.finest->bilinear(u, 1.0f - v, result)) &&
-      !impl_->system->texture(handle, nullptr, options, u, 1.0f - v, f.du_dx, -f.dv_dx, f.du_dy, -f.dv_dy, 4,
-                              result))
-    return {Rgb(1.0f, 0.0f, 1.0f), 1.0f};
+  // A point lookup of a texture kept at its finest level (normal maps) needs neither
+  // the texture system nor a copy of its options.
+  if (!(point && e.finest && e.finest->bilinear(u, 1.0f - v, result))) {
+    OIIO::TextureOpt options = e.options;  // the system may write into it
+    if (!impl_->system->texture(handle, nullptr, options, u, 1.0f - v, f.du_dx, -f.dv_dx, f.du_dy, -f.dv_dy, 4,
+                                result))
+      return {Rgb(1.0f, 0.0f, 1.0f), 1.0f};
+  }
   if (linearise)
     for (int c = 0; c < 3; ++c) result[c] = srgb_to_linear(result[c]);
   return {Rgb(result[0], result[1], result[2]), result[3]};
