@@ -375,7 +375,11 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     if (kSplit && from_camera && !split_here) first_split = PassSplit::only(lobe_family(bs->scatter, transmit));
     from_camera = false;
 
-    if (bounces >= kRouletteStart) {
+    // Not after a delta bounce: its vertex took no light sample, so all the light the
+    // path still carries lies beyond it, and ending it there is where roulette adds
+    // the most noise for the rays it saves (caustic.blend 0.78, materials.blend 0.91
+    // of the error x time; scenes without delta lobes unchanged).
+    if (bounces >= kRouletteStart && !bs->delta) {
       // Cycles' rule: survive with sqrt(max throughput), ending paths later on average.
       const float survive = std::min(1.0f, std::sqrt(max_component(beta) * eta_scale));
       if (!(rng.at_1d(bounces, PathSlot::Roulette) < survive)) break;

@@ -88,6 +88,26 @@ TEST(PathTracer, BounceLimitsCountLikeCycles) {
       << "diffuse_bounces 1";
 }
 
+TEST(PathTracer, RussianRouletteSparesPathsAfterDeltaBounces) {
+  // The emissive furnace with a mirror inside (colour 0.5, emission 0.5): every path
+  // reflects along one deterministic chain, so each pixel is exactly 0.5 (1 + 0.5 +
+  // ... + 0.5^(B + 1)) for max_bounces B. Roulette after a delta bounce would end some
+  // chains early and boost the others: pixels would scatter around that value.
+  SceneDesc s = emissive_furnace(0.5f, 0.5f);
+  ClosureDesc mirror;
+  mirror.type = ClosureType::Glossy;
+  mirror.color = {0.5f, 0.5f, 0.5f};
+  mirror.roughness = 0;
+  s.materials[0].closures = {mirror};
+  RenderSettings rs;
+  rs.samples = 4;
+  rs.max_bounces = rs.glossy_bounces = 20;
+  double expected = 0;
+  for (int k = 0, a = 1; k <= rs.max_bounces + 1; ++k) expected += 0.5 / double(a), a *= 2;
+  const auto px = render(s, rs, test::film(12, 12));
+  for (std::size_t i = 0; i < px.size(); i += 4) ASSERT_NEAR(px[i], expected, 1e-5) << "pixel " << i / 4;
+}
+
 TEST(PathTracer, WhiteFurnaceIsExactlyOne) {
   // A convex albedo-1 sphere under a uniform world of radiance 1: every pixel is 1,
   // whether it sees the world or the sphere (one bounce, then the world).
