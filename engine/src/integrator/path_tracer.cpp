@@ -375,13 +375,13 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     if (kSplit && from_camera && !split_here) first_split = PassSplit::only(lobe_family(bs->scatter, transmit));
     from_camera = false;
 
-    // Not after a delta bounce: its vertex took no light sample, so all the light the
-    // path still carries lies beyond it, and ending it there is where roulette adds
-    // the most noise for the rays it saves (caustic.blend 0.78, materials.blend 0.91
-    // of the error x time; scenes without delta lobes unchanged).
-    if (bounces >= kRouletteStart && !bs->delta) {
-      // Cycles' rule: survive with sqrt(max throughput), ending paths later on average.
-      const float survive = std::min(1.0f, std::sqrt(max_component(beta) * eta_scale));
+    // Russian roulette as a weight window: a path whose throughput fell below
+    // kRouletteThroughput survives with throughput / kRouletteThroughput and then
+    // carries kRouletteThroughput; brighter paths always go on. Cycles' rule (survive
+    // with sqrt(throughput) from the second bounce) ends bright paths too: against it
+    // this gives 0.87-0.96 of the error x time on the bench scenes.
+    if (const float carried = max_component(beta) * eta_scale; carried < kRouletteThroughput) {
+      const float survive = carried / kRouletteThroughput;
       if (!(rng.at_1d(bounces, PathSlot::Roulette) < survive)) break;
       beta = beta / survive;
     }

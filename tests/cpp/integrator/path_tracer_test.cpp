@@ -88,24 +88,35 @@ TEST(PathTracer, BounceLimitsCountLikeCycles) {
       << "diffuse_bounces 1";
 }
 
-TEST(PathTracer, RussianRouletteSparesPathsAfterDeltaBounces) {
-  // The emissive furnace with a mirror inside (colour 0.5, emission 0.5): every path
-  // reflects along one deterministic chain, so each pixel is exactly 0.5 (1 + 0.5 +
-  // ... + 0.5^(B + 1)) for max_bounces B. Roulette after a delta bounce would end some
-  // chains early and boost the others: pixels would scatter around that value.
-  SceneDesc s = emissive_furnace(0.5f, 0.5f);
-  ClosureDesc mirror;
-  mirror.type = ClosureType::Glossy;
-  mirror.color = {0.5f, 0.5f, 0.5f};
-  mirror.roughness = 0;
-  s.materials[0].closures = {mirror};
-  RenderSettings rs;
-  rs.samples = 4;
-  rs.max_bounces = rs.glossy_bounces = 20;
-  double expected = 0;
-  for (int k = 0, a = 1; k <= rs.max_bounces + 1; ++k) expected += 0.5 / double(a), a *= 2;
-  const auto px = render(s, rs, test::film(12, 12));
-  for (std::size_t i = 0; i < px.size(); i += 4) ASSERT_NEAR(px[i], expected, 1e-5) << "pixel " << i / 4;
+TEST(PathTracer, RussianRouletteEndsOnlyPathsCarryingLessThanAQuarter) {
+  // The emissive furnace with a mirror inside (emission 0.5): every path reflects
+  // along one deterministic chain, L = 0.5 (1 + c + ... + c^(B + 1)) for colour c and
+  // max_bounces B. With c = 0.8 and B = 5 the throughput never falls below 0.8^6 =
+  // 0.26, so no path may be ended: every pixel is exactly L (Cycles' rule, survival
+  // sqrt(throughput) from the second bounce, scatters them). With c = 0.5 and B = 20
+  // the paths below a quarter are ended and the survivors boosted: pixels scatter,
+  // and their mean is still L.
+  const auto render_mirror = [](float c, int b) {
+    SceneDesc s = emissive_furnace(0.5f, 0.5f);
+    ClosureDesc mirror;
+    mirror.type = ClosureType::Glossy;
+    mirror.color = {c, c, c};
+    mirror.roughness = 0;
+    s.materials[0].closures = {mirror};
+    RenderSettings rs;
+    rs.samples = 16;
+    rs.max_bounces = rs.glossy_bounces = b;
+    double expected = 0, a = 0.5;
+    for (int k = 0; k <= b + 1; ++k, a *= c) expected += a;
+    return std::pair{render(s, rs, test::film(16, 16)), expected};
+  };
+  const auto [bright, l_bright] = render_mirror(0.8f, 5);
+  for (std::size_t i = 0; i < bright.size(); i += 4) ASSERT_NEAR(bright[i], l_bright, 1e-5) << "pixel " << i / 4;
+  const auto [dim, l_dim] = render_mirror(0.5f, 20);
+  double spread = 0;
+  for (std::size_t i = 0; i < dim.size(); i += 4) spread = std::max(spread, std::abs(dim[i] - l_dim));
+  EXPECT_GT(spread, 1e-3);
+  EXPECT_NEAR(mean_red(dim), l_dim, 0.01);
 }
 
 TEST(PathTracer, WhiteFurnaceIsExactlyOne) {

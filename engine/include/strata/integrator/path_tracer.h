@@ -72,7 +72,9 @@ class PathTracer {
   RenderSettings settings_;
   const LpeAutomaton* classifier_;
   TraceFunction trace_function_;
-  static constexpr int kRouletteStart = 3;  ///< bounces before Russian roulette
+  /// Paths carrying less (max throughput, pbrt-v4's etaScale applied) face Russian
+  /// roulette after every bounce; measured best of 1/8-1 on the bench scenes.
+  static constexpr float kRouletteThroughput = 0.25f;
 };
 
 }  // namespace strata
