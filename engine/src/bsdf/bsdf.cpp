@@ -81,7 +81,7 @@ void Bsdf::add(const AnyLobe& lobe, const Rgb& weight, const SampleScale& scale,
   has_stochastic_lobes_ |= is_stochastic(lobe);
 }
 
-float Bsdf::sample_weights(float cos_d, float cos_g, std::array<float, kMaxClosures>& w) const {
+float Bsdf::sample_weights(float cos_d, float cos_g, bool defensive, std::array<float, kMaxClosures>& w) const {
   float total = 0;
   for (int i = 0; i < count_; ++i) {
     const BsdfClosure& c = closures_[i];
@@ -96,7 +96,7 @@ float Bsdf::sample_weights(float cos_d, float cos_g, std::array<float, kMaxClosu
       total += w[i] = c.sample_weight * c.view.at(in_reflection_frame(c.lobe) ? cos_g : cos_d);
     }
   }
-  if (defensive_ && count_ > 1) {
+  if (defensive && count_ > 1) {
     const float floor = 0.125f * total;
     total = 0;
     for (int i = 0; i < count_; ++i) total += w[i] = std::max(w[i], floor);
@@ -174,18 +174,6 @@ void Bsdf::set_exiting(bool exiting) {
   }
 }
 
-namespace {
-
-/// wo and wi in the local frames of the diffuse and of the other lobes.
-struct LocalPair {
-  Vec3 wo_d, wi_d, wo_g, wi_g;
-  LocalPair(const ShadingFrames& f, const Vec3& wo, const Vec3& wi)
-      : wo_d(f.diffuse.to_local(wo)), wi_d(f.diffuse.to_local(wi)), wo_g(f.glossy.to_local(wo)),
-        wi_g(f.glossy.to_local(wi)) {}
-};
-
-}  // namespace
-
 BsdfEval Bsdf::eval(const ShadingFrames& frames, const Vec3& wo_world, const Vec3& wi_world, WalkRandom* walk) const {
   if (single_lambert_) {
     BsdfEval e;
@@ -196,27 +184,45 @@ BsdfEval Bsdf::eval(const ShadingFrames& frames, const Vec3& wo_world, const Vec
     }
     return e;
   }
-  return eval_except(frames, wo_world, wi_world, -1, walk);
+  return BsdfView(*this, frames, wo_world).eval(wi_world, walk);
 }
 
-BsdfEval Bsdf::eval_except(const ShadingFrames& frames, const Vec3& wo_world, const Vec3& wi_world, int skip,
-                           WalkRandom* walk) const {
+float Bsdf::pdf(const ShadingFrames& frames, const Vec3& wo_world, const Vec3& wi_world) const {
+  if (single_lambert_) return eval(frames, wo_world, wi_world).pdf;
+  return BsdfView(*this, frames, wo_world).pdf(wi_world);
+}
+
+std::optional<BsdfSample> Bsdf::sample(const ShadingFrames& frames, const Vec3& wo_world, float u_lobe, float u1,
+                                       float u2, float uc, WalkRandom* walk) const {
+  return BsdfView(*this, frames, wo_world).sample(u_lobe, u1, u2, uc, walk);
+}
+
+BsdfView::BsdfView(const Bsdf& bsdf, const ShadingFrames& frames, const Vec3& wo, bool defensive)
+    : bsdf_(bsdf), frames_(frames), wo_(wo), wo_d_(frames.diffuse.to_local(wo)), wo_g_(frames.glossy.to_local(wo)) {
+  if (!bsdf.single_lambert_ && bsdf.count_ > 0)
+    total_ = bsdf.sample_weights(wo_d_.z, wo_g_.z, defensive || bsdf.defensive_, w_);
+}
+
+BsdfEval BsdfView::eval(const Vec3& wi, WalkRandom* walk) const {
+  if (bsdf_.single_lambert_) return bsdf_.eval(frames_, wo_, wi);
+  return eval_except(wi, -1, walk);
+}
+
+BsdfEval BsdfView::eval_except(const Vec3& wi_world, int skip, WalkRandom* walk) const {
   BsdfEval e;
-  if (non_delta_weight_ <= 0) return e;
-  const LocalPair d(frames, wo_world, wi_world);
-  std::array<float, kMaxClosures> w;
-  const float total = sample_weights(d.wo_d.z, d.wo_g.z, w);
+  if (bsdf_.non_delta_weight_ <= 0) return e;
+  const Vec3 wi_d = frames_.diffuse.to_local(wi_world), wi_g = frames_.glossy.to_local(wi_world);
   float pdf = 0;
-  for (int i = 0; i < count_; ++i) {
-    const BsdfClosure& c = closures_[i];
+  for (int i = 0; i < bsdf_.count_; ++i) {
+    const BsdfClosure& c = bsdf_.closures_[i];
     if (is_delta_lobe(c.lobe) || i == skip) continue;
     const bool diffuse = scatter_of(c.lobe) == Scatter::Diffuse;
     const bool reflection_frame = in_reflection_frame(c.lobe);
-    const Vec3& wo = reflection_frame ? d.wo_g : d.wo_d;
-    const Vec3& wi = reflection_frame ? d.wi_g : d.wi_d;
+    const Vec3& wo = reflection_frame ? wo_g_ : wo_d_;
+    const Vec3& wi = reflection_frame ? wi_g : wi_d;
     const Rgb f = std::visit([&](const auto& l) { return lobe_eval(l, wo, wi, walk); }, c.lobe) * c.weight *
                   c.view.at(wo.z);
-    if (w[i] > 0) pdf += w[i] * std::visit([&](const auto& l) { return l.pdf(wo, wi); }, c.lobe);
+    if (w_[i] > 0) pdf += w_[i] * std::visit([&](const auto& l) { return l.pdf(wo, wi); }, c.lobe);
     if (diffuse)
       e.diffuse += f;
     else if (wi.z < 0)
@@ -224,52 +230,47 @@ BsdfEval Bsdf::eval_except(const ShadingFrames& frames, const Vec3& wo_world, co
     else
       e.glossy += f;
   }
-  e.pdf = pdf / total;
+  e.pdf = pdf / total_;
   return e;
 }
 
-float Bsdf::pdf(const ShadingFrames& frames, const Vec3& wo_world, const Vec3& wi_world) const {
-  if (single_lambert_) return eval(frames, wo_world, wi_world).pdf;
-  const LocalPair d(frames, wo_world, wi_world);
-  std::array<float, kMaxClosures> w;
-  const float total = sample_weights(d.wo_d.z, d.wo_g.z, w);
+float BsdfView::pdf(const Vec3& wi_world) const {
+  if (bsdf_.single_lambert_) return bsdf_.eval(frames_, wo_, wi_world).pdf;
+  const Vec3 wi_d = frames_.diffuse.to_local(wi_world), wi_g = frames_.glossy.to_local(wi_world);
   float pdf = 0;
-  for (int i = 0; i < count_; ++i) {
-    const BsdfClosure& c = closures_[i];
-    if (is_delta_lobe(c.lobe) || !(w[i] > 0)) continue;
+  for (int i = 0; i < bsdf_.count_; ++i) {
+    const BsdfClosure& c = bsdf_.closures_[i];
+    if (is_delta_lobe(c.lobe) || !(w_[i] > 0)) continue;
     const bool g = in_reflection_frame(c.lobe);
-    pdf += w[i] * std::visit([&](const auto& l) { return l.pdf(g ? d.wo_g : d.wo_d, g ? d.wi_g : d.wi_d); },
-                                        c.lobe);
+    pdf += w_[i] * std::visit([&](const auto& l) { return l.pdf(g ? wo_g_ : wo_d_, g ? wi_g : wi_d); }, c.lobe);
   }
-  return total > 0 ? pdf / total : 0.0f;
+  return total_ > 0 ? pdf / total_ : 0.0f;
 }
 
-std::optional<BsdfSample> Bsdf::sample(const ShadingFrames& frames, const Vec3& wo_world, float u_lobe, float u1,
-                                       float u2, float uc, WalkRandom* walk) const {
-  if (count_ == 0) return std::nullopt;
-  if (single_lambert_) {  // cosine-weighted: the weight is the colour itself
-    if (!(dot(frames.diffuse.n, wo_world) > 0)) return std::nullopt;
+std::optional<BsdfSample> BsdfView::sample(float u_lobe, float u1, float u2, float uc, WalkRandom* walk) const {
+  const int count = bsdf_.count_;
+  if (count == 0) return std::nullopt;
+  if (bsdf_.single_lambert_) {  // cosine-weighted: the weight is the colour itself
+    if (!(wo_d_.z > 0)) return std::nullopt;
     const Vec3 local = sample_cosine_hemisphere(u1, u2);
     if (!(local.z > 0)) return std::nullopt;
-    return BsdfSample{frames.diffuse.to_world(local), closures_[0].weight, local.z * kInvPi, Scatter::Diffuse,
+    return BsdfSample{frames_.diffuse.to_world(local), bsdf_.closures_[0].weight, local.z * kInvPi, Scatter::Diffuse,
                       false, false, 1.0f};
   }
   // Pick a closure in proportion to its sample weight.
-  std::array<float, kMaxClosures> w;
-  const float total =
-      sample_weights(dot(frames.diffuse.n, wo_world), dot(frames.glossy.n, wo_world), w);
-  float target = u_lobe * total;
-  int pick = count_ - 1;
-  for (int i = 0; i < count_; ++i) {
-    if (target < w[i]) {
+  float target = u_lobe * total_;
+  int pick = count - 1;
+  for (int i = 0; i < count; ++i) {
+    if (target < w_[i]) {
       pick = i;
       break;
     }
-    target -= w[i];
+    target -= w_[i];
   }
-  const BsdfClosure& c = closures_[pick];
-  const Frame& frame = in_reflection_frame(c.lobe) ? frames.glossy : frames.diffuse;
-  const Vec3 wo_local = frame.to_local(wo_world);
+  const BsdfClosure& c = bsdf_.closures_[pick];
+  const bool reflection_frame = in_reflection_frame(c.lobe);
+  const Frame& frame = reflection_frame ? frames_.glossy : frames_.diffuse;
+  const Vec3& wo_local = reflection_frame ? wo_g_ : wo_d_;
   const auto s = std::visit(
       [&](const auto& l) {
         if constexpr (is_stochastic_lobe<std::decay_t<decltype(l)>>)
@@ -280,7 +281,7 @@ std::optional<BsdfSample> Bsdf::sample(const ShadingFrames& frames, const Vec3& 
   if (!s) return std::nullopt;
   const Vec3 wi = frame.to_world(s->wi);
   const bool transmission = s->wi.z < 0;
-  const float pick_probability = w[pick] / total;
+  const float pick_probability = w_[pick] / total_;
   float eta = 1.0f;
   if (transmission) {
     if (const auto* d = std::get_if<MicrofacetDielectricLobe>(&c.lobe)) eta = d->eta;
@@ -291,13 +292,15 @@ std::optional<BsdfSample> Bsdf::sample(const ShadingFrames& frames, const Vec3& 
                       s->scatter, true, transmission, eta};
   // A non-delta direction: the whole mixture's f and pdf (one-sample MIS over lobes).
   if (!is_stochastic(c.lobe)) {
-    const BsdfEval e = eval(frames, wo_world, wi, walk);
+    const BsdfEval e = eval_except(wi, -1, walk);
     if (!(e.pdf > 0)) return std::nullopt;
-    return BsdfSample{wi, e.total() / e.pdf, e.pdf, s->scatter, false, transmission, eta};
+    BsdfSample out{wi, e.total() / e.pdf, e.pdf, s->scatter, false, transmission, eta};
+    if (!bsdf_.has_stochastic_lobes_) out.value = e;  // a walk's eval would have drawn from `walk`
+    return out;
   }
   // A random walk's value is its sample's (its eval is another estimate, of another
   // expectation in Cycles' walk); the other lobes add theirs, as Cycles does.
-  const BsdfEval others = eval_except(frames, wo_world, wi, pick, walk);
+  const BsdfEval others = eval_except(wi, pick, walk);
   const float pdf = others.pdf + pick_probability * s->pdf;
   if (!(pdf > 0)) return std::nullopt;
   const Rgb f = others.total() + s->weight * (s->pdf * c.view.at(wo_local.z)) * c.weight;

@@ -220,11 +220,6 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
       exiting.emplace(*material_bsdf).set_exiting(true);
       bsdf = &*exiting;
     }
-    std::optional<Bsdf> defensive;  // Cycles' defensive sampling at the camera vertex
-    if (from_camera && bsdf->size() > 1) {
-      defensive.emplace(*bsdf).set_defensive_sampling(true);
-      bsdf = &*defensive;
-    }
     // Microfacet normal mapping: the lobes shade on a microsurface around the unmapped
     // normal (bsdf/microfacet_normal_map.h); nearly unperturbed points shade around it.
     // (Not with a random-walk lobe: its samples' weights are no density the facets could
@@ -233,8 +228,12 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
                                 !bsdf->has_transmission_lobes() && !bsdf->has_stochastic_lobes();
     const Vec3 n_macro = microfacet_map && dot(sp.n_unmapped, wo) > 0 ? sp.n_unmapped : sp.ng;
     std::optional<MicrofacetNormalMap> facets;
-    if (microfacet_map && MicrofacetNormalMap::engages(*bsdf, n_macro, sp.n_mapped))
-      facets.emplace(*bsdf, n_macro, sp.n_mapped, wo);
+    std::optional<Bsdf> defensive;  // the facets see their BSDF from many viewers: a copy keeps the flag
+    if (microfacet_map && MicrofacetNormalMap::engages(*bsdf, n_macro, sp.n_mapped)) {
+      const Bsdf* inner = bsdf;
+      if (from_camera && bsdf->size() > 1) inner = &defensive.emplace(*bsdf).set_defensive_sampling(true);
+      facets.emplace(*inner, n_macro, sp.n_mapped, wo);
+    }
     const bool bump_shadowing = kDetail && sp.normal_mapped && !microfacet_map;
     // This vertex's numbers for random walks, next-event eval first, as Cycles draws them.
     std::optional<WalkRandom> walk_stream;
@@ -258,6 +257,9 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     const ShadingFrames frames{diffuse_frame, kDetail && length_squared(sp.tangent) > 0 ? Frame::from_normal_and_tangent(n_glossy, sp.tangent)
                                               : n_glossy == n_diffuse ? diffuse_frame
                                                                       : Frame::from_normal(n_glossy)};
+    // The closures' sample weights seen from wo, for every use at this vertex; Cycles'
+    // defensive sampling at the camera vertex.
+    const BsdfView view(*bsdf, frames, wo, from_camera);
     // Shadow terminator remedies of the object (smooth meshes only; not on mapped normals).
     const float terminator_cutoff = sp.normal_mapped ? 0.0f : sp.instance->terminator_cutoff;
     const float terminator_frequency = sp.normal_mapped ? 1.0f : sp.instance->terminator_frequency;
@@ -285,7 +287,7 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
         // Elsewhere the lobes' normals must agree with the geometry on the side of wi.
         const bool agree = cos_d != 0 && cos_s != 0 && (cos_d > 0) == shading_above && (cos_s > 0) == shading_above;
         if (agree) {
-          BsdfEval e = facets ? facets->eval(s.wi) : bsdf->eval(frames, wo, s.wi, walk);
+          BsdfEval e = facets ? facets->eval(s.wi) : view.eval(s.wi, walk);
           if (bump_shadowing) e.diffuse *= bump_shadowing_term(sp.ng, n_diffuse, s.wi);
           if (terminator_frequency > 1) e.diffuse *= terminator_shading_factor(cos_d, terminator_frequency);
           if (!is_black(e.total())) {
@@ -331,7 +333,7 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     const Point2 u_facet = facets ? rng.at(bounces, PathSlot::Facet) : Point2{};
     const Point2 u_pick = rng.at(bounces, PathSlot::BsdfLobe), u_dir = rng.at(bounces, PathSlot::BsdfDirection);
     const auto bs = facets ? facets->sample(u_facet, u_pick.x, u_dir.x, u_dir.y, u_pick.y)
-                           : bsdf->sample(frames, wo, u_pick.x, u_dir.x, u_dir.y, u_pick.y, walk);
+                           : view.sample(u_pick.x, u_dir.x, u_dir.y, u_pick.y, walk);
     if (!bs || is_black(bs->weight)) break;
     const Vec3 wi = normalize(bs->wi);
     const bool transmit = bs->transmission;
@@ -341,7 +343,7 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     const bool split_here = kSplit && from_camera && !bs->delta && (facets || bsdf->size() > 1);
     const bool scaled = (bump_shadowing || terminator_frequency > 1) && !bs->delta;
     if (split_here || scaled) {
-      const BsdfEval e = facets ? facets->eval(wi) : bsdf->eval(frames, wo, wi);
+      const BsdfEval e = bs->value ? *bs->value : facets ? facets->eval(wi) : view.eval(wi);
       const float diffuse_factor = scaled ? (bump_shadowing ? bump_shadowing_term(sp.ng, n_diffuse, wi) : 1.0f) *
                                                 terminator_shading_factor(dot(n_diffuse, wi), terminator_frequency)
                                           : 1.0f;

@@ -571,6 +571,51 @@ TEST(Bsdf, PrincipledMixtureSamplesItsOwnPdf) {
   }
 }
 
+TEST(Bsdf, ASampleCarriesTheMixturesEvalWhereItComputedIt) {
+  // The path tracer reads a sample's value (the mixture's eval in wi, split by lobe
+  // family) for its pass split and bump shadowing instead of evaluating again: it must
+  // be eval(wo, wi), and absent where a random walk drew the eval's numbers.
+  ClosureDesc c;
+  c.type = ClosureType::Principled;
+  c.color = {0.8f, 0.3f, 0.2f};
+  c.roughness = 0.4f;
+  c.sheen = 0.5f;
+  c.transmission = 0.3f;
+  c.transmission_roughness = 0.2f;
+  const Bsdf b = build_bsdf({c});
+  Pcg32 rng(4, 2);
+  int with_value = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const Vec3 wo = direction(1.5f * rng.next_float(), 6.28f * rng.next_float());
+    const auto s = b.sample(wo, rng.next_float(), rng.next_float(), rng.next_float(), rng.next_float());
+    if (!s) continue;
+    ASSERT_EQ(s->value.has_value(), !s->delta);
+    if (!s->value) continue;
+    ++with_value;
+    const BsdfEval e = b.eval(wo, s->wi);
+    for (int ch = 0; ch < 3; ++ch) {
+      ASSERT_NEAR(s->value->diffuse[ch], e.diffuse[ch], 1e-6f * e.diffuse[ch] + 1e-9f);
+      ASSERT_NEAR(s->value->glossy[ch], e.glossy[ch], 1e-6f * e.glossy[ch] + 1e-9f);
+      ASSERT_NEAR(s->value->transmission[ch], e.transmission[ch], 1e-6f * e.transmission[ch] + 1e-9f);
+    }
+    ASSERT_NEAR(s->value->pdf, e.pdf, 1e-6f * e.pdf);
+  }
+  EXPECT_GT(with_value, 10000);
+  ClosureDesc walk;
+  walk.type = ClosureType::Glossy;
+  walk.distribution = Distribution::MultiscatterGGX;
+  walk.roughness = 0.5f;
+  c.transmission = 0;
+  const Bsdf with_walk = build_bsdf({c, walk});
+  for (int i = 0; i < 1000; ++i) {
+    const auto s = with_walk.sample(direction(0.7f, 0.2f), rng.next_float(), rng.next_float(), rng.next_float(),
+                                    rng.next_float());
+    if (s) {
+      ASSERT_FALSE(s->value.has_value());
+    }
+  }
+}
+
 TEST(Bsdf, SingleLambertDirectPathEqualsTheMixturePath) {
   // One Lambert closure takes Bsdf's direct path; the same closure split into two
   // halves takes the general mixture path. Both must give the same BSDF, in world
@@ -636,7 +681,8 @@ TEST(Bsdf, DefensiveSamplingPicksEveryClosureWithAnEighthOfTheSum) {
   glossy.roughness = 0.3f;
   glossy.color = {0.01f, 0.01f, 0.01f};
   for (const bool on : {false, true}) {
-    Bsdf b = build_bsdf({diffuse, glossy});
+    const Bsdf plain = build_bsdf({diffuse, glossy});
+    Bsdf b = plain;
     b.set_defensive_sampling(on);
     const Vec3 wo = direction(0.6f, 0.3f);
     Pcg32 rng(5, 7);
@@ -647,6 +693,10 @@ TEST(Bsdf, DefensiveSamplingPicksEveryClosureWithAnEighthOfTheSum) {
       if (!s) continue;
       if (s->scatter == Scatter::Glossy) ++glossy_picks;
       ASSERT_NEAR(b.pdf(wo, s->wi), s->pdf, 1e-4f * s->pdf);
+      // A view asked for defensive sampling (the path tracer's camera vertex) is that Bsdf.
+      if (on) {
+        ASSERT_EQ(BsdfView(plain, ShadingFrames::local(), wo, true).pdf(s->wi), b.pdf(wo, s->wi));
+      }
     }
     const double expected = on ? (1.01 / 8) / (1.0 + 1.01 / 8) : 0.01 / 1.01;
     const double sigma = std::sqrt(expected * (1 - expected) / n);

@@ -37,6 +37,10 @@ struct BsdfSample {
   /// Relative index crossed when wi refracts through a dielectric lobe (its weight
   /// carries radiance's 1 / eta^2), else 1: Russian roulette divides it out again.
   float eta = 1.0f;
+  /// The mixture's eval in wi, split by lobe family, where sample() computed it (a
+  /// non-delta direction of a BSDF without random-walk lobes): the path's pass split
+  /// and bump shadowing read it instead of evaluating the BSDF again.
+  std::optional<BsdfEval> value;
 };
 
 /// The local frames lobes are evaluated in: diffuse and dielectric lobes around
@@ -110,7 +114,10 @@ class Bsdf {
   /// each is picked (and counted in the mixture's pdf) with a sample weight of at
   /// least 1/8 of their sum. It moves the clearcoat's estimate, which depends on the
   /// weights (bsdf/lobes.h), and steers more samples to rarely picked lobes.
-  void set_defensive_sampling(bool on) { defensive_ = on; }
+  Bsdf& set_defensive_sampling(bool on) {
+    defensive_ = on;
+    return *this;
+  }
 
   /// wo, wi in the lobes' local frame.
   BsdfEval eval(const Vec3& wo, const Vec3& wi) const { return eval(ShadingFrames::local(), wo, wi); }
@@ -129,9 +136,8 @@ class Bsdf {
  private:
   /// Closure sample weights for a viewer at cosine cos_d to the diffuse frame's
   /// normal and cos_g to the other lobes'; returns their sum.
-  float sample_weights(float cos_d, float cos_g, std::array<float, kMaxClosures>& w) const;
-  /// eval() of every closure but `skip` (value and pdf; the pdf still divided by all weights).
-  BsdfEval eval_except(const ShadingFrames& frames, const Vec3& wo, const Vec3& wi, int skip, WalkRandom* walk) const;
+  float sample_weights(float cos_d, float cos_g, bool defensive, std::array<float, kMaxClosures>& w) const;
+  friend class BsdfView;
 
   std::array<BsdfClosure, kMaxClosures> closures_{};
   int count_ = 0;
@@ -143,6 +149,29 @@ class Bsdf {
   bool single_lambert_ = false;
   bool has_stochastic_lobes_ = false;
   bool defensive_ = false;
+};
+
+/// A Bsdf seen from one viewer, for one path vertex: the closures' sample weights,
+/// which depend on wo (Fresnel at the viewer, Cycles' defensive floor), are computed
+/// once for the vertex's light-sample eval, BSDF sample and pass split. Lives on the
+/// stack of the vertex: a material's Bsdf is shared by every thread and keeps nothing.
+class BsdfView {
+ public:
+  /// `defensive`: Cycles' defensive sampling (Bsdf::set_defensive_sampling) for this view.
+  BsdfView(const Bsdf& bsdf, const ShadingFrames& frames, const Vec3& wo, bool defensive = false);
+  BsdfEval eval(const Vec3& wi, WalkRandom* walk = nullptr) const;
+  float pdf(const Vec3& wi) const;
+  std::optional<BsdfSample> sample(float u_lobe, float u1, float u2, float uc, WalkRandom* walk = nullptr) const;
+
+ private:
+  /// eval() of every closure but `skip` (value and pdf; the pdf still divided by all weights).
+  BsdfEval eval_except(const Vec3& wi, int skip, WalkRandom* walk) const;
+
+  const Bsdf& bsdf_;
+  ShadingFrames frames_;
+  Vec3 wo_, wo_d_, wo_g_;  ///< world, and local to the diffuse and the glossy frame
+  std::array<float, Bsdf::kMaxClosures> w_;
+  float total_ = 0;
 };
 
 /// Builds the lobes of a material's closures as Cycles 3.4 builds them (Principled v1
