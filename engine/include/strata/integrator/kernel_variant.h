@@ -36,8 +36,11 @@ inline std::string kernel_variant_name(unsigned v) {
   static constexpr const char* kNames[] = {"path classes", "light passes", "first hit", "surface detail",
                                            "dielectrics"};
   std::string out;
-  for (unsigned b = 0; b < 5; ++b)
-    if (v & (1u << b)) out += (out.empty() ? "" : ", ") + std::string(kNames[b]);
+  for (unsigned b = 0; b < 5; ++b) {
+    if (!(v & (1u << b))) continue;
+    if (!out.empty()) out += ", ";
+    out += kNames[b];
+  }
   return out.empty() ? "none" : out;
 }
 
