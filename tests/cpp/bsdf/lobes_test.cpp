@@ -437,15 +437,51 @@ TEST(Lobes, MultiscatterGgxWalksOfAPathAreCyclesCorrelatedStreams) {
   EXPECT_NEAR(independent, 0.0571, 0.003);
 }
 
-TEST(Lobes, Clearcoat) {
+/// The Principled clearcoat's Fresnel (Cycles 3.4: F0 0.04, IOR 1.5).
+Fresnel clearcoat_fresnel() {
   Fresnel f;
   f.mode = Fresnel::Mode::Principled;
   f.f0 = Rgb(0.04f);
   f.ior = 1.5f;
+  return f;
+}
+
+TEST(Lobes, Clearcoat) {
+  const Fresnel f = clearcoat_fresnel();
   // Pointwise consistency, energy and reciprocity; no χ²: the lobe samples GGX's
-  // normals but states GTR1's pdf, as Cycles 3.4 does (see bsdf/lobes.h).
+  // normals but states GTR1's pdf, as Cycles 3.4 does (see bsdf/lobes.h); the χ² of
+  // what it draws is ClearcoatSamplesGgxVisibleNormalsOfItsAlpha.
   for (float a : {0.001f, 0.05f, 0.3f, 1.0f})
     check_lobe({"clearcoat " + std::to_string(a), ClearcoatLobe{a, f}, true, false, false});
+}
+
+TEST(Lobes, ClearcoatSamplesGgxVisibleNormalsOfItsAlpha) {
+  // What the clearcoat's sample() draws, against the density it really has: GGX's
+  // visible normals of the same alpha, mirrored (the pdf it states is GTR1's, as
+  // Cycles 3.4's; Lobes.Clearcoat checks that one pointwise). Down to alpha 0.05;
+  // below, the peak is too narrow to bin.
+  const Fresnel f = clearcoat_fresnel();
+  for (float a : {0.05f, 0.3f, 1.0f}) {
+    const ClearcoatLobe coat{a, f};
+    const MicrofacetReflectionLobe ggx{dist(MicrofacetModel::GGX, a, a), Fresnel{}};
+    for (const float theta_o : kIncidentAngles) {
+      if (a < 0.3f && theta_o > 1.5f) continue;  // the peak at 89 degrees: too narrow to bin
+      const Vec3 wo = direction(theta_o, 0.3f);
+      const int tb = 32, pb = 32;
+      const auto expected = test::integrate_sphere_bins(
+          [&](double x, double y, double z) { return double(ggx.pdf(wo, Vec3{float(x), float(y), float(z)})); }, tb,
+          pb, 16);
+      Pcg32 rng(29, 31);
+      const auto r = test::chi2_test(
+          [&]() -> int {
+            const auto s = coat.sample(wo, rng.next_float(), rng.next_float(), rng.next_float());
+            if (!s) return -2;
+            return test::sphere_bin(s->wi.x, s->wi.y, s->wi.z, tb, pb);
+          },
+          expected, 100000);
+      EXPECT_GT(r.p_value, 1e-4) << "alpha " << a << " theta_o " << theta_o << ": " << r.summary();
+    }
+  }
 }
 
 TEST(Lobes, RoughDielectric) {
