@@ -14,7 +14,8 @@ target_compile_options(strata_engine PRIVATE -O3)
 # core's files are direct (not through the PLT, as for interposable symbols) and
 # Blender's loader resolves no core symbols at start-up. Link-time optimisation then
 # inlines across the core's files (lobes into the BSDF mixture, Fresnel, normal
-# decoding): normalmap.blend 0.92 and the Cornell box 0.90 of the time without.
+# decoding): normalmap.blend 0.97 of the time without (one thread, best of 5 runs in
+# turn), the Cornell box the same.
 set_target_properties(strata_engine PROPERTIES
   CXX_VISIBILITY_PRESET hidden
   VISIBILITY_INLINES_HIDDEN ON
