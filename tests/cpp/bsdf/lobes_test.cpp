@@ -574,12 +574,18 @@ TEST(Fresnel, DielectricLimits) {
 
 // --- Mixtures --------------------------------------------------------------------
 
-TEST(Bsdf, PrincipledMixtureSamplesItsOwnPdf) {
+/// A red Principled plastic with sheen: diffuse, sheen and specular closures.
+ClosureDesc sheen_plastic() {
   ClosureDesc c;
   c.type = ClosureType::Principled;
   c.color = {0.8f, 0.3f, 0.2f};
   c.roughness = 0.4f;
   c.sheen = 0.5f;
+  return c;
+}
+
+TEST(Bsdf, PrincipledMixtureSamplesItsOwnPdf) {
+  const ClosureDesc c = sheen_plastic();
   // No clearcoat: it samples GGX but states GTR1's pdf, as Cycles does (Lobes.Clearcoat).
   const Bsdf b = build_bsdf({c});
   EXPECT_EQ(b.size(), 3);  // diffuse, sheen, specular
@@ -611,11 +617,7 @@ TEST(Bsdf, ASampleCarriesTheMixturesEvalWhereItComputedIt) {
   // The path tracer reads a sample's value (the mixture's eval in wi, split by lobe
   // family) for its pass split and bump shadowing instead of evaluating again: it must
   // be eval(wo, wi), and absent where a random walk drew the eval's numbers.
-  ClosureDesc c;
-  c.type = ClosureType::Principled;
-  c.color = {0.8f, 0.3f, 0.2f};
-  c.roughness = 0.4f;
-  c.sheen = 0.5f;
+  ClosureDesc c = sheen_plastic();
   c.transmission = 0.3f;
   c.transmission_roughness = 0.2f;
   const Bsdf b = build_bsdf({c});
