@@ -1,7 +1,9 @@
 # The extension module strata._core, built for Blender's Python (the top level
 # points pybind11 at /usr/bin/python3.11). It is written straight into the
 # assembled add-on package ${CMAKE_BINARY_DIR}/addon/strata/ (see addon/).
-pybind11_add_module(_core
+# NO_EXTRAS: pybind11 would strip the module (perf could then name none of the
+# core's functions, which are hidden); link-time optimisation is asked for below.
+pybind11_add_module(_core NO_EXTRAS
   module.cpp
   errors.cpp
   buffer_views.cpp
@@ -12,6 +14,7 @@ pybind11_add_module(_core
   pass_bindings.cpp
   render_pass_write.cpp)
 target_link_libraries(_core PRIVATE strata_engine)
+set_target_properties(_core PROPERTIES INTERPROCEDURAL_OPTIMIZATION ON)
 target_compile_options(_core PRIVATE ${STRATA_WARNINGS})
 target_compile_definitions(_core PRIVATE STRATA_VERSION="${PROJECT_VERSION}")
 set(STRATA_ADDON_PACKAGE_DIR "${CMAKE_BINARY_DIR}/addon/strata")
