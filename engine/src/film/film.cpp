@@ -26,9 +26,9 @@ Film::Film(const FilmDesc& desc, std::vector<PassSpec> passes)
     : width_(desc.width), height_(desc.height), passes_(std::move(passes)) {
   const std::size_t pixels = std::size_t(width_) * std::size_t(height_);
   sums_.resize(passes_.size());
-  for (std::size_t p = 0; p < passes_.size(); ++p) sums_[p].assign(pixels * passes_[p].channels, 0.0);
+  for (std::size_t p = 0; p < passes_.size(); ++p) sums_[p].assign(pixels * passes_[p].channels, 0.0f);
   counts_.assign(pixels, 0);
-  odd_half_.assign(pixels * 3, 0.0);
+  odd_half_.assign(pixels * 3, 0.0f);
   odd_counts_.assign(pixels, 0);
 }
 
@@ -46,13 +46,13 @@ void Film::merge(const TileBuffer& tile) {
     for (int x = 0; x < tile.width; ++x) {
       counts_[film_row + x] += tile.counts[tile_row + x];
       odd_counts_[film_row + x] += tile.odd_counts[tile_row + x];
-      for (int c = 0; c < 3; ++c) odd_half_[3 * (film_row + x) + c] += tile.odd_half[3 * (tile_row + x) + c];
+      for (int c = 0; c < 3; ++c) odd_half_[3 * (film_row + x) + c] += float(tile.odd_half[3 * (tile_row + x) + c]);
     }
     for (std::size_t p = 0; p < passes_.size(); ++p) {
       const int c = passes_[p].channels;
-      double* dst = sums_[p].data() + film_row * c;
+      float* dst = sums_[p].data() + film_row * c;
       const double* src = tile.passes[p].data() + tile_row * c;
-      for (int i = 0; i < tile.width * c; ++i) dst[i] += src[i];
+      for (int i = 0; i < tile.width * c; ++i) dst[i] += float(src[i]);
     }
   }
 }
@@ -65,15 +65,15 @@ void Film::read(int index, float* dst, std::size_t float_count) const {
     throw Error("film: pass '" + passes_[index].name + "' needs " + std::to_string(pixels * c) +
                 " floats, the destination holds " + std::to_string(float_count));
   std::lock_guard lock(mutex_);
-  const double* src = sums_[index].data();
+  const float* src = sums_[index].data();
   if (const int d = passes_[index].divide_by; d >= 0) {
-    const double* den = sums_[d].data();
-    for (std::size_t i = 0; i < pixels * c; ++i) dst[i] = den[i] != 0 ? float(src[i] / den[i]) : 0.0f;
+    const float* den = sums_[d].data();
+    for (std::size_t i = 0; i < pixels * c; ++i) dst[i] = den[i] != 0 ? float(double(src[i]) / den[i]) : 0.0f;
     return;
   }
   for (std::size_t i = 0; i < pixels; ++i) {
     const double inv = passes_[index].first_sample_only ? 1.0 : (counts_[i] ? 1.0 / double(counts_[i]) : 0.0);
-    for (int k = 0; k < c; ++k) dst[i * c + k] = float(src[i * c + k] * inv);
+    for (int k = 0; k < c; ++k) dst[i * c + k] = float(double(src[i * c + k]) * inv);
   }
 }
 
@@ -114,7 +114,7 @@ void window_sums(const std::vector<float>& values, const std::vector<std::uint8_
 double Film::estimate_relmse() const {
   if (passes_.empty()) return std::numeric_limits<double>::quiet_NaN();
   std::lock_guard lock(mutex_);
-  const std::vector<double>& combined = sums_[0];
+  const std::vector<float>& combined = sums_[0];
   const int c = passes_[0].channels;
   const std::size_t pixels = counts_.size();
   std::vector<std::uint8_t> sampled(pixels);
@@ -194,7 +194,7 @@ std::size_t Film::update_active_pixels(float threshold, std::vector<std::uint8_t
   std::lock_guard lock(mutex_);
   const std::size_t n = counts_.size();
   std::vector<std::uint8_t> converged(n, 0);
-  const std::vector<double>& combined = sums_[0];
+  const std::vector<float>& combined = sums_[0];
   const int c = passes_[0].channels;
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint32_t odd = odd_counts_[i];
@@ -231,8 +231,8 @@ std::size_t Film::update_active_pixels(float threshold, std::vector<std::uint8_t
 
 std::size_t Film::memory_bytes() const {
   std::size_t bytes = counts_.capacity() * sizeof(std::uint32_t) + odd_counts_.capacity() * sizeof(std::uint32_t) +
-                      odd_half_.capacity() * sizeof(double);
-  for (const auto& s : sums_) bytes += s.capacity() * sizeof(double);
+                      odd_half_.capacity() * sizeof(float);
+  for (const auto& s : sums_) bytes += s.capacity() * sizeof(float);
   return bytes;
 }
 

@@ -1,7 +1,10 @@
-// The film: one double-precision accumulator per requested pass and a sample count
-// per pixel. Tiles accumulate privately and merge in one locked step, so pixels can be
-// read while the render runs, and each pixel's sum is formed in the same order on any
-// thread count (bit-identical images).
+// The film: one single-precision accumulator per requested pass and a sample count
+// per pixel (as Cycles keeps its render buffers: half the memory of doubles, which a
+// 1920 x 1080 frame with Cycles' light passes and the path classes filled with ~1 GB).
+// A tile sums a round's samples of a pixel in double, so the film adds one value per
+// pixel and round. Tiles accumulate privately and merge in one locked step, so pixels
+// can be read while the render runs, and each pixel's sum is formed in the same order
+// on any thread count (bit-identical images).
 #pragma once
 
 #include <cstddef>
@@ -63,9 +66,9 @@ class Film {
  private:
   int width_, height_;
   std::vector<PassSpec> passes_;
-  std::vector<std::vector<double>> sums_;
+  std::vector<std::vector<float>> sums_;
   std::vector<std::uint32_t> counts_;
-  std::vector<double> odd_half_;           ///< Combined RGB of odd samples
+  std::vector<float> odd_half_;            ///< Combined RGB of odd samples
   std::vector<std::uint32_t> odd_counts_;
   mutable std::mutex mutex_;
 };
