@@ -213,6 +213,21 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
       break;
     if (material_bsdf->size() == 0) break;
 
+    // Russian roulette as a weight window: a path whose throughput fell below
+    // kRouletteThroughput survives with throughput / kRouletteThroughput and then
+    // carries kRouletteThroughput; brighter paths always go on. Cycles' rule (survive
+    // with sqrt(throughput) from the second bounce) ends bright paths too: against it
+    // this gives 0.87-0.96 of the error x time on the bench scenes. It runs here, after
+    // the light this vertex's ray found (emission, lamps, the world) was added, as
+    // Cycles does: before tracing the ray, it also ended the light a dim lobe's own
+    // sample reaches, whose MIS weight is near 1 (a clearcoat's highlight of the
+    // lamp had 5x Cycles' variance in its Glossy Direct pass).
+    if (const float carried = max_component(beta) * eta_scale; bounces > 0 && carried < kRouletteThroughput) {
+      const float survive = carried / kRouletteThroughput;
+      if (!(rng.at_1d(bounces, PathSlot::Roulette) < survive)) break;
+      beta = beta / survive;
+    }
+
     // The BSDF, with eta inverted when the ray leaves a dielectric from inside.
     std::optional<Bsdf> exiting;
     const Bsdf* bsdf = material_bsdf;
@@ -377,16 +392,6 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     if (kSplit && from_camera && !split_here) first_split = PassSplit::only(lobe_family(bs->scatter, transmit));
     from_camera = false;
 
-    // Russian roulette as a weight window: a path whose throughput fell below
-    // kRouletteThroughput survives with throughput / kRouletteThroughput and then
-    // carries kRouletteThroughput; brighter paths always go on. Cycles' rule (survive
-    // with sqrt(throughput) from the second bounce) ends bright paths too: against it
-    // this gives 0.87-0.96 of the error x time on the bench scenes.
-    if (const float carried = max_component(beta) * eta_scale; carried < kRouletteThroughput) {
-      const float survive = carried / kRouletteThroughput;
-      if (!(rng.at_1d(bounces, PathSlot::Roulette) < survive)) break;
-      beta = beta / survive;
-    }
     ray = Ray{offset_ray_origin(sp.p, sp.p_error, transmit ? -sp.ng : sp.ng), wi, 0.0f, std::numeric_limits<float>::infinity()};
   }
   result.radiance = L.combined;

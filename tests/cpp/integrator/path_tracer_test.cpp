@@ -95,7 +95,9 @@ TEST(PathTracer, RussianRouletteEndsOnlyPathsCarryingLessThanAQuarter) {
   // 0.26, so no path may be ended: every pixel is exactly L (Cycles' rule, survival
   // sqrt(throughput) from the second bounce, scatters them). With c = 0.5 and B = 20
   // the paths below a quarter are ended and the survivors boosted: pixels scatter,
-  // and their mean is still L.
+  // and their mean is still L. With c = 0.2 and B = 0 the reflected ray carries 0.2
+  // but the light it finds is added before the roulette: every pixel is exactly L
+  // (rouletted before its ray is traced, as pbrt-v4 does, they scatter).
   const auto render_mirror = [](float c, int b) {
     SceneDesc s = emissive_furnace(0.5f, 0.5f);
     ClosureDesc mirror;
@@ -112,6 +114,8 @@ TEST(PathTracer, RussianRouletteEndsOnlyPathsCarryingLessThanAQuarter) {
   };
   const auto [bright, l_bright] = render_mirror(0.8f, 5);
   for (std::size_t i = 0; i < bright.size(); i += 4) ASSERT_NEAR(bright[i], l_bright, 1e-5) << "pixel " << i / 4;
+  const auto [direct, l_direct] = render_mirror(0.2f, 0);
+  for (std::size_t i = 0; i < direct.size(); i += 4) ASSERT_NEAR(direct[i], l_direct, 1e-5) << "pixel " << i / 4;
   const auto [dim, l_dim] = render_mirror(0.5f, 20);
   double spread = 0;
   for (std::size_t i = 0; i < dim.size(); i += 4) spread = std::max(spread, std::abs(dim[i] - l_dim));
