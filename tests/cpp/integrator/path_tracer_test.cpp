@@ -168,6 +168,48 @@ struct DirectLightScene {
   }
 };
 
+TEST(PathTracer, EachLobeOfAMixtureKeepsItsDirectionsStratified) {
+  // A plane of half Diffuse, half Glossy (a Mix Shader) under a uniform world that a
+  // black wall hides on one side, max bounces 0: each pixel's light is what BSDF
+  // samples alone find unoccluded, a function of the lobe and the direction with a
+  // sharp edge. The lobe is picked by a third dimension of the direction's Sobol
+  // points, so each lobe's directions stay stratified. Noise (two seeds' pixels
+  // apart), Sobol against independent numbers: measured 0.38; 0.80 when the lobe
+  // took a pair of its own (each lobe then drew from a random half of the points).
+  DirectLightScene d;
+  ClosureDesc diffuse, glossy;
+  diffuse.type = ClosureType::Diffuse;
+  glossy.type = ClosureType::Glossy;
+  glossy.roughness = 0.3f;
+  for (ClosureDesc* c : {&diffuse, &glossy}) {
+    c->color = {0.5f, 0.5f, 0.5f};
+    c->weight = {0.5f, 0.5f, 0.5f};
+  }
+  d.scene.materials[0].closures = {diffuse, glossy};
+  MaterialDesc black;
+  black.name = "Black";
+  black.base_color = {0, 0, 0};
+  d.scene.materials.push_back(black);
+  d.scene.meshes.push_back(test::plane_mesh("Wall", 100.0f));
+  // Rotated to face -X at x = 3, from the floor up: the view spans x in [-2.1, 2.1].
+  d.scene.instances.push_back({"Wall", 1, {0, 0, -1, 3, 0, 1, 0, 0, 1, 0, 0, 50, 0, 0, 0, 1}, {1}});
+  d.scene.world.background = {1, 1, 1};
+  d.settings.samples = 64;
+  const auto noise = [&](SamplerType sampler) {
+    d.settings.sampler = sampler;
+    d.settings.seed = 1;
+    const auto a = render(d.scene, d.settings, d.film);
+    d.settings.seed = 2;
+    const auto b = render(d.scene, d.settings, d.film);
+    double sum2 = 0;
+    for (std::size_t i = 0; i < a.size(); i += 4) sum2 += double(a[i] - b[i]) * (a[i] - b[i]);
+    return std::sqrt(sum2 / double(a.size() / 4) / 2.0);
+  };
+  const double sobol = noise(SamplerType::Sobol), independent = noise(SamplerType::Independent);
+  ASSERT_GT(independent, 0);
+  EXPECT_LT(sobol / independent, 0.55) << "Sobol " << sobol << ", independent " << independent;
+}
+
 TEST(PathTracer, PointLightDirectLightingIsInverseSquareTimesCosine) {
   DirectLightScene d;
   LightDesc l;

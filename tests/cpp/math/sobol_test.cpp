@@ -61,6 +61,49 @@ TEST(Sobol, FastSecondDimensionMatchesTheDirectionNumbers) {
   }
 }
 
+TEST(Sobol, ThirdDimensionMatchesJoeKuosDirectionNumbers) {
+  // Reference: x^2 + x + 1 with m = 1, 3, m_k = 2 m_(k-1) ^ 4 m_(k-2) ^ m_(k-2), XORed
+  // bit by bit; its first points in index order are 0, 1/2, 3/4, 1/4, 3/8 (Gray-code
+  // order: the textbook table's 0, 1/2, 1/4, 3/4, 5/8).
+  std::uint32_t m[33] = {0, 1, 3}, v[32];
+  for (int k = 3; k <= 32; ++k) m[k] = (m[k - 1] << 1) ^ (m[k - 2] << 2) ^ m[k - 2];
+  for (int k = 0; k < 32; ++k) v[k] = m[k + 1] << (31 - k);
+  EXPECT_EQ(sobol_detail::sobol_dim2(4), 3u << 29);
+  Pcg32 rng(3, 4);
+  for (int k = 0; k < 100000; ++k) {
+    const std::uint32_t index = k < 4096 ? std::uint32_t(k) : rng.next_u32();
+    std::uint32_t r = 0;
+    for (int i = 0; i < 32; ++i)
+      if (index >> i & 1u) r ^= v[i];
+    ASSERT_EQ(sobol_detail::sobol_dim2(index), r) << index;
+  }
+}
+
+TEST(Sobol, TriplesAreJointlyStratified) {
+  // A triple's 2^m points per parity form a (1, m, 3)-net: every elementary box of
+  // volume 2^(1 - m) holds exactly 2 of them. So those a lobe picks by z (z below its
+  // probability) keep x and y stratified.
+  for (int slot : {0, 4, 9}) {
+    for (int log2n : {6, 8}) {
+      const int n = 1 << log2n;
+      std::vector<Point3> pts;
+      for (int i = 0; i < n; ++i) pts.push_back(SampleStream(SamplerType::Sobol, 5, 9, std::uint32_t(2 * i), 7)
+                                                    .at_3d(std::uint32_t(slot), PathSlot::BsdfDirection));
+      int worst = 0, least = n;
+      for (int a = 0; a < log2n; ++a)
+        for (int b = 0; a + b < log2n; ++b) {
+          const int c = log2n - 1 - a - b, nx = 1 << a, ny = 1 << b, nz = 1 << c;
+          std::vector<int> cells(std::size_t(nx) * ny * nz, 0);
+          for (const Point3& p : pts)
+            ++cells[(std::size_t(int(p.z * nz)) * ny + int(p.y * ny)) * nx + int(p.x * nx)];
+          for (int k : cells) worst = std::max(worst, k), least = std::min(least, k);
+        }
+      EXPECT_EQ(worst, 2) << "slot " << slot << " 2^" << log2n;
+      EXPECT_EQ(least, 2) << "slot " << slot << " 2^" << log2n;
+    }
+  }
+}
+
 TEST(Sobol, PairsAreDecorrelated) {
   // Two pairs of the same sample must not repeat each other's points.
   const auto a = pair_points(SamplerType::Sobol, 2, 0, 1, 512), b = pair_points(SamplerType::Sobol, 3, 0, 1, 512);
@@ -90,7 +133,7 @@ TEST(Sobol, DeterministicAndInRange) {
   for (const SamplerType type : {SamplerType::Sobol, SamplerType::Independent})
     for (std::uint32_t s = 0; s < 256; ++s)
       for (std::uint32_t bounce = 0; bounce < 6; ++bounce)
-        for (const PathSlot slot : {PathSlot::LightSelect, PathSlot::Roulette, PathSlot::BsdfLobe}) {
+        for (const PathSlot slot : {PathSlot::LightSelect, PathSlot::Roulette, PathSlot::LobeChoice}) {
           SampleStream a(type, 3, 9, s, 11), b(type, 3, 9, s, 11);
           ASSERT_EQ(a.at_1d(bounce, slot), b.at(bounce, slot).x);
           ASSERT_EQ(a.at(bounce, slot).x, b.at(bounce, slot).x);  // and the streams stay in step
@@ -134,7 +177,7 @@ TEST(Sobol, PathSlotsAreFixedPerBounceAndPurpose) {
   EXPECT_EQ(worst_elementary_interval(skipping, 8), 1);  // still a (0, 8, 2)-net
   // Distinct (bounce, slot) give distinct pairs.
   SampleStream s(SamplerType::Sobol, 5, 9, 0, 1);
-  const Point2 p = s.at(2, PathSlot::BsdfLobe), q = s.at(2, PathSlot::BsdfDirection), r = s.at(3, PathSlot::BsdfLobe);
+  const Point2 p = s.at(2, PathSlot::LobeChoice), q = s.at(2, PathSlot::BsdfDirection), r = s.at(3, PathSlot::LobeChoice);
   EXPECT_NE(p.x, q.x);
   EXPECT_NE(p.x, r.x);
 }

@@ -18,8 +18,8 @@ enum class PathSlot : std::uint32_t {
   LightSelect,    ///< x: which emitter
   LightPosition,  ///< where on it
   Facet,          ///< microfacet normal mapping: which facet, and the walk between them
-  BsdfLobe,       ///< x: which lobe, y: the lobe's own discrete choice (Fresnel)
-  BsdfDirection,  ///< the direction within the lobe
+  LobeChoice,     ///< x: the picked lobe's own discrete choice (reflect or refract by Fresnel)
+  BsdfDirection,  ///< x, y: the direction within the lobe; z (SampleStream::at_3d): which lobe
   Roulette,       ///< x: Russian roulette
   Count
 };

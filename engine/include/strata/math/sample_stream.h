@@ -45,6 +45,15 @@ class SampleStream {
     if (!sobol_) return next_2d();  // independent numbers: any order is as good
     return ld_.pair(kCameraPairs + bounce * kSlotsPerBounce + std::uint32_t(slot));
   }
+  /// at(bounce, slot) and, as z, a third dimension drawn with it: with Sobol points
+  /// the three are jointly stratified (SobolSampler::triple).
+  Point3 at_3d(std::uint32_t bounce, PathSlot slot) {
+    if (!sobol_) {
+      const Point2 p = next_2d();
+      return {p.x, p.y, rng_.next_float()};
+    }
+    return ld_.triple(kCameraPairs + bounce * kSlotsPerBounce + std::uint32_t(slot));
+  }
   /// at(bounce, slot).x alone, without computing y.
   float at_1d(std::uint32_t bounce, PathSlot slot) {
     if (!sobol_) return next_2d().x;

@@ -15,6 +15,10 @@ namespace strata {
 struct Point2 {
   float x = 0, y = 0;
 };
+/// Three sample dimensions drawn together (SobolSampler::triple).
+struct Point3 {
+  float x = 0, y = 0, z = 0;
+};
 
 /// Concentric map of Shirley & Chiu: uniform on the unit disk, pdf 1/pi.
 inline Point2 sample_uniform_disk(float u1, float u2) {

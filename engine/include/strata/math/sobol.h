@@ -51,6 +51,29 @@ constexpr std::uint32_t sobol_dim1_reversed(std::uint32_t x) {
   return x;
 }
 
+/// Sobol's third dimension (primitive polynomial x^2 + x + 1, m = 1, 3; Joe & Kuo's
+/// direction numbers): the XOR of direction numbers v_k over the index's set bits,
+/// a byte of the index at a time.
+struct SobolDim2Tables {
+  std::uint32_t byte[4][256] = {};
+  constexpr SobolDim2Tables() {
+    std::uint32_t m[33] = {0, 1, 3};
+    for (int k = 3; k <= 32; ++k) m[k] = (m[k - 1] << 1) ^ (m[k - 2] << 2) ^ m[k - 2];
+    std::uint32_t v[32] = {};
+    for (int k = 0; k < 32; ++k) v[k] = m[k + 1] << (31 - k);
+    for (int b = 0; b < 4; ++b)
+      for (int x = 0; x < 256; ++x)
+        for (int i = 0; i < 8; ++i)
+          if (x >> i & 1) byte[b][x] ^= v[8 * b + i];
+  }
+};
+inline constexpr SobolDim2Tables kSobolDim2{};
+
+constexpr std::uint32_t sobol_dim2(std::uint32_t x) {
+  return kSobolDim2.byte[0][x & 0xffu] ^ kSobolDim2.byte[1][x >> 8 & 0xffu] ^ kSobolDim2.byte[2][x >> 16 & 0xffu] ^
+         kSobolDim2.byte[3][x >> 24];
+}
+
 constexpr std::uint32_t hash32(std::uint32_t a, std::uint32_t b) {
   return std::uint32_t(mix64((std::uint64_t(a) << 32) ^ b ^ 0x9e3779b97f4a7c15ull) >> 32);
 }
@@ -78,6 +101,19 @@ class SobolSampler {
     const std::uint32_t x = reverse_bits(laine_karras(index, pair_seed ^ 0x68bc21ebu));
     const std::uint32_t y = reverse_bits(laine_karras(sobol_dim1_reversed(index), pair_seed ^ 0x02e5be93u));
     return {to_unit(x), to_unit(y)};
+  }
+  /// Pair `index_of_pair` and, as z, Sobol's third dimension of the same shuffled
+  /// index, scrambled apart: the three form a (1, m, 3)-net, so the points with z in
+  /// any interval keep x and y stratified (a lobe picked by z draws its direction
+  /// from the stratified x, y; bsdf/bsdf.h).
+  Point3 triple(std::uint32_t index_of_pair) const {
+    using namespace sobol_detail;
+    const std::uint32_t pair_seed = hash32(pixel_, index_of_pair);
+    const std::uint32_t index = reverse_bits(laine_karras(sample_reversed_, pair_seed));
+    const std::uint32_t x = reverse_bits(laine_karras(index, pair_seed ^ 0x68bc21ebu));
+    const std::uint32_t y = reverse_bits(laine_karras(sobol_dim1_reversed(index), pair_seed ^ 0x02e5be93u));
+    const std::uint32_t z = reverse_bits(laine_karras(reverse_bits(sobol_dim2(index)), pair_seed ^ 0x8f3c1d27u));
+    return {to_unit(x), to_unit(y), to_unit(z)};
   }
   /// The first dimension of pair `index_of_pair` alone (pair(i).x, a third cheaper),
   /// for purposes that use one number (light selection, Russian roulette).
