@@ -54,6 +54,9 @@ PixelFilter::PixelFilter(FilterType type, float width) : type_(type), width_(fil
   }
   for (int i = 0; i <= kBins; ++i) cdf_[i] = float(acc[i] / sum);
   cdf_[kBins] = 1.0f;
+  bin_width_ = width_ / float(kBins);
+  inv_mass_.resize(kBins);
+  for (int i = 0; i < kBins; ++i) inv_mass_[i] = cdf_[i + 1] > cdf_[i] ? 1.0f / (cdf_[i + 1] - cdf_[i]) : 0.0f;
   guide_.resize(kCells + 1);
   int bin = 0;
   for (int j = 0; j <= kCells; ++j) {
@@ -63,26 +66,15 @@ PixelFilter::PixelFilter(FilterType type, float width) : type_(type), width_(fil
   }
 }
 
-float PixelFilter::sample_1d(float u) const {
-  // The bin b with cdf_[b] <= u < cdf_[b + 1] (the last such b where bins are empty),
-  // then linear inside it. The bin is monotone in u, so it lies between the guide's
-  // picks at the ends of u's cell; a binary search only where a cell spans several
-  // bins (the filter's faint tails).
-  const int j = std::clamp(int(u * float(kCells)), 0, kCells - 1);
-  int lo = guide_[j], hi = guide_[j + 1];  // cdf_[lo] <= u
-  if (hi - lo <= 1) {
-    lo += int(hi > lo && cdf_[hi] <= u);
-  } else {
-    while (lo < hi) {
-      const int mid = (lo + hi + 1) / 2;
-      if (cdf_[mid] <= u) lo = mid;
-      else hi = mid - 1;
-    }
+int PixelFilter::search(float u, int lo, int hi) const {
+  while (lo < hi) {
+    const int mid = (lo + hi + 1) / 2;
+    if (cdf_[mid] <= u)
+      lo = mid;
+    else
+      hi = mid - 1;
   }
-  const int bin = lo;
-  const float c0 = cdf_[bin], c1 = cdf_[bin + 1];
-  const float t = c1 > c0 ? (u - c0) / (c1 - c0) : 0.5f;
-  return ((float(bin) + t) / float(kBins) - 0.5f) * width_;
+  return lo;
 }
 
 float PixelFilter::pdf_1d(float x) const {
