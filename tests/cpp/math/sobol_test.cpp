@@ -46,19 +46,27 @@ TEST(Sobol, EveryPairIsANetPerParity) {
   EXPECT_GE(worst_elementary_interval(pair_points(SamplerType::Independent, 0, 0, 1, 256), 8), 4);
 }
 
-TEST(Sobol, FastSecondDimensionMatchesTheDirectionNumbers) {
-  // Reference: XOR of Sobol's direction numbers v_0 = 2^31, v_i = v_{i-1} ^ (v_{i-1} >> 1).
-  std::uint32_t v[32];
-  v[0] = 1u << 31;
-  for (int i = 1; i < 32; ++i) v[i] = v[i - 1] ^ (v[i - 1] >> 1);
+/// `dimension` against the XOR of the direction numbers v over each index's set bits,
+/// for the first 4096 indices and random ones.
+template <typename Dimension>
+void expect_direction_numbers(const std::uint32_t (&v)[32], Dimension dimension) {
   Pcg32 rng(1, 2);
   for (int k = 0; k < 100000; ++k) {
     const std::uint32_t index = k < 4096 ? std::uint32_t(k) : rng.next_u32();
     std::uint32_t r = 0;
     for (int i = 0; i < 32; ++i)
       if (index >> i & 1u) r ^= v[i];
-    ASSERT_EQ(sobol_detail::reverse_bits(sobol_detail::sobol_dim1_reversed(index)), r) << index;
+    ASSERT_EQ(dimension(index), r) << index;
   }
+}
+
+TEST(Sobol, FastSecondDimensionMatchesTheDirectionNumbers) {
+  // Reference: XOR of Sobol's direction numbers v_0 = 2^31, v_i = v_{i-1} ^ (v_{i-1} >> 1).
+  std::uint32_t v[32];
+  v[0] = 1u << 31;
+  for (int i = 1; i < 32; ++i) v[i] = v[i - 1] ^ (v[i - 1] >> 1);
+  expect_direction_numbers(
+      v, [](std::uint32_t i) { return sobol_detail::reverse_bits(sobol_detail::sobol_dim1_reversed(i)); });
 }
 
 TEST(Sobol, ThirdDimensionMatchesJoeKuosDirectionNumbers) {
@@ -69,14 +77,7 @@ TEST(Sobol, ThirdDimensionMatchesJoeKuosDirectionNumbers) {
   for (int k = 3; k <= 32; ++k) m[k] = (m[k - 1] << 1) ^ (m[k - 2] << 2) ^ m[k - 2];
   for (int k = 0; k < 32; ++k) v[k] = m[k + 1] << (31 - k);
   EXPECT_EQ(sobol_detail::sobol_dim2(4), 3u << 29);
-  Pcg32 rng(3, 4);
-  for (int k = 0; k < 100000; ++k) {
-    const std::uint32_t index = k < 4096 ? std::uint32_t(k) : rng.next_u32();
-    std::uint32_t r = 0;
-    for (int i = 0; i < 32; ++i)
-      if (index >> i & 1u) r ^= v[i];
-    ASSERT_EQ(sobol_detail::sobol_dim2(index), r) << index;
-  }
+  expect_direction_numbers(v, [](std::uint32_t i) { return sobol_detail::sobol_dim2(i); });
 }
 
 TEST(Sobol, TriplesAreJointlyStratified) {
@@ -87,15 +88,15 @@ TEST(Sobol, TriplesAreJointlyStratified) {
     for (int log2n : {6, 8}) {
       const int n = 1 << log2n;
       std::vector<Point3> pts;
-      for (int i = 0; i < n; ++i) pts.push_back(SampleStream(SamplerType::Sobol, 5, 9, std::uint32_t(2 * i), 7)
-                                                    .at_3d(std::uint32_t(slot), PathSlot::BsdfDirection));
+      for (int i = 0; i < n; ++i)
+        pts.push_back(SampleStream(SamplerType::Sobol, 5, 9, std::uint32_t(2 * i), 7)
+                          .at_3d(std::uint32_t(slot), PathSlot::BsdfDirection));
       int worst = 0, least = n;
       for (int a = 0; a < log2n; ++a)
         for (int b = 0; a + b < log2n; ++b) {
           const int c = log2n - 1 - a - b, nx = 1 << a, ny = 1 << b, nz = 1 << c;
           std::vector<int> cells(std::size_t(nx) * ny * nz, 0);
-          for (const Point3& p : pts)
-            ++cells[(std::size_t(int(p.z * nz)) * ny + int(p.y * ny)) * nx + int(p.x * nx)];
+          for (const Point3& p : pts) ++cells[(std::size_t(int(p.z * nz)) * ny + int(p.y * ny)) * nx + int(p.x * nx)];
           for (int k : cells) worst = std::max(worst, k), least = std::min(least, k);
         }
       EXPECT_EQ(worst, 2) << "slot " << slot << " 2^" << log2n;
@@ -177,7 +178,8 @@ TEST(Sobol, PathSlotsAreFixedPerBounceAndPurpose) {
   EXPECT_EQ(worst_elementary_interval(skipping, 8), 1);  // still a (0, 8, 2)-net
   // Distinct (bounce, slot) give distinct pairs.
   SampleStream s(SamplerType::Sobol, 5, 9, 0, 1);
-  const Point2 p = s.at(2, PathSlot::LobeChoice), q = s.at(2, PathSlot::BsdfDirection), r = s.at(3, PathSlot::LobeChoice);
+  const Point2 p = s.at(2, PathSlot::LobeChoice), q = s.at(2, PathSlot::BsdfDirection),
+               r = s.at(3, PathSlot::LobeChoice);
   EXPECT_NE(p.x, q.x);
   EXPECT_NE(p.x, r.x);
 }

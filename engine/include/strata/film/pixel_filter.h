@@ -53,7 +53,7 @@ class PixelFilter {
   float width_;  ///< the support
   /// The bin in [lo, hi] holding u, by binary search.
   int search(float u, int lo, int hi) const;
-  float bin_width_;  ///< width_ / kBins
+  float bin_width_;         ///< width_ / kBins
   std::vector<float> cdf_;  ///< kBins + 1 entries, piecewise-constant density per bin
   /// 1 / (cdf_[b + 1] - cdf_[b]), and 0 for empty bins (sampled at their start).
   std::vector<float> inv_mass_;
