@@ -348,7 +348,7 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     const Point2 u_facet = facets ? rng.at(bounces, PathSlot::Facet) : Point2{};
     // The lobe is picked by a third dimension of the direction's Sobol points, so the
     // directions each lobe draws stay stratified (a separate pair made them a random
-    // subset of a stratified set: 1.4-1.9x the Diffuse Direct variance of Cycles' on
+    // subset of a stratified set: 1.3-3.2x the Diffuse Direct variance of Cycles' on
     // Principled spheres). Cycles rescales the direction's own first number instead,
     // which stretches it by a per-sample factor where the lobe weights vary inside a
     // pixel (normal maps: 1.3x the error at 64 spp).
