@@ -22,8 +22,11 @@ add_test(NAME bench_kernel_variants_quick
 add_test(NAME bench_pass_cost_quick
   COMMAND ${bench_blender} --python ${CMAKE_CURRENT_SOURCE_DIR}/pass_cost.py --
           --quick --out ${CMAKE_CURRENT_BINARY_DIR}/results)
+add_test(NAME bench_noise_bias_quick
+  COMMAND ${bench_blender} --python ${CMAKE_CURRENT_SOURCE_DIR}/noise_and_bias.py --
+          --quick --out ${CMAKE_CURRENT_BINARY_DIR}/results --cache ${CMAKE_CURRENT_BINARY_DIR}/cache)
 set_tests_properties(bench_quick bench_adaptive_quick bench_export_quick bench_kernel_variants_quick
-  bench_pass_cost_quick PROPERTIES
+  bench_pass_cost_quick bench_noise_bias_quick PROPERTIES
   ENVIRONMENT "BLENDER_USER_SCRIPTS=${CMAKE_BINARY_DIR}/blender_user_scripts;STRATA_VERBOSE=1"
   TIMEOUT 600 LABELS bench RUN_SERIAL TRUE)
 
