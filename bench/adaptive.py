@@ -18,9 +18,7 @@ above 1 means Strata reaches a given error sooner. Nothing is asserted about spe
 --quick (ctest bench_adaptive_quick): 32 x 32 px, threshold 0.1, at most 64 samples,
 reference 256 samples, to check the harness runs end to end.
 """
-import argparse
 import os
-import shlex
 import sys
 import time
 
@@ -34,17 +32,10 @@ U = C.U
 
 
 def parse_args():
-    argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
-    p = argparse.ArgumentParser(prog="adaptive.py")
-    p.add_argument("--quick", action="store_true")
+    argv, p = C.script_parser("adaptive.py")
     p.add_argument("--scenes", default="", help="comma-separated names (default: all)")
-    p.add_argument("--resolution", type=int)
     p.add_argument("--thresholds", help="comma-separated noise thresholds")
     p.add_argument("--max-samples", type=int)
-    p.add_argument("--ref-samples", type=int)
-    p.add_argument("--threads", type=int, default=2)
-    p.add_argument("--out", default=os.path.join(HERE, "results"))
-    p.add_argument("--cache", default=os.path.join(HERE, "cache"))
     a = p.parse_args(argv)
     a.given = {k for k in ("resolution", "ref_samples") if getattr(a, k) is not None}
     quick = dict(resolution=32, thresholds="0.1", max_samples=64, ref_samples=256)
@@ -54,8 +45,7 @@ def parse_args():
             setattr(a, k, v)
     a.thresholds = [float(t) for t in a.thresholds.split(",")]
     a.filter_type = a.filter_width = None
-    a.command = "blender -b --factory-startup --addons strata --python bench/adaptive.py -- " \
-        + " ".join(shlex.quote(x) for x in argv)
+    a.command = C.script_command("adaptive.py", argv)
     return a
 
 

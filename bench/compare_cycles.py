@@ -117,18 +117,31 @@ MATCHED_PASSES = {"DiffDir": "use_pass_diffuse_direct", "DiffInd": "use_pass_dif
                   "Env": "use_pass_environment"}
 
 
-def parse_args():
+def script_parser(prog):
+    """Blender's arguments after "--" and a parser with the options every bench script
+    measured against the cached Cycles reference shares."""
     argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
-    p = argparse.ArgumentParser(prog="compare_cycles.py")
+    p = argparse.ArgumentParser(prog=prog)
     p.add_argument("--quick", action="store_true")
-    p.add_argument("--scenes", default="", help="comma-separated names (default: all)")
     p.add_argument("--resolution", type=int)
-    p.add_argument("--samples", help="comma-separated ladder")
     p.add_argument("--ref-samples", type=int)
     p.add_argument("--threads", type=int, default=2)
-    p.add_argument("--filter", help="TYPE[:WIDTH], e.g. BOX:1 (default: each scene's own)")
     p.add_argument("--out", default=os.path.join(HERE, "results"))
     p.add_argument("--cache", default=os.path.join(HERE, "cache"))
+    return argv, p
+
+
+def script_command(prog, argv):
+    """The command line that ran bench/`prog` with `argv`, for the tables' headers."""
+    return (f"blender -b --factory-startup --addons strata --python bench/{prog} -- "
+            + " ".join(shlex.quote(x) for x in argv))
+
+
+def parse_args():
+    argv, p = script_parser("compare_cycles.py")
+    p.add_argument("--scenes", default="", help="comma-separated names (default: all)")
+    p.add_argument("--samples", help="comma-separated ladder")
+    p.add_argument("--filter", help="TYPE[:WIDTH], e.g. BOX:1 (default: each scene's own)")
     p.add_argument("--strata-sampler", choices=("SOBOL", "INDEPENDENT"),
                    help="Strata's sampler (the core's RenderSettings.sampler, which the "
                         "add-on does not expose yet: set by wrapping the add-on's call)")
@@ -156,8 +169,7 @@ def parse_args():
     if a.filter:
         kind, _, width = a.filter.partition(":")
         a.filter_type, a.filter_width = kind.upper(), float(width or 1.0)
-    a.command = "blender -b --factory-startup --addons strata --python bench/compare_cycles.py -- " \
-        + " ".join(shlex.quote(x) for x in argv)
+    a.command = script_command("compare_cycles.py", argv)
     return a
 
 

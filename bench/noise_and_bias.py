@@ -20,9 +20,7 @@ other's has a bias the other has not. Nothing is asserted.
 --quick (ctest bench_noise_bias_quick): 32 x 32 px, 16 samples, reference 256
 samples, to check the harness runs end to end.
 """
-import argparse
 import os
-import shlex
 import sys
 import time
 
@@ -36,17 +34,10 @@ U = C.U
 
 
 def parse_args():
-    argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
-    p = argparse.ArgumentParser(prog="noise_and_bias.py")
-    p.add_argument("--quick", action="store_true")
+    argv, p = C.script_parser("noise_and_bias.py")
     p.add_argument("--scene", default="materials")
-    p.add_argument("--resolution", type=int)
     p.add_argument("--samples", type=int)
     p.add_argument("--seeds", default="1,2", help="two comma-separated seeds")
-    p.add_argument("--ref-samples", type=int)
-    p.add_argument("--threads", type=int, default=2)
-    p.add_argument("--out", default=os.path.join(HERE, "results"))
-    p.add_argument("--cache", default=os.path.join(HERE, "cache"))
     a = p.parse_args(argv)
     a.given = {k for k in ("resolution", "ref_samples") if getattr(a, k) is not None}
     quick = dict(resolution=32, samples=16, ref_samples=256)
@@ -58,8 +49,7 @@ def parse_args():
     if len(a.seeds) != 2 or a.seeds[0] == a.seeds[1]:
         p.error("--seeds: two different seeds")
     a.filter_type = a.filter_width = None
-    a.command = "blender -b --factory-startup --addons strata --python bench/noise_and_bias.py -- " \
-        + " ".join(shlex.quote(x) for x in argv)
+    a.command = C.script_command("noise_and_bias.py", argv)
     return a
 
 
