@@ -92,42 +92,48 @@ class SobolSampler {
   void skip_2d() { ++pair_; }
   /// Pair of dimensions `index` (its own scramble and shuffle), uniform in [0, 1)^2.
   Point2 pair(std::uint32_t index_of_pair) const {
-    using namespace sobol_detail;
-    const std::uint32_t pair_seed = hash32(pixel_, index_of_pair);
-    // Shuffle the sample order per pair (decorrelates the pairs), then scramble each
-    // dimension: x = owen(reverse(index)), y = owen(sobol_1(index)); an Owen scramble
-    // is reverse(laine_karras(reverse(v))), so the inner reversals cancel.
-    const std::uint32_t index = reverse_bits(laine_karras(sample_reversed_, pair_seed));  // owen_scramble(sample)
-    const std::uint32_t x = reverse_bits(laine_karras(index, pair_seed ^ 0x68bc21ebu));
-    const std::uint32_t y = reverse_bits(laine_karras(sobol_dim1_reversed(index), pair_seed ^ 0x02e5be93u));
-    return {to_unit(x), to_unit(y)};
+    const Shuffled s = shuffled(index_of_pair);
+    return {to_unit(s.dim0()), to_unit(s.dim1())};
   }
   /// Pair `index_of_pair` and, as z, Sobol's third dimension of the same shuffled
   /// index, scrambled apart: the three form a (1, m, 3)-net, so the points with z in
   /// any interval keep x and y stratified (a lobe picked by z draws its direction
   /// from the stratified x, y; bsdf/bsdf.h).
   Point3 triple(std::uint32_t index_of_pair) const {
-    using namespace sobol_detail;
-    const std::uint32_t pair_seed = hash32(pixel_, index_of_pair);
-    const std::uint32_t index = reverse_bits(laine_karras(sample_reversed_, pair_seed));
-    const std::uint32_t x = reverse_bits(laine_karras(index, pair_seed ^ 0x68bc21ebu));
-    const std::uint32_t y = reverse_bits(laine_karras(sobol_dim1_reversed(index), pair_seed ^ 0x02e5be93u));
-    const std::uint32_t z = reverse_bits(laine_karras(reverse_bits(sobol_dim2(index)), pair_seed ^ 0x8f3c1d27u));
-    return {to_unit(x), to_unit(y), to_unit(z)};
+    const Shuffled s = shuffled(index_of_pair);
+    return {to_unit(s.dim0()), to_unit(s.dim1()), to_unit(s.dim2())};
   }
   /// The first dimension of pair `index_of_pair` alone (pair(i).x, a third cheaper),
   /// for purposes that use one number (light selection, Russian roulette).
-  float first(std::uint32_t index_of_pair) const {
-    using namespace sobol_detail;
-    const std::uint32_t pair_seed = hash32(pixel_, index_of_pair);
-    const std::uint32_t index = reverse_bits(laine_karras(sample_reversed_, pair_seed));
-    return to_unit(reverse_bits(laine_karras(index, pair_seed ^ 0x68bc21ebu)));
-  }
+  float first(std::uint32_t index_of_pair) const { return to_unit(shuffled(index_of_pair).dim0()); }
   /// One dimension: the first of a fresh pair.
   float next_1d() { return next_2d().x; }
   std::uint32_t pairs_used() const { return pair_; }
 
  private:
+  /// A pair's shuffled sample index and its seed. The sample order is shuffled per
+  /// pair (decorrelates the pairs), then each dimension scrambled: an Owen scramble is
+  /// reverse(laine_karras(reverse(v))), so for dimension 0 (reverse(index)) and the
+  /// reversed dimension 1 the inner reversals cancel.
+  struct Shuffled {
+    std::uint32_t seed, index;
+    std::uint32_t dim0() const {
+      return sobol_detail::reverse_bits(sobol_detail::laine_karras(index, seed ^ 0x68bc21ebu));
+    }
+    std::uint32_t dim1() const {
+      using namespace sobol_detail;
+      return reverse_bits(laine_karras(sobol_dim1_reversed(index), seed ^ 0x02e5be93u));
+    }
+    std::uint32_t dim2() const {
+      using namespace sobol_detail;
+      return reverse_bits(laine_karras(reverse_bits(sobol_dim2(index)), seed ^ 0x8f3c1d27u));
+    }
+  };
+  Shuffled shuffled(std::uint32_t index_of_pair) const {
+    using namespace sobol_detail;
+    const std::uint32_t seed = hash32(pixel_, index_of_pair);
+    return {seed, reverse_bits(laine_karras(sample_reversed_, seed))};  // owen_scramble(sample)
+  }
   static float to_unit(std::uint32_t v) { return float(v >> 8) * 0x1p-24f; }
   std::uint32_t pixel_;
   std::uint32_t sample_reversed_;  ///< the sample index with its bits reversed (for its Owen scramble)
