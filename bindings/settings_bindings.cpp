@@ -41,7 +41,7 @@ RenderSettings make_settings(std::int64_t samples, std::int64_t seed, int max_bo
                              double time_limit, bool film_transparent, py::handle passes,
                              const std::string& sampler, bool use_adaptive_sampling,
                              double adaptive_threshold, std::int64_t adaptive_min_samples,
-                             bool consistent_normals, const std::string& light_sampling,
+                             const std::string& shading_normals, const std::string& light_sampling,
                              const std::string& normal_map_mode, bool general_kernel,
                              bool watertight_intersection, bool flatten_meshes) {
   RenderSettings s;
@@ -53,7 +53,10 @@ RenderSettings make_settings(std::int64_t samples, std::int64_t seed, int max_bo
                                               {"MICROFACET", NormalMapMode::Microfacet}});
   s.light_sampling = to_enum<LightSampling>(light_sampling, {"render settings", "", "light_sampling"},
                                             {{"TREE", LightSampling::Tree}, {"POWER", LightSampling::Power}});
-  s.consistent_normals = consistent_normals;
+  s.shading_normals = to_enum<ShadingNormals>(shading_normals, {"render settings", "", "shading_normals"},
+                                              {{"INTERPOLATED", ShadingNormals::Interpolated},
+                                               {"VALID_REFLECTION", ShadingNormals::ValidReflection},
+                                               {"CONSISTENT", ShadingNormals::Consistent}});
   s.use_adaptive_sampling = use_adaptive_sampling;
   if (!std::isfinite(adaptive_threshold) || adaptive_threshold < 0 || adaptive_threshold > 1) {
     throw py::value_error("render settings: adaptive_threshold must be in [0, 1] (0: automatic), got " +
@@ -170,7 +173,7 @@ void bind_settings(py::module_& m) {
            "passes"_a = py::none(), "sampler"_a = "SOBOL",
            "use_adaptive_sampling"_a = d.use_adaptive_sampling,
            "adaptive_threshold"_a = static_cast<double>(d.adaptive_threshold),
-           "adaptive_min_samples"_a = d.adaptive_min_samples, "consistent_normals"_a = d.consistent_normals,
+           "adaptive_min_samples"_a = d.adaptive_min_samples, "shading_normals"_a = "VALID_REFLECTION",
            "light_sampling"_a = "TREE", "normal_map_mode"_a = "CYCLES",
            "general_kernel"_a = d.general_kernel, "watertight_intersection"_a = d.watertight_intersection,
            "flatten_meshes"_a = d.flatten_meshes)
@@ -188,7 +191,12 @@ void bind_settings(py::module_& m) {
       .def_readonly("use_adaptive_sampling", &RenderSettings::use_adaptive_sampling)
       .def_readonly("adaptive_threshold", &RenderSettings::adaptive_threshold)
       .def_readonly("adaptive_min_samples", &RenderSettings::adaptive_min_samples)
-      .def_readonly("consistent_normals", &RenderSettings::consistent_normals)
+      .def_property_readonly("shading_normals",
+                             [](const RenderSettings& s) {
+                               return s.shading_normals == ShadingNormals::Interpolated      ? "INTERPOLATED"
+                                      : s.shading_normals == ShadingNormals::ValidReflection ? "VALID_REFLECTION"
+                                                                                             : "CONSISTENT";
+                             })
       .def_readonly("general_kernel", &RenderSettings::general_kernel)
       .def_readonly("watertight_intersection", &RenderSettings::watertight_intersection)
       .def_readonly("flatten_meshes", &RenderSettings::flatten_meshes)

@@ -26,6 +26,7 @@ set(strata_blender_tests
   hard_scale 300
   hard_mirror_sphere 300
   hard_glossy_furnace 300
+  hard_rim_fresnel 300
   hard_degenerate 300
   hard_coplanar 300
   hard_grazing 300

@@ -11,9 +11,10 @@ nothing below Ng too), and their light is lost.
 Measured: the mean luminance inside (alpha >= 0.999, 96 x 96, 64 spp). Checks: the
 96-segment reference within REFERENCE_TOLERANCE of 1 (the lobe conserves energy);
 on the low-poly spheres Strata loses no more than Cycles 3.4 does on the same scene
-(mean at least Cycles' - CYCLES_MARGIN); with consistent normals off (the core's
-RenderSettings.consistent_normals) Strata loses more on 8 segments (the scene shows
-what the consistent normals save). The figures are in README (numerical stability).
+(mean at least Cycles' - CYCLES_MARGIN), with its default normals (bent as Cycles
+bends them) and with consistent normals; with consistent normals Strata loses less on
+8 segments than with its default (the scene shows what the consistent normals save).
+The figures are in README (numerical stability).
 
     blender -b --factory-startup --addons strata --python-exit-code 1 \
         --python test_hard_glossy_furnace.py
@@ -27,7 +28,7 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import strata_test_utils as U  # noqa: E402  (also puts blend_scenes/hard on the path)
 from mirror_sphere import build_mirror_sphere  # noqa: E402
-from test_hard_mirror_sphere import force_consistent_normals  # noqa: E402
+from test_hard_mirror_sphere import force_shading_normals  # noqa: E402
 
 ROUGHNESS = (0.6, 1.0)
 REFERENCE_TOLERANCE = 0.005
@@ -36,7 +37,7 @@ CYCLES_MARGIN = 0.003
 U.require_strata()
 
 
-def mean_inside(engine, segments, roughness, consistent=True):
+def mean_inside(engine, segments, roughness, mode="VALID_REFLECTION"):
     scene = bpy.context.scene
     ob = build_mirror_sphere(scene, segments)
     glossy = next(n for n in ob.data.materials[0].node_tree.nodes if n.type == 'BSDF_GLOSSY')
@@ -44,13 +45,13 @@ def mean_inside(engine, segments, roughness, consistent=True):
     glossy.inputs["Roughness"].default_value = roughness
     U.matched_settings.apply(scene, samples=64, seed=0, resolution=(96, 96), threads=2)
     scene.render.film_transparent = True
-    force_consistent_normals(consistent)
+    force_shading_normals(mode)
     image, seconds = U.render(scene, engine)
-    force_consistent_normals(True)
+    force_shading_normals("VALID_REFLECTION")
     U.check_finite(image, f"{engine}, {segments} segments, roughness {roughness}")
     inside = image[..., 3] >= 0.999
     lum = U.rgb(image)[inside] @ np.array([0.2126, 0.7152, 0.0722])
-    label = engine if consistent else f"{engine} without consistent normals"
+    label = engine if engine == "CYCLES" else f"{engine}, {mode.lower().replace('_', ' ')} normals"
     U.log(f"{label}, {segments} segments, Multiscatter GGX {roughness}: mean {lum.mean():.4f} "
           f"(lost {1 - lum.mean():.2%}), min {lum.min():.3f}, {seconds:.2f} s")
     return float(lum.mean())
@@ -64,15 +65,18 @@ if __name__ == "__main__":
             failures.append(f"96 segments, roughness {roughness}: mean {reference:.4f} not within "
                             f"{REFERENCE_TOLERANCE} of 1")
         for segments in (8, 12):
-            strata = mean_inside("STRATA", segments, roughness)
             cycles = mean_inside("CYCLES", segments, roughness)
-            if strata < cycles - CYCLES_MARGIN:
-                failures.append(f"{segments} segments, roughness {roughness}: Strata {strata:.4f} loses more "
-                                f"than Cycles ({cycles:.4f})")
-    interpolated = mean_inside("STRATA", 8, 0.6, consistent=False)
-    consistent = mean_inside("STRATA", 8, 0.6)
-    if not interpolated < consistent - 0.002:
-        failures.append(f"8 segments, roughness 0.6: interpolated normals {interpolated:.4f} against consistent "
+            for mode in ("VALID_REFLECTION", "CONSISTENT"):
+                strata = mean_inside("STRATA", segments, roughness, mode)
+                if strata < cycles - CYCLES_MARGIN:
+                    failures.append(f"{segments} segments, roughness {roughness}, {mode}: Strata {strata:.4f} "
+                                    f"loses more than Cycles ({cycles:.4f})")
+                if (segments, roughness, mode) == (8, 0.6, "VALID_REFLECTION"):
+                    bent = strata
+                if (segments, roughness, mode) == (8, 0.6, "CONSISTENT"):
+                    consistent = strata
+    if not bent < consistent - 0.002:
+        failures.append(f"8 segments, roughness 0.6: bent normals {bent:.4f} against consistent "
                         f"{consistent:.4f}: the scene no longer shows the light the consistent normals keep")
     U.check(not failures, "; ".join(failures))
     U.log("passed")

@@ -6,18 +6,20 @@ The polyhedron is convex, so every reflection that leaves above the facet escape
 the world: every pixel inside the silhouette must be 1, as on a 96-segment sphere
 (the reference, rendered the same way). A reflection about the interpolated normal
 can point below the facet near the silhouette; the path then ends and the pixel
-turns black. Strata's consistent normals (Reshetov et al. 2010) prevent it.
+turns black. Strata bends smooth normals by default as Cycles does (only where the
+mirror reflection would go below the facet); its optional consistent normals
+(Reshetov et al. 2010) prevent it too.
 
 Inside = alpha >= 0.999 with a transparent film (pixels the sphere covers fully).
 Near-black: luminance < 0.1; dimmed: luminance < 0.99 (a pixel some of whose samples
 went black). Checks: near-black and dimmed fractions inside at most 0.1 % for the
-low-poly sphere (tolerance) and for the reference; the inside means within 1 % of 1.
-The same render with consistent normals off (the core's
-RenderSettings.consistent_normals, forced as bench/compare_cycles.py forces the
-sampler) is measured and must show the rim (dimmed fraction > 1 %), so the scene is
-hard enough to catch the artefact. Measured (128 x 128, 16 spp): reference and
-consistent normals 0 near-black, 0 dimmed, mean 1.0000; interpolated normals 0.28 %
-near-black, 3.4 % dimmed, mean 0.988.
+low-poly sphere with either bending (tolerance) and for the reference; the inside
+means within 1 % of 1. The same render with the interpolated normals unbent (the
+core's RenderSettings.shading_normals = INTERPOLATED, forced as bench/compare_cycles.py
+forces the sampler) is measured and must show the rim (dimmed fraction > 1 %), so the
+scene is hard enough to catch the artefact. Measured (128 x 128, 16 spp): reference,
+Cycles' bending and consistent normals 0 near-black, 0 dimmed, mean 1.0000;
+interpolated normals 0.28 % near-black, 3.4 % dimmed, mean 0.988.
 
     blender -b --factory-startup --addons strata --python-exit-code 1 \
         --python test_hard_mirror_sphere.py
@@ -40,8 +42,8 @@ MEAN_TOLERANCE = 0.01
 U.require_strata()
 
 
-def force_consistent_normals(enabled):
-    """Every Strata render of this process gets RenderSettings(consistent_normals=...)."""
+def force_shading_normals(mode):
+    """Every Strata render of this process gets RenderSettings(shading_normals=mode)."""
     import strata.engine as engine
     core = getattr(engine._core, "_wrapped", engine._core)
 
@@ -53,18 +55,18 @@ def force_consistent_normals(enabled):
 
         @staticmethod
         def RenderSettings(*a, **kw):
-            kw["consistent_normals"] = enabled
+            kw["shading_normals"] = mode
             return core.RenderSettings(*a, **kw)
 
     engine._core = _Core()
 
 
-def measure(name, segments, consistent=True):
+def measure(name, segments, mode="VALID_REFLECTION"):
     scene = bpy.context.scene
     build_mirror_sphere(scene, segments)
     U.matched_settings.apply(scene, samples=16, seed=0, resolution=(128, 128), threads=2)
     scene.render.film_transparent = True
-    force_consistent_normals(consistent)
+    force_shading_normals(mode)
     image, seconds = U.render(scene, 'STRATA')
     U.check_finite(image, name)
     inside = image[..., 3] >= 0.999
@@ -77,20 +79,22 @@ def measure(name, segments, consistent=True):
     return near_black, below, mean
 
 
-if __name__ == "__main__":  # test_hard_glossy_furnace.py imports force_consistent_normals
+if __name__ == "__main__":  # test_hard_glossy_furnace.py imports force_shading_normals
     failures = []
     reference = measure("96-segment sphere (reference)", 96)
-    fixed = measure("12-segment sphere, consistent normals", 12)
-    _, dimmed_off, _ = measure("12-segment sphere, interpolated normals", 12, consistent=False)
-    force_consistent_normals(True)
-    for what, (black, dimmed, mean) in (("reference", reference), ("12 segments", fixed)):
+    bent = measure("12-segment sphere, normals bent as Cycles bends them", 12)
+    consistent = measure("12-segment sphere, consistent normals", 12, "CONSISTENT")
+    _, dimmed_off, _ = measure("12-segment sphere, interpolated normals", 12, "INTERPOLATED")
+    force_shading_normals("VALID_REFLECTION")
+    for what, (black, dimmed, mean) in (("reference", reference), ("12 segments, bent", bent),
+                                        ("12 segments, consistent", consistent)):
         for kind, value in (("near-black", black), ("dimmed", dimmed)):
             if value > MAX_NEAR_BLACK_FRACTION:
                 failures.append(f"{what}: {kind} fraction {value:.4%} > {MAX_NEAR_BLACK_FRACTION:.1%}")
         if abs(mean - 1) > MEAN_TOLERANCE:
             failures.append(f"{what}: mean inside {mean:.4f} not within {MEAN_TOLERANCE:.0%} of 1")
     if dimmed_off < MIN_RIM_WITHOUT_FIX:
-        failures.append(f"without consistent normals the dimmed fraction is only {dimmed_off:.4%}: "
+        failures.append(f"with the interpolated normals unbent the dimmed fraction is only {dimmed_off:.4%}: "
                         "the scene no longer shows the artefact it tests")
     U.check(not failures, "; ".join(failures))
     U.log("passed")

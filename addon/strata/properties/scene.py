@@ -65,11 +65,12 @@ class StrataSceneSettings(bpy.types.PropertyGroup):
     )
     use_consistent_normals: BoolProperty(
         name="Consistent Normals",
-        description="Bend the interpolated normals of smooth meshes so that mirror and "
-                    "glossy reflections never point below the surface (no black rims on "
-                    "low-poly smooth objects; Reshetov et al. 2010). Cycles has no such "
-                    "correction: switch off to match its look exactly",
-        default=True,
+        description="Glossy and mirror reflections of smooth meshes around Reshetov et al.'s "
+                    "consistent normals (2010): fewer rough reflections lost below the facets "
+                    "of very coarse meshes, but rims darker than Cycles'. Off: normals bent "
+                    "as Cycles bends them, only where a mirror reflection would point below "
+                    "the surface",
+        default=False,
     )
     watertight_intersection: BoolProperty(
         name="Watertight Intersection",

@@ -261,8 +261,8 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     }
     WalkRandom* const walk = walk_stream ? &*walk_stream : nullptr;
     // Diffuse and dielectric lobes shade around the shading normal, glossy and mirror
-    // reflections around the view's consistent normal (always facing the viewer);
-    // each falls back to ng when the viewer is behind it.
+    // reflections around n_view (the consistent normal, when it is on: always facing the
+    // viewer); each falls back to ng when the viewer is behind it.
     const Vec3 n_diffuse = microfacet_map ? n_macro : dot(sp.ns, wo) > 0 ? sp.ns : sp.ng;
     const Vec3 n_glossy = microfacet_map || !bsdf->has_reflection_lobes() ? n_diffuse
                           : dot(sp.n_view, wo) > 0                          ? sp.n_view

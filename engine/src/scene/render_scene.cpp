@@ -28,7 +28,7 @@ bool is_finite_matrix(const Matrix4d& m) {
 }
 
 RenderMesh convert_mesh(const MeshDesc& d, bool keep_uvs, bool keep_tangents, bool keep_generated,
-                        bool consistent_normals, std::vector<std::string>& warnings) {
+                        ShadingNormals shading_normals, std::vector<std::string>& warnings) {
   const std::string what = "mesh " + quoted(d.name);
   if (d.positions.size() % 3 != 0)
     throw Error(what + ": positions hold " + std::to_string(d.positions.size()) + " floats, not a multiple of 3");
@@ -136,7 +136,8 @@ RenderMesh convert_mesh(const MeshDesc& d, bool keep_uvs, bool keep_tangents, bo
       for (std::size_t i = 0; i < 3 * nt; ++i)
         m.corner_normals[i] =
             pack_unit_vector({d.corner_normals[3 * i], d.corner_normals[3 * i + 1], d.corner_normals[3 * i + 2]});
-      if (consistent_normals)
+      m.valid_reflection = shading_normals == ShadingNormals::ValidReflection;
+      if (shading_normals == ShadingNormals::Consistent)
         m.normal_alphas = compute_consistent_normal_alphas(m.positions, nv, m.triangles, m.corner_normals);
     }
   }
@@ -244,7 +245,7 @@ RenderScene::RenderScene(const SceneDesc& desc, const FilmDesc& film, const Rend
     const std::optional<MeshDesc> repaired = repair_mesh(desc.meshes[i], defects);
     if (defects.any()) mesh_defects_.push_back(defects);
     meshes_.push_back(convert_mesh(repaired ? *repaired : desc.meshes[i], mesh_uvs[i], mesh_tangents[i],
-                                   mesh_generated[i], settings.consistent_normals, warnings));
+                                   mesh_generated[i], settings.shading_normals, warnings));
   }
   if (any_texture_use) {
     // Normal maps are read at the finest level (scene/surface_point.cpp), unfiltered.

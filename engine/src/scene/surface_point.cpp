@@ -157,8 +157,11 @@ SurfacePoint make_surface_point(const RenderScene& scene, const Ray& ray, const 
     sp.n_unmapped = dot(n_unmapped, sp.ng) > 0 ? n_unmapped : sp.ng;
     sp.n_mapped = sp.ns;
     sp.ns = ensure_valid_reflection(sp.ng, -ray.direction, sp.ns);
-  } else if (dot(sp.ns, sp.ng) < 0)
+  } else if (dot(sp.ns, sp.ng) < 0) {
     sp.ns = sp.ng;  // interpolation turned it inside the surface
+  } else if (mesh.valid_reflection) {
+    sp.ns = ensure_valid_reflection(sp.ng, -ray.direction, sp.ns);
+  }
   sp.n_view = sp.ns;
   if (!mapped && !mesh.normal_alphas.empty()) {
     const auto& alphas = mesh.normal_alphas;

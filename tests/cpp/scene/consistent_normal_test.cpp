@@ -47,7 +47,7 @@ struct Below {
 /// `views` view directions at each of 8 points of every triangle.
 Below sampled_below(const MeshDesc& mesh, bool consistent, const Bsdf& bsdf, int views) {
   RenderSettings rs;
-  rs.consistent_normals = consistent;
+  rs.shading_normals = consistent ? ShadingNormals::Consistent : ShadingNormals::Interpolated;
   std::vector<std::string> warnings;
   const RenderScene scene(sphere_scene(mesh), test::film(4, 4), rs, warnings);
   const RenderMesh& m = scene.mesh(0);
@@ -124,7 +124,8 @@ TEST(ConsistentNormal, GlossySamplesGoBelowLessOften) {
 
 TEST(ConsistentNormal, OnlySmoothMeshesStoreAlphasOnePerVertex) {
   std::vector<std::string> warnings;
-  const RenderSettings rs;
+  RenderSettings rs;
+  rs.shading_normals = ShadingNormals::Consistent;
   const MeshDesc smooth = test::smooth_sphere_mesh("Smooth", 1, 12, 6);
   const RenderScene smooth_scene(sphere_scene(smooth), test::film(4, 4), rs, warnings);
   const RenderMesh& m = smooth_scene.mesh(0);
@@ -152,7 +153,9 @@ TEST(ConsistentNormal, SplitNormalsGetOneAlphaPerCorner) {
   m.triangles = {0, 1, 2, 0, 3, 1};
   m.corner_normals = {0, 0, 1, 0, 0, 1, 0, 0.6f, 0.8f, 0, 1, 0, 0, 1, 0, 0, 1, 0};
   std::vector<std::string> warnings;
-  const RenderScene scene(sphere_scene(m), test::film(4, 4), RenderSettings{}, warnings);
+  RenderSettings rs;
+  rs.shading_normals = ShadingNormals::Consistent;
+  const RenderScene scene(sphere_scene(m), test::film(4, 4), rs, warnings);
   const ConsistentNormalAlphas& a = scene.mesh(0).normal_alphas;
   ASSERT_TRUE(a.per_corner);
   ASSERT_EQ(a.alphas.size(), 6u);

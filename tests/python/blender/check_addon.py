@@ -933,11 +933,12 @@ def check_registration():
           == (3, 'GAUSSIAN', 2.5, 9, 4), f"render settings from the scene: {settings!r}")
     r.threads_mode = 'AUTO'
     check(strata_engine.render_settings(scene).threads == 0, "AUTO threads must map to 0")
-    check(s.use_consistent_normals and strata_engine.render_settings(scene).consistent_normals,
-          "consistent normals are on by default and reach the core")
-    s.use_consistent_normals = False
-    check(not strata_engine.render_settings(scene).consistent_normals,
-          "scene.strata.use_consistent_normals = False must reach the core")
+    check(not s.use_consistent_normals and
+          strata_engine.render_settings(scene).shading_normals == 'VALID_REFLECTION',
+          "smooth normals are bent as Cycles bends them by default")
+    s.use_consistent_normals = True
+    check(strata_engine.render_settings(scene).shading_normals == 'CONSISTENT',
+          "scene.strata.use_consistent_normals = True must reach the core")
     check(s.normal_map_mode == 'CYCLES' and strata_engine.render_settings(scene).normal_map_mode == 'CYCLES',
           "normal maps shade as Cycles' by default")
     s.normal_map_mode = 'MICROFACET'

@@ -31,6 +31,20 @@ struct FilmDesc {
   int width = 64, height = 64;  ///< region size
 };
 
+/// How smooth meshes keep their reflections above the surface (scene/surface_point.cpp).
+enum class ShadingNormals {
+  /// The interpolated normal as is: grazing reflections can point below the facet (tests).
+  Interpolated,
+  /// Cycles 3.4's ensure_valid_reflection: bent, for every lobe, only where the mirror
+  /// direction would go below the facet, and only as far as needed; rims keep their
+  /// grazing Fresnel, as on the finely tessellated surface.
+  ValidReflection,
+  /// Reshetov et al.'s consistent normal for glossy and mirror lobes
+  /// (scene/consistent_normal.h): fewer rough-glossy samples lost below the facets of
+  /// very coarse meshes, but rims darker than Cycles' (the normal leans towards the view).
+  Consistent,
+};
+
 struct RenderSettings {
   std::uint32_t samples = 64;
   std::uint32_t seed = 0;
@@ -44,9 +58,7 @@ struct RenderSettings {
   double time_limit = 0;      ///< seconds, 0: none
   bool film_transparent = false;  ///< the world seen directly is transparent (alpha 0)
   SamplerType sampler = SamplerType::Sobol;
-  /// Smooth meshes shade with Reshetov et al.'s consistent normal (scene/consistent_normal.h);
-  /// off: the interpolated normal, whose grazing reflections can go below the surface.
-  bool consistent_normals = true;
+  ShadingNormals shading_normals = ShadingNormals::ValidReflection;
   LightSampling light_sampling = LightSampling::Tree;
   NormalMapMode normal_map_mode = NormalMapMode::Cycles;
   /// Ray queries with Strata's watertight triangle test (accel/embree_scene.h): no ray

@@ -30,6 +30,8 @@ struct RenderMesh {
   std::vector<std::uint32_t> corner_normals; ///< 3 per triangle, packed (math/packed_normal.h); empty: flat
   std::vector<float> corner_uvs;             ///< 6 per triangle; kept only when a pass or a texture reads them
   ConsistentNormalAlphas normal_alphas;      ///< only with corner_normals (scene/consistent_normal.h)
+  /// Smooth, its normals bent as Cycles bends them (RenderSettings::shading_normals).
+  bool valid_reflection = false;
   /// 3 per triangle, packed unit tangents (object space), with `tangent_signs` (bit k
   /// set: corner k's bitangent sign is -1); only for meshes with a tangent-space normal map.
   std::vector<std::uint32_t> corner_tangents;

@@ -12,10 +12,13 @@ struct SurfacePoint {
   Vec3 p;
   Vec3 p_error;  ///< per-axis bound on the rounding error of p (math/ray_offset.h)
   Vec3 ng;  ///< unit geometric normal, on the side the ray came from
-  Vec3 ns;  ///< unit shading normal, in the same hemisphere as ng (the Normal pass)
-  /// The normal lobes are shaded and sampled around, for this view: on smooth meshes
-  /// the consistent normal (scene/consistent_normal.h), whose mirror reflection of the
-  /// viewer stays above the surface; otherwise ns.
+  /// Unit shading normal, in the same hemisphere as ng (the Normal pass); mapped, and by
+  /// default smooth, normals bent as Cycles bends them so the mirror reflection of the
+  /// viewer stays above the surface (RenderSettings::shading_normals).
+  Vec3 ns;
+  /// The normal glossy lobes are shaded and sampled around, for this view: with
+  /// ShadingNormals::Consistent on smooth meshes the consistent normal
+  /// (scene/consistent_normal.h); otherwise ns.
   Vec3 n_view;
   /// Normal-mapped points only: the normal without the map (interpolated or ng) and
   /// the map's normal before Cycles' bending, both on the ray's side like ns.
