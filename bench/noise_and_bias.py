@@ -15,7 +15,12 @@ object (U.sphere_regions: the materials spheres' inner 85 %), with relMSE weight
   reference of compare_cycles.py, which adds any bias and the reference's own noise.
 Against the reference minus noise is then bias^2 plus the reference's noise, which
 is the same for both engines: an engine whose difference is clearly above the
-other's has a bias the other has not. Nothing is asserted.
+other's has a bias the other has not. The reference's noise is heavy-tailed where a
+rarely picked lobe sees a lamp (one pixel of plastic smooth's highlight held 2/3 of
+both engines' excess, the two engines agreeing there within 1 % and 12 % above the
+reference), so the last column compares the engines directly: the relMSE of
+Strata's mean against Cycles' mean minus both noises, bias^2 between the engines
+with no reference in it. Nothing is asserted.
 
 --quick (ctest bench_noise_bias_quick): 32 x 32 px, 16 samples, reference 256
 samples, to check the harness runs end to end.
@@ -59,6 +64,13 @@ def noise_and_bias(a, b, ref):
     return float(((a - b) ** 2 * w).mean() / 4.0), float((((a + b) * 0.5 - ref) ** 2 * w).mean())
 
 
+def engines_apart(strata, cycles, ref):
+    """relMSE of Strata's two-seed mean against Cycles', minus the noise of both means."""
+    w = 1.0 / (ref * ref + 1e-2)
+    apart = float((((strata[0] + strata[1]) - (cycles[0] + cycles[1])) ** 2 * w).mean() / 4.0)
+    return apart - noise_and_bias(*strata, ref)[0] - noise_and_bias(*cycles, ref)[0]
+
+
 def main():
     args = parse_args()
     U.require_strata()
@@ -83,13 +95,14 @@ def main():
              f"{args.seeds[0]} and {args.seeds[1]}; reference Cycles {args.ref_samples} samples, its own "
              f"remaining relMSE (whole image) {floor:.2e}.", "",
              "| region | Strata noise | Strata against ref | Cycles noise | Cycles against ref | "
-             "Strata (against - noise) | Cycles (against - noise) |",
-             "|---|---:|---:|---:|---:|---:|---:|"]
+             "Strata (against - noise) | Cycles (against - noise) | Strata against Cycles (- both noises) |",
+             "|---|---:|---:|---:|---:|---:|---:|---:|"]
     for label, m in regions.items():
-        s = noise_and_bias(renders[("STRATA", args.seeds[0])][m], renders[("STRATA", args.seeds[1])][m], ref[m])
-        c = noise_and_bias(renders[("CYCLES", args.seeds[0])][m], renders[("CYCLES", args.seeds[1])][m], ref[m])
+        strata = [renders[("STRATA", seed)][m] for seed in args.seeds]
+        cycles = [renders[("CYCLES", seed)][m] for seed in args.seeds]
+        s, c = noise_and_bias(*strata, ref[m]), noise_and_bias(*cycles, ref[m])
         lines.append(f"| {label} | {s[0]:.2e} | {s[1]:.2e} | {c[0]:.2e} | {c[1]:.2e} | {s[1] - s[0]:.2e} | "
-                     f"{c[1] - c[0]:.2e} |")
+                     f"{c[1] - c[0]:.2e} | {engines_apart(strata, cycles, ref[m]):.2e} |")
     lines += ["", f"Total bench time {time.perf_counter() - t0:.0f} s."]
     os.makedirs(args.out, exist_ok=True)
     md = os.path.join(args.out, f"noise_and_bias_{args.scene}" + ("_quick" if args.quick else "") + ".md")
