@@ -23,9 +23,18 @@ BSDF's GGX of the refraction's roughness, i.e. its reflection as rough as its
 refraction): some block of it must differ from the case's Cycles image by more
 than MIN_WRONG_DEVIATION (walks) or MIN_WRONG_DEVIATION_GGX.
 
-Measured (seed 0): largest block deviation Strata / Cycles 6.0 % (Glass BSDF) and
-5.2 % (Principled); Cycles against itself (`-- CYCLES`) 2.8 / 5.1 %. Hence the
-tolerance of 10 % (BLOCK_TOLERANCE). The walk is Cycles' (lobes_test.cpp, its eval
+Measured (seed 0): largest block deviation Strata / Cycles 3.6 % (Glass BSDF) and
+4.1 % (Principled); Cycles against itself (`-- CYCLES`) 2.8 / 5.1 %. Hence the
+tolerance of 10 % (BLOCK_TOLERANCE).
+
+Last, the lamp's light alone at the camera vertex (sky black, every bounce limit 0,
+HIGHLIGHT_SAMPLES): the Glass BSDF sphere's upper half (a disc of 0.34 of the frame)
+shows the lamp's highlight through next-event estimation only; its sum must be within
+HIGHLIGHT_TOLERANCE (3 %) of Cycles'. Measured 0.9955 (Cycles against itself 0.9963).
+Shown to fail: shadow rays to light on the far side of the glass surface starting on
+the lifted smooth surface of the shadow-terminator offset (they could pass outside
+the closed sphere instead of crossing it) gave 1.333, and block deviations of 5.4 /
+5.9 % above. The walk is Cycles' (lobes_test.cpp, its eval
 integrals against Cycles' mf_eval_glass) and draws its random numbers as Cycles'
 does: one LCG stream per path vertex, seeded 16 apart from vertex to vertex
 (bsdf/microfacet_walk.h, WalkRandom), which correlates the walks along a path.
@@ -64,6 +73,8 @@ BLOCK_TOLERANCE = 0.1
 MIN_WRONG_DEVIATION = 0.25
 BLOCK_TOLERANCE_GGX = 0.06
 MIN_WRONG_DEVIATION_GGX = 0.3
+HIGHLIGHT_SAMPLES = 1024
+HIGHLIGHT_TOLERANCE = 0.03
 
 # name: (material, wrong variant); a material is (node, distribution, inputs).
 GLASS = {"Color": (0.9, 0.8, 0.7, 1), "Roughness": 0.6, "IOR": 1.45}
@@ -144,5 +155,21 @@ for name, (case, wrong) in CASES.items():
             f"{name}: the scene cannot tell the wrong variant apart ({wrong_deviation:.3f})")
     if deviation > tolerance:
         failures.append(f"{name}: {deviation:.4f}")
-U.check(not failures, "blocks outside their tolerance of Cycles': " + "; ".join(failures))
+
+# The lamp's light alone at the camera vertex (sky black, every bounce limit 0): the
+# sphere shows the lamp's highlight through next-event estimation only, and the
+# shadow rays of light on the far side of the glass surface must cross the sphere.
+set_material(sphere, CASES["glass bsdf multiscatter"][0])
+U.world(scene, (0.6, 0.7, 0.9), 0.0)
+U.matched_settings.apply(scene, samples=HIGHLIGHT_SAMPLES, bounces=dict(max_bounces=0, diffuse_bounces=0,
+                                                                      glossy_bounces=0, transmission_bounces=0))
+scene.cycles.seed = 0
+cycles, test = U.render_against_cycles(scene, engine)
+ys, xs = np.mgrid[0:RESOLUTION, 0:RESOLUTION] + 0.5
+upper_sphere = (np.hypot(ys - RESOLUTION / 2, xs - RESOLUTION / 2) < 0.34 * RESOLUTION) & (ys > RESOLUTION / 2)
+ratio = U.rgb(test)[upper_sphere].sum() / U.rgb(cycles)[upper_sphere].sum()
+U.log(f"the lamp's highlight alone (bounces 0, sky black), upper half of the sphere: {engine}/Cycles {ratio:.4f}")
+if abs(ratio - 1) > HIGHLIGHT_TOLERANCE:
+    failures.append(f"the lamp's highlight alone: {ratio:.4f}")
+U.check(not failures, "outside their tolerance of Cycles': " + "; ".join(failures))
 U.log("passed")

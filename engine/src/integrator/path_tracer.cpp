@@ -294,9 +294,16 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
         const float cos_g = dot(sp.ng, s.wi);
         const bool above = cos_g > 0;
         // Near the terminator of a smooth mesh with a Geometry Offset, the shadow ray
-        // starts on the smooth surface (scene/shadow_terminator.h)...
-        const float terminator = terminator_cutoff > 0 ? terminator_offset_amount(cos_d, cos_g, terminator_cutoff)
-                                                       : 0.0f;
+        // starts on the smooth surface (scene/shadow_terminator.h), blended by the
+        // cosines on wi's side of the shading normal, as Cycles blends them. That surface
+        // lies on the vertex normals' side of the facet: a ray to the other side keeps
+        // the facet's point (lifted, the ray into a closed glass mesh could pass outside
+        // it and let the light through: a 9 % brighter rough-glass highlight)...
+        const bool transmit_side = cos_d < 0;
+        const float terminator = terminator_cutoff > 0 && transmit_side != sp.front_face
+                                     ? terminator_offset_amount(std::abs(cos_d), transmit_side ? -cos_g : cos_g,
+                                                                terminator_cutoff)
+                                     : 0.0f;
         // ...and decides about light the facet hides but the shading normal sees.
         const bool shading_above = above || (terminator > 0 && cos_d > 0);
         // Elsewhere the lobes' normals must agree with the geometry on the side of wi.
