@@ -18,7 +18,7 @@ Per half and channel, mean(Strata) / mean(Cycles) must be within the sphere's to
 ENGINE (default STRATA) is the engine compared with Cycles; give CYCLES to check
 the tolerance against Cycles' own noise (a second seed).
 
-Tolerance 2 %, wider for three spheres and 1.5 % for one (PER_SPHERE_TOLERANCE), measured at seeds 0, 1
+Tolerance 2 %, wider for two spheres and 1.5 % for two (PER_SPHERE_TOLERANCE), measured at seeds 0, 1
 and 2 of Strata and again after the sampler's per-vertex dimension blocks (302adad):
 Cycles against itself (second seed) deviates by at most 1.7 % (glass, top half:
 caustic paths; plastic rough 1.5 %). Strata: metals 0.1 / 0.35 / 0.7 within 1.2 %;
@@ -28,7 +28,11 @@ delta lobe picked about one sample in eight: a skewed estimate whose typical val
 at 256 samples lies below its mean; 4096 samples take a single such sphere to
 -0.1 %), glass 1.9 % and 2.7 % (caustics), clearcoat 2.1 %; Multiscatter GGX, since
 it is Cycles' random walk (bsdf/microfacet_walk.h), +0.3 / -0.5 % (top / bottom;
-1.7 % with Kulla-Conty's compensation before), hence its 1.5 %.
+1.7 % with Kulla-Conty's compensation before), hence its 1.5 %. With smooth normals
+bent as Cycles bends them and the shadow terminator's offset only towards the vertex
+normals' side (seeds 0 / 1 / 2): plastic smooth -1.3 / -3.5 / +1.9 % (the skewed
+highlight), glass +1.5 / +0.1 / -0.5 %, metal 0.1 +1.2 / -0.6 / -1.7 %, every other
+sphere within 0.6 %; hence glass's 2.5 % (3.5 % before).
 
 Shown to fail: Reshetov's consistent normals as the paper remaps them (every
 reflection bent by ~alpha) made metal 0.1 / 0.35 top 1.037 / 1.038 (issue 5; fixed
@@ -53,7 +57,7 @@ MATERIALS = os.path.join(U.SCENES, "materials.blend")
 RESOLUTION = (320, 56)
 SAMPLES = 256
 MEAN_TOLERANCE = 0.02
-PER_SPHERE_TOLERANCE = {"plastic smooth": 0.05, "metal 0.7 multiscatter": 0.015, "glass": 0.035,
+PER_SPHERE_TOLERANCE = {"plastic smooth": 0.05, "metal 0.7 multiscatter": 0.015, "glass": 0.025,
                    "clearcoat": 0.015}
 
 engine = (U.args() or ["STRATA"])[0]
