@@ -5,13 +5,15 @@
 //
 // It runs for every light sample of a rectangular lamp, so the rectangle's frame is
 // built once per lamp (RectangleFrame) and the four interior angles are summed in pairs
-// as arguments of complex products: two atan2 instead of four acos.
+// as arguments of complex products: two atan2 instead of four acos (inline
+// polynomials, math/fast_trig.h).
 #pragma once
 
 #include <algorithm>
 #include <cmath>
 #include <optional>
 
+#include "strata/math/fast_trig.h"
 #include "strata/math/vec.h"
 
 namespace strata {
@@ -77,12 +79,12 @@ class SphericalRectangle {
     // imaginary part rounds across 0, so those take the four angles one by one.
     float g12, g30;
     if (re12 < 0 && re30 < 0) {
-      g12 = std::atan2(im12, re12);
-      g30 = std::atan2(im30, re30);
+      g12 = fast_atan2(im12, re12);
+      g30 = fast_atan2(im30, re30);
       if (g12 < 0) g12 += 2.0f * kPi;
       if (g30 < 0) g30 += 2.0f * kPi;
     } else {
-      const auto corner = [az](float c, float rr) { return std::atan2(az * rr, c); };
+      const auto corner = [az](float c, float rr) { return fast_atan2(az * rr, c); };
       g12 = corner(x1 * y0, r1) + corner(-x1 * y1, r2);
       g30 = corner(x0 * y1, r3) + corner(-x0 * y0, r0);
     }
@@ -100,7 +102,9 @@ class SphericalRectangle {
   /// A point on the rectangle; directions towards it are uniform in solid angle.
   Vec3 sample(float u1, float u2) const {
     const float au = u1 * solid_angle_ + k_;
-    const float fu = (std::cos(au) * b0_ - b1_) / std::sin(au);
+    float sin_au, cos_au;
+    fast_sincos(au, sin_au, cos_au);
+    const float fu = (cos_au * b0_ - b1_) / sin_au;
     // The paper's cu = sign(fu) / sqrt(fu^2 + b0^2) and xu = -cu z0 / sqrt(1 - cu^2),
     // folded into one root: 1 - cu^2 = (fu^2 - c0) / (fu^2 + b0^2).
     const float xu = std::clamp(-std::copysign(1.0f, fu) * z0_ / std::sqrt(std::max(1e-12f, fu * fu - c0_)), x0_, x1_);
