@@ -285,7 +285,8 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
 
     // Next-event estimation: one emitter sample, MIS against BSDF sampling.
     if (features.has_lights && (facets || bsdf->has_non_delta())) {
-      const float u_select = rng.at_1d(bounces, PathSlot::LightSelect);
+      // One emitter needs no choice: its scramble is skipped (the Cornell box's lamp).
+      const float u_select = lights.emitter_count() > 1 ? rng.at_1d(bounces, PathSlot::LightSelect) : 0.5f;
       const Point2 u = rng.at(bounces, PathSlot::LightPosition);
       const auto es = lights.sample(sp.p, n_diffuse, u_select, u.x, u.y);
       if (es && es->sample.pdf > 0 && !is_black(es->sample.radiance)) {
@@ -360,7 +361,10 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     // which stretches it by a per-sample factor where the lobe weights vary inside a
     // pixel (normal maps: 1.3x the error at 64 spp).
     const Point3 u_bsdf = rng.at_3d(bounces, PathSlot::BsdfDirection);
-    const float u_choice = rng.at_1d(bounces, PathSlot::LobeChoice);
+    // Only dielectrics (choosing reflection or refraction) and the walks read it.
+    const float u_choice = bsdf->has_transmission_lobes() || bsdf->has_stochastic_lobes()
+                               ? rng.at_1d(bounces, PathSlot::LobeChoice)
+                               : 0.5f;
     const auto bs = facets ? facets->sample(u_facet, u_bsdf.z, u_bsdf.x, u_bsdf.y, u_choice)
                            : view.sample(u_bsdf.z, u_bsdf.x, u_bsdf.y, u_choice, walk);
     if (!bs || is_black(bs->weight)) break;
