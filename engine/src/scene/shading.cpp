@@ -96,7 +96,11 @@ Vec3 ensure_valid_reflection(const Vec3& ng, const Vec3& wo, const Vec3& n) {
   } else {
     return ng;
   }
-  return normalize(x * nx + ng * nz);
+  // At views within ~1e-3 of the horizon the closed form loses its digits (n' nearly
+  // bisects two grazing directions) and can land below the surface after all: then ng,
+  // whose reflection of wo is always above it.
+  const Vec3 bent = normalize(x * nx + ng * nz);
+  return dot(ng, bent * (2.0f * dot(bent, wo)) - wo) > 0 ? bent : ng;
 }
 
 float bump_shadowing_term(Vec3 ng, const Vec3& n, const Vec3& wi) {

@@ -45,9 +45,9 @@ struct Below {
 /// Directions the BSDF samples (in the integrator's frame: the view's shading normal,
 /// or ng when the viewer is behind it) that point below the geometric surface, over
 /// `views` view directions at each of 8 points of every triangle.
-Below sampled_below(const MeshDesc& mesh, bool consistent, const Bsdf& bsdf, int views) {
+Below sampled_below(const MeshDesc& mesh, ShadingNormals mode, const Bsdf& bsdf, int views) {
   RenderSettings rs;
-  rs.shading_normals = consistent ? ShadingNormals::Consistent : ShadingNormals::Interpolated;
+  rs.shading_normals = mode;
   std::vector<std::string> warnings;
   const RenderScene scene(sphere_scene(mesh), test::film(4, 4), rs, warnings);
   const RenderMesh& m = scene.mesh(0);
@@ -95,12 +95,14 @@ TEST(ConsistentNormal, MirrorReflectionsNeverGoBelowLowPolySpheres) {
   const Bsdf mirror = glossy(Distribution::Sharp, 0);
   for (const int segments : {8, 12, 16}) {
     const MeshDesc mesh = test::smooth_sphere_mesh("Sphere", 1, segments, segments / 2);
-    const Below with = sampled_below(mesh, true, mirror, 512);
-    const Below without = sampled_below(mesh, false, mirror, 512);
+    const Below with = sampled_below(mesh, ShadingNormals::Consistent, mirror, 512);
+    const Below bent = sampled_below(mesh, ShadingNormals::ValidReflection, mirror, 512);
+    const Below without = sampled_below(mesh, ShadingNormals::Interpolated, mirror, 512);
     std::printf("%d segments: mirror reflections below the surface %ld of %ld with consistent normals, "
-                "%ld (%.2f %%) with interpolated normals\n",
-                segments, with.count, with.total, without.count, 100 * without.fraction());
+                "%ld bent as Cycles bends them (the default), %ld (%.2f %%) with interpolated normals\n",
+                segments, with.count, with.total, bent.count, without.count, 100 * without.fraction());
     EXPECT_EQ(with.count, 0) << segments << " segments";
+    EXPECT_EQ(bent.count, 0) << segments << " segments, default bending";
     EXPECT_GT(without.count, 0) << segments << " segments: the views must be hard enough to catch it";
   }
 }
@@ -110,8 +112,8 @@ TEST(ConsistentNormal, GlossySamplesGoBelowLessOften) {
     const MeshDesc mesh = test::smooth_sphere_mesh("Sphere", 1, segments, segments / 2);
     for (const float roughness : {0.1f, 0.3f, 0.6f}) {
       const Bsdf lobe = glossy(Distribution::GGX, roughness);
-      const Below with = sampled_below(mesh, true, lobe, 256);
-      const Below without = sampled_below(mesh, false, lobe, 256);
+      const Below with = sampled_below(mesh, ShadingNormals::Consistent, lobe, 256);
+      const Below without = sampled_below(mesh, ShadingNormals::Interpolated, lobe, 256);
       std::printf("%d segments, GGX roughness %.1f: sampled directions below the surface %.3f %% with "
                   "consistent normals, %.3f %% with interpolated normals\n",
                   segments, roughness, 100 * with.fraction(), 100 * without.fraction());

@@ -52,7 +52,9 @@ TEST(EnsureValidReflection, ReflectionsStayAboveTheSurface) {
   const Vec3 ng{0, 0, 1};
   int bent = 0, short_of_threshold = 0;
   for (int i = 0; i < 100000; ++i) {
-    const Vec3 wo = normalize(Vec3(2 * rng.next_float() - 1, 2 * rng.next_float() - 1, rng.next_float() + 1e-3f));
+    // Every other view grazing, 1e-5 to 1e-2 above the surface (silhouettes).
+    const float wz = i % 2 ? rng.next_float() + 1e-3f : std::pow(10.0f, -5.0f + 3.0f * rng.next_float());
+    const Vec3 wo = normalize(Vec3(2 * rng.next_float() - 1, 2 * rng.next_float() - 1, wz));
     Vec3 n = normalize(Vec3(2 * rng.next_float() - 1, 2 * rng.next_float() - 1, 2 * rng.next_float() - 0.3f));
     if (!(length(n) > 0.5f)) continue;
     const Vec3 r0 = n * (2 * dot(n, wo)) - wo;
