@@ -3,14 +3,16 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <limits>
 
 #include "strata/core/error.h"
+#include "strata/film/sample_classes.h"
 
 namespace strata {
 
-void TileBuffer::reset(int x0_, int y0_, int w, int h, const std::vector<PassSpec>& specs) {
+void TileBuffer::reset(int x0_, int y0_, int w, int h, const std::vector<PassSpec>& specs, bool with_classes) {
   x0 = x0_;
   y0 = y0_;
   width = w;
@@ -18,18 +20,19 @@ void TileBuffer::reset(int x0_, int y0_, int w, int h, const std::vector<PassSpe
   passes.resize(specs.size());
   for (std::size_t p = 0; p < specs.size(); ++p) passes[p].assign(std::size_t(w) * h * specs[p].channels, 0.0);
   counts.assign(std::size_t(w) * h, 0);
-  odd_half.assign(std::size_t(w) * h * 3, 0.0);
-  odd_counts.assign(std::size_t(w) * h, 0);
+  class_one.assign(with_classes ? std::size_t(w) * h * 3 : 0, 0.0);
 }
 
-Film::Film(const FilmDesc& desc, std::vector<PassSpec> passes)
+Film::Film(const FilmDesc& desc, std::vector<PassSpec> passes, bool with_classes)
     : width_(desc.width), height_(desc.height), passes_(std::move(passes)) {
   const std::size_t pixels = std::size_t(width_) * std::size_t(height_);
   sums_.resize(passes_.size());
   for (std::size_t p = 0; p < passes_.size(); ++p) sums_[p].assign(pixels * passes_[p].channels, 0.0f);
   counts_.assign(pixels, 0);
-  odd_half_.assign(pixels * 3, 0.0f);
-  odd_counts_.assign(pixels, 0);
+  prefix_half_.assign(pixels * 3, 0.0f);
+  prefix_quarter_.assign(pixels, 0.0f);
+  prefix_full_.assign(pixels * 3, 0.0f);
+  if (with_classes) class_one_.assign(pixels * 3, 0.0f);
 }
 
 int Film::pass_index(const std::string& name) const {
@@ -40,19 +43,32 @@ int Film::pass_index(const std::string& name) const {
 
 void Film::merge(const TileBuffer& tile) {
   std::lock_guard lock(mutex_);
+  if (!class_one_.empty() && tile.class_one.size() != tile.counts.size() * 3)
+    throw Error("film: adaptive sampling needs the tile's class sums");
+  const int combined_channels = passes_.empty() ? 0 : passes_[0].channels;
   for (int y = 0; y < tile.height; ++y) {
     const std::size_t film_row = std::size_t(tile.y0 + y) * width_ + tile.x0;
     const std::size_t tile_row = std::size_t(y) * tile.width;
-    for (int x = 0; x < tile.width; ++x) {
-      counts_[film_row + x] += tile.counts[tile_row + x];
-      odd_counts_[film_row + x] += tile.odd_counts[tile_row + x];
-      for (int c = 0; c < 3; ++c) odd_half_[3 * (film_row + x) + c] += float(tile.odd_half[3 * (tile_row + x) + c]);
-    }
     for (std::size_t p = 0; p < passes_.size(); ++p) {
       const int c = passes_[p].channels;
       float* dst = sums_[p].data() + film_row * c;
       const double* src = tile.passes[p].data() + tile_row * c;
       for (int i = 0; i < tile.width * c; ++i) dst[i] += float(src[i]);
+    }
+    for (int x = 0; x < tile.width; ++x) {
+      const std::size_t i = film_row + x;
+      const std::uint32_t before = counts_[i];
+      counts_[i] += tile.counts[tile_row + x];
+      if (!class_one_.empty())
+        for (int c = 0; c < 3; ++c) class_one_[3 * i + c] += float(tile.class_one[3 * (tile_row + x) + c]);
+      // A new power-of-two prefix: its half is the previous prefix, its quarter the
+      // previous half.
+      if (combined_channels == 0 || counts_[i] == before || !std::has_single_bit(counts_[i])) continue;
+      prefix_quarter_[i] = prefix_half_[3 * i] + prefix_half_[3 * i + 1] + prefix_half_[3 * i + 2];
+      for (int c = 0; c < 3; ++c) {
+        prefix_half_[3 * i + c] = prefix_full_[3 * i + c];
+        prefix_full_[3 * i + c] = sums_[0][i * combined_channels + c];
+      }
     }
   }
 }
@@ -121,7 +137,7 @@ double Film::estimate_relmse() const {
   std::size_t n_split = 0;
   for (std::size_t i = 0; i < pixels; ++i) {
     sampled[i] = counts_[i] > 0;
-    n_split += odd_counts_[i] > 0 && odd_counts_[i] < counts_[i];
+    n_split += counts_[i] >= 2;
   }
   if (n_split == 0) return std::numeric_limits<double>::quiet_NaN();
 
@@ -160,13 +176,30 @@ double Film::estimate_relmse() const {
   const int stride = std::max(1, int(std::ceil(std::sqrt(double(n_split) / 65536.0))));
   constexpr int kRadius = 3;
   const float log_factor = std::log(2.0f);
-  double sum = 0;
-  std::size_t n = 0;
+  // The halves of a pixel's power-of-two prefix of M samples are nets of their own
+  // but not independent: together they form a finer net than either, so their
+  // difference overstates the error of their mean. Where a pixel's variance falls
+  // as M^-b, Var(half) = 2^b Var(prefix) and E[(A - B)^2 / 4] = Var(half) -
+  // Var(prefix) = (2^b - 1) Var(prefix). The quarters of the first half give
+  // (2^b - 1) Var(half) the same way, so the ratio of the quarters' terms to the
+  // halves' over the image measures 2^b (on the channels' mean, with the channels'
+  // mean relMSE weight). It is taken from prefixes of 16 or more samples (below that
+  // the first few points' stratification says little about the rate) and clamped
+  // to [2, 4] (b from 1, independent samples, to 2); the variance of the pixel's n
+  // samples is then Var(prefix) (M / n)^b. With halves made of two independent
+  // sequences instead the estimate needs no correction, but their mean has 7-13 %
+  // more relMSE at equal samples (math/sample_stream.h).
+  struct Term {
+    double weighted_variance;  ///< of the prefix's mean, summed over channels
+    double prefix_fraction;    ///< M / n
+  };
+  std::vector<Term> terms;
+  double halves = 0, quarters = 0;
   for (int y = 0; y < height_; y += stride)
     for (int x = 0; x < width_; x += stride) {
       const std::size_t i = std::size_t(y) * width_ + x;
-      const std::uint32_t odd = odd_counts_[i], even = counts_[i] - odd;
-      if (odd == 0 || even == 0) continue;
+      if (counts_[i] < 2) continue;
+      const std::uint32_t m = std::bit_floor(counts_[i]);
       std::array<double, 3> similar{0, 0, 0};
       int similar_count = 0;
       for (int yy = std::max(0, y - kRadius); yy <= std::min(height_ - 1, y + kRadius); ++yy)
@@ -176,32 +209,45 @@ double Film::estimate_relmse() const {
           for (int k = 0; k < 3; ++k) similar[k] += mean[3 * j + k];
           ++similar_count;
         }
+      double weighted = 0, mean_weight = 0, half_sum = 0, diff_sum = 0;
       for (int k = 0; k < 3; ++k) {
-        const double total = combined[i * c + k], b_sum = odd_half_[3 * i + k];
-        const double a = (total - b_sum) / even, b = b_sum / odd;
-        // Var(mean) from two independent halves of `even` and `odd` samples.
-        const double variance = (a - b) * (a - b) * double(even) * odd / (double(counts_[i]) * counts_[i]);
+        const double first = prefix_half_[3 * i + k], second = prefix_full_[3 * i + k] - first;
+        const double a = first / (m / 2), b = second / (m / 2);
         const double v = std::max(
             {double(robust[3 * i + k]), std::min(a, b), 0.75 * similar[k] / std::max(similar_count, 1)});
-        sum += variance / (v * v + 0.01);
+        const double weight = 1.0 / (v * v + 0.01);
+        weighted += 0.25 * (a - b) * (a - b) * weight;
+        mean_weight += weight / 3;
+        half_sum += first;
+        diff_sum += a - b;
       }
-      ++n;
+      terms.push_back({weighted, double(m) / counts_[i]});
+      if (m < 16) continue;
+      const double q0 = prefix_quarter_[i] / (m / 4), q1 = (half_sum - prefix_quarter_[i]) / (m / 4);
+      halves += mean_weight * 0.25 * (diff_sum / 3) * (diff_sum / 3);
+      quarters += mean_weight * 0.25 * ((q0 - q1) / 3) * ((q0 - q1) / 3);
     }
-  return n > 0 ? sum / double(3 * n) : std::numeric_limits<double>::quiet_NaN();
+  if (terms.empty()) return std::numeric_limits<double>::quiet_NaN();
+  const double two_to_b = halves > 0 ? std::clamp(quarters / halves, 2.0, 4.0) : 2.0;
+  const double b = std::log2(two_to_b);
+  double sum = 0;
+  for (const Term& t : terms) sum += t.weighted_variance * (t.prefix_fraction == 1 ? 1 : std::pow(t.prefix_fraction, b));
+  return sum / (two_to_b - 1) / double(3 * terms.size());
 }
 
 std::size_t Film::update_active_pixels(float threshold, std::vector<std::uint8_t>& active) const {
   std::lock_guard lock(mutex_);
+  if (class_one_.empty()) throw Error("film: adaptive sampling needs the class sums (with_classes)");
   const std::size_t n = counts_.size();
   std::vector<std::uint8_t> converged(n, 0);
   const std::vector<float>& combined = sums_[0];
   const int c = passes_[0].channels;
   for (std::size_t i = 0; i < n; ++i) {
-    const std::uint32_t odd = odd_counts_[i];
-    if (odd == 0 || counts_[i] == odd) continue;
+    const std::uint32_t in_class = class_one_count(counts_[i]);
+    if (in_class == 0 || counts_[i] == in_class) continue;
     double diff = 0, sum = 0;
     for (int k = 0; k < 3; ++k) {
-      const double full = combined[i * c + k] / counts_[i], half = odd_half_[3 * i + k] / odd;
+      const double full = combined[i * c + k] / counts_[i], half = class_one_[3 * i + k] / in_class;
       diff += std::abs(full - half);
       sum += full;
     }
@@ -230,8 +276,9 @@ std::size_t Film::update_active_pixels(float threshold, std::vector<std::uint8_t
 }
 
 std::size_t Film::memory_bytes() const {
-  std::size_t bytes = counts_.capacity() * sizeof(std::uint32_t) + odd_counts_.capacity() * sizeof(std::uint32_t) +
-                      odd_half_.capacity() * sizeof(float);
+  std::size_t bytes = counts_.capacity() * sizeof(std::uint32_t);
+  for (const auto* v : {&prefix_half_, &prefix_quarter_, &prefix_full_, &class_one_})
+    bytes += v->capacity() * sizeof(float);
   for (const auto& s : sums_) bytes += s.capacity() * sizeof(float);
   return bytes;
 }

@@ -21,6 +21,7 @@
 #include "strata/core/error.h"
 #include "strata/film/film.h"
 #include "strata/film/pixel_filter.h"
+#include "strata/film/sample_classes.h"
 #include "strata/integrator/kernel_variant.h"
 #include "strata/integrator/path_tracer.h"
 #include "strata/render/adaptive_schedule.h"
@@ -207,7 +208,7 @@ struct Session::Impl {
         film_desc((validate(s, f), f)),
         scene(std::make_unique<RenderScene>(desc, f, s, warnings)),
         filter(s.filter, s.filter == FilterType::Box ? std::max(s.filter_width, 1e-3f) : s.filter_width),
-        film(f, film_passes(s)),
+        film(f, film_passes(s), s.use_adaptive_sampling),
         classifier(compile_path_passes(s)),
         sources(pass_sources(s)) {
     for (const PassRequest& p : s.passes) split_light |= is_cycles_light_pass(p.type);
@@ -225,7 +226,7 @@ struct Session::Impl {
 
   void render_tile(const PathTracer& tracer, TileBuffer& tile, int tx, int ty, std::uint32_t s0, std::uint32_t s1) {
     const int w = std::min(kTileSize, film_desc.width - tx), h = std::min(kTileSize, film_desc.height - ty);
-    tile.reset(tx, ty, w, h, film.passes());
+    tile.reset(tx, ty, w, h, film.passes(), settings.use_adaptive_sampling);
     std::uint64_t tile_rays = 0, dropped = 0;
     std::vector<double>& combined = tile.passes[0];
     const std::size_t class_count = classifier ? classifier->rule_count() : 0;
@@ -252,8 +253,7 @@ struct Session::Impl {
         // Full-frame pixel coordinates: a region renders the same pixels as a full frame.
         const int px = film_desc.x0 + tx + x, py = film_desc.y0 + ty + y;
         if (settings.use_adaptive_sampling && !active[std::size_t(ty + y) * film_desc.width + tx + x]) continue;
-        double sum[4] = {0, 0, 0, 0}, odd[3] = {0, 0, 0};
-        std::uint32_t odd_count = 0;
+        double sum[4] = {0, 0, 0, 0}, class_one[3] = {0, 0, 0};
         std::fill(pixel_passes.begin(), pixel_passes.end(), 0.0);
         for (std::uint32_t s = s0; s < s1; ++s) {
           SampleStream rng(settings.sampler, std::uint32_t(px), std::uint32_t(py), s, settings.seed);
@@ -282,11 +282,10 @@ struct Session::Impl {
           sum[1] += radiance.y;
           sum[2] += radiance.z;
           sum[3] += r.alpha;
-          if (s & 1u) {
-            odd[0] += radiance.x;
-            odd[1] += radiance.y;
-            odd[2] += radiance.z;
-            ++odd_count;
+          if (settings.use_adaptive_sampling && sample_class(s)) {
+            class_one[0] += radiance.x;
+            class_one[1] += radiance.y;
+            class_one[2] += radiance.z;
           }
         }
         const std::size_t i = std::size_t(y) * w + x;
@@ -295,9 +294,9 @@ struct Session::Impl {
           std::copy_n(pixel_passes.data() + pass_offsets[k], channels, tile.passes[k + 1].data() + channels * i);
         }
         for (int c = 0; c < 4; ++c) combined[4 * i + c] = sum[c];
-        for (int c = 0; c < 3; ++c) tile.odd_half[3 * i + c] = odd[c];
+        if (settings.use_adaptive_sampling)
+          for (int c = 0; c < 3; ++c) tile.class_one[3 * i + c] = class_one[c];
         tile.counts[i] = s1 - s0;
-        tile.odd_counts[i] = odd_count;
       }
     }
     film.merge(tile);

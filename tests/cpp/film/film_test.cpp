@@ -1,6 +1,7 @@
 // The film's accumulators: single precision (as Cycles' render buffers), precise
 // enough that a long render's mean keeps its value.
 #include "strata/film/film.h"
+#include "strata/render/adaptive_schedule.h"
 
 #include <gtest/gtest.h>
 
@@ -23,7 +24,7 @@ TEST(Film, SinglePrecisionSumsKeepALongRendersMean) {
   const double value = 0.7 + 1e-4;
   TileBuffer tile;
   for (int round = 0; round < 1024; ++round) {
-    tile.reset(0, 0, 2, 1, film.passes());
+    tile.reset(0, 0, 2, 1, film.passes(), false);
     for (int x = 0; x < 2; ++x) {
       for (int c = 0; c < 4; ++c) tile.passes[0][4 * x + c] = 16 * value * (x + 1);
       tile.counts[x] = 16;
@@ -35,6 +36,38 @@ TEST(Film, SinglePrecisionSumsKeepALongRendersMean) {
   for (int x = 0; x < 2; ++x)
     for (int c = 0; c < 4; ++c) EXPECT_NEAR(px[4 * x + c], value * (x + 1), 2e-5 * value * (x + 1)) << x << " " << c;
   EXPECT_LT(film.memory_bytes(), 2 * (4 + 3) * sizeof(double) + 2 * 2 * sizeof(std::uint32_t));
+}
+
+/// A 1x1 film fed in the session's rounds with samples of value `first` before index
+/// `split` and `second` from there on; its relMSE estimate.
+double estimate_of_two_levels(std::uint32_t samples, std::uint32_t split, double first, double second) {
+  FilmDesc desc;
+  desc.full_width = desc.width = desc.full_height = desc.height = 1;
+  Film film(desc, {PassSpec{"Combined", 4}});
+  TileBuffer tile;
+  for (std::uint32_t done = 0, next; done < samples; done = next) {
+    next = AdaptiveSchedule::round_end(done, samples);
+    tile.reset(0, 0, 1, 1, film.passes(), false);
+    for (std::uint32_t s = done; s < next; ++s)
+      for (int c = 0; c < 3; ++c) tile.passes[0][c] += s < split ? first : second;
+    tile.counts[0] = next - done;
+    film.merge(tile);
+  }
+  return film.estimate_relmse();
+}
+
+TEST(Film, ErrorEstimateComparesTheHalvesOfThePowerOfTwoPrefix) {
+  // 64 samples, the first 32 of value 1, the rest 3: halves 1 and 3, Var(mean)
+  // (3 - 1)^2 / 4 = 1 over (mean^2 + 0.01) = 4.01; constant quarters say nothing
+  // about the convergence rate, so the rate is the independent samples' 1.
+  EXPECT_NEAR(estimate_of_two_levels(64, 32, 1, 3), 1 / 4.01, 1e-6);
+  // 100 samples of which 64 are the prefix (1 before 32, 3 after): Var(prefix) 1,
+  // scaled to 100 samples by 64 / 100, over (2.36^2 + 0.01).
+  EXPECT_NEAR(estimate_of_two_levels(100, 32, 1, 3), 0.64 / (2.36 * 2.36 + 0.01), 1e-6);
+  // Split at 16 instead: halves 2 and 3 (Var(mean) 1/4, mean 2.5), and the first
+  // half's quarters 1 and 3 differ twice as much: the halves' anti-correlation of a
+  // rate-2 sequence, so Var(mean) is a third of (A - B)^2 / 4.
+  EXPECT_NEAR(estimate_of_two_levels(64, 16, 1, 3), 0.25 / (2.5 * 2.5 + 0.01) / 3.0, 1e-6);
 }
 
 }  // namespace

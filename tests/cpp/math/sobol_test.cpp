@@ -1,6 +1,7 @@
-// The low-discrepancy sampler: every 2D pair a path uses is a (0, m, 2)-net per
-// sample parity (each elementary interval holds exactly one point), far more even
-// than independent random points, and a pure function of (pixel, sample, seed).
+// The low-discrepancy sampler: every 2D pair a path uses is a (0, m, 2)-net over each
+// aligned power-of-two block of a pixel's samples (each elementary interval holds
+// exactly one point), far more even than independent random points, and a pure
+// function of (pixel, sample, seed).
 #include "strata/math/sobol.h"
 
 #include <gtest/gtest.h>
@@ -34,13 +35,14 @@ int worst_elementary_interval(const std::vector<Point2>& pts, int log2n) {
   return worst;
 }
 
-TEST(Sobol, EveryPairIsANetPerParity) {
+TEST(Sobol, EveryPairIsANetOverEachPowerOfTwoBlock) {
   for (int pair = 0; pair < 12; ++pair) {
-    // 256 even samples: (0, 8, 2)-net, one point per elementary interval.
-    EXPECT_EQ(worst_elementary_interval(pair_points(SamplerType::Sobol, pair, 0, 2, 256), 8), 1) << "pair " << pair;
-    EXPECT_EQ(worst_elementary_interval(pair_points(SamplerType::Sobol, pair, 1, 2, 256), 8), 1) << "pair " << pair;
+    // The first 256 samples: a (0, 8, 2)-net, one point per elementary interval.
+    EXPECT_EQ(worst_elementary_interval(pair_points(SamplerType::Sobol, pair, 0, 1, 256), 8), 1) << "pair " << pair;
+    // And the next 256 (the film's error estimate compares such blocks, film/film.h).
+    EXPECT_EQ(worst_elementary_interval(pair_points(SamplerType::Sobol, pair, 256, 1, 256), 8), 1) << "pair " << pair;
     // Any power-of-two prefix is a net too (progressive rendering stays stratified).
-    EXPECT_EQ(worst_elementary_interval(pair_points(SamplerType::Sobol, pair, 0, 2, 64), 6), 1) << "pair " << pair;
+    EXPECT_EQ(worst_elementary_interval(pair_points(SamplerType::Sobol, pair, 0, 1, 64), 6), 1) << "pair " << pair;
   }
   // Independent points crowd: some interval of area 1/256 holds several.
   EXPECT_GE(worst_elementary_interval(pair_points(SamplerType::Independent, 0, 0, 1, 256), 8), 4);
@@ -81,7 +83,7 @@ TEST(Sobol, ThirdDimensionMatchesJoeKuosDirectionNumbers) {
 }
 
 TEST(Sobol, TriplesAreJointlyStratified) {
-  // A triple's 2^m points per parity form a (1, m, 3)-net: every elementary box of
+  // A triple's first 2^m points form a (1, m, 3)-net: every elementary box of
   // volume 2^(1 - m) holds exactly 2 of them. So those a lobe picks by z (z below its
   // probability) keep x and y stratified.
   for (int slot : {0, 4, 9}) {
@@ -89,7 +91,7 @@ TEST(Sobol, TriplesAreJointlyStratified) {
       const int n = 1 << log2n;
       std::vector<Point3> pts;
       for (int i = 0; i < n; ++i)
-        pts.push_back(SampleStream(SamplerType::Sobol, 5, 9, std::uint32_t(2 * i), 7)
+        pts.push_back(SampleStream(SamplerType::Sobol, 5, 9, std::uint32_t(i), 7)
                           .at_3d(std::uint32_t(slot), PathSlot::BsdfDirection));
       int worst = 0, least = n;
       for (int a = 0; a < log2n; ++a)
@@ -159,8 +161,7 @@ namespace {
 TEST(Sobol, PathSlotsAreFixedPerBounceAndPurpose) {
   std::vector<Point2> skipping, drawing;
   for (std::uint32_t i = 0; i < 256; ++i) {
-    const std::uint32_t sample = 2 * i;
-    SampleStream a(SamplerType::Sobol, 5, 9, sample, 1), b(SamplerType::Sobol, 5, 9, sample, 1);
+    SampleStream a(SamplerType::Sobol, 5, 9, i, 1), b(SamplerType::Sobol, 5, 9, i, 1);
     a.next_2d();
     a.next_2d();  // the camera's pairs
     b.next_2d();

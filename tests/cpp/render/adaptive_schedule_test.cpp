@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
+
 namespace strata {
 namespace {
 
@@ -39,7 +41,11 @@ TEST(AdaptiveSchedule, EveryCheckpointEndsARound) {
     next = AdaptiveSchedule::round_end(done, 1000);
     ASSERT_GT(next, done);
     ASSERT_LE(next - done, AdaptiveSchedule::kStep);
-    for (std::uint32_t k = done + 1; k < next; ++k) ASSERT_FALSE(s.check_after(k)) << "checkpoint " << k << " inside a round";
+    for (std::uint32_t k = done + 1; k < next; ++k) {
+      ASSERT_FALSE(s.check_after(k)) << "checkpoint " << k << " inside a round";
+      // The film's prefix sums are taken at round ends (film/film.h).
+      ASSERT_FALSE(std::has_single_bit(k)) << "power of two " << k << " inside a round";
+    }
     checks += s.check_after(next);
   }
   EXPECT_EQ(done, 1000u);

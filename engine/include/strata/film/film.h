@@ -30,36 +30,44 @@ struct TileBuffer {
   int x0 = 0, y0 = 0, width = 0, height = 0;  ///< in region pixels
   std::vector<std::vector<double>> passes;    ///< per pass: width*height*channels
   std::vector<std::uint32_t> counts;          ///< samples per pixel
-  /// Combined RGB of the odd-numbered samples only (the even half is the rest).
-  std::vector<double> odd_half;
-  std::vector<std::uint32_t> odd_counts;
+  /// Adaptive sampling only: Combined RGB of the samples of class 1
+  /// (film/sample_classes.h), 3 per pixel.
+  std::vector<double> class_one;
 
-  void reset(int x0_, int y0_, int w, int h, const std::vector<PassSpec>& specs);
+  void reset(int x0_, int y0_, int w, int h, const std::vector<PassSpec>& specs, bool with_classes);
 };
 
 class Film {
  public:
-  Film(const FilmDesc& desc, std::vector<PassSpec> passes);
+  /// `with_classes`: keep the class sums adaptive sampling compares.
+  Film(const FilmDesc& desc, std::vector<PassSpec> passes, bool with_classes = false);
 
   const std::vector<PassSpec>& passes() const { return passes_; }
   int pass_index(const std::string& name) const;  ///< -1 when absent
   int width() const { return width_; }
   int height() const { return height_; }
 
+  /// Adds a tile's round. Its samples must continue each pixel's prefix 0 .. n-1 and
+  /// every power of two must end a round (AdaptiveSchedule::round_end): the film
+  /// keeps Combined's sums of the first half and the first quarter of each pixel's
+  /// largest power-of-two prefix.
   void merge(const TileBuffer& tile);
   /// Pass `index` divided by each pixel's sample count; rows bottom-up.
   void read(int index, float* dst, std::size_t float_count) const;
-  /// Estimated relMSE of Combined without a reference, from its two half images A
-  /// (even samples) and B (odd samples): the variance of their mean follows from
-  /// (A - B)^2 per pixel, divided by (v^2 + 0.01) as relMSE is, where v is a stand-in
-  /// for the true value that a pixel's own rare bright sample does not inflate and
-  /// that still counts a region's rare bright samples (see film.cpp). Large images
-  /// are evaluated on a regular subset of ~65k pixels. NaN before two samples.
+  /// Estimated relMSE of Combined without a reference. A pixel's samples are one
+  /// sequence whose aligned power-of-two blocks are nets of their own: the
+  /// difference of the two halves of its largest power-of-two prefix gives the
+  /// variance of their mean per channel, divided by (v^2 + 0.01) as relMSE is, where v
+  /// is a stand-in for the true value that a pixel's own rare bright sample does not
+  /// inflate and that still counts a region's rare bright samples; the halves'
+  /// anti-correlation and the samples past the prefix are accounted for with the
+  /// convergence rate measured one level down (see film.cpp). Large images are
+  /// evaluated on a regular subset of ~65k pixels. NaN before two samples.
   double estimate_relmse() const;
   /// Adaptive sampling: clears `active[i]` for every pixel whose own error, and that
   /// of its 8 neighbours, is below `threshold` (Cycles' measure: the difference of the
-  /// full and the odd-sample image, summed over RGB, over the square root of the sum
-  /// of the full image). Returns the number of pixels still active.
+  /// full and the class-1 image, summed over RGB, over the square root of the sum of
+  /// the full image). Returns the number of pixels still active. Needs `with_classes`.
   std::size_t update_active_pixels(float threshold, std::vector<std::uint8_t>& active) const;
   std::size_t memory_bytes() const;
 
@@ -68,8 +76,11 @@ class Film {
   std::vector<PassSpec> passes_;
   std::vector<std::vector<float>> sums_;
   std::vector<std::uint32_t> counts_;
-  std::vector<float> odd_half_;            ///< Combined RGB of odd samples
-  std::vector<std::uint32_t> odd_counts_;
+  // Combined's sums over the first half and first quarter of each pixel's largest
+  // power-of-two prefix of M samples (RGB; the quarter as R + G + B), and over the
+  // prefix itself (RGB): the rest is the samples past M.
+  std::vector<float> prefix_half_, prefix_quarter_, prefix_full_;
+  std::vector<float> class_one_;  ///< adaptive sampling: Combined RGB of class 1
   mutable std::mutex mutex_;
 };
 

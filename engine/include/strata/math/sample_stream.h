@@ -2,13 +2,11 @@
 // (the default) or independent PCG32 numbers (the baseline the bench compares with).
 // Either way a pure function of (pixel, sample index, seed).
 //
-// Even and odd samples come from two independently scrambled Sobol sequences. The
-// film's even/odd half images are then independent estimates, so their difference
-// measures the error of their mean without bias (with one sequence the halves are
-// correlated and the estimate came out 2-2.4x too high), and each half keeps its
-// stratification: on the test scene of HalfBufferErrorEstimateTracksTheTrueError the
-// true relMSE at 4/16/64 spp was 4.9e-3/8.6e-4/2.6e-4 this way, 4.9e-3/1.0e-3/2.6e-4
-// with one sequence, 7.7e-3/2.1e-3/4.6e-4 with independent numbers.
+// A pixel's samples are one Sobol sequence (sample i is point i). Two independently
+// scrambled half sequences would make the film's half images independent, but each
+// half is a coarser net and their mean had 7-13 % more relMSE on the Cornell box,
+// the materials and the normal-map scenes at equal samples (0-2 % on the caustic);
+// the film estimates the error from the sequence's prefixes instead (film/film.h).
 #pragma once
 
 #include "strata/math/path_dimensions.h"
@@ -22,7 +20,7 @@ class SampleStream {
  public:
   SampleStream(SamplerType type, std::uint32_t px, std::uint32_t py, std::uint32_t sample, std::uint32_t seed)
       : sobol_(type == SamplerType::Sobol),
-        ld_(px, py, sample >> 1, seed + (sample & 1u) * 0x9e3779b9u),
+        ld_(px, py, sample, seed),
         // Seeding PCG costs two splitmix rounds and two steps per camera sample: only
         // for the independent sampler.
         rng_(sobol_ ? Pcg32(0, 0) : Pcg32::for_sample(px, py, sample, seed)) {}

@@ -36,7 +36,8 @@ struct AdaptiveSchedule {
   bool check_after(std::uint32_t done) const { return done % kStep == 0 && done - 1 > min_samples; }
 
   /// Progressive rounds end at 1, 2, 4, 8, 16 samples and then at every multiple of
-  /// kStep, so every checkpoint ends a round.
+  /// kStep, so every checkpoint and every power of two ends a round (the film keeps
+  /// sums of power-of-two prefixes, film/film.h).
   static std::uint32_t round_end(std::uint32_t done, std::uint32_t samples) {
     const std::uint32_t next = done < kStep ? std::max(1u, 2 * done) : (done / kStep + 1) * kStep;
     return std::min(samples, next);
