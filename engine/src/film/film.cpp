@@ -30,7 +30,6 @@ Film::Film(const FilmDesc& desc, std::vector<PassSpec> passes, bool with_classes
   for (std::size_t p = 0; p < passes_.size(); ++p) sums_[p].assign(pixels * passes_[p].channels, 0.0f);
   counts_.assign(pixels, 0);
   prefix_half_.assign(pixels * 3, 0.0f);
-  prefix_quarter_.assign(pixels, 0.0f);
   prefix_full_.assign(pixels * 3, 0.0f);
   if (with_classes) class_one_.assign(pixels * 3, 0.0f);
 }
@@ -61,10 +60,8 @@ void Film::merge(const TileBuffer& tile) {
       counts_[i] += tile.counts[tile_row + x];
       if (!class_one_.empty())
         for (int c = 0; c < 3; ++c) class_one_[3 * i + c] += float(tile.class_one[3 * (tile_row + x) + c]);
-      // A new power-of-two prefix: its half is the previous prefix, its quarter the
-      // previous half.
+      // A new power-of-two prefix: its half is the previous prefix.
       if (combined_channels == 0 || counts_[i] == before || !std::has_single_bit(counts_[i])) continue;
-      prefix_quarter_[i] = prefix_half_[3 * i] + prefix_half_[3 * i + 1] + prefix_half_[3 * i + 2];
       for (int c = 0; c < 3; ++c) {
         prefix_half_[3 * i + c] = prefix_full_[3 * i + c];
         prefix_full_[3 * i + c] = sums_[0][i * combined_channels + c];
@@ -178,23 +175,17 @@ double Film::estimate_relmse() const {
   const float log_factor = std::log(2.0f);
   // The halves of a pixel's power-of-two prefix of M samples are nets of their own
   // but not independent: together they form a finer net than either, so their
-  // difference overstates the error of their mean. Where a pixel's variance falls
-  // as M^-b, Var(half) = 2^b Var(prefix) and E[(A - B)^2 / 4] = Var(half) -
-  // Var(prefix) = (2^b - 1) Var(prefix). The quarters of the first half give
-  // (2^b - 1) Var(half) the same way, so the ratio of the quarters' terms to the
-  // halves' over the image measures 2^b (on the channels' mean, with the channels'
-  // mean relMSE weight). It is taken from prefixes of 16 or more samples (below that
-  // the first few points' stratification says little about the rate) and clamped
-  // to [2, 4] (b from 1, independent samples, to 2); the variance of the pixel's n
-  // samples is then Var(prefix) (M / n)^b. With halves made of two independent
-  // sequences instead the estimate needs no correction, but their mean has 7-13 %
-  // more relMSE at equal samples (math/sample_stream.h).
-  struct Term {
-    double weighted_variance;  ///< of the prefix's mean, summed over channels
-    double prefix_fraction;    ///< M / n
-  };
-  std::vector<Term> terms;
-  double halves = 0, quarters = 0;
+  // difference overstates the error of their mean where the sequence converges
+  // faster than independent samples (E[(A - B)^2 / 4] = (2^b - 1) Var(mean) for a
+  // variance falling as M^-b). Over prefixes the overstatement stays small: on the
+  // bench scenes' converged renders 1.0-1.5x from 16 to 1024 samples (the interleaved
+  // classes adaptive sampling compares overstate the Cornell box's error 3.3x at 1024
+  // samples). A correction by the rate measured on the quarters brought the smooth
+  // scenes to 0.85-1.15x but took the normal-map scene from 0.70-0.97x to 0.49-0.93x
+  // (the quarters of a few bright pixels decide it), so there is none. The samples
+  // past the prefix count as independent ones: Var(n samples) = Var(prefix) M / n.
+  double sum = 0;
+  std::size_t n = 0;
   for (int y = 0; y < height_; y += stride)
     for (int x = 0; x < width_; x += stride) {
       const std::size_t i = std::size_t(y) * width_ + x;
@@ -209,30 +200,18 @@ double Film::estimate_relmse() const {
           for (int k = 0; k < 3; ++k) similar[k] += mean[3 * j + k];
           ++similar_count;
         }
-      double weighted = 0, mean_weight = 0, half_sum = 0, diff_sum = 0;
+      const double past_prefix = double(m) / counts_[i];
       for (int k = 0; k < 3; ++k) {
-        const double first = prefix_half_[3 * i + k], second = prefix_full_[3 * i + k] - first;
-        const double a = first / (m / 2), b = second / (m / 2);
+        const double a = prefix_half_[3 * i + k] / (m / 2),
+                     b = (prefix_full_[3 * i + k] - prefix_half_[3 * i + k]) / (m / 2);
+        const double variance = 0.25 * (a - b) * (a - b) * past_prefix;
         const double v = std::max(
             {double(robust[3 * i + k]), std::min(a, b), 0.75 * similar[k] / std::max(similar_count, 1)});
-        const double weight = 1.0 / (v * v + 0.01);
-        weighted += 0.25 * (a - b) * (a - b) * weight;
-        mean_weight += weight / 3;
-        half_sum += first;
-        diff_sum += a - b;
+        sum += variance / (v * v + 0.01);
       }
-      terms.push_back({weighted, double(m) / counts_[i]});
-      if (m < 16) continue;
-      const double q0 = prefix_quarter_[i] / (m / 4), q1 = (half_sum - prefix_quarter_[i]) / (m / 4);
-      halves += mean_weight * 0.25 * (diff_sum / 3) * (diff_sum / 3);
-      quarters += mean_weight * 0.25 * ((q0 - q1) / 3) * ((q0 - q1) / 3);
+      ++n;
     }
-  if (terms.empty()) return std::numeric_limits<double>::quiet_NaN();
-  const double two_to_b = halves > 0 ? std::clamp(quarters / halves, 2.0, 4.0) : 2.0;
-  const double b = std::log2(two_to_b);
-  double sum = 0;
-  for (const Term& t : terms) sum += t.weighted_variance * (t.prefix_fraction == 1 ? 1 : std::pow(t.prefix_fraction, b));
-  return sum / (two_to_b - 1) / double(3 * terms.size());
+  return n > 0 ? sum / double(3 * n) : std::numeric_limits<double>::quiet_NaN();
 }
 
 std::size_t Film::update_active_pixels(float threshold, std::vector<std::uint8_t>& active) const {
@@ -277,7 +256,7 @@ std::size_t Film::update_active_pixels(float threshold, std::vector<std::uint8_t
 
 std::size_t Film::memory_bytes() const {
   std::size_t bytes = counts_.capacity() * sizeof(std::uint32_t);
-  for (const auto* v : {&prefix_half_, &prefix_quarter_, &prefix_full_, &class_one_})
+  for (const auto* v : {&prefix_half_, &prefix_full_, &class_one_})
     bytes += v->capacity() * sizeof(float);
   for (const auto& s : sums_) bytes += s.capacity() * sizeof(float);
   return bytes;

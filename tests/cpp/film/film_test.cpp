@@ -58,16 +58,11 @@ double estimate_of_two_levels(std::uint32_t samples, std::uint32_t split, double
 
 TEST(Film, ErrorEstimateComparesTheHalvesOfThePowerOfTwoPrefix) {
   // 64 samples, the first 32 of value 1, the rest 3: halves 1 and 3, Var(mean)
-  // (3 - 1)^2 / 4 = 1 over (mean^2 + 0.01) = 4.01; constant quarters say nothing
-  // about the convergence rate, so the rate is the independent samples' 1.
+  // (3 - 1)^2 / 4 = 1 over (mean^2 + 0.01) = 4.01.
   EXPECT_NEAR(estimate_of_two_levels(64, 32, 1, 3), 1 / 4.01, 1e-6);
   // 100 samples of which 64 are the prefix (1 before 32, 3 after): Var(prefix) 1,
   // scaled to 100 samples by 64 / 100, over (2.36^2 + 0.01).
   EXPECT_NEAR(estimate_of_two_levels(100, 32, 1, 3), 0.64 / (2.36 * 2.36 + 0.01), 1e-6);
-  // Split at 16 instead: halves 2 and 3 (Var(mean) 1/4, mean 2.5), and the first
-  // half's quarters 1 and 3 differ twice as much: the halves' anti-correlation of a
-  // rate-2 sequence, so Var(mean) is a third of (A - B)^2 / 4.
-  EXPECT_NEAR(estimate_of_two_levels(64, 16, 1, 3), 0.25 / (2.5 * 2.5 + 0.01) / 3.0, 1e-6);
 }
 
 }  // namespace

@@ -49,8 +49,8 @@ class Film {
 
   /// Adds a tile's round. Its samples must continue each pixel's prefix 0 .. n-1 and
   /// every power of two must end a round (AdaptiveSchedule::round_end): the film
-  /// keeps Combined's sums of the first half and the first quarter of each pixel's
-  /// largest power-of-two prefix.
+  /// keeps Combined's sums over each pixel's largest power-of-two prefix and its
+  /// first half.
   void merge(const TileBuffer& tile);
   /// Pass `index` divided by each pixel's sample count; rows bottom-up.
   void read(int index, float* dst, std::size_t float_count) const;
@@ -59,10 +59,9 @@ class Film {
   /// difference of the two halves of its largest power-of-two prefix gives the
   /// variance of their mean per channel, divided by (v^2 + 0.01) as relMSE is, where v
   /// is a stand-in for the true value that a pixel's own rare bright sample does not
-  /// inflate and that still counts a region's rare bright samples; the halves'
-  /// anti-correlation and the samples past the prefix are accounted for with the
-  /// convergence rate measured one level down (see film.cpp). Large images are
-  /// evaluated on a regular subset of ~65k pixels. NaN before two samples.
+  /// inflate and that still counts a region's rare bright samples (see film.cpp).
+  /// Large images are evaluated on a regular subset of ~65k pixels. NaN before two
+  /// samples.
   double estimate_relmse() const;
   /// Adaptive sampling: clears `active[i]` for every pixel whose own error, and that
   /// of its 8 neighbours, is below `threshold` (Cycles' measure: the difference of the
@@ -76,10 +75,9 @@ class Film {
   std::vector<PassSpec> passes_;
   std::vector<std::vector<float>> sums_;
   std::vector<std::uint32_t> counts_;
-  // Combined's sums over the first half and first quarter of each pixel's largest
-  // power-of-two prefix of M samples (RGB; the quarter as R + G + B), and over the
-  // prefix itself (RGB): the rest is the samples past M.
-  std::vector<float> prefix_half_, prefix_quarter_, prefix_full_;
+  // Combined RGB summed over the first half of each pixel's largest power-of-two
+  // prefix and over the prefix itself (the rest is the samples past it).
+  std::vector<float> prefix_half_, prefix_full_;
   std::vector<float> class_one_;  ///< adaptive sampling: Combined RGB of class 1
   mutable std::mutex mutex_;
 };
