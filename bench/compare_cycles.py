@@ -654,7 +654,7 @@ def main():
              "bpy.ops.render.render() (sync, BVH, render, result), after a warm-up "
              "render; Blender's start-up excluded.", ""]
     lines += ["Estimated / true relMSE: Strata's own reference-free estimate (from its "
-              "even/odd half buffers, the EXR field strata.<layer>.relmse_estimate) over "
+              "prefix half buffers, the EXR field strata.<layer>.relmse_estimate) over "
               "the true relMSE: the relMSE against the reference minus the reference's own "
               "(the reference floor; independent errors add), not judged where that floor is "
               f"above {REF_FLOOR_SHARE:.0%} of it; issue 3 asks for 0.5-2. Mrays/s: "

@@ -30,8 +30,9 @@ struct Progress {
   /// Of memory_bytes, the ray-query structures: Embree's BVHs, triangle clusters and
   /// flattened meshes' world positions.
   std::size_t bvh_memory_bytes = 0;
-  /// Remaining relMSE of Combined estimated from its even/odd half images (no
-  /// reference needed); updated after every round; NaN until two samples exist.
+  /// Remaining relMSE of Combined estimated from the halves of each pixel's
+  /// power-of-two prefix (Film::estimate_relmse; no reference needed); updated after
+  /// rounds; NaN until two samples exist.
   double relmse_estimate = 0;
   bool finished = false;            ///< done, cancelled or stopped by the time limit
   bool cancelled = false;
