@@ -31,8 +31,18 @@ namespace strata {
 
 namespace {
 
-constexpr int kTileSize = 32;
 using Clock = std::chrono::steady_clock;
+
+/// The side of the square tiles a round is split into: 32 pixels, or smaller until
+/// there are 128 per thread (down to 8). Each round ends when its last tile does, so
+/// few tiles leave a thread idle at every round's end: on the 128 x 128 normal-map
+/// bench scene (2 threads, 16 tiles of 32) 8-pixel tiles took 0.95x the time.
+int tile_size(int width, int height, int threads) {
+  int size = 32;
+  const auto tiles = [&](int s) { return std::int64_t((width + s - 1) / s) * ((height + s - 1) / s); };
+  while (size > 8 && tiles(size) < 128 * std::int64_t(threads)) size /= 2;
+  return size;
+}
 
 /// The Color pass a Cycles-compatible Direct/Indirect pass is divided by, if any.
 std::optional<PassType> color_of(PassType t) {
@@ -194,6 +204,7 @@ struct Session::Impl {
   std::atomic<std::uint64_t> dropped_samples{0};
   std::atomic<double> relmse_estimate{std::numeric_limits<double>::quiet_NaN()};
   std::vector<std::uint8_t> active;  ///< adaptive sampling: pixels still sampled (region order)
+  int tile_side = 32;                 ///< in pixels (tile_size)
 
   mutable std::mutex mutex;
   std::condition_variable finished_cv;
@@ -225,7 +236,7 @@ struct Session::Impl {
   }
 
   void render_tile(const PathTracer& tracer, TileBuffer& tile, int tx, int ty, std::uint32_t s0, std::uint32_t s1) {
-    const int w = std::min(kTileSize, film_desc.width - tx), h = std::min(kTileSize, film_desc.height - ty);
+    const int w = std::min(tile_side, film_desc.width - tx), h = std::min(tile_side, film_desc.height - ty);
     tile.reset(tx, ty, w, h, film.passes(), settings.use_adaptive_sampling);
     std::uint64_t tile_rays = 0, dropped = 0;
     std::vector<double>& combined = tile.passes[0];
@@ -307,10 +318,11 @@ struct Session::Impl {
 
   void run() {
     const PathTracer tracer(*scene, settings, classifier.get(), kernel_variant);
-    const int tiles_x = (film_desc.width + kTileSize - 1) / kTileSize;
-    const int tiles_y = (film_desc.height + kTileSize - 1) / kTileSize;
-    const int tile_count = tiles_x * tiles_y;
     tbb::task_arena arena(settings.threads > 0 ? settings.threads : tbb::task_arena::automatic);
+    tile_side = tile_size(film_desc.width, film_desc.height, arena.max_concurrency());
+    const int tiles_x = (film_desc.width + tile_side - 1) / tile_side;
+    const int tiles_y = (film_desc.height + tile_side - 1) / tile_side;
+    const int tile_count = tiles_x * tiles_y;
     tbb::enumerable_thread_specific<TileBuffer> buffers;
 
     double next_estimate_at = 0;
@@ -324,7 +336,7 @@ struct Session::Impl {
         tbb::parallel_for(tbb::blocked_range<int>(0, tile_count, 1), [&](const tbb::blocked_range<int>& range) {
           for (int t = range.begin(); t < range.end(); ++t) {
             if (should_stop()) return;
-            render_tile(tracer, buffers.local(), (t % tiles_x) * kTileSize, (t / tiles_x) * kTileSize, s0, s1);
+            render_tile(tracer, buffers.local(), (t % tiles_x) * tile_side, (t / tiles_x) * tile_side, s0, s1);
           }
         });
       });
