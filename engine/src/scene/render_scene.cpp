@@ -253,11 +253,18 @@ RenderScene::RenderScene(const SceneDesc& desc, const FilmDesc& film, const Rend
     for (const RenderMaterial& m : materials_)
       if (m.normal_map.texture >= 0 && std::size_t(m.normal_map.texture) < desc.textures.size())
         finest_level_reads[std::size_t(m.normal_map.texture)] = true;
+    // Colour inputs are read over the pixel's footprint (scene/shading.cpp).
+    std::vector<bool> filtered_reads(desc.textures.size(), false);
+    for (const RenderMaterial& m : materials_)
+      for (const MaterialTexture& t : m.textures)
+        if (t.binding.texture < desc.textures.size()) filtered_reads[t.binding.texture] = true;
     for (std::size_t t = 0; t < desc.textures.size(); ++t)  // a UDIM image reads its tiles
-      if (finest_level_reads[t])
-        for (const auto& tile : desc.textures[t].udim_tiles)
-          if (tile.second < desc.textures.size()) finest_level_reads[tile.second] = true;
-    textures_ = TextureSet(desc.textures, desc.color_config, warnings, finest_level_reads);
+      for (const auto& tile : desc.textures[t].udim_tiles)
+        if (tile.second < desc.textures.size()) {
+          if (finest_level_reads[t]) finest_level_reads[tile.second] = true;
+          if (filtered_reads[t]) filtered_reads[tile.second] = true;
+        }
+    textures_ = TextureSet(desc.textures, desc.color_config, warnings, finest_level_reads, filtered_reads);
   }
 
   // Instances: camera-relative transforms (translate in double, then round to float).

@@ -182,7 +182,8 @@ TextureSet::TextureSet(TextureSet&&) noexcept = default;
 TextureSet& TextureSet::operator=(TextureSet&&) noexcept = default;
 
 TextureSet::TextureSet(const std::vector<TextureDesc>& textures, const std::string& color_config,
-                       std::vector<std::string>& warnings, const std::vector<bool>& finest_level_reads)
+                       std::vector<std::string>& warnings, const std::vector<bool>& finest_level_reads,
+                       const std::vector<bool>& filtered_reads)
     : impl_(std::make_unique<Impl>()) {
   if (textures.empty()) return;
   Impl& impl = *impl_;
@@ -310,18 +311,24 @@ TextureSet::TextureSet(const std::vector<TextureDesc>& textures, const std::stri
       if (!handle) warnings.push_back(what + ": the texture system cannot open it; rendering it pink");
       return handle;
     };
-    e.handle = make_mip_file(rgba, file);
-    if (!e.handle) continue;
     e.width = rgba.spec().width;
     e.height = rgba.spec().height;
-    e.bytes = std::size_t(e.width) * e.height * 4 * sizeof(float) * 4 / 3;
-    if (i < finest_level_reads.size() && finest_level_reads[i] && e.options.interpmode == OIIO::TextureOpt::InterpBilinear) {
+    e.bytes = 0;
+    const bool finest = i < finest_level_reads.size() && finest_level_reads[i] &&
+                        e.options.interpmode == OIIO::TextureOpt::InterpBilinear;
+    if (finest) {
       // Level 0 of the MIP file is these texels unchanged (before the linear pyramid).
       e.finest = std::make_unique<FinestLevelImage>(e.width, e.height, static_cast<const float*>(rgba.localpixels()),
                                                     d.extension);
       e.bytes += e.finest->memory_bytes();
     }
-    if (e.srgb_after_lookup) {
+    const bool mip = !finest || filtered_reads.empty() || (i < filtered_reads.size() && filtered_reads[i]);
+    if (mip) {
+      e.handle = make_mip_file(rgba, file);
+      if (!e.handle) continue;
+      e.bytes += std::size_t(e.width) * e.height * 4 * sizeof(float) * 4 / 3;
+    }
+    if (mip && e.srgb_after_lookup) {
       // Minified lookups average light: a second pyramid, of linear values.
       linearise_as_cycles_samples(rgba, d.extension == TextureExtension::Repeat);
       e.linear_handle = make_mip_file(rgba, (impl.temp_dir / ("texture" + std::to_string(i) + "-linear.exr")).string());
@@ -368,7 +375,10 @@ TextureSample TextureSet::lookup(std::uint32_t texture, float u, float v, const 
   const bool point = f.du_dx == 0 && f.dv_dx == 0 && f.du_dy == 0 && f.dv_dy == 0;
   // A point lookup of a texture kept at its finest level (normal maps) needs neither
   // the texture system nor a copy of its options.
-  if (!(point && e.finest && e.finest->bilinear(u, 1.0f - v, result))) {
+  if (!handle) {
+    // Read only at its finest level (no MIP map): any footprint is ignored.
+    if (!e.finest->bilinear(u, 1.0f - v, result)) return {Rgb(1.0f, 0.0f, 1.0f), 1.0f};
+  } else if (!(point && e.finest && e.finest->bilinear(u, 1.0f - v, result))) {
     OIIO::TextureOpt options = e.options;  // the system may write into it
     if (!impl_->system->texture(handle, nullptr, options, u, 1.0f - v, f.du_dx, -f.dv_dx, f.du_dy, -f.dv_dy, 4,
                                 result))

@@ -66,8 +66,12 @@ TEST(FinestLevelImage, ReturnsTheTextureSystemsValuesBitForBit) {
     std::vector<std::string> warnings;
     const TextureSet system(descs, kBlenderOcio, warnings);
     const TextureSet finest(descs, kBlenderOcio, warnings, std::vector<bool>(descs.size(), true));
+    // Read at the finest level only (normal maps): no MIP map behind it at all.
+    const TextureSet finest_only(descs, kBlenderOcio, warnings, std::vector<bool>(descs.size(), true),
+                                 std::vector<bool>(descs.size(), false));
     ASSERT_TRUE(warnings.empty()) << warnings.front();
     EXPECT_GT(finest.memory_bytes(), system.memory_bytes());  // it keeps the level
+    EXPECT_LT(finest_only.memory_bytes(), system.memory_bytes());
     Pcg32 rng(5, 9);
     for (std::uint32_t t = 0; t < descs.size(); ++t)
       for (int i = 0; i < 30000; ++i) {
@@ -79,9 +83,9 @@ TEST(FinestLevelImage, ReturnsTheTextureSystemsValuesBitForBit) {
           u = float(int(rng.next_u32() % (4 * im.width + 8)) - 4) / float(2 * im.width);
           v = float(int(rng.next_u32() % (4 * im.height + 8)) - 4) / float(2 * im.height);
         }
-        const TextureSample a = finest.lookup(t, u, v), b = system.lookup(t, u, v);
+        const TextureSample a = finest.lookup(t, u, v), b = system.lookup(t, u, v), c = finest_only.lookup(t, u, v);
         ++lookups;
-        if (!same_bits(a, b)) {
+        if (!same_bits(a, b) || !same_bits(c, b)) {
           if (++differing <= 5)
             ADD_FAILURE() << im.width << "x" << im.height << " texture " << t << " at (" << u << ", " << v
                           << "): " << a.color.x << " " << a.color.y << " " << a.color.z << " " << a.alpha

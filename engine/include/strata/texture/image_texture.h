@@ -36,8 +36,12 @@ class TextureSet {
   /// `finest_level_reads[i]` (when given): texture i is looked up at its finest level
   /// (normal maps), so a Linear one keeps that level in memory and its footprint-free
   /// lookups skip the texture system (texture/finest_level_image.h: the same values).
+  /// `filtered_reads[i]` (when given): texture i is also looked up over a footprint
+  /// (colour inputs). A Linear texture read only at its finest level gets no MIP map:
+  /// building and writing it took longer than rendering a small frame.
   TextureSet(const std::vector<TextureDesc>& textures, const std::string& color_config,
-             std::vector<std::string>& warnings, const std::vector<bool>& finest_level_reads = {});
+             std::vector<std::string>& warnings, const std::vector<bool>& finest_level_reads = {},
+             const std::vector<bool>& filtered_reads = {});
   ~TextureSet();
   TextureSet(TextureSet&&) noexcept;
   TextureSet& operator=(TextureSet&&) noexcept;
