@@ -142,28 +142,65 @@ bool is_cycles_light_pass(PassType t) {
   }
 }
 
-/// Adds one sample's value of a pass (after Combined) into `dst`.
-void add_pass_value(const PassSource& src, const PathResult& r, std::span<const Rgb> classes, bool sample_zero,
-                    double* dst) {
-  const auto add3 = [dst](const Vec3& v) {
-    dst[0] += v.x;
-    dst[1] += v.y;
-    dst[2] += v.z;
-  };
-  const FirstHit& f = r.first;
+/// A pixel's sums over one round's samples of what the kernel returns besides
+/// Combined. The passes are read from them once per pixel (pass_value): a switch per
+/// pass and sample took 7 % of normalmap.blend's render time with Cycles' 11 light
+/// passes.
+struct PixelSums {
+  using Sum = std::array<double, 3>;
+  std::array<Sum, kCyclesLightCount> light;
+  Sum diffuse_color, glossy_color, transmission_color, normal, uv;
+  std::array<Sum, LpeAutomaton::kMaxRules> classes;
+  FirstHit first_sample;  ///< sample 0's, for the passes that hold one sample's value
+  bool has_first_sample = false;
+
+  static void add(Sum& sum, const Vec3& v) {
+    sum[0] += v.x;
+    sum[1] += v.y;
+    sum[2] += v.z;
+  }
+  /// Zeroes what a pixel's round sums into (only the classes in use).
+  void clear(std::size_t class_count) {
+    light = {};
+    diffuse_color = glossy_color = transmission_color = normal = uv = Sum{};
+    std::fill_n(classes.begin(), class_count, Sum{});
+    has_first_sample = false;
+  }
+  /// What `light`, `first` and `class_count` say the passes read.
+  void add_sample(const PathResult& r, std::span<const Rgb> classes_of_sample, bool light_passes, bool first_hit,
+                  bool sample_zero) {
+    if (light_passes)
+      for (std::size_t k = 0; k < light.size(); ++k) add(light[k], r.light[k]);
+    if (first_hit) {
+      const FirstHit& f = r.first;
+      add(diffuse_color, f.diffuse_color);
+      add(glossy_color, f.glossy_color);
+      add(transmission_color, f.transmission_color);
+      add(normal, f.normal);
+      add(uv, Vec3{f.u, f.v, f.uv_valid});
+      if (sample_zero) first_sample = f, has_first_sample = true;
+    }
+    for (std::size_t c = 0; c < classes_of_sample.size(); ++c) add(classes[c], classes_of_sample[c]);
+  }
+};
+
+/// Writes a pass's sum over a pixel's round (after Combined) into `dst`.
+void pass_value(const PassSource& src, const PixelSums& p, double* dst) {
+  const auto put = [dst](const PixelSums::Sum& v) { std::copy(v.begin(), v.end(), dst); };
   switch (src.type) {
-    case PassType::PathClass: add3(classes[std::size_t(src.index)]); break;
-    case PassType::DiffuseColor: add3(f.diffuse_color); break;
-    case PassType::GlossyColor: add3(f.glossy_color); break;
-    case PassType::TransmissionColor: add3(f.transmission_color); break;
-    case PassType::Normal: add3(f.normal); break;
-    case PassType::DenoisingNormal: add3(f.normal); break;
-    case PassType::DenoisingAlbedo: add3(f.diffuse_color + f.glossy_color + f.transmission_color); break;
-    case PassType::UV: add3(Vec3{f.u, f.v, f.uv_valid}); break;
-    case PassType::Depth: if (sample_zero) dst[0] = f.depth; break;
-    case PassType::ObjectIndex: if (sample_zero) dst[0] = f.object_index; break;
-    case PassType::MaterialIndex: if (sample_zero) dst[0] = f.material_index; break;
-    default: add3(r.light[std::size_t(src.index)]); break;  // Cycles-compatible light passes
+    case PassType::PathClass: put(p.classes[std::size_t(src.index)]); break;
+    case PassType::DiffuseColor: put(p.diffuse_color); break;
+    case PassType::GlossyColor: put(p.glossy_color); break;
+    case PassType::TransmissionColor: put(p.transmission_color); break;
+    case PassType::Normal: case PassType::DenoisingNormal: put(p.normal); break;
+    case PassType::DenoisingAlbedo:
+      for (int c = 0; c < 3; ++c) dst[c] = p.diffuse_color[c] + p.glossy_color[c] + p.transmission_color[c];
+      break;
+    case PassType::UV: put(p.uv); break;
+    case PassType::Depth: dst[0] = p.has_first_sample ? p.first_sample.depth : 0.0; break;
+    case PassType::ObjectIndex: dst[0] = p.has_first_sample ? p.first_sample.object_index : 0.0; break;
+    case PassType::MaterialIndex: dst[0] = p.has_first_sample ? p.first_sample.material_index : 0.0; break;
+    default: put(p.light[std::size_t(src.index)]); break;  // Cycles-compatible light passes
   }
 }
 
@@ -194,6 +231,7 @@ struct Session::Impl {
   std::unique_ptr<LpeAutomaton> classifier;  ///< null when no path pass is requested
   std::vector<PassSource> sources;           ///< film pass k + 1 comes from sources[k]
   bool split_light = false;                  ///< a Cycles-compatible light pass is requested
+  bool sum_first_hit = false;                ///< a data or Color pass is requested
   unsigned kernel_variant = 0;               ///< integrator/kernel_variant.h
 
   std::thread worker;
@@ -225,6 +263,7 @@ struct Session::Impl {
     for (const PassRequest& p : s.passes) split_light |= is_cycles_light_pass(p.type);
     bool first_hit = false;  // a data or Color pass reads the camera ray's first hit
     for (const PassSource& src : sources) first_hit |= src.type != PassType::PathClass && !is_cycles_light_pass(src.type);
+    sum_first_hit = first_hit;
     kernel_variant = strata::kernel_variant(scene->features(), classifier && classifier->rule_count() > 0,
                                             split_light, first_hit, s.general_kernel);
   }
@@ -255,17 +294,14 @@ struct Session::Impl {
     const bool pinhole = !scene->camera().has_lens();
     // A pixel's passes are summed here over its samples, then stored once: the tile's
     // pass buffers are a cache line apiece per pixel and pass.
-    std::vector<std::size_t> pass_offsets(sources.size() + 1, 0);
-    for (std::size_t k = 0; k < sources.size(); ++k)
-      pass_offsets[k + 1] = pass_offsets[k] + std::size_t(film.passes()[k + 1].channels);
-    std::vector<double> pixel_passes(pass_offsets.back());
+    PixelSums pixel_sums;
     for (int y = 0; y < h; ++y) {
       for (int x = 0; x < w; ++x) {
         // Full-frame pixel coordinates: a region renders the same pixels as a full frame.
         const int px = film_desc.x0 + tx + x, py = film_desc.y0 + ty + y;
         if (settings.use_adaptive_sampling && !active[std::size_t(ty + y) * film_desc.width + tx + x]) continue;
         double sum[4] = {0, 0, 0, 0}, class_one[3] = {0, 0, 0};
-        std::fill(pixel_passes.begin(), pixel_passes.end(), 0.0);
+        pixel_sums.clear(class_count);
         for (std::uint32_t s = s0; s < s1; ++s) {
           SampleStream rng(settings.sampler, std::uint32_t(px), std::uint32_t(py), s, settings.seed);
           const Point2 u_filter = rng.next_2d();
@@ -286,9 +322,8 @@ struct Session::Impl {
             std::fill_n(classes.begin(), class_count, Rgb(0.0f));
           }
           const Rgb radiance = r.radiance;
-          for (std::size_t k = 0; k < sources.size(); ++k)
-            add_pass_value(sources[k], r, std::span<const Rgb>(classes.data(), class_count), s == 0,
-                           pixel_passes.data() + pass_offsets[k]);
+          pixel_sums.add_sample(r, std::span<const Rgb>(classes.data(), class_count), split_light, sum_first_hit,
+                                s == 0);
           sum[0] += radiance.x;
           sum[1] += radiance.y;
           sum[2] += radiance.z;
@@ -300,10 +335,8 @@ struct Session::Impl {
           }
         }
         const std::size_t i = std::size_t(y) * w + x;
-        for (std::size_t k = 0; k < sources.size(); ++k) {
-          const std::size_t channels = pass_offsets[k + 1] - pass_offsets[k];
-          std::copy_n(pixel_passes.data() + pass_offsets[k], channels, tile.passes[k + 1].data() + channels * i);
-        }
+        for (std::size_t k = 0; k < sources.size(); ++k)
+          pass_value(sources[k], pixel_sums, tile.passes[k + 1].data() + std::size_t(film.passes()[k + 1].channels) * i);
         for (int c = 0; c < 4; ++c) combined[4 * i + c] = sum[c];
         if (settings.use_adaptive_sampling)
           for (int c = 0; c < 3; ++c) tile.class_one[3 * i + c] = class_one[c];
