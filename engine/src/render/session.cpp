@@ -166,7 +166,8 @@ struct PixelSums {
     std::fill_n(classes.begin(), class_count, Sum{});
     has_first_sample = false;
   }
-  /// What `light`, `first` and `class_count` say the passes read.
+  /// Adds one sample: its light by Cycles' classes if `light_passes`, its first hit
+  /// if `first_hit` (data and Color passes), and its path classes.
   void add_sample(const PathResult& r, std::span<const Rgb> classes_of_sample, bool light_passes, bool first_hit,
                   bool sample_zero) {
     if (light_passes)
@@ -231,7 +232,7 @@ struct Session::Impl {
   std::unique_ptr<LpeAutomaton> classifier;  ///< null when no path pass is requested
   std::vector<PassSource> sources;           ///< film pass k + 1 comes from sources[k]
   bool split_light = false;                  ///< a Cycles-compatible light pass is requested
-  bool sum_first_hit = false;                ///< a data or Color pass is requested
+  bool first_hit = false;                    ///< a data or Color pass reads the camera ray's first hit
   unsigned kernel_variant = 0;               ///< integrator/kernel_variant.h
 
   std::thread worker;
@@ -261,9 +262,7 @@ struct Session::Impl {
         classifier(compile_path_passes(s)),
         sources(pass_sources(s)) {
     for (const PassRequest& p : s.passes) split_light |= is_cycles_light_pass(p.type);
-    bool first_hit = false;  // a data or Color pass reads the camera ray's first hit
     for (const PassSource& src : sources) first_hit |= src.type != PassType::PathClass && !is_cycles_light_pass(src.type);
-    sum_first_hit = first_hit;
     kernel_variant = strata::kernel_variant(scene->features(), classifier && classifier->rule_count() > 0,
                                             split_light, first_hit, s.general_kernel);
   }
@@ -322,7 +321,7 @@ struct Session::Impl {
             std::fill_n(classes.begin(), class_count, Rgb(0.0f));
           }
           const Rgb radiance = r.radiance;
-          pixel_sums.add_sample(r, std::span<const Rgb>(classes.data(), class_count), split_light, sum_first_hit,
+          pixel_sums.add_sample(r, std::span<const Rgb>(classes.data(), class_count), split_light, first_hit,
                                 s == 0);
           sum[0] += radiance.x;
           sum[1] += radiance.y;
