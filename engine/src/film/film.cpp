@@ -60,8 +60,15 @@ void Film::merge(const TileBuffer& tile) {
       counts_[i] += tile.counts[tile_row + x];
       if (!class_one_.empty())
         for (int c = 0; c < 3; ++c) class_one_[3 * i + c] += float(tile.class_one[3 * (tile_row + x) + c]);
+      if (combined_channels == 0 || counts_[i] == before) continue;
+      if (!std::has_single_bit(counts_[i])) {
+        // A round that passed a power of two without ending on it: that prefix's sums
+        // are lost, so the pixel stays out of the estimate until two more powers of
+        // two have ended rounds (NaN marks it).
+        if (std::bit_floor(counts_[i]) > before) prefix_full_[3 * i] = std::numeric_limits<float>::quiet_NaN();
+        continue;
+      }
       // A new power-of-two prefix: its half is the previous prefix.
-      if (combined_channels == 0 || counts_[i] == before || !std::has_single_bit(counts_[i])) continue;
       for (int c = 0; c < 3; ++c) {
         prefix_half_[3 * i + c] = prefix_full_[3 * i + c];
         prefix_full_[3 * i + c] = sums_[0][i * combined_channels + c];
@@ -189,7 +196,7 @@ double Film::estimate_relmse() const {
   for (int y = 0; y < height_; y += stride)
     for (int x = 0; x < width_; x += stride) {
       const std::size_t i = std::size_t(y) * width_ + x;
-      if (counts_[i] < 2) continue;
+      if (counts_[i] < 2 || std::isnan(prefix_half_[3 * i]) || std::isnan(prefix_full_[3 * i])) continue;
       const std::uint32_t m = std::bit_floor(counts_[i]);
       std::array<double, 3> similar{0, 0, 0};
       int similar_count = 0;

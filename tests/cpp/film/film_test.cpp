@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <initializer_list>
 #include <vector>
 
 namespace strata {
@@ -36,6 +37,35 @@ TEST(Film, SinglePrecisionSumsKeepALongRendersMean) {
   for (int x = 0; x < 2; ++x)
     for (int c = 0; c < 4; ++c) EXPECT_NEAR(px[4 * x + c], value * (x + 1), 2e-5 * value * (x + 1)) << x << " " << c;
   EXPECT_LT(film.memory_bytes(), 2 * (4 + 3) * sizeof(double) + 2 * 2 * sizeof(std::uint32_t));
+}
+
+/// A 1x1 film fed rounds ending at `ends` with samples of value `first` before index
+/// `split` and `second` from there on; its relMSE estimate.
+double estimate_after_rounds(std::initializer_list<std::uint32_t> ends, std::uint32_t split, double first,
+                             double second) {
+  FilmDesc desc;
+  desc.full_width = desc.width = desc.full_height = desc.height = 1;
+  Film film(desc, {PassSpec{"Combined", 4}});
+  TileBuffer tile;
+  std::uint32_t done = 0;
+  for (const std::uint32_t next : ends) {
+    tile.reset(0, 0, 1, 1, film.passes(), false);
+    for (std::uint32_t s = done; s < next; ++s)
+      for (int c = 0; c < 3; ++c) tile.passes[0][c] += s < split ? first : second;
+    tile.counts[0] = next - done;
+    film.merge(tile);
+    done = next;
+  }
+  return film.estimate_relmse();
+}
+
+TEST(Film, ARoundPastAPowerOfTwoLeavesThePixelOutOfTheEstimateUntilItHasPrefixesAgain) {
+  // 0 -> 48 passes 32 without ending on it: the prefix of 32 is unknown, and at 64
+  // so is its first half; the estimate has no pixel (NaN), not a wrong value.
+  EXPECT_TRUE(std::isnan(estimate_after_rounds({1, 2, 4, 8, 16, 48, 64}, 32, 1, 3)));
+  // At 128 both the prefix of 128 and its half, the prefix of 64, are known again:
+  // halves 2 (32 x 1, 32 x 3) and 3, Var(mean) 1/4, mean (32 + 96 x 3) / 128 = 2.5.
+  EXPECT_NEAR(estimate_after_rounds({1, 2, 4, 8, 16, 48, 64, 128}, 32, 1, 3), 0.25 / (2.5 * 2.5 + 0.01), 1e-6);
 }
 
 /// A 1x1 film fed in the session's rounds with samples of value `first` before index

@@ -50,7 +50,8 @@ class Film {
   /// Adds a tile's round. Its samples must continue each pixel's prefix 0 .. n-1 and
   /// every power of two must end a round (AdaptiveSchedule::round_end): the film
   /// keeps Combined's sums over each pixel's largest power-of-two prefix and its
-  /// first half.
+  /// first half (a round that passes a power of two leaves the pixel out of the error
+  /// estimate until two more powers of two have ended rounds).
   void merge(const TileBuffer& tile);
   /// Pass `index` divided by each pixel's sample count; rows bottom-up.
   void read(int index, float* dst, std::size_t float_count) const;
