@@ -34,6 +34,7 @@ set(strata_blender_tests
   hard_terminator 300
   hard_terminator_shading 300
   hard_normalmap_furnace 300
+  hard_normalmap_terminator 300
   rough_glass 300
   udim 300)
 

@@ -249,6 +249,9 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
       if (from_camera && bsdf->size() > 1) inner = &defensive.emplace(*bsdf).set_defensive_sampling(true);
       facets.emplace(*inner, n_macro, sp.n_mapped, wo);
     }
+    // Cycles' bump shadowing of diffuse lobes on a mapped normal, measured against the
+    // interpolated normal as Cycles measures it (against the facet's, a 12-segment
+    // sphere came out up to 7 % darker than Cycles' towards the terminator).
     const bool bump_shadowing = kDetail && sp.normal_mapped && !microfacet_map;
     // This vertex's numbers for random walks, next-event eval first, as Cycles draws them.
     std::optional<WalkRandom> walk_stream;
@@ -311,7 +314,7 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
         const bool agree = cos_d != 0 && cos_s != 0 && (cos_d > 0) == shading_above && (cos_s > 0) == shading_above;
         if (agree) {
           BsdfEval e = facets ? facets->eval(s.wi) : view.eval(s.wi, walk);
-          if (bump_shadowing) e.diffuse *= bump_shadowing_term(sp.ng, n_diffuse, s.wi);
+          if (bump_shadowing) e.diffuse *= bump_shadowing_term(sp.n_unmapped, n_diffuse, s.wi);
           if (terminator_frequency > 1) e.diffuse *= terminator_shading_factor(cos_d, terminator_frequency);
           if (!is_black(e.total())) {
             Vec3 p_shadow = sp.p;
@@ -377,7 +380,7 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     const bool scaled = (bump_shadowing || terminator_frequency > 1) && !bs->delta;
     if (split_here || scaled) {
       const BsdfEval e = bs->value ? *bs->value : facets ? facets->eval(wi) : view.eval(wi);
-      const float diffuse_factor = scaled ? (bump_shadowing ? bump_shadowing_term(sp.ng, n_diffuse, wi) : 1.0f) *
+      const float diffuse_factor = scaled ? (bump_shadowing ? bump_shadowing_term(sp.n_unmapped, n_diffuse, wi) : 1.0f) *
                                                 terminator_shading_factor(dot(n_diffuse, wi), terminator_frequency)
                                           : 1.0f;
       if (split_here) first_split = PassSplit::of(e.diffuse * diffuse_factor, e.glossy, e.transmission);

@@ -103,11 +103,11 @@ Vec3 ensure_valid_reflection(const Vec3& ng, const Vec3& wo, const Vec3& n) {
   return dot(ng, bent * (2.0f * dot(bent, wo)) - wo) > 0 ? bent : ng;
 }
 
-float bump_shadowing_term(Vec3 ng, const Vec3& n, const Vec3& wi) {
+float bump_shadowing_term(Vec3 n0, const Vec3& n, const Vec3& wi) {
   const float cos_ni = dot(n, wi);
-  if (cos_ni < 0) ng = -ng;
-  const float denom = cos_ni * dot(ng, n);
-  const float g = denom != 0 ? dot(ng, wi) / denom : 0.0f;
+  if (cos_ni < 0) n0 = -n0;
+  const float denom = cos_ni * dot(n0, n);
+  const float g = denom != 0 ? dot(n0, wi) / denom : 0.0f;
   if (g >= 1.0f) return 1.0f;
   if (g < 0.0f) return 0.0f;
   const float g2 = g * g;

@@ -20,9 +20,10 @@ Bsdf material_bsdf_at(const TextureSet& textures, const RenderMaterial& material
 Vec3 ensure_valid_reflection(const Vec3& ng, const Vec3& wo, const Vec3& n);
 
 /// Cycles' bump shadowing term for diffuse lobes on a mapped normal `n` (Chiang, Li,
-/// Burley 2019, "Taming the Shadow Terminator"): g = (ng.wi) / ((n.wi)(ng.n)),
-/// 1 for g >= 1, 0 for g < 0, else -g^3 + g^2 + g. ng flips with the side of wi.
-float bump_shadowing_term(Vec3 ng, const Vec3& n, const Vec3& wi);
+/// Burley 2019, "Taming the Shadow Terminator"): g = (n0.wi) / ((n.wi)(n0.n)),
+/// 1 for g >= 1, 0 for g < 0, else -g^3 + g^2 + g. `n0` is the normal without the map
+/// (Cycles' sd->N: the interpolated normal on smooth meshes); it flips with the side of wi.
+float bump_shadowing_term(Vec3 n0, const Vec3& n, const Vec3& wi);
 
 /// Tangent-space normal map (Blender/MikkTSpace convention): from the unnormalized
 /// interpolated normal `n` and tangent `t` (same space), bitangent sign * cross(n, t),
