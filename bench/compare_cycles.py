@@ -19,7 +19,9 @@ For each scene, in one Blender process:
    threshold). Each engine first renders one 1-sample warm-up frame (not counted:
    it pays one-off costs such as loading kernels and modules); then the rungs run
    in order, Strata and Cycles in turn at each, so that on a shared machine both
-   engines see the same load.
+   engines see the same load. Each rung is rendered --seeds times (seeds 0, 1, ...;
+   default 2) per engine and its figures are the renders' means: with one seed the
+   time ratios moved by ~0.1 between runs (a few bright pixels decide a rung's error).
 3. Per render: wall time of bpy.ops.render.render() (scene sync, BVH build, render
    and result write; Blender's start-up excluded), samples per second (pixels x
    samples / time), and relMSE, RMSE and mean-brightness ratio against the
@@ -69,6 +71,7 @@ rung; it asserts nothing about speed (no timing is asserted anywhere).
 import argparse
 import glob
 import hashlib
+import itertools
 import json
 import math
 import os
@@ -105,7 +108,7 @@ ESTIMATE_FACTOR = 2.0   # issue 3: the estimate within a factor 2 of the true re
 # own (its floor), when that floor is at most this share of it.
 REF_FLOOR_SHARE = 0.5
 LABEL = {"STRATA": "Strata", "CYCLES": "Cycles"}
-REF_SEEDS = (1_000_003, 2_000_003)   # far from the ladder's seed 0
+REF_SEEDS = (1_000_003, 2_000_003)   # far from the ladder's seeds 0, 1, ...
 # The passes both engines write with the same definition (Cycles' light passes, by
 # the first bounce; Direct and Indirect divided by Color), measured like Combined.
 MATCHED_PASSES = {"DiffDir": "use_pass_diffuse_direct", "DiffInd": "use_pass_diffuse_indirect",
@@ -152,6 +155,9 @@ def parse_args():
     p.add_argument("--strata-instanced", action="store_true",
                    help="every object an Embree instance (scene.strata.debug_flatten_meshes off); "
                         "outputs get an _instanced suffix")
+    p.add_argument("--seeds", type=int, default=2,
+                   help="renders per engine and rung, seeds 0..N-1; a rung's figures are their "
+                        "means (one seed moved the time ratios by ~0.1 between runs)")
     p.add_argument("--embree-limit", metavar="PATH",
                    help="strata_embree_limit binary: run it first and report Strata's rays "
                         "per second as a fraction of its intersect/occluded rates")
@@ -301,8 +307,9 @@ def run_ladder(scene_path, args, ref, floor=0.0, ref_passes=None):
     regions = {k: m for k, m in U.sphere_regions(scene, *args.resolution).items() if m.any()}
     # Rung by rung, both engines in turn: on a shared machine both see the same load.
     for spp in args.samples:
-        for engine in ENGINES:
-            scene = prepare(scene_path, args, spp, 0)
+        per_seed = {engine: [] for engine in ENGINES}
+        for seed, engine in itertools.product(range(args.seeds), ENGINES):
+            scene = prepare(scene_path, args, spp, seed)
             pixels, seconds = U.render(scene, engine)
             U.check_finite(pixels, f"{engine} {spp} spp")
             mean_ratio = float(U.rgb(pixels).mean() / U.rgb(ref).mean())
@@ -323,11 +330,31 @@ def run_ladder(scene_path, args, ref, floor=0.0, ref_passes=None):
                                                            / U.rgb(ref[m]).mean()))
                               for label, m in regions.items()}
             est = (f" estimate/true {estimate_ratio(row)}" if row["estimate"] is not None else "")
-            print(f"bench: {LABEL[engine]:6s} {spp:6d} spp {seconds:8.3f} s "
+            print(f"bench: {LABEL[engine]:6s} {spp:6d} spp seed {seed} {seconds:8.3f} s "
                   f"{row['msps']:8.3f} Msamples/s relMSE {row['relmse']:.4e} "
                   f"RMSE {row['rmse']:.4e} mean ratio {mean_ratio:.4f}{est}", flush=True)
-            rows.append(row)
+            per_seed[engine].append(row)
+        for engine in ENGINES:
+            rows.append(mean_row(per_seed[engine], floor))
     return rows
+
+
+def mean_row(rows, floor):
+    """One rung of one engine from its renders with different seeds: means of the
+    figures (RMSE from the mean squared error; Msamples/s from the mean time), the
+    true relMSE from the mean relMSE."""
+    def mean(values):
+        if isinstance(values[0], dict):
+            return {k: mean([v[k] for v in values]) for k in values[0]}
+        if any(v is None for v in values) or isinstance(values[0], str):
+            return values[0]
+        return float(np.mean(values))
+    out = mean(rows)
+    out["rmse"] = float(np.sqrt(np.mean([r["rmse"] ** 2 for r in rows])))
+    out["msps"] = float(rows[0]["msps"] * rows[0]["seconds"] / out["seconds"])
+    out["spp"] = rows[0]["spp"]
+    out["true_relmse"] = true_noise(out["relmse"], floor)
+    return out
 
 
 def loglog_interp(x, xs, ys):
@@ -652,7 +679,9 @@ def main():
              + ", matched in both engines "
              "(blend_scenes/matched_settings.py). Time: wall time of one "
              "bpy.ops.render.render() (sync, BVH, render, result), after a warm-up "
-             "render; Blender's start-up excluded.", ""]
+             "render; Blender's start-up excluded. "
+             f"Every figure is the mean over {args.seeds} seed{'s' if args.seeds > 1 else ''} per rung "
+             "(RMSE from the mean squared error).", ""]
     lines += ["Estimated / true relMSE: Strata's own reference-free estimate (from its "
               "prefix half buffers, the EXR field strata.<layer>.relmse_estimate) over "
               "the true relMSE: the relMSE against the reference minus the reference's own "
