@@ -28,10 +28,14 @@ namespace {
 /// (split there by the BsdfEval's own components).
 struct PassSplit {
   Rgb diffuse{0.0f}, glossy{0.0f}, transmission{0.0f};
+  /// Bit f (kDiffuseDirect, kGlossyDirect, kTransmissionDirect): that share is not
+  /// zero, so only those passes are added to.
+  std::uint32_t families = 0;
 
   static PassSplit only(int family) {
     PassSplit p;
     (family == kDiffuseDirect ? p.diffuse : family == kGlossyDirect ? p.glossy : p.transmission) = Rgb(1.0f);
+    p.families = 1u << family;
     return p;
   }
   static PassSplit of(const Rgb& diffuse, const Rgb& glossy, const Rgb& transmission) {
@@ -43,6 +47,8 @@ struct PassSplit {
         p.glossy[c] = glossy[c] / total[c];
         p.transmission[c] = transmission[c] / total[c];
       }
+    p.families = (is_black(p.diffuse) ? 0u : 1u << kDiffuseDirect) | (is_black(p.glossy) ? 0u : 1u << kGlossyDirect) |
+                 (is_black(p.transmission) ? 0u : 1u << kTransmissionDirect);
     return p;
   }
 };
@@ -55,7 +61,7 @@ struct Contributions {
   Rgb combined{0.0f};
   const LpeAutomaton* lpe;
   std::span<Rgb> classes;
-  std::array<Rgb, kCyclesLightCount>* light;
+  PathResult* result;  ///< its light and light_added, when splitting
 
   /// `scatters`: scattering events before the light's event; `split`: how the first
   /// vertex shares it among the Cycles pass families.
@@ -68,15 +74,19 @@ struct Contributions {
     }
     if constexpr (kSplit) {
       if (scatters == 0) {
-        (*light)[terminal == kSymbolBackground ? kEnvironment : kEmit] += value;
+        const int k = terminal == kSymbolBackground ? kEnvironment : kEmit;
+        result->light[k] += value;
+        result->light_added |= 1u << k;
         return;
       }
       // The film divides the pixel's sum by the pixel's sum of the lobe's Color, as
       // Cycles does, so (Direct + Indirect) x Color gives the light back exactly.
-      const int indirect = scatters == 1 ? 0 : 1;
-      (*light)[kDiffuseDirect + indirect] += value * split.diffuse;
-      (*light)[kGlossyDirect + indirect] += value * split.glossy;
-      (*light)[kTransmissionDirect + indirect] += value * split.transmission;
+      const int indirect = scatters == 1 ? 0 : 1;  // each Indirect follows its Direct
+      if (split.families & (1u << kDiffuseDirect)) result->light[kDiffuseDirect + indirect] += value * split.diffuse;
+      if (split.families & (1u << kGlossyDirect)) result->light[kGlossyDirect + indirect] += value * split.glossy;
+      if (split.families & (1u << kTransmissionDirect))
+        result->light[kTransmissionDirect + indirect] += value * split.transmission;
+      result->light_added |= split.families << indirect;
     }
   }
 };
@@ -125,7 +135,7 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
   const SceneFeatures& features = scene_.features();
   const LightSampler& lights = scene_.lights();
   PathResult result;
-  Contributions<kClassify, kSplit> L{Rgb(0.0f), classifier_, classes, &result.light};
+  Contributions<kClassify, kSplit> L{Rgb(0.0f), classifier_, classes, &result};
   std::int32_t state = kClassify ? classifier_->start() : LpeAutomaton::kDeadState;  // events so far
   Rgb beta(1.0f);
   // Product of eta^2 over the refractions so far: beta x eta_scale is the throughput
@@ -157,7 +167,10 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
       if (from_camera && settings_.film_transparent) {
         result.alpha = 0;
         // Cycles still writes the world into Env behind a transparent film.
-        if constexpr (kSplit) result.light[kEnvironment] += scene_.background();
+        if constexpr (kSplit) {
+          result.light[kEnvironment] += scene_.background();
+          result.light_added |= 1u << kEnvironment;
+        }
       } else {
         L.add(beta * scene_.background(), state, kSymbolBackground, bounces, first_split);
       }

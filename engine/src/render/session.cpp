@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <atomic>
 #include <chrono>
@@ -142,6 +143,30 @@ bool is_cycles_light_pass(PassType t) {
   }
 }
 
+/// Which of the camera ray's first-hit values the requested passes read.
+struct FirstHitNeeds {
+  bool colors = false;  ///< Diffuse / Glossy / Transmission Color, Denoising Albedo
+  bool normal = false;  ///< Normal, Denoising Normal
+  bool uv = false;
+  bool single = false;  ///< Depth, Object / Material Index: sample 0's value
+  bool any() const { return colors || normal || uv || single; }
+
+  static FirstHitNeeds of(const std::vector<PassSource>& sources) {
+    FirstHitNeeds n;
+    for (const PassSource& src : sources) switch (src.type) {
+        case PassType::DiffuseColor: case PassType::GlossyColor: case PassType::TransmissionColor:
+        case PassType::DenoisingAlbedo:
+          n.colors = true;
+          break;
+        case PassType::Normal: case PassType::DenoisingNormal: n.normal = true; break;
+        case PassType::UV: n.uv = true; break;
+        case PassType::Depth: case PassType::ObjectIndex: case PassType::MaterialIndex: n.single = true; break;
+        default: break;
+      }
+    return n;
+  }
+};
+
 /// A pixel's sums over one round's samples of what the kernel returns besides
 /// Combined. The passes are read from them once per pixel (pass_value): a switch per
 /// pass and sample took 7 % of normalmap.blend's render time with Cycles' 11 light
@@ -166,21 +191,23 @@ struct PixelSums {
     std::fill_n(classes.begin(), class_count, Sum{});
     has_first_sample = false;
   }
-  /// Adds one sample: its light by Cycles' classes if `light_passes`, its first hit
-  /// if `first_hit` (data and Color passes), and its path classes.
-  void add_sample(const PathResult& r, std::span<const Rgb> classes_of_sample, bool light_passes, bool first_hit,
+  /// Adds one sample: its light by Cycles' classes (the ones it added to: the others
+  /// are zero), the parts of its first hit that `needs` names, and its path classes.
+  void add_sample(const PathResult& r, std::span<const Rgb> classes_of_sample, const FirstHitNeeds& needs,
                   bool sample_zero) {
-    if (light_passes)
-      for (std::size_t k = 0; k < light.size(); ++k) add(light[k], r.light[k]);
-    if (first_hit) {
-      const FirstHit& f = r.first;
+    for (std::uint32_t m = r.light_added; m; m &= m - 1) {
+      const int k = std::countr_zero(m);
+      add(light[std::size_t(k)], r.light[std::size_t(k)]);
+    }
+    const FirstHit& f = r.first;
+    if (needs.colors) {
       add(diffuse_color, f.diffuse_color);
       add(glossy_color, f.glossy_color);
       add(transmission_color, f.transmission_color);
-      add(normal, f.normal);
-      add(uv, Vec3{f.u, f.v, f.uv_valid});
-      if (sample_zero) first_sample = f, has_first_sample = true;
     }
+    if (needs.normal) add(normal, f.normal);
+    if (needs.uv) add(uv, Vec3{f.u, f.v, f.uv_valid});
+    if (sample_zero && needs.any()) first_sample = f, has_first_sample = true;
     for (std::size_t c = 0; c < classes_of_sample.size(); ++c) add(classes[c], classes_of_sample[c]);
   }
 };
@@ -232,7 +259,7 @@ struct Session::Impl {
   std::unique_ptr<LpeAutomaton> classifier;  ///< null when no path pass is requested
   std::vector<PassSource> sources;           ///< film pass k + 1 comes from sources[k]
   bool split_light = false;                  ///< a Cycles-compatible light pass is requested
-  bool first_hit = false;                    ///< a data or Color pass reads the camera ray's first hit
+  FirstHitNeeds first_hit;                   ///< what data and Color passes read of the camera ray's first hit
   unsigned kernel_variant = 0;               ///< integrator/kernel_variant.h
 
   std::thread worker;
@@ -262,9 +289,9 @@ struct Session::Impl {
         classifier(compile_path_passes(s)),
         sources(pass_sources(s)) {
     for (const PassRequest& p : s.passes) split_light |= is_cycles_light_pass(p.type);
-    for (const PassSource& src : sources) first_hit |= src.type != PassType::PathClass && !is_cycles_light_pass(src.type);
+    first_hit = FirstHitNeeds::of(sources);
     kernel_variant = strata::kernel_variant(scene->features(), classifier && classifier->rule_count() > 0,
-                                            split_light, first_hit, s.general_kernel);
+                                            split_light, first_hit.any(), s.general_kernel);
   }
 
   double elapsed() const { return std::chrono::duration<double>(Clock::now() - start_time).count(); }
@@ -318,10 +345,11 @@ struct Session::Impl {
             ++dropped;  // never let one bad path poison a pixel: drop its light everywhere
             r.radiance = Rgb(0.0f);
             r.light.fill(Rgb(0.0f));
+            r.light_added = 0;
             std::fill_n(classes.begin(), class_count, Rgb(0.0f));
           }
           const Rgb radiance = r.radiance;
-          pixel_sums.add_sample(r, std::span<const Rgb>(classes.data(), class_count), split_light, first_hit,
+          pixel_sums.add_sample(r, std::span<const Rgb>(classes.data(), class_count), first_hit,
                                 s == 0);
           sum[0] += radiance.x;
           sum[1] += radiance.y;

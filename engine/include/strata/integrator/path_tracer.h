@@ -42,6 +42,7 @@ struct PathResult {
   float alpha = 1;  ///< 0 where a transparent film shows the world
   FirstHit first;
   std::array<Rgb, kCyclesLightCount> light{};  ///< filled only when split_light
+  std::uint32_t light_added = 0;  ///< bit k: light[k] was added to (the others are zero)
 };
 
 class PathTracer {
