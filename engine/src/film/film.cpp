@@ -12,15 +12,22 @@
 
 namespace strata {
 
-void TileBuffer::reset(int x0_, int y0_, int w, int h, const std::vector<PassSpec>& specs, bool with_classes) {
+void TileBuffer::reset(int x0_, int y0_, int w, int h, const std::vector<PassSpec>& specs, bool with_classes,
+                       bool every_pixel) {
   x0 = x0_;
   y0 = y0_;
   width = w;
   height = h;
   passes.resize(specs.size());
-  for (std::size_t p = 0; p < specs.size(); ++p) passes[p].assign(std::size_t(w) * h * specs[p].channels, 0.0);
-  counts.assign(std::size_t(w) * h, 0);
-  class_one.assign(with_classes ? std::size_t(w) * h * 3 : 0, 0.0);
+  const std::size_t pixels = std::size_t(w) * h;
+  if (every_pixel) {  // all of it is written before the merge: no zeroing (~1 ms a round at 128^2, 12 passes)
+    for (std::size_t p = 0; p < specs.size(); ++p) passes[p].resize(pixels * specs[p].channels);
+    counts.resize(pixels);
+  } else {
+    for (std::size_t p = 0; p < specs.size(); ++p) passes[p].assign(pixels * specs[p].channels, 0.0);
+    counts.assign(pixels, 0);
+  }
+  class_one.assign(with_classes ? pixels * 3 : 0, 0.0);
 }
 
 Film::Film(const FilmDesc& desc, std::vector<PassSpec> passes, bool with_classes)

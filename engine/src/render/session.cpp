@@ -302,7 +302,8 @@ struct Session::Impl {
 
   void render_tile(const PathTracer& tracer, TileBuffer& tile, int tx, int ty, std::uint32_t s0, std::uint32_t s1) {
     const int w = std::min(tile_side, film_desc.width - tx), h = std::min(tile_side, film_desc.height - ty);
-    tile.reset(tx, ty, w, h, film.passes(), settings.use_adaptive_sampling);
+    // Without adaptive sampling every pixel's every pass value is written below.
+    tile.reset(tx, ty, w, h, film.passes(), settings.use_adaptive_sampling, !settings.use_adaptive_sampling);
     std::uint64_t tile_rays = 0, dropped = 0;
     std::vector<double>& combined = tile.passes[0];
     const std::size_t class_count = classifier ? classifier->rule_count() : 0;
@@ -385,7 +386,9 @@ struct Session::Impl {
     const int tile_count = tiles_x * tiles_y;
     tbb::enumerable_thread_specific<TileBuffer> buffers;
 
-    double next_estimate_at = 0;
+    // The first live estimate after a second: a shorter render only needs the final one
+    // (2-3 ms at 128^2, on one thread).
+    double next_estimate_at = 1.0;
     const AdaptiveSchedule adaptive(settings.adaptive_threshold, settings.adaptive_min_samples, settings.samples);
     if (settings.use_adaptive_sampling) active.assign(std::size_t(film_desc.width) * film_desc.height, 1);
     std::uint32_t s0 = 0;

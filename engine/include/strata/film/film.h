@@ -34,7 +34,10 @@ struct TileBuffer {
   /// (film/sample_classes.h), 3 per pixel.
   std::vector<double> class_one;
 
-  void reset(int x0_, int y0_, int w, int h, const std::vector<PassSpec>& specs, bool with_classes);
+  /// Sized for a w x h tile at (x0_, y0_); zeroed unless `every_pixel`: the caller
+  /// then writes every value of every pixel (and count) before merging it.
+  void reset(int x0_, int y0_, int w, int h, const std::vector<PassSpec>& specs, bool with_classes,
+             bool every_pixel = false);
 };
 
 class Film {
