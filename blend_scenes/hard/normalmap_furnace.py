@@ -34,16 +34,34 @@ def cone_normals(max_tilt_deg, size=SIZE, cells=CELLS):
     return rgba
 
 
-def build_normalmap_furnace(scene, image_dir, max_tilt_deg=80.0):
-    clear_file()
-    png = os.path.join(image_dir, f"cones_{int(max_tilt_deg)}.png")
-    image = bpy.data.images.new("Cones", SIZE, SIZE, alpha=False)
+def cone_map_image(name, png, max_tilt_deg):
+    """The cones' normal map saved as the PNG `png` and used from that file, Non-Color."""
+    image = bpy.data.images.new(name, SIZE, SIZE, alpha=False)
     image.pixels.foreach_set(cone_normals(max_tilt_deg).ravel())
     image.filepath_raw = png
     image.file_format = 'PNG'
     image.save()
     image.source = 'FILE'
     image.colorspace_settings.name = 'Non-Color'
+    return image
+
+
+def tangent_normal_map(tree, image, shader, interpolation):
+    """Image Texture (`image`, `interpolation`) -> tangent-space Normal Map -> the
+    Normal input of the node `shader`, in the node tree `tree`."""
+    tex = tree.nodes.new("ShaderNodeTexImage")
+    tex.image = image
+    tex.interpolation = interpolation
+    nm = tree.nodes.new("ShaderNodeNormalMap")
+    nm.space = 'TANGENT'
+    tree.links.new(tex.outputs["Color"], nm.inputs["Color"])
+    tree.links.new(nm.outputs["Normal"], shader.inputs["Normal"])
+    return nm
+
+
+def build_normalmap_furnace(scene, image_dir, max_tilt_deg=80.0):
+    clear_file()
+    image = cone_map_image("Cones", os.path.join(image_dir, f"cones_{int(max_tilt_deg)}.png"), max_tilt_deg)
 
     mat = bpy.data.materials.new("WhiteBumps")
     mat.use_nodes = True
@@ -52,13 +70,7 @@ def build_normalmap_furnace(scene, image_dir, max_tilt_deg=80.0):
     diffuse = nodes.new("ShaderNodeBsdfDiffuse")
     diffuse.inputs["Color"].default_value = (1.0, 1.0, 1.0, 1.0)
     diffuse.inputs["Roughness"].default_value = 0.0
-    tex = nodes.new("ShaderNodeTexImage")
-    tex.image = image
-    tex.interpolation = 'Closest'
-    nm = nodes.new("ShaderNodeNormalMap")
-    nm.space = 'TANGENT'
-    links.new(tex.outputs["Color"], nm.inputs["Color"])
-    links.new(nm.outputs["Normal"], diffuse.inputs["Normal"])
+    tangent_normal_map(mat.node_tree, image, diffuse, 'Closest')
     out = nodes.new("ShaderNodeOutputMaterial")
     links.new(diffuse.outputs["BSDF"], out.inputs["Surface"])
 

@@ -15,7 +15,7 @@ import os
 
 import bpy
 
-from normalmap_furnace import SIZE, cone_normals
+from normalmap_furnace import cone_map_image, tangent_normal_map
 from scene_parts import diffuse_material
 from terminator import build_terminator
 
@@ -31,24 +31,11 @@ def build_normalmap_terminator(scene, image_dir, segments=12, max_tilt_deg=30.0)
     if hasattr(ob, "cycles"):
         ob.cycles.shadow_terminator_geometry_offset = 0.0
 
-    png = os.path.join(image_dir, f"terminator_cones_{int(max_tilt_deg)}.png")
-    image = bpy.data.images.new("TerminatorCones", SIZE, SIZE, alpha=False)
-    image.pixels.foreach_set(cone_normals(max_tilt_deg).ravel())
-    image.filepath_raw = png
-    image.file_format = 'PNG'
-    image.save()
-    image.source = 'FILE'
-    image.colorspace_settings.name = 'Non-Color'
+    image = cone_map_image("TerminatorCones", os.path.join(image_dir, f"terminator_cones_{int(max_tilt_deg)}.png"),
+                           max_tilt_deg)
 
     mat = diffuse_material("WhiteBumps", (1.0, 1.0, 1.0))
-    nodes, links = mat.node_tree.nodes, mat.node_tree.links
-    diffuse = next(n for n in nodes if n.type == 'BSDF_DIFFUSE')
-    tex = nodes.new("ShaderNodeTexImage")
-    tex.image = image
-    tex.interpolation = 'Linear'
-    nm = nodes.new("ShaderNodeNormalMap")
-    nm.space = 'TANGENT'
-    links.new(tex.outputs["Color"], nm.inputs["Color"])
-    links.new(nm.outputs["Normal"], diffuse.inputs["Normal"])
+    diffuse = next(n for n in mat.node_tree.nodes if n.type == 'BSDF_DIFFUSE')
+    tangent_normal_map(mat.node_tree, image, diffuse, 'Linear')
     ob.data.materials.append(mat)
     return ob

@@ -26,7 +26,7 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import strata_test_utils as U  # noqa: E402  (also puts blend_scenes/hard on the path)
 from normalmap_terminator import build_normalmap_terminator  # noqa: E402
-from test_hard_terminator import SIZE, expected_radiance  # noqa: E402
+from test_hard_terminator import SIZE, bin_means, expected_radiance  # noqa: E402
 
 BINS = np.array([0.02, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0])
 MIN_PIXELS = 40
@@ -45,15 +45,9 @@ def binned_means(engine):
     image, seconds = U.render(scene, engine)
     U.check_finite(image, engine)
     expected = expected_radiance(scene, ob)
-    value = U.rgb(image)[..., 0]
-    inside = (image[..., 3] >= 0.999) & np.isfinite(expected)
-    means, counts = [], []
-    for lo, hi in zip(BINS[:-1], BINS[1:]):
-        sel = inside & (expected >= lo) & (expected < hi)
-        counts.append(int(sel.sum()))
-        means.append(float(value[sel].mean()) if sel.any() else np.nan)
+    means, counts = bin_means(image, expected, BINS)
     U.log(f"{engine}: bin means " + " ".join(f"{m:.4f}" for m in means) + f" ({seconds:.2f} s)")
-    return np.array(means), np.array(counts)
+    return means, counts
 
 
 strata, _ = binned_means("STRATA")

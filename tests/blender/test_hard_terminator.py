@@ -87,6 +87,19 @@ def expected_radiance(scene, ob):
     return np.where(hit, cos, np.nan).reshape(SIZE, SIZE)
 
 
+def bin_means(image, expected, bins):
+    """Per bin [bins[k], bins[k + 1]) of `expected`: the mean red value of the pixels
+    the sphere covers fully (alpha >= 0.999) and their count; (nan, 0) for an empty bin."""
+    value = U.rgb(image)[..., 0]
+    inside = (image[..., 3] >= 0.999) & np.isfinite(expected)
+    means, counts = [], []
+    for lo, hi in zip(bins[:-1], bins[1:]):
+        sel = inside & (expected >= lo) & (expected < hi)
+        counts.append(int(sel.sum()))
+        means.append(float(value[sel].mean()) if sel.any() else np.nan)
+    return np.array(means), np.array(counts)
+
+
 def save_png(pixels, path):
     image = bpy.data.images.new("strata_terminator_png", SIZE, SIZE, alpha=True, float_buffer=True)
     try:
@@ -121,7 +134,7 @@ def measure(label, geometry_offset):
     return dark, spread, lit_ratio
 
 
-if __name__ == "__main__":  # test_hard_terminator_shading.py imports expected_radiance
+if __name__ == "__main__":  # test_hard_terminator_shading.py and test_hard_normalmap_terminator.py import from here
     off = measure("off", 0.0)
     on = measure("on", 0.1)
     failures = []

@@ -34,7 +34,7 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import strata_test_utils as U  # noqa: E402  (also puts blend_scenes/hard on the path)
 from terminator import build_terminator  # noqa: E402
-from test_hard_terminator import SIZE, expected_radiance  # noqa: E402
+from test_hard_terminator import SIZE, bin_means, expected_radiance  # noqa: E402
 
 OFFSETS = (0.5, 1.0)
 BINS = np.array([0.02, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0])
@@ -55,16 +55,10 @@ def binned_means(engine, shading_offset):
     image, seconds = U.render(scene, engine)
     U.check_finite(image, f"{engine}, shading offset {shading_offset}")
     expected = expected_radiance(scene, ob)
-    value = U.rgb(image)[..., 0]
-    inside = (image[..., 3] >= 0.999) & np.isfinite(expected)
-    means, counts = [], []
-    for lo, hi in zip(BINS[:-1], BINS[1:]):
-        sel = inside & (expected >= lo) & (expected < hi)
-        counts.append(int(sel.sum()))
-        means.append(float(value[sel].mean()) if sel.any() else np.nan)
+    means, counts = bin_means(image, expected, BINS)
     U.log(f"{engine}, shading offset {shading_offset}: bin means "
           + " ".join(f"{m:.4f}" for m in means) + f" ({seconds:.2f} s)")
-    return np.array(means), np.array(counts)
+    return means, counts
 
 
 failures = []
