@@ -7,8 +7,10 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 
 namespace strata {
 namespace {
@@ -72,6 +74,40 @@ TEST(ImageTexture, SrgbBytesInterpolateBeforeLinearising) {
   const TextureSample mid = set.lookup(0, 0.5f, 0.75f);
   EXPECT_NEAR(mid.color.x, srgb_to_linear(0.5f), 2e-3f);
   EXPECT_NEAR(mid.color.y, srgb_to_linear(0.5f), 2e-3f);
+}
+
+/// A one-colour-space OCIO config besides scene linear: "Curve", stored = linear^(1/e).
+void write_power_config(const std::filesystem::path& path, int exponent) {
+  std::ofstream f(path);
+  f << "ocio_profile_version: 1\nsearch_path: \"\"\nstrictparsing: true\n"
+       "roles:\n  scene_linear: Linear\n  default: Linear\n"
+       "displays:\n  sRGB:\n    - !<View> {name: Raw, colorspace: Linear}\n"
+       "colorspaces:\n"
+       "  - !<ColorSpace>\n    name: Linear\n    isdata: false\n"
+       "  - !<ColorSpace>\n    name: Curve\n    isdata: false\n"
+       "    to_reference: !<ExponentTransform> {value: ["
+    << exponent << ", " << exponent << ", " << exponent << ", 1]}\n";
+}
+
+// The config is parsed once per process: a file changed since is read again.
+TEST(ImageTexture, AChangedColourConfigIsReadAgain) {
+  const std::string png = write_png();
+  const auto config = std::filesystem::temp_directory_path() / "strata_texture_test.ocio";
+  const float grey = 128.0f / 255.0f;
+  std::vector<std::string> warnings;
+  write_power_config(config, 2);
+  const TextureSet squared({desc(png, "Curve", TextureExtension::Repeat)}, config.string(), warnings);
+  EXPECT_TRUE(warnings.empty()) << warnings.front();
+  EXPECT_NEAR(squared.lookup(0, 0.75f, 0.25f).color.x, grey * grey, 1e-4f);
+  const TextureSet again({desc(png, "Curve", TextureExtension::Repeat)}, config.string(), warnings);
+  EXPECT_NEAR(again.lookup(0, 0.75f, 0.25f).color.x, grey * grey, 1e-4f);
+  write_power_config(config, 3);
+  // A later modification time, whatever the file system's clock resolution.
+  std::filesystem::last_write_time(config, std::filesystem::last_write_time(config) + std::chrono::seconds(2));
+  const TextureSet cubed({desc(png, "Curve", TextureExtension::Repeat)}, config.string(), warnings);
+  EXPECT_TRUE(warnings.empty()) << warnings.front();
+  EXPECT_NEAR(cubed.lookup(0, 0.75f, 0.25f).color.x, grey * grey * grey, 1e-4f);
+  std::filesystem::remove(config);
 }
 
 TEST(ImageTexture, ExtensionModes) {
