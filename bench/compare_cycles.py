@@ -346,7 +346,9 @@ def mean_row(rows, floor):
     def mean(values):
         if isinstance(values[0], dict):
             return {k: mean([v[k] for v in values]) for k in values[0]}
-        if any(v is None for v in values) or isinstance(values[0], str):
+        if any(v is None for v in values):
+            return None  # missing for a seed (a Strata estimate: check_estimates reports it)
+        if isinstance(values[0], str):
             return values[0]
         return float(np.mean(values))
     out = mean(rows)

@@ -161,7 +161,11 @@ struct FirstHitNeeds {
         case PassType::Normal: case PassType::DenoisingNormal: n.normal = true; break;
         case PassType::UV: n.uv = true; break;
         case PassType::Depth: case PassType::ObjectIndex: case PassType::MaterialIndex: n.single = true; break;
-        default: break;
+        // No default: a new pass type must say here whether it reads the first hit.
+        case PassType::PathClass: case PassType::DiffuseDirect: case PassType::DiffuseIndirect:
+        case PassType::GlossyDirect: case PassType::GlossyIndirect: case PassType::TransmissionDirect:
+        case PassType::TransmissionIndirect: case PassType::Emission: case PassType::Environment:
+          break;
       }
     return n;
   }
