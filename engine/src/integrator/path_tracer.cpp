@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "strata/bsdf/microfacet_normal_map.h"
+#include "strata/core/deferred.h"
 #include "strata/bsdf/microfacet_walk.h"
 #include "strata/integrator/kernel_variant.h"
 #include "strata/math/frame.h"
@@ -33,10 +34,8 @@ struct PassSplit {
   std::uint32_t families = 0;
 
   static PassSplit only(int family) {
-    PassSplit p;
-    (family == kDiffuseDirect ? p.diffuse : family == kGlossyDirect ? p.glossy : p.transmission) = Rgb(1.0f);
-    p.families = 1u << family;
-    return p;
+    const auto share = [family](int f) { return Rgb(family == f ? 1.0f : 0.0f); };
+    return {share(kDiffuseDirect), share(kGlossyDirect), share(kTransmissionDirect), 1u << family};
   }
   static PassSplit of(const Rgb& diffuse, const Rgb& glossy, const Rgb& transmission) {
     const Rgb total = diffuse + glossy + transmission;
@@ -190,8 +189,8 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     const RenderMaterial& mat = *sp.material;
     const Vec3 wo = -ray.direction;
     // Textured materials build their BSDF here; the others use the prebuilt one.
-    // (optional: a Bsdf is ~1 KB, and zeroing unused ones on every bounce showed in profiles)
-    std::optional<Bsdf> textured;
+    // (Deferred: a Bsdf is ~1 KB, and zeroing unused ones on every bounce showed in profiles)
+    Deferred<Bsdf> textured;
     const Bsdf* material_bsdf = &mat.bsdf;
     if (kDetail && mat.textured())
       material_bsdf = &textured.emplace(material_bsdf_at(scene_.textures(), mat, sp.u, sp.v, sp.uv_footprint));
@@ -242,7 +241,7 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     }
 
     // The BSDF, with eta inverted when the ray leaves a dielectric from inside.
-    std::optional<Bsdf> exiting;
+    Deferred<Bsdf> exiting;
     const Bsdf* bsdf = material_bsdf;
     if (kDielectrics && !sp.front_face && mat.has_dielectric) {
       exiting.emplace(*material_bsdf).set_exiting(true);
@@ -255,8 +254,8 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     const bool microfacet_map = kDetail && settings_.normal_map_mode == NormalMapMode::Microfacet && sp.normal_mapped &&
                                 !bsdf->has_transmission_lobes() && !bsdf->has_stochastic_lobes();
     const Vec3 n_macro = microfacet_map && dot(sp.n_unmapped, wo) > 0 ? sp.n_unmapped : sp.ng;
-    std::optional<MicrofacetNormalMap> facets;
-    std::optional<Bsdf> defensive;  // the facets see their BSDF from many viewers: a copy keeps the flag
+    Deferred<MicrofacetNormalMap> facets;
+    Deferred<Bsdf> defensive;  // the facets see their BSDF from many viewers: a copy keeps the flag
     if (microfacet_map && MicrofacetNormalMap::engages(*bsdf, n_macro, sp.n_mapped)) {
       const Bsdf* inner = bsdf;
       if (from_camera && bsdf->size() > 1) inner = &defensive.emplace(*bsdf).set_defensive_sampling(true);
