@@ -9,7 +9,10 @@ target_link_libraries(strata_engine PUBLIC embree TBB::tbb PRIVATE OpenImageIO O
 # (OpenImageIO: /usr/include/opencv4, OpenColorIO: /include) and CMake rejects them.
 target_compile_options(strata_engine PRIVATE ${STRATA_WARNINGS})
 # Kernel code: fast math is not used (NaN checks and robust offsets rely on IEEE).
-target_compile_options(strata_engine PRIVATE -O3)
+# errno is never read, though: without -fmath-errno a sqrt is one instruction, not a
+# compare and a branch to libm for negative inputs, and may be vectorised (the same
+# results bit for bit).
+target_compile_options(strata_engine PRIVATE -O3 -fno-math-errno)
 # Hidden symbols: the extension exports only its module init, so calls between the
 # core's files are direct (not through the PLT, as for interposable symbols) and
 # Blender's loader resolves no core symbols at start-up. Link-time optimisation then
