@@ -14,6 +14,7 @@
 #include "buffer_views.h"
 #include "closure_bindings.h"
 #include "strata/scene/scene_desc.h"
+#include "strata/scene/vertex_normals.h"
 
 namespace strata::bindings {
 
@@ -76,7 +77,8 @@ std::size_t checked_index(std::size_t index, std::size_t size, const char* what)
 
 std::size_t add_mesh(SceneDesc& scene, const std::string& name, py::handle positions,
                      py::handle triangles, py::handle corner_normals, py::handle corner_uvs,
-                     py::handle material_slots, py::handle corner_tangents, py::handle texture_space) {
+                     py::handle material_slots, py::handle corner_tangents, py::handle texture_space,
+                     py::handle polygon_corners, py::handle polygon_starts, py::handle smooth_triangles) {
   check_name(name, "mesh");
   MeshDesc mesh;
   mesh.name = name;
@@ -94,6 +96,20 @@ std::size_t add_mesh(SceneDesc& scene, const std::string& name, py::handle posit
   if (!corner_normals.is_none()) {
     copy_float_buffer(corner_normals, {"mesh", name, "corner_normals"}, {3, 3}, count,
                       mesh.corner_normals, NonFinite::Keep);  // the core uses the face normal there
+  }
+  if (!polygon_corners.is_none() || !polygon_starts.is_none()) {
+    if (!corner_normals.is_none() || polygon_corners.is_none() || polygon_starts.is_none())
+      throw py::value_error("mesh '" + name + "': polygon_corners and polygon_starts come together, "
+                            "instead of corner_normals");
+    std::vector<std::uint32_t> corners, starts, smooth;
+    copy_index_buffer(polygon_corners, {"mesh", name, "polygon_corners"}, {}, -1, vertices, corners);
+    copy_index_buffer(polygon_starts, {"mesh", name, "polygon_starts"}, {}, -1, corners.size() + 1, starts);
+    if (!smooth_triangles.is_none())
+      copy_index_buffer(smooth_triangles, {"mesh", name, "smooth_triangles"}, {}, count, 2, smooth);
+    mesh.corner_normals = smooth_corner_normals(
+        mesh.positions, mesh.triangles, vertex_normals(name, mesh.positions, corners, starts), smooth);
+  } else if (!smooth_triangles.is_none()) {
+    throw py::value_error("mesh '" + name + "': smooth_triangles needs polygon_corners and polygon_starts");
   }
   if (!corner_uvs.is_none()) {
     copy_float_buffer(corner_uvs, {"mesh", name, "corner_uvs"}, {3, 2}, count, mesh.corner_uvs);
@@ -504,6 +520,7 @@ void bind_scene_desc(py::module_& m) {
       .def("add_mesh", &add_mesh, "name"_a, "positions"_a, "triangles"_a,
            "corner_normals"_a = py::none(), "corner_uvs"_a = py::none(),
            "material_slots"_a = py::none(), "corner_tangents"_a = py::none(), "texture_space"_a = py::none(),
+           "polygon_corners"_a = py::none(), "polygon_starts"_a = py::none(), "smooth_triangles"_a = py::none(),
            "Adds a mesh in object space and returns its index.\n"
            "positions: float32 (N, 3) or (3N,); triangles: int32/uint32 (T, 3) or (3T,);\n"
            "corner_normals: float32 (T, 3, 3), (3T, 3) or (9T,); corner_uvs: float32\n"
@@ -511,7 +528,11 @@ void bind_scene_desc(py::module_& m) {
            "corner_tangents: float32 (T, 3, 4), (3T, 4) or (12T,): MikkTSpace tangent xyz and\n"
            "bitangent sign per corner (tangent-space normal maps, UV-map tangents);\n"
            "texture_space: ((location xyz), (size xyz)), Blender's texture space, for radial\n"
-           "tangents (none: the bounding box, Blender's automatic one).")
+           "tangents (none: the bounding box, Blender's automatic one);\n"
+           "polygon_corners: int32/uint32 (C,), each polygon's vertex indices, and polygon_starts:\n"
+           "int32/uint32 (P,), each polygon's first corner: instead of corner_normals, smooth\n"
+           "vertex normals made from the polygons as Blender makes them, in a fixed order;\n"
+           "smooth_triangles: int32/uint32 (T,) 0 or 1 with them (0: the face normal).")
       .def("add_instance", &add_instance, "name"_a, "mesh"_a, "matrix"_a,
            "materials"_a = py::tuple(), "pass_index"_a = 0,
            "shadow_terminator_geometry_offset"_a = static_cast<double>(InstanceDesc{}.shadow_terminator_geometry_offset),

@@ -308,3 +308,30 @@ def test_world(scene):
         scene.set_world(background=(-1.0, 0.0, 0.0))
     with pytest.raises(TypeError, match="world: background: expected an RGB triple"):
         scene.set_world(background=1.0)
+
+
+# ---- smooth normals from polygons --------------------------------------------------
+
+def test_polygons_give_the_vertex_normals(scene):
+    # The quad as one polygon: every corner's normal is the quad's.
+    add(scene, polygon_corners=np.array([0, 1, 2, 3], np.int32), polygon_starts=np.array([0], np.int32))
+    n = scene.mesh_info(0)["corner_normals"]
+    p = np.asarray(QUAD_POSITIONS, np.float64).reshape(-1, 3)
+    face = np.cross(p[1] - p[0], p[2] - p[0])
+    np.testing.assert_allclose(n.reshape(-1, 3), np.tile(face / np.linalg.norm(face), (6, 1)), atol=1e-6)
+
+
+@pytest.mark.parametrize("overrides, words", [
+    (dict(polygon_corners=np.array([0, 1, 2, 3], np.int32)), "come together"),
+    (dict(polygon_corners=np.array([0, 1, 2, 4], np.int32), polygon_starts=np.array([0], np.int32)),
+     "polygon_corners"),
+    (dict(polygon_corners=np.array([0, 1, 2, 3], np.int32), polygon_starts=np.array([2, 0], np.int32)),
+     "polygon 0"),
+    (dict(smooth_triangles=np.array([1, 0], np.int32)), "needs polygon_corners"),
+    (dict(polygon_corners=np.array([0, 1, 2, 3], np.int32), polygon_starts=np.array([0], np.int32),
+          smooth_triangles=np.array([1, 2], np.int32)), "smooth_triangles"),
+])
+def test_bad_polygons_are_rejected_by_name(scene, overrides, words):
+    with pytest.raises(ValueError) as info:
+        add(scene, **overrides)
+    assert "Cube" in str(info.value) and words in str(info.value)

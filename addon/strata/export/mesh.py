@@ -2,7 +2,7 @@
 into numpy (no Python loop per vertex or face), handed to `SceneDesc.add_mesh`.
 
 Per triangle corner: normals (none for a fully flat mesh; vertex normals where
-every face is smooth; split normals, honouring auto smooth, sharp edges and custom
+every face is smooth, made by the core from the polygons; split normals, honouring auto smooth, sharp edges and custom
 normals, when auto smooth is on; a per-triangle mix when flat and smooth faces
 share a mesh), the UV map the materials' textures read (the active render map by
 default) and, only for tangent-space normal maps, MikkTSpace tangents with their
@@ -24,20 +24,24 @@ def _get(collection, attribute, count, dtype):
     return out
 
 
-def _corner_normals(mesh, triangles, tris, nt, nv):
+def _corner_normals(mesh, tris, nt):
+    """add_mesh's normal arguments: none for a flat mesh; the split normals with auto
+    smooth; otherwise the polygons, from which the core makes Blender's vertex normals
+    in a fixed order (Blender's own change in their last bits from load to load), with
+    the triangles that are smooth when not all are."""
     smooth = _get(tris, "use_smooth", nt, bool)
     if not smooth.any():
-        return None  # flat: the core uses the geometric normal
+        return {}  # flat: the core uses the geometric normal
     if mesh.use_auto_smooth:
         # Split normals: angle-based auto smooth, sharp edges, custom normals.
         mesh.calc_normals_split()
-        return _get(tris, "split_normals", nt * 9, np.float32)
-    vertex_normals = _get(mesh.vertices, "normal", nv * 3, np.float32).reshape(-1, 3)
-    corners = vertex_normals[triangles].reshape(nt, 3, 3)
+        return dict(corner_normals=_get(tris, "split_normals", nt * 9, np.float32))
+    polygons = mesh.polygons
+    out = dict(polygon_corners=_get(mesh.loops, "vertex_index", len(mesh.loops), np.int32),
+               polygon_starts=_get(polygons, "loop_start", len(polygons), np.int32))
     if not smooth.all():
-        face = _get(tris, "normal", nt * 3, np.float32).reshape(nt, 1, 3)
-        corners = np.where(smooth[:, None, None], corners, face)
-    return corners
+        out["smooth_triangles"] = smooth.astype(np.int32)
+    return out
 
 
 def _render_uv_layer(mesh):
@@ -107,17 +111,17 @@ def mesh_arrays(mesh, slot_count, uv_map="", tangents=False, warn=None, stats=No
             corner_tangents = _corner_tangents(mesh, uv_layer, loops, nt, warn)
             if stats is not None:
                 stats["tangent_seconds"] = stats.get("tangent_seconds", 0.0) + time.perf_counter() - t0
-    normals = _corner_normals(mesh, triangles, tris, nt, nv)
+    normals = _corner_normals(mesh, tris, nt)
     # Degenerate faces can give NaN normals or UVs; they must not fail the render.
-    for array in (normals, uvs, corner_tangents):
+    for array in (normals.get("corner_normals"), uvs, corner_tangents):
         if array is not None:
             np.nan_to_num(array, copy=False, nan=0.0, posinf=0.0, neginf=0.0)
     slots = None
     if slot_count > 1:
         slots = _get(tris, "material_index", nt, np.int32)
         np.clip(slots, 0, slot_count - 1, out=slots)
-    arrays = dict(positions=positions, triangles=triangles, corner_normals=normals,
-                  corner_uvs=uvs, material_slots=slots, corner_tangents=corner_tangents)
+    arrays = dict(positions=positions, triangles=triangles, corner_uvs=uvs, material_slots=slots,
+                  corner_tangents=corner_tangents, **normals)
     if texture_space:
         arrays["texture_space"] = np.array([tuple(mesh.texspace_location), tuple(mesh.texspace_size)],
                                            dtype=np.float32)

@@ -306,6 +306,14 @@ def check_meshes():
     check(n is not None and np.abs(np.sum(n * radial, axis=2) - 1).max() < 0.02,
           "smooth sphere normals must be the (near radial) vertex normals")
 
+    # Blender's own vertex normals, which the core's must equal up to rounding.
+    evaluated = smooth.evaluated_get(bpy.context.evaluated_depsgraph_get()).data
+    blender_normals = np.empty(3 * len(evaluated.vertices), np.float32)
+    evaluated.vertices.foreach_get("normal", blender_normals)
+    blender_corners = blender_normals.reshape(-1, 3)[info["triangles"]]
+    worst = float(np.abs(n - blender_corners).max()) if n is not None else math.inf
+    check(worst < 1e-5, f"smooth sphere normals must be Blender's vertex normals (largest difference {worst:.2e})")
+
     info = mesh_by_name(desc, "AutoCube")
     n = info["corner_normals"]
     check(n is not None, "auto smooth must give split normals")
@@ -324,6 +332,27 @@ def check_meshes():
         flat_corners = np.all(np.isclose(n, face[:, None, :], atol=1e-4), axis=(1, 2))
         check(flat_corners.any() and not flat_corners.all(),
               "mixed flat/smooth mesh: flat triangles carry face normals, smooth ones do not")
+
+
+def check_normals_same_on_every_load():
+    section("smooth normals are the same bits on every load of a file")
+    # Blender sums vertex normals from many threads: its own differ in their last bits
+    # from one load of a file to the next (3 of 4 loads of the caustic scene's spheres).
+    scene = reset()
+    add_camera(scene)
+    bpy.ops.mesh.primitive_ico_sphere_add(subdivisions=5)
+    bpy.ops.object.shade_smooth()
+    bpy.context.object.data.name = "Ico"
+    with tempfile.TemporaryDirectory() as tmp:
+        path = os.path.join(tmp, "ico.blend")
+        bpy.ops.wm.save_as_mainfile(filepath=path)
+        loads = []
+        for _ in range(6):
+            bpy.ops.wm.open_mainfile(filepath=path)
+            desc, _ = exported(bpy.context.scene)
+            loads.append(mesh_by_name(desc, "Ico")["corner_normals"])
+    same = sum(np.array_equal(a.view(np.uint32), loads[0].view(np.uint32)) for a in loads)
+    check(same == len(loads), f"exported normals identical in {same} of {len(loads)} loads")
 
 
 def check_instancing():
@@ -1169,6 +1198,7 @@ def main():
     check_camera_render()
     check_dof()
     check_meshes()
+    check_normals_same_on_every_load()
     check_instancing()
     check_lights()
     check_world()
