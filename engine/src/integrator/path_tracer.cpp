@@ -375,7 +375,11 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     // Principled spheres). Cycles rescales the direction's own first number instead,
     // which stretches it by a per-sample factor where the lobe weights vary inside a
     // pixel (normal maps: 1.3x the error at 64 spp).
-    const Point3 u_bsdf = rng.at_3d(bounces, PathSlot::BsdfDirection);
+    // (One lobe and no facets: no choice, so the third number is not computed.)
+    const Point3 u_bsdf = facets || bsdf->size() > 1 ? rng.at_3d(bounces, PathSlot::BsdfDirection) : [&] {
+      const Point2 u = rng.at(bounces, PathSlot::BsdfDirection);
+      return Point3{u.x, u.y, 0.5f};
+    }();
     // Only dielectrics (choosing reflection or refraction) and the walks read it.
     const float u_choice = bsdf->has_transmission_lobes() || bsdf->has_stochastic_lobes()
                                ? rng.at_1d(bounces, PathSlot::LobeChoice)
