@@ -8,12 +8,21 @@ as raw float bits (no tolerance: any difference is a determinism bug). A differe
 seed must change most pixels (noise is independent per pixel: with 16 samples
 virtually every lit pixel changes; required: > 50 % of them).
 
+Then the caustic scene (smooth glass and mirror spheres), opened afresh four times
+and rendered at 64 x 64, 8 samples, with 2, 1, 2 and 1 threads: the same bits every
+time. Blender's own vertex normals change in their last bits from one load of a
+file to the next (it sums them on several threads); rendered from them, two loads
+differed in 84 of caustic.blend's pixels about half the time (this check, with them:
+failed in 3 of 4 runs). The exporter's
+normals are checked on every load by addon_export; this checks the image.
+
     blender -b --factory-startup --addons strata --python-exit-code 1 \
         --python test_determinism.py
 """
 import os
 import sys
 
+import bpy
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -56,5 +65,17 @@ d = differing(two, other_seed)
 U.log(f"seed 0 and seed 1 differ in {d} of {n} pixels")
 if d <= n // 2:
     failures.append(f"seeds 0 and 1 differ in only {d} of {n} pixels")
+
+caustic_loads = []
+for threads in (2, 1, 2, 1):
+    bpy.ops.wm.open_mainfile(filepath=os.path.join(U.SCENES, "caustic.blend"))
+    scene = bpy.context.scene
+    U.matched_settings.apply(scene, samples=8, seed=0, resolution=(64, 64), threads=threads)
+    a, _ = U.render(scene, engine)
+    caustic_loads.append(a)
+for k, a in enumerate(caustic_loads[1:], start=2):
+    d = differing(caustic_loads[0], a)
+    if d:
+        failures.append(f"caustic.blend's load {k} renders {d} of {n} pixels unlike its first load")
 U.check(not failures, "; ".join(failures))
 U.log("passed")
