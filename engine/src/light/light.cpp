@@ -180,17 +180,23 @@ std::optional<LightSample> Light::sample(const Vec3& p, float u1, float u2) cons
     case LightType::Area: {
       if (!(area > 0)) return std::nullopt;
       const auto rect = subtended_from(p);
-      Vec3 q;
+      Vec3 q, to_q;
+      float d2;
       if (rect) {
-        q = rect->sample(u1, u2);
-      } else if (ellipse) {
-        const Point2 disk = sample_uniform_disk(u1, u2);
-        q = position + axis_u * (0.5f * disk.x) + axis_v * (0.5f * disk.y);
+        const SphericalRectangle::Offset s = rect->sample_offset(u1, u2);
+        to_q = s.offset;
+        d2 = s.distance2;
+        q = p + to_q;
       } else {
-        q = position + axis_u * (u1 - 0.5f) + axis_v * (u2 - 0.5f);
+        if (ellipse) {
+          const Point2 disk = sample_uniform_disk(u1, u2);
+          q = position + axis_u * (0.5f * disk.x) + axis_v * (0.5f * disk.y);
+        } else {
+          q = position + axis_u * (u1 - 0.5f) + axis_v * (u2 - 0.5f);
+        }
+        to_q = q - p;
+        d2 = length_squared(to_q);
       }
-      const Vec3 to_q = q - p;
-      const float d2 = length_squared(to_q);
       if (!(d2 > 0)) return std::nullopt;
       const float dist = std::sqrt(d2);
       const Vec3 wi = to_q / dist;

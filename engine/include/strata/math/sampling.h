@@ -8,6 +8,7 @@
 #include <span>
 #include <vector>
 
+#include "strata/math/fast_trig.h"
 #include "strata/math/vec.h"
 
 namespace strata {
@@ -32,7 +33,9 @@ inline Point2 sample_uniform_disk(float u1, float u2) {
     r = b;
     phi = kPi / 2 - (kPi / 4) * (a / b);
   }
-  return {r * std::cos(phi), r * std::sin(phi)};
+  float sin_phi, cos_phi;
+  fast_sincos(phi, sin_phi, cos_phi);  // libm's sincosf was 1.5 % of a Cornell box render
+  return {r * cos_phi, r * sin_phi};
 }
 constexpr float uniform_disk_pdf() { return kInvPi; }
 

@@ -99,21 +99,32 @@ class SphericalRectangle {
 
   float solid_angle() const { return solid_angle_; }
 
-  /// A point on the rectangle; directions towards it are uniform in solid angle.
-  Vec3 sample(float u1, float u2) const {
+  /// A point on the rectangle as its offset from the viewer, with the offset's squared
+  /// length (from the local coordinates, without a subtraction of nearby points).
+  struct Offset {
+    Vec3 offset;
+    float distance2;
+  };
+  /// Directions towards the point are uniform in solid angle.
+  Offset sample_offset(float u1, float u2) const {
     const float au = u1 * solid_angle_ + k_;
     float sin_au, cos_au;
     fast_sincos(au, sin_au, cos_au);
     const float fu = (cos_au * b0_ - b1_) / sin_au;
     // The paper's cu = sign(fu) / sqrt(fu^2 + b0^2) and xu = -cu z0 / sqrt(1 - cu^2),
-    // folded into one root: 1 - cu^2 = (fu^2 - c0) / (fu^2 + b0^2).
-    const float xu = std::clamp(-std::copysign(1.0f, fu) * z0_ / std::sqrt(std::max(1e-12f, fu * fu - c0_)), x0_, x1_);
-    const float d = std::sqrt(xu * xu + z0_ * z0_);
-    const float h0 = y0_ / std::sqrt(d * d + y0_ * y0_), h1 = y1_ / std::sqrt(d * d + y1_ * y1_);
+    // folded into one root: 1 - cu^2 = (fu^2 - c0) / (fu^2 + b0^2), so xu^2 = z0^2 / t.
+    const float t = std::max(1e-12f, fu * fu - c0_), z2 = z0_ * z0_;
+    const float xu = std::clamp(-std::copysign(1.0f, fu) * z0_ / std::sqrt(t), x0_, x1_);
+    // The squared distance to the line x = xu, from t directly: the chain of square
+    // roots and divisions it starts is the sample's latency, not xu's root.
+    const float d2 = z2 + z2 / t, d = std::sqrt(d2);
+    const float h0 = y0_ / std::sqrt(d2 + y0_ * y0_), h1 = y1_ / std::sqrt(d2 + y1_ * y1_);
     const float hv = h0 + u2 * (h1 - h0), hv2 = hv * hv;
-    const float yv = hv2 < 1.0f - 1e-6f ? (hv * d) / std::sqrt(1.0f - hv2) : y1_;
-    return o_ + x_ * xu + y_ * std::clamp(yv, y0_, y1_) + z_ * z0_;
+    const float yv = std::clamp(hv2 < 1.0f - 1e-6f ? (hv * d) / std::sqrt(1.0f - hv2) : y1_, y0_, y1_);
+    return {x_ * xu + y_ * yv + z_ * z0_, xu * xu + yv * yv + z2};
   }
+  /// The point itself.
+  Vec3 sample(float u1, float u2) const { return o_ + sample_offset(u1, u2).offset; }
 
  private:
   Vec3 o_, x_, y_, z_;
