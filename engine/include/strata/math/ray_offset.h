@@ -32,8 +32,8 @@ inline Vec3 offset_ray_origin(const Vec3& p, const Vec3& p_error, const Vec3& n)
   const Vec3 offset = n * d;
   Vec3 po = p + offset;
   for (int k = 0; k < 3; ++k) {  // round away from the surface
-    if (offset[k] > 0) po[k] = std::nextafter(po[k], std::numeric_limits<float>::infinity());
-    else if (offset[k] < 0) po[k] = std::nextafter(po[k], -std::numeric_limits<float>::infinity());
+    if (offset[k] > 0) po[k] = next_float_up(po[k]);
+    else if (offset[k] < 0) po[k] = next_float_down(po[k]);
   }
   return po;
 }
