@@ -2,11 +2,11 @@
 into numpy (no Python loop per vertex or face), handed to `SceneDesc.add_mesh`.
 
 Per triangle corner: normals (none for a fully flat mesh; vertex normals where
-every face is smooth, made by the core from the polygons; split normals, honouring auto smooth, sharp edges and custom
-normals, when auto smooth is on; a per-triangle mix when flat and smooth faces
-share a mesh), the UV map the materials' textures read (the active render map by
-default) and, only for tangent-space normal maps, MikkTSpace tangents with their
-bitangent signs; per triangle: the material slot.
+every face is smooth, made by the core from the polygons; split normals, honouring
+auto smooth, sharp edges and custom normals, when auto smooth is on; a per-triangle
+mix when flat and smooth faces share a mesh), the UV map the materials' textures
+read (the active render map by default) and, only for tangent-space normal maps,
+MikkTSpace tangents with their bitangent signs; per triangle: the material slot.
 
 Blender-version specifics live here: 3.5 moves positions to
 `attributes['position']`, 4.1 removes auto smooth and `calc_normals_split`."""
