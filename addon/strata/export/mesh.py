@@ -24,7 +24,7 @@ def _get(collection, attribute, count, dtype):
     return out
 
 
-def _corner_normals(mesh, tris, nt):
+def _corner_normals(mesh, triangles, tris, nt):
     """add_mesh's normal arguments: none for a flat mesh; the split normals with auto
     smooth; otherwise the polygons, from which the core makes Blender's vertex normals
     in a fixed order (Blender's own change in their last bits from load to load), with
@@ -37,8 +37,13 @@ def _corner_normals(mesh, tris, nt):
         mesh.calc_normals_split()
         return dict(corner_normals=_get(tris, "split_normals", nt * 9, np.float32))
     polygons = mesh.polygons
-    out = dict(polygon_corners=_get(mesh.loops, "vertex_index", len(mesh.loops), np.int32),
-               polygon_starts=_get(polygons, "loop_start", len(polygons), np.int32))
+    if len(polygons) == nt:
+        # Only triangles: each is its polygon, its corners in the polygon's order, so
+        # the loops need not be read (~50 ms per million).
+        out = dict(polygon_corners=triangles, polygon_starts=np.arange(0, 3 * nt, 3, dtype=np.int32))
+    else:
+        out = dict(polygon_corners=_get(mesh.loops, "vertex_index", len(mesh.loops), np.int32),
+                   polygon_starts=_get(polygons, "loop_start", len(polygons), np.int32))
     if not smooth.all():
         out["smooth_triangles"] = smooth.astype(np.int32)
     return out
@@ -111,7 +116,7 @@ def mesh_arrays(mesh, slot_count, uv_map="", tangents=False, warn=None, stats=No
             corner_tangents = _corner_tangents(mesh, uv_layer, loops, nt, warn)
             if stats is not None:
                 stats["tangent_seconds"] = stats.get("tangent_seconds", 0.0) + time.perf_counter() - t0
-    normals = _corner_normals(mesh, tris, nt)
+    normals = _corner_normals(mesh, triangles, tris, nt)
     # Degenerate faces can give NaN normals or UVs; they must not fail the render.
     for array in (normals.get("corner_normals"), uvs, corner_tangents):
         if array is not None:

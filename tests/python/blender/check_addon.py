@@ -351,6 +351,14 @@ def check_normals_same_on_every_load():
             bpy.ops.wm.open_mainfile(filepath=path)
             desc, _ = exported(bpy.context.scene)
             loads.append(mesh_by_name(desc, "Ico")["corner_normals"])
+        # Only triangles: the exporter hands the triangles over as the polygons.
+        ico = bpy.data.objects["Icosphere"]
+        evaluated = ico.evaluated_get(bpy.context.evaluated_depsgraph_get()).data
+        theirs = np.empty(3 * len(evaluated.vertices), np.float32)
+        evaluated.vertices.foreach_get("normal", theirs)
+        info = mesh_by_name(desc, "Ico")
+        worst = float(np.abs(info["corner_normals"] - theirs.reshape(-1, 3)[info["triangles"]]).max())
+        check(worst < 1e-5, f"a triangle mesh's normals must be Blender's (largest difference {worst:.2e})")
     same = sum(np.array_equal(a.view(np.uint32), loads[0].view(np.uint32)) for a in loads)
     check(same == len(loads), f"exported normals identical in {same} of {len(loads)} loads")
 
