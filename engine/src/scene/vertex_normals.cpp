@@ -9,13 +9,20 @@
 
 namespace strata {
 
+namespace {
+
+/// Vertex i of a flat array of 3 floats per vertex.
+Vec3 vertex_at(std::span<const float> positions, std::uint32_t i) {
+  const float* p = &positions[3 * std::size_t(i)];
+  return {p[0], p[1], p[2]};
+}
+
+}  // namespace
+
 std::vector<Vec3> vertex_normals(const std::string& mesh, std::span<const float> positions,
                                  std::span<const std::uint32_t> polygon_corners,
                                  std::span<const std::uint32_t> polygon_starts) {
   const std::size_t nv = positions.size() / 3, nc = polygon_corners.size();
-  const auto vertex = [&](std::uint32_t i) {
-    return Vec3(positions[3 * std::size_t(i)], positions[3 * std::size_t(i) + 1], positions[3 * std::size_t(i) + 2]);
-  };
   for (std::size_t c = 0; c < nc; ++c)
     if (polygon_corners[c] >= nv)
       throw Error("mesh '" + mesh + "': polygon corner " + std::to_string(c) + " names vertex " +
@@ -30,7 +37,7 @@ std::vector<Vec3> vertex_normals(const std::string& mesh, std::span<const float>
     const std::size_t n = end - begin;
     if (n < 3) continue;  // no area, no normal (Blender's polygons have at least 3 corners)
     ring.clear();
-    for (std::size_t k = begin; k < end; ++k) ring.push_back(vertex(polygon_corners[k]));
+    for (std::size_t k = begin; k < end; ++k) ring.push_back(vertex_at(positions, polygon_corners[k]));
     Vec3 face(0.0f);  // Newell's method, in float as Blender's
     for (std::size_t k = 0, prev = n - 1; k < n; prev = k++) {
       const Vec3 &a = ring[prev], &b = ring[k];
@@ -54,7 +61,7 @@ std::vector<Vec3> vertex_normals(const std::string& mesh, std::span<const float>
   }
   for (std::size_t v = 0; v < nv; ++v) {
     const float len = length(sum[v]);
-    const Vec3 p = vertex(std::uint32_t(v));
+    const Vec3 p = vertex_at(positions, std::uint32_t(v));
     const float lp = length(p);
     sum[v] = len > 0 ? sum[v] / len : lp > 0 ? p / lp : Vec3(0.0f);
   }
@@ -65,14 +72,12 @@ std::vector<float> smooth_corner_normals(std::span<const float> positions, std::
                                          const std::vector<Vec3>& normals, std::span<const std::uint32_t> smooth) {
   const std::size_t nt = triangles.size() / 3;
   std::vector<float> out(9 * nt);
-  const auto position = [&](std::uint32_t i) {
-    return Vec3(positions[3 * std::size_t(i)], positions[3 * std::size_t(i) + 1], positions[3 * std::size_t(i) + 2]);
-  };
   for (std::size_t t = 0; t < nt; ++t) {
     const std::uint32_t* tri = &triangles[3 * t];
     const bool is_smooth = smooth.empty() || smooth[t] != 0;
     const Vec3 face = is_smooth ? Vec3(0.0f)
-                                : triangle_normal(position(tri[1]) - position(tri[0]), position(tri[2]) - position(tri[0]));
+                                : triangle_normal(vertex_at(positions, tri[1]) - vertex_at(positions, tri[0]),
+                                                 vertex_at(positions, tri[2]) - vertex_at(positions, tri[0]));
     for (int k = 0; k < 3; ++k) {
       const Vec3 n = is_smooth ? normals[tri[k]] : face;
       out[9 * t + 3 * k] = n.x;
