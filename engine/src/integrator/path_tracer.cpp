@@ -298,94 +298,101 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
       bsdf->split_colors(dot(n_diffuse, wo), f.diffuse_color, f.glossy_color, f.transmission_color);
     }
 
+    // BSDF sampling.
+    const auto sample_bsdf = [&] {
+      // (multiple scattering or facet, escape): drawn only on the microsurface, so
+      // other points keep their random numbers.
+      const Point2 u_facet = facets ? rng.at(bounces, PathSlot::Facet) : Point2{};
+      // The lobe is picked by a third dimension of the direction's Sobol points, so the
+      // directions each lobe draws stay stratified (a separate pair made them a random
+      // subset of a stratified set: 1.3-3.2x the Diffuse Direct variance of Cycles' on
+      // Principled spheres). Cycles rescales the direction's own first number instead,
+      // which stretches it by a per-sample factor where the lobe weights vary inside a
+      // pixel (normal maps: 1.3x the error at 64 spp).
+      // (One lobe and no facets: no choice, so the third number is not computed.)
+      const Point3 u_bsdf = facets || bsdf->size() > 1 ? rng.at_3d(bounces, PathSlot::BsdfDirection) : [&] {
+        const Point2 u = rng.at(bounces, PathSlot::BsdfDirection);
+        return Point3{u.x, u.y, 0.5f};
+      }();
+      // Only dielectrics (choosing reflection or refraction) and the walks read it.
+      const float u_choice = bsdf->has_transmission_lobes() || bsdf->has_stochastic_lobes()
+                                 ? rng.at_1d(bounces, PathSlot::LobeChoice)
+                                 : 0.5f;
+      return facets ? facets->sample(u_facet, u_bsdf.z, u_bsdf.x, u_bsdf.y, u_choice)
+                    : view.sample(u_bsdf.z, u_bsdf.x, u_bsdf.y, u_choice, walk);
+    };
     // Next-event estimation: one emitter sample, MIS against BSDF sampling.
+    std::optional<EmitterSample> es;
     if (features.has_lights && (facets || bsdf->has_non_delta())) {
       // One emitter needs no choice: its scramble is skipped (the Cornell box's lamp).
       const float u_select = lights.emitter_count() > 1 ? rng.at_1d(bounces, PathSlot::LightSelect) : 0.5f;
       const Point2 u = rng.at(bounces, PathSlot::LightPosition);
-      const auto es = lights.sample(sp.p, n_diffuse, u_select, u.x, u.y);
-      if (es && es->sample.pdf > 0 && !is_black(es->sample.radiance)) {
-        const LightSample& s = es->sample;
-        const float cos_d = dot(n_diffuse, s.wi), cos_s = dot(n_glossy, s.wi);
-        const float cos_g = dot(sp.ng, s.wi);
-        const bool above = cos_g > 0;
-        // Near the terminator of a smooth mesh with a Geometry Offset, the shadow ray
-        // starts on the smooth surface (scene/shadow_terminator.h), blended by the
-        // cosines on wi's side of the shading normal, as Cycles blends them. That surface
-        // lies on the vertex normals' side of the facet: a ray to the other side keeps
-        // the facet's point (lifted, the ray into a closed glass mesh could pass outside
-        // it and let the light through: a 9 % brighter rough-glass highlight)...
-        const bool transmit_side = cos_d < 0;
-        const float terminator = terminator_cutoff > 0 && transmit_side != sp.front_face
-                                     ? terminator_offset_amount(std::abs(cos_d), transmit_side ? -cos_g : cos_g,
-                                                                terminator_cutoff)
-                                     : 0.0f;
-        // ...and decides about light the facet hides but the shading normal sees.
-        const bool shading_above = above || (terminator > 0 && cos_d > 0);
-        // Elsewhere the lobes' normals must agree with the geometry on the side of wi.
-        const bool agree = cos_d != 0 && cos_s != 0 && (cos_d > 0) == shading_above && (cos_s > 0) == shading_above;
-        if (agree) {
-          BsdfEval e = facets ? facets->eval(s.wi) : view.eval(s.wi, walk);
-          if (bump_shadowing) e.diffuse *= bump_shadowing_term(sp.n_unmapped, n_diffuse, s.wi);
-          if (terminator_frequency > 1) e.diffuse *= terminator_shading_factor(cos_d, terminator_frequency);
-          if (!is_black(e.total())) {
-            Vec3 p_shadow = sp.p;
-            if (terminator > 0) {
-              const Vec3 smooth = sp.instance->to_world.point(
-                  smooth_surface_point(scene_.mesh(sp.instance->mesh), hit.primitive, hit.u, hit.v));
-              p_shadow = sp.p + (smooth - sp.p) * terminator;
-            }
-            const Vec3 shadow_origin = offset_ray_origin(p_shadow, sp.p_error, shading_above ? sp.ng : -sp.ng);
-            // Stop just short of the light's point, so the emitter itself never occludes.
-            Ray shadow{shadow_origin, s.wi, 0.0f, std::numeric_limits<float>::infinity()};
-            if (std::isfinite(s.distance)) shadow.tmax = length(s.point - shadow_origin) * 0.9999f;
-            ++rays;
-            if (!scene_.accel().occluded(shadow)) {
-              const float w = s.is_delta ? 1.0f : power_heuristic(s.pdf, e.pdf);
-              const Rgb scale = beta * s.radiance * (w / s.pdf);
-              const PathSymbol emitter = es->emitter < lights.lights().size() ? kSymbolLamp : kSymbolObjectEmission;
-              const bool transmit = !shading_above;
-              const auto advanced = [&](Scatter sc) {
-                if constexpr (kClassify) return classifier_->advance(state, scatter_symbol(transmit, sc));
-                return LpeAutomaton::kDeadState;
-              };
-              const auto family = [&](Scatter sc) {
-                return from_camera ? PassSplit::only(lobe_family(sc, transmit)) : first_split;
-              };
-              if (!is_black(e.diffuse))
-                L.add(e.diffuse * scale, advanced(Scatter::Diffuse), emitter, bounces + 1, family(Scatter::Diffuse));
-              if (!is_black(e.glossy))
-                L.add(e.glossy * scale, advanced(Scatter::Glossy), emitter, bounces + 1, family(Scatter::Glossy));
-              if (!is_black(e.transmission))
-                L.add(e.transmission * scale, advanced(Scatter::Glossy), emitter, bounces + 1,
-                      family(Scatter::Glossy));
-            }
+      es = lights.sample(sp.p, n_diffuse, u_select, u.x, u.y);
+    }
+    // The BSDF sample is drawn before the light sample is used: its work fills the
+    // light sample's latency. A random walk's numbers come after NEE's eval, in Cycles' order.
+    auto bs = walk ? decltype(sample_bsdf())() : sample_bsdf();
+    if (es && es->sample.pdf > 0 && !is_black(es->sample.radiance)) {
+      const LightSample& s = es->sample;
+      const float cos_d = dot(n_diffuse, s.wi), cos_s = dot(n_glossy, s.wi);
+      const float cos_g = dot(sp.ng, s.wi);
+      const bool above = cos_g > 0;
+      // Near the terminator of a smooth mesh with a Geometry Offset, the shadow ray
+      // starts on the smooth surface (scene/shadow_terminator.h), blended by the
+      // cosines on wi's side of the shading normal, as Cycles blends them. That surface
+      // lies on the vertex normals' side of the facet: a ray to the other side keeps
+      // the facet's point (lifted, the ray into a closed glass mesh could pass outside
+      // it and let the light through: a 9 % brighter rough-glass highlight)...
+      const bool transmit_side = cos_d < 0;
+      const float terminator = terminator_cutoff > 0 && transmit_side != sp.front_face
+                                   ? terminator_offset_amount(std::abs(cos_d), transmit_side ? -cos_g : cos_g,
+                                                              terminator_cutoff)
+                                   : 0.0f;
+      // ...and decides about light the facet hides but the shading normal sees.
+      const bool shading_above = above || (terminator > 0 && cos_d > 0);
+      // Elsewhere the lobes' normals must agree with the geometry on the side of wi.
+      const bool agree = cos_d != 0 && cos_s != 0 && (cos_d > 0) == shading_above && (cos_s > 0) == shading_above;
+      if (agree) {
+        BsdfEval e = facets ? facets->eval(s.wi) : view.eval(s.wi, walk);
+        if (bump_shadowing) e.diffuse *= bump_shadowing_term(sp.n_unmapped, n_diffuse, s.wi);
+        if (terminator_frequency > 1) e.diffuse *= terminator_shading_factor(cos_d, terminator_frequency);
+        if (!is_black(e.total())) {
+          Vec3 p_shadow = sp.p;
+          if (terminator > 0) {
+            const Vec3 smooth = sp.instance->to_world.point(
+                smooth_surface_point(scene_.mesh(sp.instance->mesh), hit.primitive, hit.u, hit.v));
+            p_shadow = sp.p + (smooth - sp.p) * terminator;
+          }
+          const Vec3 shadow_origin = offset_ray_origin(p_shadow, sp.p_error, shading_above ? sp.ng : -sp.ng);
+          // Stop just short of the light's point, so the emitter itself never occludes.
+          Ray shadow{shadow_origin, s.wi, 0.0f, std::numeric_limits<float>::infinity()};
+          if (std::isfinite(s.distance)) shadow.tmax = length(s.point - shadow_origin) * 0.9999f;
+          ++rays;
+          if (!scene_.accel().occluded(shadow)) {
+            const float w = s.is_delta ? 1.0f : power_heuristic(s.pdf, e.pdf);
+            const Rgb scale = beta * s.radiance * (w / s.pdf);
+            const PathSymbol emitter = es->emitter < lights.lights().size() ? kSymbolLamp : kSymbolObjectEmission;
+            const bool transmit = !shading_above;
+            const auto advanced = [&](Scatter sc) {
+              if constexpr (kClassify) return classifier_->advance(state, scatter_symbol(transmit, sc));
+              return LpeAutomaton::kDeadState;
+            };
+            const auto family = [&](Scatter sc) {
+              return from_camera ? PassSplit::only(lobe_family(sc, transmit)) : first_split;
+            };
+            if (!is_black(e.diffuse))
+              L.add(e.diffuse * scale, advanced(Scatter::Diffuse), emitter, bounces + 1, family(Scatter::Diffuse));
+            if (!is_black(e.glossy))
+              L.add(e.glossy * scale, advanced(Scatter::Glossy), emitter, bounces + 1, family(Scatter::Glossy));
+            if (!is_black(e.transmission))
+              L.add(e.transmission * scale, advanced(Scatter::Glossy), emitter, bounces + 1,
+                    family(Scatter::Glossy));
           }
         }
       }
     }
 
-    // BSDF sampling.
-    // (multiple scattering or facet, escape): drawn only on the microsurface, so
-    // other points keep their random numbers.
-    const Point2 u_facet = facets ? rng.at(bounces, PathSlot::Facet) : Point2{};
-    // The lobe is picked by a third dimension of the direction's Sobol points, so the
-    // directions each lobe draws stay stratified (a separate pair made them a random
-    // subset of a stratified set: 1.3-3.2x the Diffuse Direct variance of Cycles' on
-    // Principled spheres). Cycles rescales the direction's own first number instead,
-    // which stretches it by a per-sample factor where the lobe weights vary inside a
-    // pixel (normal maps: 1.3x the error at 64 spp).
-    // (One lobe and no facets: no choice, so the third number is not computed.)
-    const Point3 u_bsdf = facets || bsdf->size() > 1 ? rng.at_3d(bounces, PathSlot::BsdfDirection) : [&] {
-      const Point2 u = rng.at(bounces, PathSlot::BsdfDirection);
-      return Point3{u.x, u.y, 0.5f};
-    }();
-    // Only dielectrics (choosing reflection or refraction) and the walks read it.
-    const float u_choice = bsdf->has_transmission_lobes() || bsdf->has_stochastic_lobes()
-                               ? rng.at_1d(bounces, PathSlot::LobeChoice)
-                               : 0.5f;
-    const auto bs = facets ? facets->sample(u_facet, u_bsdf.z, u_bsdf.x, u_bsdf.y, u_choice)
-                           : view.sample(u_bsdf.z, u_bsdf.x, u_bsdf.y, u_choice, walk);
+    if (walk) bs = sample_bsdf();
     if (!bs || is_black(bs->weight)) break;
     const Vec3 wi = normalize(bs->wi);
     const bool transmit = bs->transmission;
