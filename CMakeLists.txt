@@ -31,6 +31,38 @@ find_package(pybind11 CONFIG REQUIRED)
 # Warnings as errors on project code only (dependencies' headers are SYSTEM).
 set(STRATA_WARNINGS -Wall -Wextra -Wpedantic -Werror -Wno-missing-field-initializers)
 
+# Profile-guided optimisation, in two builds (scripts/setup.sh runs both): "generate"
+# builds an instrumented add-on whose training renders (scripts/profile_training.py)
+# write branch and call counts into STRATA_PROFILE_DIR; "use" compiles with those
+# counts, so GCC lays out, inlines and unrolls the kernel by measured frequencies. The
+# arithmetic is untouched (no reassociation): the same images bit for bit. Object
+# names in the counts are relative to each build tree, so the two trees may differ.
+set(STRATA_PROFILE "" CACHE STRING "Profile-guided optimisation step: generate, use, or empty (off)")
+set(STRATA_PROFILE_DIR "${CMAKE_BINARY_DIR}/profile-data" CACHE PATH "The training renders' counts")
+# Options for the core library (engine/CMakeLists.txt); the tests and the bindings are
+# compiled as without.
+set(STRATA_PROFILE_COMPILE_OPTIONS)
+set(STRATA_PROFILE_LINK_OPTIONS)
+if(STRATA_PROFILE STREQUAL "generate")
+  # Atomic counters: the training renders run on every core.
+  set(STRATA_PROFILE_COMPILE_OPTIONS -fprofile-generate=${STRATA_PROFILE_DIR} -fprofile-update=atomic
+                                     -fprofile-prefix-path=${CMAKE_BINARY_DIR})
+  set(STRATA_PROFILE_LINK_OPTIONS -fprofile-generate=${STRATA_PROFILE_DIR})
+elseif(STRATA_PROFILE STREQUAL "use")
+  # Code the training never ran (a feature no training scene has) is compiled as
+  # without a profile, not shrunk as cold; counts of since-edited functions are
+  # skipped. The counts vary a little between trainings (threads), and with them
+  # inlining: the flow-dependent warnings, prone to false alarms in inlined library
+  # code, stay warnings so that no training can fail the build.
+  set(STRATA_PROFILE_COMPILE_OPTIONS -fprofile-use=${STRATA_PROFILE_DIR} -fprofile-partial-training
+                                     -fprofile-prefix-path=${CMAKE_BINARY_DIR} -Wno-missing-profile
+                                     -Wno-coverage-mismatch -Wno-error=restrict -Wno-error=stringop-overflow
+                                     -Wno-error=stringop-overread -Wno-error=array-bounds
+                                     -Wno-error=maybe-uninitialized -Wno-error=free-nonheap-object)
+elseif(NOT STRATA_PROFILE STREQUAL "")
+  message(FATAL_ERROR "STRATA_PROFILE is generate, use or empty, not '${STRATA_PROFILE}'")
+endif()
+
 add_subdirectory(engine)
 add_subdirectory(bindings)
 add_subdirectory(addon)

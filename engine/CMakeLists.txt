@@ -13,6 +13,10 @@ target_compile_options(strata_engine PRIVATE ${STRATA_WARNINGS})
 # compare and a branch to libm for negative inputs, and may be vectorised (the same
 # results bit for bit).
 target_compile_options(strata_engine PRIVATE -O3 -fno-math-errno)
+# Profile-guided optimisation (the top-level CMakeLists.txt); what links the
+# instrumented library links its counters' runtime too.
+target_compile_options(strata_engine PRIVATE ${STRATA_PROFILE_COMPILE_OPTIONS})
+target_link_options(strata_engine INTERFACE ${STRATA_PROFILE_LINK_OPTIONS})
 # Hidden symbols: the extension exports only its module init, so calls between the
 # core's files are direct (not through the PLT, as for interposable symbols) and
 # Blender's loader resolves no core symbols at start-up. Link-time optimisation then

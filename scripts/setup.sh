@@ -22,7 +22,33 @@ if ((${#missing[@]})); then
   DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
 
-cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DSTRATA_PYTHON=/usr/bin/python3.11 >/dev/null
+# Profile-guided optimisation: an instrumented add-on renders the bench scenes
+# (scripts/profile_training.py, ~30 s), then the build compiles with the counts it
+# wrote. Retrained whenever the instrumented extension was rebuilt; without counts
+# (the training failed) the build is the same code, compiled without them.
+profile_build="$build/profile-generate"
+profile_dir="$build/profile-data"
+cmake -S "$root" -B "$profile_build" -DCMAKE_BUILD_TYPE=Release -DSTRATA_PYTHON=/usr/bin/python3.11 \
+  -DSTRATA_PROFILE=generate -DSTRATA_PROFILE_DIR="$profile_dir" \
+  -DSTRATA_BUILD_TESTS=OFF -DSTRATA_BUILD_BENCH=OFF >/dev/null
+cmake --build "$profile_build" --target strata_addon -j "$(nproc)"
+profile=use
+trained="$profile_dir/trained"
+if [ ! -e "$trained" ] || [ -n "$(find "$profile_build/addon/strata" -name '_core*.so' -newer "$trained")" ]; then
+  rm -rf "$profile_dir"
+  mkdir -p "$profile_dir"
+  echo "strata setup: profile training renders"
+  if BLENDER_USER_SCRIPTS="$profile_build/blender_user_scripts" blender -b --factory-startup --addons strata \
+      --python-exit-code 1 --python "$root/scripts/profile_training.py" >"$profile_dir/training.log" 2>&1; then
+    touch "$trained"
+  else
+    echo "strata setup: the profile training failed (see $profile_dir/training.log); building without profile" >&2
+    profile=""
+  fi
+fi
+
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DSTRATA_PYTHON=/usr/bin/python3.11 \
+  -DSTRATA_PROFILE="$profile" -DSTRATA_PROFILE_DIR="$profile_dir" >/dev/null
 cmake --build "$build" -j "$(nproc)"
 
 # Install the add-on (Python files + compiled extension) into the user's scripts
