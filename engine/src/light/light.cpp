@@ -179,6 +179,10 @@ std::optional<LightSample> Light::sample(const Vec3& p, float u1, float u2) cons
     }
     case LightType::Area: {
       if (!(area > 0)) return std::nullopt;
+      // One-sided: from behind the lamp's plane, or in it, no point of the lamp is seen
+      // from its emitting side (every cos_l below would be <= 0). Decided before the
+      // sample is built: the Cornell box's ceiling lies 1 mm behind its lamp.
+      if (!(dot(p - position, direction) > 0)) return std::nullopt;
       const auto rect = subtended_from(p);
       Vec3 q, to_q;
       float d2;
