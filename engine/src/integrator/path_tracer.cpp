@@ -210,9 +210,13 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
       float w = 1.0f;
       if (!skip_mis) {
         const float cos_l = std::abs(dot(sp.ng, wo));
+        // The triangle's area as NEE samples it (a triangle too small or too large to
+        // be sampled is no emitter: pdf 0).
         const std::uint32_t emitter = scene_.emitter_of(hit.instance, hit.primitive);
-        const float pmf = emitter == LightTree::kNone ? 0.0f : lights.pmf(prev_p, prev_n, emitter);
-        const float light_pdf = cos_l > 0 ? pmf * hit.t * hit.t / (sp.area * cos_l) : 0.0f;
+        const float light_pdf = emitter != LightTree::kNone && cos_l > 0
+                                    ? lights.pmf(prev_p, prev_n, emitter) * hit.t * hit.t /
+                                          (lights.triangle_of(emitter).area * cos_l)
+                                    : 0.0f;
         w = power_heuristic(bsdf_pdf, light_pdf);
       }
       L.add(beta * mat.emission * w, state, kSymbolObjectEmission, bounces, first_split);

@@ -130,7 +130,7 @@ std::optional<EmitterSample> LightSampler::sample(const Vec3& p, const Vec3& n, 
     s->pdf *= pmf;
     return EmitterSample{*s, index};
   }
-  const EmissiveTriangle& tri = triangles_[index - lights_.size()];
+  const EmissiveTriangle& tri = triangle_of(index);
   const Point2 b = sample_uniform_triangle(u1, u2);
   const Vec3 q = tri.p0 + tri.e1 * b.x + tri.e2 * b.y;
   const Vec3 to_q = q - p;

@@ -80,7 +80,6 @@ SurfacePoint make_surface_point(const RenderScene& scene, const Ray& ray, const 
   sp.p_error = triangle_point_error(inst.to_world, mesh.positions[tri[0]], mesh.positions[tri[1]], mesh.positions[tri[2]]);
   // Huge triangles (edges above ~1e19) overflow a float cross product: see math/triangle.h.
   const Vec3 n_face = triangle_normal(e1, e2);
-  sp.area = float(triangle_area(e1, e2));  // +inf past float's range: such a triangle is no emitter
   sp.ng = n_face != Vec3(0.0f) ? n_face : -ray.direction;
   if (inst.negative_scale) sp.ng = -sp.ng;  // a mirrored object reverses the winding
 

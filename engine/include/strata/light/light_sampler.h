@@ -46,6 +46,8 @@ class LightSampler {
   const std::vector<Light>& lights() const { return lights_; }
   const std::vector<EmissiveTriangle>& triangles() const { return triangles_; }
   std::uint32_t emitter_count() const { return std::uint32_t(lights_.size() + triangles_.size()); }
+  /// The emissive triangle of an emitter index past the lamps.
+  const EmissiveTriangle& triangle_of(std::uint32_t emitter) const { return triangles_[emitter - lights_.size()]; }
   /// Lamps a ray can hit (area, point/spot with a radius), and a BVH over them that
   /// every ray traverses.
   const std::vector<std::uint32_t>& intersectable() const { return intersectable_; }

@@ -26,7 +26,6 @@ struct SurfacePoint {
   /// Unit tangent the anisotropic closures' roughness follows (scene_desc.h
   /// TangentSource), orthogonal to the smooth normal; zero when the material has none.
   Vec3 tangent{0.0f};
-  float area;  ///< of the hit triangle (world space)
   float u = 0, v = 0;  ///< UV map coordinates, when the mesh keeps them
   /// Change of (u, v) across one image pixel: pbrt-v4's approximate differentials
   /// (Camera::pixel_footprint) mapped through the triangle's UVs. Zero unless the mesh
