@@ -23,7 +23,7 @@ if ((${#missing[@]})); then
 fi
 
 # Profile-guided optimisation: an instrumented add-on renders the bench scenes
-# (scripts/profile_training.py, ~30 s), then the build compiles with the counts it
+# (scripts/profile_training.py, ~10 s), then the build compiles with the counts it
 # wrote. Retrained whenever the instrumented extension was rebuilt; without counts
 # (the training failed) the build is the same code, compiled without them.
 profile_build="$build/profile-generate"
