@@ -15,18 +15,13 @@ import os
 import sys
 
 import bpy
+from strata.engine import PASS_TOGGLES  # every Cycles-compatible pass Strata writes
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "blend_scenes"))
 import matched_settings  # noqa: E402
 
 SCENES = ("cornell", "caustic", "normalmap", "materials", "manylights")
-PASS_TOGGLES = ("use_pass_z", "use_pass_normal", "use_pass_uv", "use_pass_object_index",
-                "use_pass_material_index", "use_pass_diffuse_direct", "use_pass_diffuse_indirect",
-                "use_pass_diffuse_color", "use_pass_glossy_direct", "use_pass_glossy_indirect",
-                "use_pass_glossy_color", "use_pass_transmission_direct",
-                "use_pass_transmission_indirect", "use_pass_transmission_color", "use_pass_emit",
-                "use_pass_environment")
 
 
 def set_passes(layer, on):

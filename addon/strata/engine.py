@@ -64,6 +64,8 @@ _BLENDER_PASSES = (
     ("use_pass_emit", "Emit", "RGB", 'COLOR'),
     ("use_pass_environment", "Env", "RGB", 'COLOR'),
 )
+# Their toggles, for scripts that switch every pass on (scripts/profile_training.py).
+PASS_TOGGLES = tuple(toggle for toggle, *_ in _BLENDER_PASSES)
 
 
 def default_path_passes():

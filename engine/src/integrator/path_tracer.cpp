@@ -304,8 +304,8 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
 
     // BSDF sampling.
     const auto sample_bsdf = [&] {
-      // (multiple scattering or facet, escape): drawn only on the microsurface, so
-      // other points keep their random numbers.
+      // The facet pair (multiple scattering or facet, escape) is drawn only on the
+      // microsurface, so other points keep their random numbers.
       const Point2 u_facet = facets ? rng.at(bounces, PathSlot::Facet) : Point2{};
       // The lobe is picked by a third dimension of the direction's Sobol points, so the
       // directions each lobe draws stay stratified (a separate pair made them a random
