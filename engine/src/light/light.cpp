@@ -82,8 +82,11 @@ Light make_light(const LightDesc& d, const Vec3d& world_offset) {
       // Solid-angle sampling needs a true rectangle (a sheared parent makes a parallelogram).
       l.solid_angle_sampling = !l.ellipse && parallelogram > 0 &&
                                std::abs(dot(l.axis_u, l.axis_v)) <= 1e-4f * length(l.axis_u) * length(l.axis_v);
-      if (l.solid_angle_sampling)
+      if (l.solid_angle_sampling) {
         l.rectangle = RectangleFrame::make(l.position - (l.axis_u + l.axis_v) * 0.5f, l.axis_u, l.axis_v);
+        const float range = Light::kSolidAngleSamplingDiagonals * length(l.axis_u + l.axis_v);
+        l.solid_angle_max_distance2 = range * range;
+      }
       break;
     }
   }
@@ -133,6 +136,7 @@ float Light::spot_attenuation(const Vec3& light_to_point) const {
 
 std::optional<SphericalRectangle> Light::subtended_from(const Vec3& p) const {
   if (!solid_angle_sampling) return std::nullopt;
+  if (length_squared(p - position) > solid_angle_max_distance2) return std::nullopt;
   return SphericalRectangle::make(p, rectangle);
 }
 

@@ -223,6 +223,30 @@ TEST(LightSampling, AreaRectangleMatchesPdf) {
   expect_sampling_matches_pdf(make_light(d, {}), {0.3f, -0.2f, 0}, "rectangle");
 }
 
+// Beyond kSolidAngleSamplingDiagonals the rectangle is sampled by area: its pdf varies
+// over the lamp (d^2 / (A cos)) where the solid-angle pdf is one constant, and
+// intersect() must give the same pdf for the same direction.
+TEST(LightSampling, FarRectangleIsAreaSampledAndMatchesPdf) {
+  LightDesc d = lamp(LightType::Area, 1.0, 10.0f);
+  d.shape = AreaShape::Rectangle;
+  d.size_x = 0.3f;
+  d.size_y = 0.4f;  // diagonal 0.5: solid-angle sampling within 1.0 of the centre
+  const Light l = make_light(d, {});
+  const auto pdf_spread = [&](const Vec3& p) {
+    const auto a = l.sample(p, 0.05f, 0.05f), b = l.sample(p, 0.95f, 0.95f);
+    EXPECT_TRUE(a && b);
+    return a && b ? std::abs(a->pdf / b->pdf - 1.0f) : 0.0f;
+  };
+  const Vec3 near{0.2f, 0, 0.1f}, far{0.4f, 0, -0.02f};  // 0.92 and 1.10 from the lamp's centre (z = 1)
+  EXPECT_LT(pdf_spread(near), 1e-4f) << "solid-angle sampling: one pdf for every direction";
+  EXPECT_GT(pdf_spread(far), 0.05f) << "area sampling: the pdf follows d^2 / cos";
+  const auto s = l.sample(far, 0.3f, 0.6f);
+  ASSERT_TRUE(s);
+  const float cos_l = -dot(l.direction, s->wi);
+  EXPECT_NEAR(s->pdf, s->distance * s->distance / (l.area * cos_l), 1e-4f * s->pdf);
+  expect_sampling_matches_pdf(l, far, "far rectangle");
+}
+
 TEST(LightSampling, AreaEllipseMatchesPdf) {
   LightDesc d = lamp(LightType::Area, 1.0, 10.0f);
   d.shape = AreaShape::Ellipse;

@@ -31,6 +31,12 @@ struct LightHit {
 };
 
 struct Light {
+  /// A rectangular lamp is sampled by solid angle up to this many diagonals from its
+  /// centre and by area beyond. Far away both pdfs are nearly alike across the lamp,
+  /// and area sampling costs no roots: on the Cornell box, 0.93x the time for 1.02x
+  /// the relMSE at equal samples (twice as far: 0.97x / 1.01x; once: 0.92x / 1.07x).
+  static constexpr float kSolidAngleSamplingDiagonals = 2.0f;
+
   LightType type = LightType::Point;
   Vec3 position;      ///< camera-relative; area: centre
   Vec3 direction;     ///< unit; spot axis / sun direction of travel / area normal (emitting side)
@@ -38,6 +44,7 @@ struct Light {
   bool ellipse = false;
   bool solid_angle_sampling = false;  ///< area: a rectangle with orthogonal edges
   RectangleFrame rectangle;  ///< area, solid-angle sampling: the lamp's frame (built once)
+  float solid_angle_max_distance2 = 0;  ///< area: squared distance beyond which it is area-sampled
   float radius = 0;   ///< point, spot
   float area = 0;     ///< area: emitting surface
   float cos_spot = -1, spot_smooth = 0;  ///< spot: cos(size/2), (1 - cos) * blend
