@@ -71,13 +71,21 @@ SurfacePoint make_surface_point(const RenderScene& scene, const Ray& ray, const 
   const RenderInstance& inst = scene.instance(hit.instance);
   const RenderMesh& mesh = scene.mesh(inst.mesh);
   const auto& tri = mesh.triangles[hit.primitive];
-  const Vec3 p0 = inst.to_world.point(mesh.positions[tri[0]]);
-  const Vec3 e1 = inst.to_world.point(mesh.positions[tri[1]]) - p0;
-  const Vec3 e2 = inst.to_world.point(mesh.positions[tri[2]]) - p0;
+  // A flattened object's world vertices are stored (the very ones traced): neither a
+  // transform nor its object-space vertices (another cache line) are needed.
+  const std::vector<Vec3>& world = scene.flattened_positions(hit.instance);
+  const auto world_vertex = [&](std::uint32_t v) {
+    return world.empty() ? inst.to_world.point(mesh.positions[v]) : world[v];
+  };
+  const Vec3 p0 = world_vertex(tri[0]);
+  const Vec3 e1 = world_vertex(tri[1]) - p0;
+  const Vec3 e2 = world_vertex(tri[2]) - p0;
 
   SurfacePoint sp;
   sp.p = p0 + e1 * hit.u + e2 * hit.v;
-  sp.p_error = triangle_point_error(inst.to_world, mesh.positions[tri[0]], mesh.positions[tri[1]], mesh.positions[tri[2]]);
+  sp.p_error = world.empty() ? triangle_point_error(inst.to_world, mesh.positions[tri[0]], mesh.positions[tri[1]],
+                                                     mesh.positions[tri[2]])
+                             : traced_triangle_point_error(p0, world[tri[1]], world[tri[2]]);
   // Huge triangles (edges above ~1e19) overflow a float cross product: see math/triangle.h.
   const Vec3 n_face = triangle_normal(e1, e2);
   sp.ng = n_face != Vec3(0.0f) ? n_face : -ray.direction;

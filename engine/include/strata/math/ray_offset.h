@@ -26,6 +26,14 @@ inline Vec3 triangle_point_error(const Affine& to_world, const Vec3& q0, const V
   return sum * error_gamma(12);
 }
 
+/// The same bound when w0, w1, w2 are the traced triangle's own float vertices (a
+/// flattened mesh): only the interpolation rounds, within gamma(4) (2|w0| + |w1| + |w2|);
+/// kept at the transformed bound's gamma(12) and 3|w0|, and it reads no object-space
+/// vertices.
+inline Vec3 traced_triangle_point_error(const Vec3& w0, const Vec3& w1, const Vec3& w2) {
+  return (abs(w0) * 3.0f + abs(w1) + abs(w2)) * error_gamma(12);
+}
+
 /// `n` is the geometric normal on the side the new ray leaves to (need not be unit).
 inline Vec3 offset_ray_origin(const Vec3& p, const Vec3& p_error, const Vec3& n) {
   const float d = std::abs(n.x) * p_error.x + std::abs(n.y) * p_error.y + std::abs(n.z) * p_error.z;
