@@ -13,7 +13,11 @@ each threshold. Measured: wall time of the render and relMSE against the cached
 Cycles reference of compare_cycles.py (same key: rendered once per machine), and
 time x relMSE, whose inverse is the efficiency (an unbiased renderer's time x
 relMSE stays constant as it converges). The Cycles / Strata ratio of time x relMSE
-above 1 means Strata reaches a given error sooner. Nothing is asserted about speed.
+above 1 means Strata reaches a given error sooner. Each threshold is rendered --seeds
+times per engine (seeds 0, 1, ...; default 2, engines in turn) and its figures are the
+renders' means: at the loose thresholds a render takes 0.2-0.3 s and its error is
+one seed's few bright paths, so one seed moved the ratios by ~0.1. Nothing is asserted
+about speed.
 
 --quick (ctest bench_adaptive_quick): 32 x 32 px, threshold 0.1, at most 64 samples,
 reference 256 samples, to check the harness runs end to end.
@@ -36,10 +40,11 @@ def parse_args():
     p.add_argument("--scenes", default="", help="comma-separated names (default: all)")
     p.add_argument("--thresholds", help="comma-separated noise thresholds")
     p.add_argument("--max-samples", type=int)
+    p.add_argument("--seeds", type=int, help="renders per engine and threshold (default 2; --quick 1)")
     a = p.parse_args(argv)
     a.given = {k for k in ("resolution", "ref_samples") if getattr(a, k) is not None}
-    quick = dict(resolution=32, thresholds="0.1", max_samples=64, ref_samples=256)
-    full = dict(resolution=128, thresholds="0.1,0.03,0.01", max_samples=4096, ref_samples=4096)
+    quick = dict(resolution=32, thresholds="0.1", max_samples=64, ref_samples=256, seeds=1)
+    full = dict(resolution=128, thresholds="0.1,0.03,0.01", max_samples=4096, ref_samples=4096, seeds=2)
     for k, v in (quick if a.quick else full).items():
         if getattr(a, k) is None:
             setattr(a, k, v)
@@ -62,24 +67,30 @@ def run_scene(path, args, ref):
     for engine in C.ENGINES:   # warm-up, not counted
         U.render(C.prepare(path, args, 1, 0), engine)
     for threshold in args.thresholds:
-        for engine in C.ENGINES:
-            scene = C.prepare(path, args, args.max_samples, 0)
-            adaptive(scene, engine, threshold)
-            pixels, seconds = U.render(scene, engine)
-            U.check_finite(pixels, f"{engine} threshold {threshold}")
-            row = dict(engine=engine, threshold=threshold, seconds=seconds,
-                       relmse=U.rel_mse(pixels, ref),
-                       mean_ratio=float(U.rgb(pixels).mean() / U.rgb(ref).mean()))
-            print(f"bench: {C.LABEL[engine]:6s} threshold {threshold:g}: {seconds:.3f} s, "
-                  f"relMSE {row['relmse']:.4e}, mean ratio {row['mean_ratio']:.4f}", flush=True)
-            rows.append(row)
+        per_seed = {engine: [] for engine in C.ENGINES}
+        for seed in range(args.seeds):
+            for engine in C.ENGINES:
+                scene = C.prepare(path, args, args.max_samples, seed)
+                adaptive(scene, engine, threshold)
+                pixels, seconds = U.render(scene, engine)
+                U.check_finite(pixels, f"{engine} threshold {threshold} seed {seed}")
+                relmse = U.rel_mse(pixels, ref)
+                mean_ratio = float(U.rgb(pixels).mean() / U.rgb(ref).mean())
+                print(f"bench: {C.LABEL[engine]:6s} threshold {threshold:g} seed {seed}: {seconds:.3f} s, "
+                      f"relMSE {relmse:.4e}, mean ratio {mean_ratio:.4f}", flush=True)
+                per_seed[engine].append((seconds, relmse, mean_ratio))
+        for engine, runs in per_seed.items():
+            seconds, relmse, mean_ratio = (sum(x) / len(runs) for x in zip(*runs))
+            rows.append(dict(engine=engine, threshold=threshold, seconds=seconds, relmse=relmse,
+                             mean_ratio=mean_ratio))
     return rows
 
 
 def table(name, args, rows, floor):
     by = {(r["engine"], r["threshold"]): r for r in rows}
     lines = [f"### {name}", "", f"{args.resolution[0]}x{args.resolution[1]} px, at most "
-             f"{args.max_samples} samples; reference floor {floor:.2e}.", "",
+             f"{args.max_samples} samples; reference floor {floor:.2e}; means over {args.seeds} "
+             f"seed{'s' if args.seeds > 1 else ''}.", "",
              "| threshold | Strata s | Cycles s | Strata relMSE | Cycles relMSE | "
              "Strata mean / ref | Cycles time x relMSE / Strata's |",
              "|---:|---:|---:|---:|---:|---:|---:|"]
