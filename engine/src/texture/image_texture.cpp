@@ -280,7 +280,11 @@ TextureSet::TextureSet(const std::vector<TextureDesc>& textures, const std::stri
       const int gray_alpha[] = {0, 0, 0, 1}, gray[] = {0, 0, 0, -1}, rgb[] = {0, 1, 2, -1}, full[] = {0, 1, 2, 3};
       const float fill[] = {0, 0, 0, 1};
       const int* order = nch == 1 ? gray : nch == 2 ? gray_alpha : nch == 3 ? rgb : full;
-      OIIO::ImageBufAlgo::channels(rgba, buf, 4, OIIO::cspan<int>(order, 4), OIIO::cspan<float>(fill, 4));
+      // Named R, G, B, A: with the source's names (a grey file's Y, repeated) the texture
+      // lookups read a grey image's green as 1 and its alpha as the grey.
+      const std::string names[] = {"R", "G", "B", "A"};
+      OIIO::ImageBufAlgo::channels(rgba, buf, 4, OIIO::cspan<int>(order, 4), OIIO::cspan<float>(fill, 4),
+                                   OIIO::cspan<std::string>(names, 4));
     }
     // OCIO below writes 4 floats per pixel in place: the buffer must hold exactly that.
     if (rgba.spec().format != OIIO::TypeDesc::FLOAT || !rgba.localpixels()) rgba = rgba.copy(OIIO::TypeDesc::FLOAT);

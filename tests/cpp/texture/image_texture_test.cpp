@@ -60,6 +60,39 @@ TEST(ImageTexture, TexelsAndColourSpaces) {
   EXPECT_EQ(set.lookup(1, 0.25f, 0.75f).alpha, 1.0f);
 }
 
+// Grey, grey + alpha and RGBA files become RGBA as Cycles reads them: grey into all
+// three colour channels, alpha 1 where the file has none, straight alpha kept.
+TEST(ImageTexture, GreyAndAlphaChannelsBecomeRgba) {
+  const auto dir = std::filesystem::temp_directory_path();
+  // One 2x1 row per layout: texel 0, then texel 1.
+  const float grey[] = {0.25f, 0.75f}, grey_alpha[] = {0.25f, 0.5f, 0.75f, 1.0f},
+              rgba[] = {0.1f, 0.2f, 0.3f, 0.4f, 0.5f, 0.6f, 0.7f, 0.8f};
+  std::vector<TextureDesc> descs;
+  for (const auto& [channels, pixels] : {std::pair<int, const float*>{1, grey}, {2, grey_alpha}, {4, rgba}}) {
+    const std::string path = (dir / ("strata_texture_test_" + std::to_string(channels) + ".exr")).string();
+    auto out = OIIO::ImageOutput::create(path);
+    OIIO::ImageSpec spec(2, 1, channels, OIIO::TypeDesc::FLOAT);
+    ASSERT_TRUE(out && out->open(path, spec) && out->write_image(OIIO::TypeDesc::FLOAT, pixels));
+    out->close();
+    descs.push_back(desc(path, "Non-Color", TextureExtension::Clip));
+  }
+  std::vector<std::string> warnings;
+  const TextureSet set(descs, "", warnings);
+  const auto expect = [&](std::uint32_t t, float u, Rgb c, float a) {
+    const TextureSample s = set.lookup(t, u, 0.5f);
+    EXPECT_NEAR(s.color.x, c.x, 1e-6f) << t << " " << u;
+    EXPECT_NEAR(s.color.y, c.y, 1e-6f) << t << " " << u;
+    EXPECT_NEAR(s.color.z, c.z, 1e-6f) << t << " " << u;
+    EXPECT_NEAR(s.alpha, a, 1e-6f) << t << " " << u;
+  };
+  expect(0, 0.25f, Rgb(0.25f), 1.0f);
+  expect(0, 0.75f, Rgb(0.75f), 1.0f);
+  expect(1, 0.25f, Rgb(0.25f), 0.5f);
+  expect(1, 0.75f, Rgb(0.75f), 1.0f);
+  expect(2, 0.25f, Rgb(0.1f, 0.2f, 0.3f), 0.4f);
+  expect(2, 0.75f, Rgb(0.5f, 0.6f, 0.7f), 0.8f);
+}
+
 // Cycles keeps an 8-bit sRGB image as bytes and linearises after interpolating:
 // halfway between red (255, 0, 0) and green (0, 255, 0) red is linear(0.5) = 0.214,
 // not 0.5 (what interpolating linearised texels gives; 5 % brighter R and B on the
