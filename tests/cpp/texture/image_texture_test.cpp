@@ -76,6 +76,15 @@ TEST(ImageTexture, GreyAndAlphaChannelsBecomeRgba) {
     out->close();
     descs.push_back(desc(path, "Non-Color", TextureExtension::Clip));
   }
+  {  // and an 8-bit grey PNG, as Blender saves a BW image
+    const std::string path = (dir / "strata_texture_test_grey8.png").string();
+    const unsigned char bytes[] = {64, 191};
+    auto out = OIIO::ImageOutput::create(path);
+    OIIO::ImageSpec spec(2, 1, 1, OIIO::TypeDesc::UINT8);
+    ASSERT_TRUE(out && out->open(path, spec) && out->write_image(OIIO::TypeDesc::UINT8, bytes));
+    out->close();
+    descs.push_back(desc(path, "Non-Color", TextureExtension::Clip));
+  }
   std::vector<std::string> warnings;
   const TextureSet set(descs, "", warnings);
   const auto expect = [&](std::uint32_t t, float u, Rgb c, float a) {
@@ -91,6 +100,8 @@ TEST(ImageTexture, GreyAndAlphaChannelsBecomeRgba) {
   expect(1, 0.75f, Rgb(0.75f), 1.0f);
   expect(2, 0.25f, Rgb(0.1f, 0.2f, 0.3f), 0.4f);
   expect(2, 0.75f, Rgb(0.5f, 0.6f, 0.7f), 0.8f);
+  expect(3, 0.25f, Rgb(64.0f / 255.0f), 1.0f);
+  expect(3, 0.75f, Rgb(191.0f / 255.0f), 1.0f);
 }
 
 // Cycles keeps an 8-bit sRGB image as bytes and linearises after interpolating:
