@@ -1,6 +1,6 @@
 """Building blocks for the scene scripts in this folder and the scenes the tests
 build (tests/blender/strata_test_utils.py): emptying a file, node materials made of
-one shader, a uniform world. Deterministic: no random numbers, no time.
+one shader, an image-textured plane seen from above, a uniform world. Deterministic: no random numbers, no time.
 
 Run inside Blender.
 """
@@ -38,6 +38,33 @@ def diffuse_material(name, colour):
     """A Diffuse BSDF of roughness 0: Lambertian in Cycles as in Strata."""
     return _one_node_material(name, "ShaderNodeBsdfDiffuse",
                               {"Color": (*colour, 1.0), "Roughness": 0.0}, "BSDF", colour)
+
+
+def image_plane(scene, width, u_tiles=1, name="Plane"):
+    """A width x 2 plane in z = 0, UVs from (0, 0) to (u_tiles, 1), whose material is a
+    Diffuse BSDF of roughness 0 with an Image Texture node (no image yet) on its
+    Color, and an orthographic camera straight above that frames it: under a white
+    world each pixel is the texture's albedo. Returns (texture node, UV layer)."""
+    mat = diffuse_material(name, (0.8, 0.8, 0.8))
+    nodes = mat.node_tree.nodes
+    tex = nodes.new("ShaderNodeTexImage")
+    mat.node_tree.links.new(tex.outputs["Color"], nodes["Diffuse BSDF"].inputs["Color"])
+    half = 0.5 * width
+    mesh = bpy.data.meshes.new(name)
+    mesh.from_pydata([(-half, -1, 0), (half, -1, 0), (half, 1, 0), (-half, 1, 0)], [], [(0, 1, 2, 3)])
+    uv = mesh.uv_layers.new(name="UVMap")
+    for loop, (u, v) in zip(uv.data, ((0, 0), (u_tiles, 0), (u_tiles, 1), (0, 1))):
+        loop.uv = (u, v)
+    mesh.materials.append(mat)
+    scene.collection.objects.link(bpy.data.objects.new(name, mesh))
+    cam = bpy.data.cameras.new("Camera")
+    cam.type = 'ORTHO'
+    cam.ortho_scale = width
+    cam_ob = bpy.data.objects.new("Camera", cam)
+    cam_ob.location = (0, 0, 5)
+    scene.collection.objects.link(cam_ob)
+    scene.camera = cam_ob
+    return tex, uv
 
 
 def emission_material(name, colour, strength):

@@ -14,7 +14,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import strata_test_utils as U  # noqa: E402
-from scene_parts import clear_file, world  # noqa: E402
+from scene_parts import clear_file, image_plane, world  # noqa: E402
 
 W, H = 64, 32
 U.require_strata()
@@ -22,32 +22,8 @@ clear_file()
 scene = bpy.context.scene
 world(scene, (1.0, 1.0, 1.0))
 
-mat = bpy.data.materials.new("Grey")
-mat.use_nodes = True
-nodes = mat.node_tree.nodes
-nodes.clear()
-tex = nodes.new("ShaderNodeTexImage")
+tex, _ = image_plane(scene, 4.0, name="Grey")
 tex.extension = 'EXTEND'
-diffuse = nodes.new("ShaderNodeBsdfDiffuse")
-out = nodes.new("ShaderNodeOutputMaterial")
-mat.node_tree.links.new(tex.outputs["Color"], diffuse.inputs["Color"])
-mat.node_tree.links.new(diffuse.outputs["BSDF"], out.inputs["Surface"])
-
-mesh = bpy.data.meshes.new("Plane")
-mesh.from_pydata([(-2, -1, 0), (2, -1, 0), (2, 1, 0), (-2, 1, 0)], [], [(0, 1, 2, 3)])
-uv = mesh.uv_layers.new(name="UVMap")
-for loop, (u, v) in zip(uv.data, ((0, 0), (1, 0), (1, 1), (0, 1))):
-    loop.uv = (u, v)
-mesh.materials.append(mat)
-plane = bpy.data.objects.new("Plane", mesh)
-scene.collection.objects.link(plane)
-cam = bpy.data.cameras.new("Camera")
-cam.type = 'ORTHO'
-cam.ortho_scale = 4.0
-cam_ob = bpy.data.objects.new("Camera", cam)
-cam_ob.location = (0, 0, 5)
-scene.collection.objects.link(cam_ob)
-scene.camera = cam_ob
 U.matched_settings.apply(scene, samples=16, seed=0, resolution=(W, H), threads=2)
 
 # 8 px per texel: Linear blends the halves between the centres of texels 3 and 4.

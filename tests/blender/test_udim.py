@@ -16,7 +16,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import strata_test_utils as U  # noqa: E402
-from scene_parts import clear_file, world  # noqa: E402
+from scene_parts import clear_file, image_plane, world  # noqa: E402
 
 W, H = 96, 32
 U.require_strata()
@@ -41,34 +41,9 @@ image.reload()
 U.check(sorted(t.number for t in image.tiles) == [1001, 1002] and "<UDIM>" in image.filepath,
         f"Blender did not find the tiles: {[t.number for t in image.tiles]}, {image.filepath}")
 
-mat = bpy.data.materials.new("Tiles")
-mat.use_nodes = True
-nodes = mat.node_tree.nodes
-nodes.clear()
-tex = nodes.new("ShaderNodeTexImage")
+tex, uv = image_plane(scene, 6.0, u_tiles=3, name="Tiles")
 tex.image = image
 tex.interpolation = 'Closest'
-diffuse = nodes.new("ShaderNodeBsdfDiffuse")
-diffuse.inputs["Roughness"].default_value = 0.0
-out = nodes.new("ShaderNodeOutputMaterial")
-mat.node_tree.links.new(tex.outputs["Color"], diffuse.inputs["Color"])
-mat.node_tree.links.new(diffuse.outputs["BSDF"], out.inputs["Surface"])
-
-mesh = bpy.data.meshes.new("Plane")
-mesh.from_pydata([(-3, -1, 0), (3, -1, 0), (3, 1, 0), (-3, 1, 0)], [], [(0, 1, 2, 3)])
-uv = mesh.uv_layers.new(name="UVMap")
-for loop, (u, v) in zip(uv.data, ((0, 0), (3, 0), (3, 1), (0, 1))):
-    loop.uv = (u, v)
-mesh.materials.append(mat)
-plane = bpy.data.objects.new("Plane", mesh)
-scene.collection.objects.link(plane)
-cam = bpy.data.cameras.new("Camera")
-cam.type = 'ORTHO'
-cam.ortho_scale = 6.0
-cam_ob = bpy.data.objects.new("Camera", cam)
-cam_ob.location = (0, 0, 5)
-scene.collection.objects.link(cam_ob)
-scene.camera = cam_ob
 U.matched_settings.apply(scene, samples=16, seed=0, resolution=(W, H), threads=2)
 
 thirds = [np.zeros((H, W), bool) for _ in range(3)]
