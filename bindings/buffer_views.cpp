@@ -8,6 +8,8 @@
 #include <cstring>
 #include <sstream>
 
+#include "strata/math/transform.h"
+
 namespace strata::bindings {
 
 std::string FieldName::str() const {
@@ -323,6 +325,7 @@ Matrix4d to_matrix(py::handle obj, const FieldName& name) {
                             std::to_string(i % 4) + ") is not finite");
     }
   }
+  if (!is_affine_matrix(m)) throw py::value_error(name.str() + ": not an affine transform (last row must be 0 0 0 1)");
   return m;
 }
 
@@ -335,8 +338,14 @@ Color3 to_color(py::handle obj, const FieldName& name, bool allow_negative) {
   float v[3];
   for (int i = 0; i < 3; ++i) {
     const double x = number(c[i], name);
-    if (!std::isfinite(x) || std::abs(x) > 3.0e38) {
-      throw py::value_error(name.str() + ": component " + std::to_string(i) + " is not finite");
+    if (!std::isfinite(x)) throw py::value_error(name.str() + ": component " + std::to_string(i) + " is not finite");
+    // Far above any real colour, power or emission, and low enough that light summed
+    // over bounces and samples stays within float's range.
+    constexpr double kMaxComponent = 1e15;
+    if (std::abs(x) > kMaxComponent) {
+      std::ostringstream m;
+      m << name.str() << ": component " << i << " (" << x << ") is above " << kMaxComponent;
+      throw py::value_error(m.str());
     }
     if (!allow_negative && x < 0) {
       throw py::value_error(name.str() + ": component " + std::to_string(i) + " is negative (" +
@@ -345,6 +354,14 @@ Color3 to_color(py::handle obj, const FieldName& name, bool allow_negative) {
     v[i] = static_cast<float>(x);
   }
   return {v[0], v[1], v[2]};
+}
+
+std::int64_t to_int(const Integer& v, const FieldName& name, std::int64_t min, std::int64_t max) {
+  if (!v.fits || v.value < min || v.value > max) {
+    throw py::value_error(name.str() + ": must be an integer in [" + std::to_string(min) + ", " +
+                          std::to_string(max) + "], got " + (v.fits ? std::to_string(v.value) : "one beyond 64 bits"));
+  }
+  return v.value;
 }
 
 double to_finite(py::handle obj, const FieldName& name, double min, double max) {

@@ -64,6 +64,19 @@ Color3 to_color(py::handle obj, const FieldName& name, bool allow_negative);
 /// A finite double; `min`/`max` are inclusive bounds.
 double to_finite(py::handle obj, const FieldName& name, double min, double max);
 
+/// A Python int of any size as a binding argument: pybind11's own int conversion
+/// rejects one out of the C type's range with "incompatible function arguments",
+/// which names neither the field nor the range. to_int() checks it with both.
+struct Integer {
+  std::int64_t value = 0;
+  bool fits = true;  ///< false: beyond int64 (value is then 0)
+  Integer() = default;
+  Integer(std::int64_t v) : value(v) {}  // NOLINT: defaults in bindings are plain ints
+};
+
+/// `v` as an int in [min, max]; ValueError naming the field and the range otherwise.
+std::int64_t to_int(const Integer& v, const FieldName& name, std::int64_t min, std::int64_t max);
+
 /// Looks `value` up in `table`; raises ValueError listing the accepted strings.
 template <typename Enum>
 Enum to_enum(const std::string& value, const FieldName& name,
@@ -80,3 +93,36 @@ Enum to_enum(const std::string& value, const FieldName& name,
 }
 
 }  // namespace strata::bindings
+
+namespace pybind11::detail {
+
+/// Loads any Python int (or object with __index__, such as a numpy integer; not a
+/// float or a bool-like string) into strata::bindings::Integer, recording overflow.
+template <>
+struct type_caster<strata::bindings::Integer> {
+  PYBIND11_TYPE_CASTER(strata::bindings::Integer, const_name("int"));
+
+  bool load(handle src, bool) {
+    if (!src || PyFloat_Check(src.ptr()) || !PyIndex_Check(src.ptr())) return false;
+    object index = reinterpret_steal<object>(PyNumber_Index(src.ptr()));
+    if (!index) {
+      PyErr_Clear();
+      return false;
+    }
+    int overflow = 0;
+    const long long v = PyLong_AsLongLongAndOverflow(index.ptr(), &overflow);
+    if (v == -1 && PyErr_Occurred()) {
+      PyErr_Clear();
+      return false;
+    }
+    value.value = overflow ? 0 : v;
+    value.fits = overflow == 0;
+    return true;
+  }
+
+  static handle cast(const strata::bindings::Integer& v, return_value_policy, handle) {
+    return PyLong_FromLongLong(v.value);
+  }
+};
+
+}  // namespace pybind11::detail

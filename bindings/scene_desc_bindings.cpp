@@ -73,6 +73,27 @@ std::size_t checked_index(std::size_t index, std::size_t size, const char* what)
   return index;
 }
 
+/// The bytes of a packed file from any buffer (bytes, bytearray, memoryview, numpy),
+/// in logical order: a strided or reversed view is gathered through its strides.
+std::vector<std::uint8_t> packed_bytes(py::handle data, const std::string& image) {
+  if (!PyObject_CheckBuffer(data.ptr()) || py::isinstance<py::str>(data))
+    throw py::type_error("image '" + image + "': data must be bytes-like (the packed file)");
+  Py_buffer view;
+  if (PyObject_GetBuffer(data.ptr(), &view, PyBUF_FULL_RO) != 0) {
+    PyErr_Clear();
+    throw py::type_error("image '" + image + "': data cannot be read as a buffer");
+  }
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(view.len));
+  const int copied = bytes.empty() ? 0 : PyBuffer_ToContiguous(bytes.data(), &view, view.len, 'C');
+  PyBuffer_Release(&view);
+  if (copied != 0) {
+    PyErr_Clear();
+    throw py::type_error("image '" + image + "': data cannot be copied from its buffer");
+  }
+  if (bytes.empty()) throw py::value_error("image '" + image + "': data (packed file) is empty");
+  return bytes;
+}
+
 // ---- add_* methods ------------------------------------------------------------
 
 std::size_t add_mesh(SceneDesc& scene, const std::string& name, py::handle positions,
@@ -234,12 +255,7 @@ std::size_t add_texture(SceneDesc& scene, const std::string& name, const std::st
     }
     if (t.udim_tiles.empty()) throw py::value_error("image '" + name + "': udim_tiles is empty");
   } else if (!data.is_none()) {
-    if (!PyObject_CheckBuffer(data.ptr()) || py::isinstance<py::str>(data))
-      throw py::type_error("image '" + name + "': data must be bytes-like (the packed file)");
-    const py::buffer_info info = py::reinterpret_borrow<py::buffer>(data).request();
-    const auto* bytes = static_cast<const std::uint8_t*>(info.ptr);
-    t.data.assign(bytes, bytes + info.size * info.itemsize);
-    if (t.data.empty()) throw py::value_error("image '" + name + "': data (packed file) is empty");
+    t.data = packed_bytes(data, name);
   } else if (path.empty()) {
     throw py::value_error("image '" + name + "': needs a path or packed data");
   }
@@ -319,7 +335,7 @@ std::size_t add_light(SceneDesc& scene, const std::string& name, const std::stri
 void set_camera(SceneDesc& scene, const std::string& projection, py::handle matrix,
                 py::handle half_width, py::handle half_height, py::handle shift_x,
                 py::handle shift_y, py::handle clip_start, py::handle clip_end,
-                py::handle aperture_radius, py::handle focus_distance, int aperture_blades,
+                py::handle aperture_radius, py::handle focus_distance, const Integer& aperture_blades,
                 py::handle aperture_rotation, py::handle aperture_ratio) {
   auto field = [](const char* n) { return FieldName{"camera", "", n}; };
   CameraDesc cam;
@@ -327,13 +343,14 @@ void set_camera(SceneDesc& scene, const std::string& projection, py::handle matr
                                        {{"PERSP", Projection::Perspective},
                                         {"ORTHO", Projection::Orthographic}});
   cam.camera_to_world = to_matrix(matrix, field("matrix"));
-  cam.half_width = to_finite(half_width, field("half_width"), 0, kInf);
-  cam.half_height = to_finite(half_height, field("half_height"), 0, kInf);
+  const double extent = kMaxCameraExtent;
+  cam.half_width = to_finite(half_width, field("half_width"), 0, extent);
+  cam.half_height = to_finite(half_height, field("half_height"), 0, extent);
   if (cam.half_width <= 0 || cam.half_height <= 0) {
     throw py::value_error("camera: half_width and half_height must be > 0");
   }
-  cam.shift_x = to_finite(shift_x, field("shift_x"), -kInf, kInf);
-  cam.shift_y = to_finite(shift_y, field("shift_y"), -kInf, kInf);
+  cam.shift_x = to_finite(shift_x, field("shift_x"), -extent, extent);
+  cam.shift_y = to_finite(shift_y, field("shift_y"), -extent, extent);
   cam.clip_start = to_finite(clip_start, field("clip_start"), 0, kInf);
   cam.clip_end = to_finite(clip_end, field("clip_end"), 0, kInf);
   if (!(cam.clip_end > cam.clip_start)) {
@@ -341,17 +358,15 @@ void set_camera(SceneDesc& scene, const std::string& projection, py::handle matr
                           ") must be greater than clip_start (" +
                           std::to_string(cam.clip_start) + ")");
   }
-  cam.aperture_radius = to_finite(aperture_radius, field("aperture_radius"), 0, kInf);
-  cam.focus_distance = to_finite(focus_distance, field("focus_distance"), 0, kInf);
+  cam.aperture_radius = to_finite(aperture_radius, field("aperture_radius"), 0, extent);
+  cam.focus_distance = to_finite(focus_distance, field("focus_distance"), 0, extent);
   if (cam.aperture_radius > 0 && cam.focus_distance <= 0) {
     throw py::value_error("camera: focus_distance must be > 0 when aperture_radius > 0");
   }
-  if (aperture_blades < 0) throw py::value_error("camera: aperture_blades must be >= 0");
-  cam.aperture_blades = aperture_blades;
+  cam.aperture_blades = int(to_int(aperture_blades, field("aperture_blades"), 0, 1024));
   cam.aperture_rotation =
       to_finite(aperture_rotation, field("aperture_rotation"), -kInf, kInf);
-  cam.aperture_ratio = to_finite(aperture_ratio, field("aperture_ratio"), 0, kInf);
-  if (cam.aperture_ratio <= 0) throw py::value_error("camera: aperture_ratio must be > 0");
+  cam.aperture_ratio = to_finite(aperture_ratio, field("aperture_ratio"), kMinApertureRatio, kMaxApertureRatio);
   scene.camera = cam;
 }
 

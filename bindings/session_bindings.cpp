@@ -39,8 +39,9 @@ Session* make_session(const SceneDesc& scene, const RenderSettings& settings,
 }
 
 bool wait(Session& s, double timeout) {
-  if (!std::isfinite(timeout) || timeout < 0) {
-    throw py::value_error("Session.wait: timeout must be a finite number of seconds >= 0");
+  if (std::isnan(timeout) || timeout < 0) {
+    throw py::value_error("Session.wait: timeout must be a number of seconds >= 0 (inf: until finished), got " +
+                          std::to_string(timeout));
   }
   py::gil_scoped_release release;
   return s.wait(timeout);
@@ -125,7 +126,8 @@ void bind_session(py::module_& m) {
       .def("start", &Session::start, "Starts rendering in the background; returns at once.")
       .def("cancel", &Session::cancel, "Asks the render to stop; returns at once.")
       .def("wait", &wait, "timeout"_a,
-           "Waits up to `timeout` seconds (GIL released); True once the render finished.")
+           "Waits up to `timeout` seconds (GIL released; inf: until the render ends); True once\n"
+           "the render finished. Any number of threads may wait at once.")
       .def("progress", &Session::progress)
       .def("warnings", &Session::warnings)
       .def("kernel", &Session::kernel,

@@ -27,20 +27,17 @@ std::string filter_name(FilterType f) {
   return "?";
 }
 
-int bounces(int v, const char* field) {
-  if (v < 0 || v > 1024) {
-    throw py::value_error(std::string("render settings: ") + field + " must be in [0, 1024], got " +
-                          std::to_string(v));
-  }
-  return v;
-}
+FieldName setting(const char* field) { return {"render settings", "", field}; }
 
-RenderSettings make_settings(std::int64_t samples, std::int64_t seed, int max_bounces,
-                             int diffuse_bounces, int glossy_bounces, int transmission_bounces,
-                             const std::string& filter, double filter_width, int threads,
+int bounces(const Integer& v, const char* field) { return int(to_int(v, setting(field), 0, 1024)); }
+
+RenderSettings make_settings(const Integer& samples, const Integer& seed, const Integer& max_bounces,
+                             const Integer& diffuse_bounces, const Integer& glossy_bounces,
+                             const Integer& transmission_bounces, const std::string& filter, double filter_width,
+                             const Integer& threads,
                              double time_limit, bool film_transparent, py::handle passes,
                              const std::string& sampler, bool use_adaptive_sampling,
-                             double adaptive_threshold, std::int64_t adaptive_min_samples,
+                             double adaptive_threshold, const Integer& adaptive_min_samples,
                              const std::string& shading_normals, const std::string& light_sampling,
                              const std::string& normal_map_mode, bool general_kernel,
                              bool watertight_intersection, bool flatten_meshes) {
@@ -63,10 +60,9 @@ RenderSettings make_settings(std::int64_t samples, std::int64_t seed, int max_bo
                           std::to_string(adaptive_threshold));
   }
   s.adaptive_threshold = static_cast<float>(adaptive_threshold);
-  if (adaptive_min_samples < 0 || adaptive_min_samples > 0xffffffffll) {
-    throw py::value_error("render settings: adaptive_min_samples must be >= 0 (0: automatic)");
-  }
-  s.adaptive_min_samples = static_cast<std::uint32_t>(adaptive_min_samples);
+  s.adaptive_min_samples =
+      static_cast<std::uint32_t>(to_int(adaptive_min_samples, setting("adaptive_min_samples (0: automatic)"), 0,
+                                        0xffffffffll));
   s.sampler = to_enum<SamplerType>(sampler, {"render settings", "", "sampler"},
                                    {{"SOBOL", SamplerType::Sobol}, {"INDEPENDENT", SamplerType::Independent}});
   // passes: (name, kind, expression) with kind 'PATH' (a light path expression) or the
@@ -92,13 +88,9 @@ RenderSettings make_settings(std::int64_t samples, std::int64_t seed, int max_bo
       s.passes.push_back(std::move(p));
     }
   }
-  if (samples < 1 || samples > 0xffffffffll) {
-    throw py::value_error("render settings: samples must be in [1, 2^32), got " +
-                          std::to_string(samples));
-  }
-  s.samples = static_cast<std::uint32_t>(samples);
+  s.samples = static_cast<std::uint32_t>(to_int(samples, setting("samples"), 1, 0xffffffffll));
   // Seeds follow Blender's integer property (may be negative): keep the low 32 bits.
-  s.seed = static_cast<std::uint32_t>(seed);
+  s.seed = static_cast<std::uint32_t>(to_int(seed, setting("seed"), INT64_MIN, INT64_MAX));
   s.max_bounces = bounces(max_bounces, "max_bounces");
   s.diffuse_bounces = bounces(diffuse_bounces, "diffuse_bounces");
   s.glossy_bounces = bounces(glossy_bounces, "glossy_bounces");
@@ -112,48 +104,34 @@ RenderSettings make_settings(std::int64_t samples, std::int64_t seed, int max_bo
                           std::to_string(filter_width));
   }
   s.filter_width = static_cast<float>(filter_width);
-  if (threads < 0) {
-    throw py::value_error("render settings: threads must be >= 0 (0: all cores), got " +
-                          std::to_string(threads));
-  }
-  s.threads = threads;
+  // Blender's own limit on render threads; far more would exhaust TBB's arena.
+  s.threads = int(to_int(threads, setting("threads (0: all cores)"), 0, kMaxThreads));
   if (!std::isfinite(time_limit) || time_limit < 0) {
-    throw py::value_error("render settings: time_limit must be >= 0 seconds (0: none)");
+    throw py::value_error("render settings: time_limit must be a finite number of seconds >= 0 (0: none), got " +
+                          std::to_string(time_limit));
   }
   s.time_limit = time_limit;
   s.film_transparent = film_transparent;
   return s;
 }
 
-FilmDesc make_film(int full_width, int full_height, int x0, int y0, std::optional<int> width,
-                   std::optional<int> height) {
+FilmDesc make_film(const Integer& full_width_arg, const Integer& full_height_arg, const Integer& x0_arg,
+                   const Integer& y0_arg, std::optional<Integer> width_arg, std::optional<Integer> height_arg) {
   constexpr int kMaxSide = 65536;  // Blender's resolution limit
-  if (full_width <= 0 || full_height <= 0 || full_width > kMaxSide || full_height > kMaxSide) {
-    throw py::value_error("film: full_width and full_height must be in [1, 65536], got " +
-                          std::to_string(full_width) + " x " + std::to_string(full_height));
-  }
-  if (x0 < 0 || y0 < 0 || x0 >= full_width || y0 >= full_height) {
-    throw py::value_error("film: region origin (" + std::to_string(x0) + ", " +
-                          std::to_string(y0) + ") lies outside the " + std::to_string(full_width) +
-                          " x " + std::to_string(full_height) + " frame");
-  }
+  auto field = [](const char* n) { return FieldName{"film", "", n}; };
+  const int full_width = int(to_int(full_width_arg, field("full_width"), 1, kMaxSide));
+  const int full_height = int(to_int(full_height_arg, field("full_height"), 1, kMaxSide));
+  const int x0 = int(to_int(x0_arg, field("x0"), 0, full_width - 1));
+  const int y0 = int(to_int(y0_arg, field("y0"), 0, full_height - 1));
+  const int width = width_arg ? int(to_int(*width_arg, field("width"), 1, full_width - x0)) : full_width - x0;
+  const int height = height_arg ? int(to_int(*height_arg, field("height"), 1, full_height - y0)) : full_height - y0;
   FilmDesc f;
   f.full_width = full_width;
   f.full_height = full_height;
   f.x0 = x0;
   f.y0 = y0;
-  f.width = width.value_or(full_width - x0);
-  f.height = height.value_or(full_height - y0);
-  if (f.width <= 0 || f.height <= 0) {
-    throw py::value_error("film: region size must be > 0, got " + std::to_string(f.width) +
-                          " x " + std::to_string(f.height));
-  }
-  if (x0 + f.width > full_width || y0 + f.height > full_height) {
-    throw py::value_error("film: region (" + std::to_string(x0) + ", " + std::to_string(y0) +
-                          ") + " + std::to_string(f.width) + " x " + std::to_string(f.height) +
-                          " extends beyond the " + std::to_string(full_width) + " x " +
-                          std::to_string(full_height) + " frame");
-  }
+  f.width = width;
+  f.height = height;
   return f;
 }
 

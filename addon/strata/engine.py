@@ -6,6 +6,7 @@ Blender's Python thread: progress bar, stats line, Esc, periodic previews, and
 finally the pixels into the RenderResult. `begin_result` is always paired with
 `end_result` (an unpaired one crashes Blender 3.4 when it writes EXR), and errors go
 through `report` + `error_set` so `blender -b` exits non-zero."""
+import functools
 import math
 import os
 import sys
@@ -74,8 +75,10 @@ def default_path_passes():
     return _core.default_path_passes() if _core is not None else []
 
 
+@functools.lru_cache(maxsize=256)
 def check_light_path_expression(expression):
-    """(ok, message, position) for a light path expression."""
+    """(ok, message, position) for a light path expression. Remembered: the pass list
+    checks every expression on every redraw."""
     if _core is None:
         return True, "", -1
     return _core.check_light_path_expression(expression)

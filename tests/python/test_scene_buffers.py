@@ -289,8 +289,8 @@ def test_camera(scene):
     (dict(half_height=-1.0), "camera: half_height"),
     (dict(clip_start=10.0, clip_end=1.0), "clip_end .* must be greater than clip_start"),
     (dict(aperture_radius=0.1, focus_distance=0.0), "focus_distance must be > 0"),
-    (dict(aperture_ratio=0.0), "aperture_ratio must be > 0"),
-    (dict(aperture_blades=-1), "aperture_blades must be >= 0"),
+    (dict(aperture_ratio=0.0), r"camera: aperture_ratio: 0 is out of range \[0.001, 1000\]"),
+    (dict(aperture_blades=-1), r"camera: aperture_blades: must be an integer in \[0, 1024\]"),
     (dict(matrix=np.eye(4)[:3]), "camera: matrix"),
     (dict(shift_x=math.inf), "camera: shift_x: must be finite"),
 ])

@@ -68,8 +68,9 @@ def test_empty_world_renders_background(core):
 def test_core_errors_are_value_errors(core, quad):
     """strata::Error thrown by the core (not the bindings) arrives as ValueError."""
     scene = quad_scene(core)
-    # The bindings accept any finite matrix; the core rejects a degenerate camera.
-    scene.set_camera(projection="PERSP", matrix=((0.0,) * 4,) * 4, half_width=0.5, half_height=0.5)
+    # The bindings accept any finite affine matrix; the core rejects a degenerate camera.
+    zero = ((0.0,) * 4,) * 3 + ((0.0, 0.0, 0.0, 1.0),)
+    scene.set_camera(projection="PERSP", matrix=zero, half_width=0.5, half_height=0.5)
     with pytest.raises(ValueError, match="camera: its matrix is degenerate"):
         core.Session(scene, core.RenderSettings(samples=1), core.FilmDesc(8, 8))
     session = core.Session(quad, core.RenderSettings(samples=1), core.FilmDesc(8, 8))
@@ -102,7 +103,7 @@ def test_unknown_pass(core, quad):
 def test_wait_validation(core, quad):
     session = core.Session(quad, core.RenderSettings(samples=1), core.FilmDesc(8, 8))
     session.start()
-    for bad in (-1.0, math.nan, math.inf):
+    for bad in (-1.0, math.nan):
         with pytest.raises(ValueError, match="timeout"):
             session.wait(bad)
     assert session.wait(30.0)

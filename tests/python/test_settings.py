@@ -32,16 +32,16 @@ def test_render_settings_are_read_only(core):
 
 
 @pytest.mark.parametrize("kwargs,message", [
-    (dict(samples=0), "samples must be in"),
-    (dict(samples=-5), "samples must be in"),
-    (dict(max_bounces=-1), "max_bounces must be in"),
-    (dict(diffuse_bounces=5000), "diffuse_bounces must be in"),
+    (dict(samples=0), r"samples: must be an integer in \[1, 4294967295\], got 0"),
+    (dict(samples=-5), "samples: must be an integer in"),
+    (dict(max_bounces=-1), r"max_bounces: must be an integer in \[0, 1024\]"),
+    (dict(diffuse_bounces=5000), "diffuse_bounces: must be an integer in"),
     (dict(filter="MITCHELL"), r"filter: unknown value 'MITCHELL' \(expected one of 'BLACKMAN_HARRIS', 'GAUSSIAN', 'BOX'\)"),
     (dict(filter_width=0.0), "filter_width must be in"),
     (dict(filter_width=math.nan), "filter_width must be in"),
-    (dict(threads=-1), "threads must be >= 0"),
-    (dict(time_limit=-1.0), "time_limit must be >= 0"),
-    (dict(time_limit=math.inf), "time_limit must be >= 0"),
+    (dict(threads=-1), r"threads \(0: all cores\): must be an integer in \[0, 1024\]"),
+    (dict(time_limit=-1.0), "time_limit must be a finite number of seconds >= 0"),
+    (dict(time_limit=math.inf), "time_limit must be a finite number"),
     (dict(light_sampling="UNIFORM"), r"light_sampling: unknown value 'UNIFORM' \(expected one of 'TREE', 'POWER'\)"),
 ])
 def test_render_settings_validation(core, kwargs, message):
@@ -64,13 +64,13 @@ def test_film_defaults_to_full_frame(core):
 
 
 @pytest.mark.parametrize("args,kwargs,message", [
-    ((0, 10), {}, "full_width and full_height must be in"),
-    ((10, -1), {}, "full_width and full_height must be in"),
-    ((10, 10), dict(x0=-1), "region origin .* lies outside"),
-    ((10, 10), dict(y0=10), "region origin .* lies outside"),
-    ((10, 10), dict(width=0), "region size must be > 0"),
-    ((10, 10), dict(x0=5, width=6), "extends beyond the 10 x 10 frame"),
-    ((10, 10), dict(y0=2, height=9), "extends beyond"),
+    ((0, 10), {}, r"film: full_width: must be an integer in \[1, 65536\]"),
+    ((10, -1), {}, "film: full_height: must be an integer in"),
+    ((10, 10), dict(x0=-1), r"film: x0: must be an integer in \[0, 9\]"),
+    ((10, 10), dict(y0=10), r"film: y0: must be an integer in \[0, 9\], got 10"),
+    ((10, 10), dict(width=0), r"film: width: must be an integer in \[1, 10\]"),
+    ((10, 10), dict(x0=5, width=6), r"film: width: must be an integer in \[1, 5\], got 6"),
+    ((10, 10), dict(y0=2, height=9), r"film: height: must be an integer in \[1, 8\]"),
 ])
 def test_film_validation(core, args, kwargs, message):
     with pytest.raises(ValueError, match=message):

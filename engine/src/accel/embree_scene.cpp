@@ -317,7 +317,32 @@ float far_limit(float tmax) { return std::min(tmax, std::numeric_limits<float>::
 
 }  // namespace
 
+bool EmbreeScene::traceable(const Ray& ray) const {
+  // Written so that NaN fails every test.
+  const auto within = [](const Vec3& v, float limit) {
+    return std::abs(v.x) <= limit && std::abs(v.y) <= limit && std::abs(v.z) <= limit;
+  };
+  return within(ray.origin, ray_reach_) && within(ray.direction, 2.0f) && !std::isnan(ray.tmin) &&
+         !std::isnan(ray.tmax);
+}
+
+bool EmbreeScene::can_instance(const Affine& to_world, float ray_reach) {
+  // Embree inverts the transform in float: its determinant must stay a normal float.
+  constexpr double kMinDeterminant = 1e-30, kMaxLocalCoordinate = 1e18;
+  const Affined m = Affined::from(to_world);
+  const double det = m.determinant3();
+  if (!(std::abs(det) >= kMinDeterminant) || !std::isfinite(det)) return false;
+  const Affined inverse_t = m.normal_matrix();
+  double norm = 0;  // the inverse's largest absolute row sum (rows of the inverse = columns here)
+  for (int r = 0; r < 3; ++r)
+    norm = std::max(norm, std::abs(inverse_t.m[r]) + std::abs(inverse_t.m[4 + r]) + std::abs(inverse_t.m[8 + r]));
+  const Vec3d t = m.translation();
+  const double farthest = norm * (std::max(double(ray_reach), 1.0) + max_component(abs(t)));
+  return farthest <= kMaxLocalCoordinate;
+}
+
 bool EmbreeScene::intersect(const Ray& ray, Hit& hit) const {
+  if (!traceable(ray)) return false;
   QueryContext context;
   rtcInitIntersectContext(&context.embree);
   RTCRayHit rh;
@@ -348,6 +373,7 @@ bool EmbreeScene::intersect(const Ray& ray, Hit& hit) const {
 }
 
 bool EmbreeScene::occluded(const Ray& ray) const {
+  if (!traceable(ray)) return false;
   QueryContext context;
   rtcInitIntersectContext(&context.embree);
   RTCRay r;

@@ -1,6 +1,7 @@
 // Camera ray generation (see camera/camera.h).
 #include "strata/camera/camera.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -12,6 +13,21 @@ namespace strata {
 namespace {
 
 bool positive_finite(double v) { return std::isfinite(v) && v > 0; }
+
+/// Rejects what would give rays Embree cannot take (huge or non-finite origins and
+/// directions); the bindings reject the same values with the field's name.
+void check_extents(const CameraDesc& d) {
+  const auto within = [](double v) { return std::abs(v) <= kMaxCameraExtent; };
+  if (!within(d.half_width) || !within(d.half_height) || !within(d.shift_x) || !within(d.shift_y))
+    throw Error("camera: the frame's size or shift exceeds " + std::to_string(kMaxCameraExtent) +
+                " (check focal length, orthographic scale and shift)");
+  if (!within(d.aperture_radius) || (d.aperture_radius > 0 && !within(d.focus_distance)))
+    throw Error("camera: the aperture radius and focus distance must be at most " + std::to_string(kMaxCameraExtent));
+  if (d.aperture_radius > 0 && !(d.aperture_ratio >= kMinApertureRatio && d.aperture_ratio <= kMaxApertureRatio))
+    throw Error("camera: the aperture ratio must be in [" + std::to_string(kMinApertureRatio) + ", " +
+                std::to_string(kMaxApertureRatio) + "]");
+  if (!std::isfinite(d.aperture_rotation)) throw Error("camera: the aperture rotation must be finite");
+}
 
 /// Where the ray from p + origin_offset along `dir` meets the plane through p with
 /// normal n, relative to p; zero when it runs parallel to the plane.
@@ -42,10 +58,13 @@ Camera::Camera(const CameraDesc& d, const FilmDesc& film, const Vec3d& world_off
       aperture_radius_(float(d.aperture_radius)),
       focus_distance_(float(d.focus_distance)),
       blades_(d.aperture_blades >= 3 ? d.aperture_blades : 0),
-      blade_rotation_(float(d.aperture_rotation)),
+      // Reduced in double: a huge rotation would round to an infinite float angle.
+      blade_rotation_(float(std::remainder(d.aperture_rotation, 2 * 3.14159265358979323846))),
       inv_aperture_ratio_(d.aperture_ratio > 0 ? float(1.0 / d.aperture_ratio) : 1.0f) {
+  check_extents(d);
   for (double v : d.camera_to_world)
     if (!std::isfinite(v)) throw Error("camera: its matrix has a non-finite entry");
+  if (!is_affine_matrix(d.camera_to_world)) throw Error("camera: its matrix is not affine (last row not 0 0 0 1)");
   if (!positive_finite(d.half_width) || !positive_finite(d.half_height))
     throw Error("camera: the frame has zero or invalid size (check focal length, sensor and resolution)");
   if (!(d.clip_start >= 0) || !(d.clip_end > d.clip_start))
@@ -74,6 +93,13 @@ Camera::Camera(const CameraDesc& d, const FilmDesc& film, const Vec3d& world_off
   m.translate(-world_offset);
   to_world_ = Affine::from(m);
   forward_ = normalize(-to_world_.column(2));
+}
+
+float Camera::ray_origin_reach() const {
+  float reach = aperture_radius_ * std::max(1.0f, inv_aperture_ratio_);
+  if (projection_ == Projection::Orthographic)
+    reach += std::hypot(half_width_ + std::abs(shift_x_), half_height_ + std::abs(shift_y_));
+  return reach;
 }
 
 PixelFootprint Camera::pixel_footprint(const Vec3& p, const Vec3& n) const {

@@ -25,6 +25,8 @@ constexpr float kMinSphereLightArea = 1e-30f;
 Light make_light(const LightDesc& d, const Vec3d& world_offset) {
   for (double v : d.light_to_world)
     if (!std::isfinite(v)) throw Error("light '" + d.name + "': its matrix has a non-finite entry");
+  if (!is_affine_matrix(d.light_to_world))
+    throw Error("light '" + d.name + "': its matrix is not affine (last row not 0 0 0 1)");
   const Rgb power{d.power.r, d.power.g, d.power.b};
   if (!is_finite(power)) throw Error("light '" + d.name + "': its power is not finite");
   if (!std::isfinite(d.radius) || !std::isfinite(d.angle) || !std::isfinite(d.size_x) || !std::isfinite(d.size_y) ||

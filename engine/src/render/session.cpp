@@ -17,6 +17,7 @@
 #include <limits>
 #include <optional>
 #include <mutex>
+#include <sstream>
 #include <thread>
 
 #include "strata/core/error.h"
@@ -74,6 +75,8 @@ std::vector<PassSpec> film_passes(const RenderSettings& s) {
   for (std::size_t k = 0; k < all.size(); ++k) {
     const PassRequest& p = all[k];
     if (p.name.empty()) throw Error("passes: a pass needs a name");
+    if (k < s.passes.size() && p.name.starts_with("__"))
+      throw Error("pass '" + p.name + "': names starting with '__' are reserved for Strata's own accumulators");
     for (const PassSpec& q : passes)
       if (q.name == p.name) throw Error("pass '" + p.name + "': the name is used twice");
     PassSpec spec{p.name, pass_channels(p.type), pass_is_first_sample_only(p.type)};
@@ -93,7 +96,9 @@ std::unique_ptr<LpeAutomaton> compile_path_passes(const RenderSettings& s) {
     if (p.type != PassType::PathClass) continue;
     try {
       LpeAutomaton({p.expression});  // compiled alone first, so an error names its pass
-    } catch (const LpeSyntaxError& e) {
+    } catch (const std::bad_alloc&) {
+      throw Error("pass '" + p.name + "': its light path expression needs more memory than there is; simplify it");
+    } catch (const std::exception& e) {  // a syntax error, or beyond the automaton's limits
       throw Error("pass '" + p.name + "': " + e.what());
     }
     expressions.push_back(p.expression);
@@ -101,7 +106,13 @@ std::unique_ptr<LpeAutomaton> compile_path_passes(const RenderSettings& s) {
   if (expressions.empty()) return nullptr;
   if (expressions.size() > LpeAutomaton::kMaxRules)
     throw Error("passes: at most " + std::to_string(LpeAutomaton::kMaxRules) + " path-class passes per render");
-  return std::make_unique<LpeAutomaton>(expressions);
+  try {
+    return std::make_unique<LpeAutomaton>(expressions);
+  } catch (const std::bad_alloc&) {
+    throw Error("passes: the path-class passes' expressions together need more memory than there is");
+  } catch (const std::exception& e) {
+    throw Error(std::string("passes: the path-class passes' expressions together: ") + e.what());
+  }
 }
 
 /// Where a film pass (after Combined) takes its per-sample value from.
@@ -216,6 +227,27 @@ struct PixelSums {
   }
 };
 
+/// The largest |value| one sample may add to a pass: 2^32 samples of it still sum
+/// within float's range, so no pass ever holds an infinity (or a NaN made from one).
+constexpr float kMaxSampleValue = 1e25f;
+
+bool in_film_range(const Vec3& v) {  // false for NaN
+  return std::abs(v.x) <= kMaxSampleValue && std::abs(v.y) <= kMaxSampleValue && std::abs(v.z) <= kMaxSampleValue;
+}
+
+/// Whether every value a sample adds to the film is finite and in range. A sample
+/// that is not is dropped from every pass, so that the passes still sum to Combined.
+bool sample_in_film_range(const PathResult& r, std::span<const Rgb> classes) {
+  if (!in_film_range(r.radiance)) return false;
+  for (std::uint32_t m = r.light_added; m; m &= m - 1)
+    if (!in_film_range(r.light[std::size_t(std::countr_zero(m))])) return false;
+  for (const Rgb& c : classes)
+    if (!in_film_range(c)) return false;
+  const FirstHit& f = r.first;
+  return in_film_range(f.diffuse_color) && in_film_range(f.glossy_color) && in_film_range(f.transmission_color) &&
+         in_film_range(f.normal) && std::isfinite(f.depth) && std::isfinite(f.u) && std::isfinite(f.v);
+}
+
 /// Writes a pass's sum over a pixel's round (after Combined) into `dst`.
 void pass_value(const PassSource& src, const PixelSums& p, double* dst) {
   const auto put = [dst](const PixelSums::Sum& v) { std::copy(v.begin(), v.end(), dst); };
@@ -240,12 +272,15 @@ void validate(const RenderSettings& s, const FilmDesc& f) {
   if (s.samples < 1) throw Error("render settings: samples must be at least 1");
   if (s.max_bounces < 0 || s.diffuse_bounces < 0 || s.glossy_bounces < 0 || s.transmission_bounces < 0)
     throw Error("render settings: bounce limits must not be negative");
+  if (s.threads < 0 || s.threads > kMaxThreads)
+    throw Error("render settings: threads must be in [0, " + std::to_string(kMaxThreads) + "] (0: all cores)");
   if (!(s.time_limit >= 0)) throw Error("render settings: the time limit must not be negative");
   if (s.use_adaptive_sampling && !(s.adaptive_threshold >= 0))
     throw Error("render settings: the adaptive threshold must not be negative (0: automatic)");
   if (f.full_width <= 0 || f.full_height <= 0) throw Error("film: the image size must be positive");
   if (f.width <= 0 || f.height <= 0) throw Error("film: the render region is empty");
-  if (f.x0 < 0 || f.y0 < 0 || f.x0 + f.width > f.full_width || f.y0 + f.height > f.full_height)
+  if (f.x0 < 0 || f.y0 < 0 || std::int64_t(f.x0) + f.width > f.full_width ||
+      std::int64_t(f.y0) + f.height > f.full_height)
     throw Error("film: the render region lies outside the image");
 }
 
@@ -346,11 +381,12 @@ struct Session::Impl {
                                                        u_lens.x, u_lens.y);
           std::fill_n(classes.begin(), class_count, Rgb(0.0f));
           PathResult r = tracer.trace(ray, rng, tile_rays, std::span(classes.data(), class_count));
-          if (!is_finite(r.radiance)) {
+          if (!sample_in_film_range(r, std::span<const Rgb>(classes.data(), class_count))) {
             ++dropped;  // never let one bad path poison a pixel: drop its light everywhere
             r.radiance = Rgb(0.0f);
             r.light.fill(Rgb(0.0f));
             r.light_added = 0;
+            r.first = FirstHit{};
             std::fill_n(classes.begin(), class_count, Rgb(0.0f));
           }
           const Rgb radiance = r.radiance;
@@ -427,13 +463,34 @@ struct Session::Impl {
     if (dropped_samples > 0) {
       std::lock_guard lock(mutex);
       warnings.push_back(std::to_string(dropped_samples.load()) +
-                         " samples gave a non-finite value and were dropped");
+                         " samples gave a non-finite or out-of-range value and were dropped");
     }
   }
 };
 
-Session::Session(const SceneDesc& scene, const RenderSettings& settings, const FilmDesc& film)
-    : impl_(std::make_unique<Impl>(scene, settings, film)) {}
+namespace {
+
+/// What an allocation failure while setting a session up means to a user: how much the
+/// film alone takes (the likeliest cause at huge resolutions).
+std::string out_of_memory_message(const RenderSettings& settings, const FilmDesc& film) {
+  std::size_t floats_per_pixel = 0;
+  for (const PassSpec& p : film_passes(settings)) floats_per_pixel += std::size_t(p.channels);
+  const double film_bytes = double(film.width) * film.height * (floats_per_pixel * sizeof(float) + sizeof(std::uint32_t));
+  std::ostringstream m;
+  m.precision(3);
+  m << "not enough memory for this render: its " << film.width << " x " << film.height << " film with "
+    << floats_per_pixel << " values per pixel alone needs " << film_bytes / double(1u << 30)
+    << " GiB; lower the resolution or the number of passes, or simplify the scene";
+  return m.str();
+}
+
+}  // namespace
+
+Session::Session(const SceneDesc& scene, const RenderSettings& settings, const FilmDesc& film) try
+    : impl_(std::make_unique<Impl>(scene, settings, film)) {
+} catch (const std::bad_alloc&) {
+  throw Error(out_of_memory_message(settings, film));
+}
 
 Session::~Session() {
   cancel();
@@ -472,13 +529,17 @@ bool Session::wait(double timeout_seconds) {
   Impl& s = *impl_;
   std::unique_lock lock(s.mutex);
   if (!s.started) throw Error("session: wait() before start()");
-  s.finished_cv.wait_for(lock, std::chrono::duration<double>(std::max(0.0, timeout_seconds)), [&] { return s.finished; });
-  if (!s.finished) return false;
-  if (s.worker.joinable()) {
-    lock.unlock();
-    s.worker.join();
-    lock.lock();
+  // Waited for in slices of at most an hour: a longer (or infinite) timeout would
+  // overflow the clock's count. Only the destructor joins the worker, so any number
+  // of threads may wait at once; `finished` is set under the mutex after the render.
+  constexpr double kSliceSeconds = 3600;
+  double remaining = std::isnan(timeout_seconds) ? 0.0 : std::max(0.0, timeout_seconds);
+  while (!s.finished && remaining > 0) {
+    const double slice = std::min(remaining, kSliceSeconds);
+    s.finished_cv.wait_for(lock, std::chrono::duration<double>(slice), [&] { return s.finished; });
+    remaining -= slice;
   }
+  if (!s.finished) return false;
   if (!s.error.empty()) throw Error(s.error);
   return true;
 }

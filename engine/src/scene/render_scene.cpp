@@ -27,6 +27,49 @@ bool is_finite_matrix(const Matrix4d& m) {
   return true;
 }
 
+/// The matrix that maps an object's normals to world space, up to a positive factor:
+/// the inverse transposed, scaled into float's range for a nearly singular object,
+/// and the cofactor matrix for a singular one (scaled to zero along an axis), whose
+/// normals it turns as its flattened triangles' own normals turn.
+Affined shading_normal_matrix(const Affined& m) {
+  const double det = m.determinant3();
+  Affined n = det != 0 ? m.normal_matrix() : m.cofactor_matrix();
+  double largest = 0;
+  for (double v : n.m) largest = std::max(largest, std::abs(v));
+  if (det == 0 || largest > 1e10 || largest < 1e-10)
+    if (largest > 0 && std::isfinite(largest))
+      for (double& v : n.m) v /= largest;
+  return n;
+}
+
+/// Largest |coordinate| of a mesh's (centred) vertices.
+double mesh_reach(const RenderMesh& mesh) {
+  double reach = 0;
+  for (std::size_t v = 0; v < mesh.vertex_count(); ++v)
+    reach = std::max(reach, double(max_component(abs(mesh.positions[v]))));
+  return reach;
+}
+
+/// A bound on the |coordinates| of every ray origin: every point of every object, and
+/// the camera's (the world origin, camera-relative) with its lens and orthographic frame.
+float ray_reach(const std::vector<RenderMesh>& meshes, const std::vector<RenderInstance>& instances,
+                const Camera& camera) {
+  std::vector<double> reach_of_mesh(meshes.size(), -1);
+  double reach = camera.ray_origin_reach();
+  for (const RenderInstance& inst : instances) {
+    double& r = reach_of_mesh[inst.mesh];
+    if (r < 0) r = mesh_reach(meshes[inst.mesh]);
+    const Affined m = Affined::from(inst.to_world);
+    for (int row = 0; row < 3; ++row) {
+      const double scale = std::abs(m.m[4 * row]) + std::abs(m.m[4 * row + 1]) + std::abs(m.m[4 * row + 2]);
+      reach = std::max(reach, std::abs(m.m[4 * row + 3]) + scale * r);
+    }
+  }
+  // Twice as far: a ray's origin is offset from its surface and rounded.
+  return float(std::min(2.0 * reach + 1.0, double(std::numeric_limits<float>::max())));
+}
+
+
 RenderMesh convert_mesh(const MeshDesc& d, bool keep_uvs, bool keep_tangents, bool keep_generated,
                         ShadingNormals shading_normals, std::vector<std::string>& warnings) {
   const std::string what = "mesh " + quoted(d.name);
@@ -194,6 +237,13 @@ RenderScene::RenderScene(const SceneDesc& desc, const FilmDesc& film, const Rend
       for (float v : values)
         if (!std::isfinite(v)) throw Error("material " + quoted(md.name) + ": a BSDF input is not finite");
     }
+    // Cycles takes an IOR below 1e-5 as 1e-5, and so do the BSDFs (bsdf/bsdf.cpp).
+    if (std::any_of(md.closures.begin(), md.closures.end(), [](const ClosureDesc& c) {
+          const bool refracts = c.type == ClosureType::Glass || c.type == ClosureType::Refraction ||
+                                c.type == ClosureType::Principled;
+          return refracts && c.ior < 1e-5f;
+        }))
+      warnings.push_back("material " + quoted(md.name) + ": an IOR below 0.00001 is used as 0.00001, as in Cycles");
     for (const ClosureDesc& c : md.closures)
       for (const TextureBinding& b : c.textures)
         if (b.texture >= desc.textures.size())
@@ -277,6 +327,7 @@ RenderScene::RenderScene(const SceneDesc& desc, const FilmDesc& film, const Rend
       throw Error(what + ": uses mesh " + std::to_string(id.mesh) + " but the scene has " +
                   std::to_string(meshes_.size()) + " meshes");
     if (!is_finite_matrix(id.object_to_world)) throw Error(what + ": its matrix has a non-finite entry");
+    if (!is_affine_matrix(id.object_to_world)) throw Error(what + ": its matrix is not affine (last row not 0 0 0 1)");
     RenderInstance inst;
     inst.name = id.name;
     inst.mesh = id.mesh;
@@ -284,7 +335,7 @@ RenderScene::RenderScene(const SceneDesc& desc, const FilmDesc& film, const Rend
     m.translate(m.vector(meshes_[id.mesh].centre));  // the mesh is stored around its centre
     m.translate(-world_offset_);
     inst.to_world = Affine::from(m);
-    inst.normal_to_world = Affine::from(m.normal_matrix());
+    inst.normal_to_world = Affine::from(shading_normal_matrix(m));
     inst.negative_scale = m.determinant3() < 0;
     inst.pass_index = float(id.pass_index);
     for (const float offset : {id.shadow_terminator_geometry_offset, id.shadow_terminator_offset})
@@ -348,13 +399,17 @@ RenderScene::RenderScene(const SceneDesc& desc, const FilmDesc& film, const Rend
   // vertices are transformed by the very float operations hit points are rebuilt with
   // (make_surface_point, emissive triangles: to_world.point), so the traced triangle
   // and the rebuilt one are the same bit for bit.
+  // An object scaled to (nearly) zero along an axis goes there too: Embree could not
+  // move rays into its space.
   std::vector<std::uint32_t> mesh_users(meshes_.size(), 0);
   for (const RenderInstance& inst : instances_) ++mesh_users[inst.mesh];
+  accel_.set_ray_reach(ray_reach(meshes_, instances_, camera_));
   flattened_positions_.resize(instances_.size());
   for (std::size_t i = 0; i < instances_.size(); ++i) {
     const RenderInstance& inst = instances_[i];
     const RenderMesh& m = meshes_[inst.mesh];
-    if (!settings.flatten_meshes || mesh_users[inst.mesh] != 1) {
+    const bool alone = settings.flatten_meshes && mesh_users[inst.mesh] == 1;
+    if (!alone && EmbreeScene::can_instance(inst.to_world, accel_.ray_reach())) {
       accel_.add_instance(inst.mesh, inst.to_world);
       continue;
     }

@@ -22,6 +22,7 @@
 
 #include "strata/core/error.h"
 #include "strata/texture/finest_level_image.h"
+#include "strata/texture/image_format.h"
 
 namespace strata {
 
@@ -198,6 +199,18 @@ struct TextureSet::Impl {
   }
 };
 
+namespace {
+
+/// Whether a decoded image of this header's size is one a render can hold as float
+/// RGBA with its MIP maps (a gigapixel: 16 GiB); a corrupt header may claim any size.
+bool fits_in_memory(const OIIO::ImageSpec& header) {
+  constexpr std::int64_t kMaxSide = std::int64_t(1) << 17, kMaxPixels = std::int64_t(1) << 30;
+  const std::int64_t w = header.width, h = header.height, depth = std::max(1, header.depth);
+  return w <= kMaxSide && h <= kMaxSide && depth <= kMaxSide && w * h * depth <= kMaxPixels;
+}
+
+}  // namespace
+
 TextureSet::TextureSet() = default;
 TextureSet::~TextureSet() = default;
 TextureSet::TextureSet(TextureSet&&) noexcept = default;
@@ -263,8 +276,18 @@ TextureSet::TextureSet(const std::vector<TextureDesc>& textures, const std::stri
     read_config.attribute("oiio:UnassociatedAlpha", 1);  // Blender's straight alpha
     std::unique_ptr<OIIO::Filesystem::IOMemReader> proxy;
     if (!d.data.empty()) proxy = std::make_unique<OIIO::Filesystem::IOMemReader>(d.data.data(), d.data.size());
-    const std::string source = d.path.empty() ? d.name : d.path;
+    // OIIO picks the reader by the name's extension: packed bytes are named by their
+    // content (a packed file's path may have none, or a wrong one).
+    const std::string_view packed_extension = d.data.empty() ? std::string_view() : image_extension_of(d.data);
+    const std::string source = !packed_extension.empty() ? "packed" + std::string(packed_extension)
+                               : d.path.empty()          ? d.name
+                                                         : d.path;
     OIIO::ImageBuf buf(source, 0, 0, nullptr, &read_config, proxy.get());
+    if (const OIIO::ImageSpec& header = buf.spec(); !fits_in_memory(header)) {
+      warnings.push_back(what + ": its header claims " + std::to_string(header.width) + " x " +
+                         std::to_string(header.height) + " pixels, more than an image texture may hold; rendering it pink");
+      continue;
+    }
     if (!buf.read(0, 0, true, OIIO::TypeDesc::FLOAT) || buf.spec().width <= 0 || buf.spec().height <= 0) {
       std::string err = buf.geterror();
       if (err.empty()) err = "unreadable";

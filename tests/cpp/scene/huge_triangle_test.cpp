@@ -65,7 +65,9 @@ int check_huge_triangle(float scale, bool watertight) {
   SceneDesc s;
   s.meshes.push_back({"Huge", positions, {0, 1, 2}, {}, {}, {}, {}});
   s.instances.push_back({"Huge", 0, identity_matrix(), {}});
-  s.camera = test::camera_looking_down(0, 0, scale, Projection::Orthographic, scale);
+  // The camera only sets the world offset here (the rays are made below): its frame
+  // stays within what a camera may have.
+  s.camera = test::camera_looking_down(0, 0, scale, Projection::Orthographic, std::min(scale, 1e9f));
   std::vector<std::string> warnings;
   RenderSettings settings;
   settings.watertight_intersection = watertight;

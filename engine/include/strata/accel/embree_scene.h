@@ -9,6 +9,7 @@
 // shared vertex. The only file that knows Embree.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <cstdint>
@@ -66,6 +67,17 @@ class EmbreeScene {
   void add_world_mesh(const EmbreeMeshInput& mesh);
   void commit();  ///< builds every BVH; throws strata::Error on an Embree error
 
+  /// The largest |coordinate| of a ray origin (RenderScene sets it from the extent of
+  /// the scene and the camera). A ray beyond it, or with a non-finite origin, direction
+  /// or interval, is never handed to Embree (whose assertions abort the process on it):
+  /// it hits nothing.
+  void set_ray_reach(float reach) { ray_reach_ = std::min(reach, kMaxRayReach); }
+  float ray_reach() const { return ray_reach_; }
+  /// Whether every ray within `ray_reach` stays in Embree's range once moved into the
+  /// space of an instance placed by `to_world`: false for a singular or nearly singular
+  /// transform (an object scaled to zero), whose mesh must be added in world space.
+  static bool can_instance(const Affine& to_world, float ray_reach);
+
   bool intersect(const Ray& ray, Hit& hit) const;
   bool occluded(const Ray& ray) const;
   /// Embree's memory and the triangle clusters.
@@ -81,7 +93,13 @@ class EmbreeScene {
     Affine to_world;
   };
 
+  /// Just below Embree's own limit on ray coordinates (1.844e18).
+  static constexpr float kMaxRayReach = 1.8e18f;
+
+  bool traceable(const Ray& ray) const;
+
   TriangleTest test_;
+  float ray_reach_ = kMaxRayReach;
   RTCDeviceTy* device_ = nullptr;
   RTCSceneTy* top_ = nullptr;
   std::vector<EmbreeMeshInput> meshes_;

@@ -35,6 +35,9 @@ class Camera {
   /// where the neighbouring ray misses the plane (it runs parallel to it).
   PixelFootprint pixel_footprint(const Vec3& p, const Vec3& n) const;
 
+  /// How far from the camera's position its rays may start (an orthographic frame, a lens).
+  float ray_origin_reach() const;
+
   /// The camera's position in world space (double), used as the world offset.
   static Vec3d position(const CameraDesc& desc);
   /// Depth of a (camera-relative) point along the view axis, as Blender's Z pass.

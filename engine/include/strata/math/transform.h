@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 
 #include "strata/math/vec.h"
 #include "strata/scene/scene_desc.h"
@@ -39,18 +40,32 @@ struct AffineT {
     return m[0] * (m[5] * m[10] - m[6] * m[9]) - m[1] * (m[4] * m[10] - m[6] * m[8]) +
            m[2] * (m[4] * m[9] - m[5] * m[8]);
   }
+  /// Cofactor matrix of the 3x3 part (the inverse transposed times the determinant):
+  /// maps normals up to scale, also where the inverse does not exist.
+  AffineT cofactor_matrix() const {
+    AffineT r;
+    r.m = {m[5] * m[10] - m[6] * m[9], m[6] * m[8] - m[4] * m[10], m[4] * m[9] - m[5] * m[8], 0,
+           m[2] * m[9] - m[1] * m[10], m[0] * m[10] - m[2] * m[8], m[1] * m[8] - m[0] * m[9], 0,
+           m[1] * m[6] - m[2] * m[5],  m[2] * m[4] - m[0] * m[6],  m[0] * m[5] - m[1] * m[4], 0};
+    return r;
+  }
   /// Transpose of the inverse of the 3x3 part (maps normals); the 4th column is 0.
   AffineT normal_matrix() const {
     const T det = determinant3();
     const T inv = det != T(0) ? T(1) / det : T(0);
-    AffineT r;
-    // cofactor matrix / det == inverse transposed
-    r.m = {(m[5] * m[10] - m[6] * m[9]) * inv, (m[6] * m[8] - m[4] * m[10]) * inv, (m[4] * m[9] - m[5] * m[8]) * inv, 0,
-           (m[2] * m[9] - m[1] * m[10]) * inv, (m[0] * m[10] - m[2] * m[8]) * inv, (m[1] * m[8] - m[0] * m[9]) * inv, 0,
-           (m[1] * m[6] - m[2] * m[5]) * inv, (m[2] * m[4] - m[0] * m[6]) * inv, (m[0] * m[5] - m[1] * m[4]) * inv, 0};
+    AffineT r = cofactor_matrix();
+    for (T& v : r.m) v *= inv;
     return r;
   }
 };
+
+/// Whether `a`'s last row is (0, 0, 0, 1) (to rounding): Blender's object matrices are
+/// affine, and the 3x4 transforms drop that row.
+inline bool is_affine_matrix(const Matrix4d& a) {
+  constexpr double kTolerance = 1e-6;
+  return std::abs(a[12]) <= kTolerance && std::abs(a[13]) <= kTolerance && std::abs(a[14]) <= kTolerance &&
+         std::abs(a[15] - 1) <= kTolerance;
+}
 
 using Affine = AffineT<float>;
 using Affined = AffineT<double>;

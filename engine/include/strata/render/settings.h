@@ -45,6 +45,9 @@ enum class ShadingNormals {
   Consistent,
 };
 
+/// Blender's own limit on render threads.
+inline constexpr int kMaxThreads = 1024;
+
 struct RenderSettings {
   std::uint32_t samples = 64;
   std::uint32_t seed = 0;
@@ -54,7 +57,7 @@ struct RenderSettings {
   int transmission_bounces = 12;
   FilterType filter = FilterType::BlackmanHarris;
   float filter_width = 1.5f;  ///< pixels
-  int threads = 0;            ///< 0: all cores
+  int threads = 0;            ///< 0: all cores; at most kMaxThreads
   double time_limit = 0;      ///< seconds, 0: none
   bool film_transparent = false;  ///< the world seen directly is transparent (alpha 0)
   SamplerType sampler = SamplerType::Sobol;

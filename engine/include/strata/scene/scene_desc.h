@@ -164,6 +164,13 @@ struct LightDesc {
 
 enum class Projection { Perspective, Orthographic };
 
+/// The largest frame extent, shift, aperture radius and focus distance a camera may
+/// have (a billion frame units or metres): beyond it a ray's squared length overflows
+/// float, and Blender's own cameras stay far below it.
+inline constexpr double kMaxCameraExtent = 1e9;
+/// The aperture ratio's range (Blender's soft range is 0.01..2).
+inline constexpr double kMinApertureRatio = 1e-3, kMaxApertureRatio = 1e3;
+
 /// The camera as Blender defines it: looks along -Z of `camera_to_world`, +Y up.
 struct CameraDesc {
   Projection projection = Projection::Perspective;
