@@ -32,9 +32,11 @@ const std::initializer_list<std::pair<std::string_view, ClosureInput>> kTextureI
 std::uint32_t texture_index(py::handle value, const std::string& what, std::size_t texture_count) {
   if (!py::isinstance<py::int_>(value) || py::isinstance<py::bool_>(value))
     throw py::type_error(what + ": texture must be an int index");
-  const auto index = value.cast<long long>();
+  const Integer given = value.cast<Integer>();
+  const std::int64_t index = given.fits ? given.value : -1;
   if (index < 0 || static_cast<std::size_t>(index) >= texture_count)
-    throw py::value_error(what + ": texture index " + std::to_string(index) + " out of range (" +
+    throw py::value_error(what + ": texture index " + (given.fits ? std::to_string(index) : "beyond 64 bits") +
+                          " out of range (" +
                           std::to_string(texture_count) + " textures defined)");
   return static_cast<std::uint32_t>(index);
 }

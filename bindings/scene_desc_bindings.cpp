@@ -156,12 +156,13 @@ std::size_t add_mesh(SceneDesc& scene, const std::string& name, py::handle posit
   return scene.meshes.size() - 1;
 }
 
-std::size_t add_instance(SceneDesc& scene, const std::string& name, std::int64_t mesh,
-                         py::handle matrix, py::handle materials, int pass_index,
+std::size_t add_instance(SceneDesc& scene, const std::string& name, const Integer& mesh_arg,
+                         py::handle matrix, py::handle materials, const Integer& pass_index,
                          double shadow_terminator_geometry_offset, double shadow_terminator_offset) {
   check_name(name, "object");
+  const std::int64_t mesh = mesh_arg.fits ? mesh_arg.value : -1;
   if (mesh < 0 || static_cast<std::size_t>(mesh) >= scene.meshes.size()) {
-    throw py::value_error("object '" + name + "': mesh index " + std::to_string(mesh) +
+    throw py::value_error("object '" + name + "': mesh index " + (mesh_arg.fits ? std::to_string(mesh) : "beyond 64 bits") +
                           " out of range (" + std::to_string(scene.meshes.size()) +
                           " meshes defined)");
   }
@@ -173,7 +174,7 @@ std::size_t add_instance(SceneDesc& scene, const std::string& name, std::int64_t
     inst.materials = to_index_list(materials, {"object", name, "materials"},
                                    scene.materials.size());
   }
-  inst.pass_index = pass_index;
+  inst.pass_index = int(to_int(pass_index, {"object", name, "pass_index"}, 0, INT32_MAX));
   for (const auto& [value, label] : {std::pair{shadow_terminator_geometry_offset, "shadow_terminator_geometry_offset"},
                                      std::pair{shadow_terminator_offset, "shadow_terminator_offset"}}) {
     if (!(value >= 0.0 && value <= 1.0))
@@ -186,7 +187,7 @@ std::size_t add_instance(SceneDesc& scene, const std::string& name, std::int64_t
 }
 
 std::size_t add_material(SceneDesc& scene, const std::string& name, py::handle base_color,
-                         py::handle emission, py::handle closures, int pass_index,
+                         py::handle emission, py::handle closures, const Integer& pass_index,
                          py::handle normal_map, py::handle tangent) {
   check_name(name, "material");
   MaterialDesc mat;
@@ -194,7 +195,7 @@ std::size_t add_material(SceneDesc& scene, const std::string& name, py::handle b
   mat.base_color = to_color(base_color, {"material", name, "base_color"}, false);
   mat.emission = to_color(emission, {"material", name, "emission"}, false);
   mat.closures = to_closures(closures, name, scene.textures.size());
-  mat.pass_index = pass_index;
+  mat.pass_index = int(to_int(pass_index, {"material", name, "pass_index"}, 0, INT32_MAX));
   if (!normal_map.is_none()) {
     if (!py::isinstance<py::dict>(normal_map))
       throw py::type_error("material '" + name + "': normal_map must be a dict {texture, space, strength}");
@@ -207,9 +208,11 @@ std::size_t add_material(SceneDesc& scene, const std::string& name, py::handle b
       if (key == "texture") {
         if (!py::isinstance<py::int_>(v) || py::isinstance<py::bool_>(v))
           throw py::type_error(field.str() + ": must be an int index");
-        const auto index = v.cast<long long>();
+        const Integer given = v.cast<Integer>();
+        const std::int64_t index = given.fits ? given.value : -1;
         if (index < 0 || static_cast<std::size_t>(index) >= scene.textures.size())
-          throw py::value_error(field.str() + ": texture index " + std::to_string(index) + " out of range (" +
+          throw py::value_error(field.str() + ": texture index " + (given.fits ? std::to_string(index) : "beyond 64 bits") +
+                                " out of range (" +
                                 std::to_string(scene.textures.size()) + " textures defined)");
         mat.normal_map.texture = static_cast<std::int32_t>(index);
       } else if (key == "space") {
@@ -243,7 +246,15 @@ std::size_t add_texture(SceneDesc& scene, const std::string& name, const std::st
   t.name = name;
   t.path = path;
   if (!udim_tiles.is_none()) {
-    for (const auto& [number, texture] : py::cast<std::vector<std::pair<std::int64_t, std::int64_t>>>(udim_tiles)) {
+    std::vector<std::pair<Integer, Integer>> tiles;
+    try {
+      tiles = py::cast<std::vector<std::pair<Integer, Integer>>>(udim_tiles);
+    } catch (const py::cast_error&) {
+      throw py::type_error("image '" + name + "': udim_tiles must be a list of (tile number, texture index) pairs");
+    }
+    for (const auto& [number_arg, texture_arg] : tiles) {
+      const std::int64_t number = number_arg.fits ? number_arg.value : -1;
+      const std::int64_t texture = texture_arg.fits ? texture_arg.value : -1;
       if (number < 1001 || number > 1000000)
         throw py::value_error("image '" + name + "': UDIM tile " + std::to_string(number) + " is not a tile number");
       const bool plain = texture >= 0 && std::size_t(texture) < scene.textures.size() &&

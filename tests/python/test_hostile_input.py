@@ -234,3 +234,19 @@ def test_colours_near_float_max_never_give_non_finite_passes(core, where):
         assert session.wait(60.0)
         assert_all_passes_finite(session)
     assert in_child(case) == 0
+
+
+def test_scene_integers_out_of_range_named(core):
+    scene = quad_scene(core)
+    with pytest.raises(ValueError, match="object 'Big': pass_index: must be an integer in"):
+        scene.add_instance("Big", 0, IDENTITY, pass_index=2**40)
+    with pytest.raises(ValueError, match="object 'Far': mesh index beyond 64 bits out of range"):
+        scene.add_instance("Far", 2**70, IDENTITY)
+    with pytest.raises(ValueError, match="material 'Big': pass_index: must be an integer in"):
+        scene.add_material("Big", pass_index=-1)
+    with pytest.raises(ValueError, match="material 'Far': .*'color': texture index beyond 64 bits"):
+        scene.add_material("Far", closures=[{"type": "DIFFUSE", "textures": {"color": 2**70}}])
+    with pytest.raises(ValueError, match="image 'Tiles': UDIM tile .* is not a tile number"):
+        scene.add_texture("Tiles", udim_tiles=[(2**70, 0)])
+    with pytest.raises(TypeError, match="image 'Tiles': udim_tiles must be a list of"):
+        scene.add_texture("Tiles", udim_tiles=[("1001", 0)])

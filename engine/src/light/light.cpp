@@ -29,9 +29,10 @@ Light make_light(const LightDesc& d, const Vec3d& world_offset) {
     throw Error("light '" + d.name + "': its matrix is not affine (last row not 0 0 0 1)");
   const Rgb power{d.power.r, d.power.g, d.power.b};
   if (!is_finite(power)) throw Error("light '" + d.name + "': its power is not finite");
-  if (!std::isfinite(d.radius) || !std::isfinite(d.angle) || !std::isfinite(d.size_x) || !std::isfinite(d.size_y) ||
-      !std::isfinite(d.spot_size) || !std::isfinite(d.spot_blend))
-    throw Error("light '" + d.name + "': a size or angle is not finite");
+  for (const auto& [value, field] : {std::pair{d.radius, "radius"}, std::pair{d.angle, "angle"},
+                                     std::pair{d.size_x, "size_x"}, std::pair{d.size_y, "size_y"},
+                                     std::pair{d.spot_size, "spot_size"}, std::pair{d.spot_blend, "spot_blend"}})
+    if (!std::isfinite(value)) throw Error("light '" + d.name + "': its " + field + " is not finite");
 
   const Affined m = Affined::from_matrix(d.light_to_world);
   Light l;
