@@ -2,6 +2,9 @@
 // conversion of requested passes for RenderSettings.
 #include <pybind11/stl.h>
 
+#include <new>
+#include <string>
+
 #include "bindings.h"
 #include "strata/lpe/default_passes.h"
 #include "strata/lpe/lpe_automaton.h"
@@ -10,6 +13,30 @@
 namespace strata::bindings {
 
 using namespace pybind11::literals;
+
+namespace {
+
+struct ExpressionCheck {
+  bool ok = true;
+  std::string message;
+  long position = -1;
+};
+
+/// Compiles `expression` as a render would; runs without the GIL, so it touches no
+/// Python object.
+ExpressionCheck check_expression(const std::string& expression) {
+  try {
+    LpeAutomaton a({expression});
+    return {};
+  } catch (const LpeError& e) {
+    const long position = e.position() == LpeError::kNoPosition ? -1 : static_cast<long>(e.position());
+    return {false, e.what(), position};
+  } catch (const std::bad_alloc&) {
+    return {false, "light path expression: not enough memory to compile it; simplify it", -1};
+  }
+}
+
+}  // namespace
 
 void bind_passes(py::module_& m) {
   m.def(
@@ -25,15 +52,14 @@ void bind_passes(py::module_& m) {
   m.def(
       "check_light_path_expression",
       [](const std::string& expression) {
-        try {
-          LpeAutomaton a({expression});
-          return py::make_tuple(true, "", -1);
-        } catch (const LpeSyntaxError& e) {
-          return py::make_tuple(false, std::string(e.what()), static_cast<long>(e.position()));
+        ExpressionCheck check;
+        {
+          py::gil_scoped_release release;  // a large expression may take a fraction of a second
+          check = check_expression(expression);
         }
+        return py::make_tuple(check.ok, check.message, check.position);
       },
-      "expression"_a,
-      "Parses a light path expression: (ok, message, position of the error or -1).");
+      "expression"_a, "Compiles a light path expression: (ok, message, character position of the error or -1).");
   m.def(
       "cycles_pass_names",
       [] {

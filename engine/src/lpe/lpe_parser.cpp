@@ -1,9 +1,15 @@
 // Recursive-descent parser of OSL's light path expression syntax (see
-// lpe/lpe_automaton.h for the grammar Strata accepts).
+// lpe/lpe_automaton.h for the grammar Strata accepts). It enforces LpeLimits as it
+// goes: the nesting depth bounds its own recursion and the tree's height, and the
+// NFA states of each node are summed so that repeats that multiply beyond the limit
+// fail before anything large is built.
 #include "lpe/lpe_parser.h"
 
+#include <algorithm>
 #include <cctype>
 
+#include "lpe/expression_excerpt.h"
+#include "lpe/nfa.h"
 #include "strata/lpe/lpe_automaton.h"
 
 namespace strata::lpe {
@@ -53,6 +59,22 @@ int letter_events(char c) {
   }
 }
 
+// The throwing paths are out of line (and take no std::string), so that the frames
+// of the recursive descent stay small: its depth times theirs is the stack it needs.
+[[noreturn]] void throw_syntax_error(const std::string& text, std::size_t offset, const char* expected) {
+  throw LpeSyntaxError(text, offset, expected);
+}
+
+[[noreturn]] void throw_nesting_error(const std::string& text, std::size_t offset) {
+  throw LpeSyntaxError(text, offset,
+                       "at most " + std::to_string(LpeLimits::kMaxNesting) + " levels of nested groups and repeats");
+}
+
+[[noreturn]] void throw_too_many_nfa_states(const std::string& text, std::size_t offset) {
+  throw LpeLimitError(
+      text, offset, "the expression needs more than " + std::to_string(LpeLimits::kMaxNfaStates) + " automaton states");
+}
+
 class Parser {
  public:
   explicit Parser(const std::string& text) : text_(text) {}
@@ -69,8 +91,23 @@ class Parser {
  private:
   const std::string& text_;
   std::size_t pos_ = 0;
+  int open_groups_ = 0;
 
-  [[noreturn]] void fail(const std::string& expected) const { throw LpeSyntaxError(text_, pos_, expected); }
+  [[noreturn]] void fail(const char* expected) const { throw_syntax_error(text_, pos_, expected); }
+  void check_nfa_states(std::size_t states) const {
+    if (states > LpeLimits::kMaxNfaStates) throw_too_many_nfa_states(text_, pos_);
+  }
+
+  /// Gives `node` its height and NFA state count from its children, within the limits.
+  std::unique_ptr<Node> finish(std::unique_ptr<Node> node, std::size_t offset) const {
+    int below = 0;
+    for (const auto& child : node->children) below = std::max(below, child->height);
+    node->height = below + 1;
+    if (node->height > LpeLimits::kMaxNesting) throw_nesting_error(text_, offset);
+    node->nfa_states = Nfa::states_for(*node);
+    check_nfa_states(node->nfa_states);
+    return node;
+  }
   bool at_end() const { return pos_ >= text_.size(); }
   char peek() const { return at_end() ? '\0' : text_[pos_]; }
   void skip_space() {
@@ -83,18 +120,21 @@ class Parser {
   }
 
   std::unique_ptr<Node> parse_alternation() {
+    const std::size_t begin = pos_;
     auto first = parse_concatenation();
     skip_space();
     if (peek() != '|') return first;
     auto alt = std::make_unique<Node>();
     alt->kind = Node::Kind::Alternation;
+    std::size_t states = first->nfa_states;
     alt->children.push_back(std::move(first));
     while (peek() == '|') {
       ++pos_;
       alt->children.push_back(parse_concatenation());
+      check_nfa_states(states += alt->children.back()->nfa_states);
       skip_space();
     }
-    return alt;
+    return finish(std::move(alt), begin);
   }
 
   bool starts_atom() {
@@ -105,11 +145,16 @@ class Parser {
 
   std::unique_ptr<Node> parse_concatenation() {
     if (!starts_atom()) fail("an event (a letter, '.', '<', '[', '(' or a quoted label)");
+    const std::size_t begin = pos_;
     auto cat = std::make_unique<Node>();
     cat->kind = Node::Kind::Concat;
-    while (starts_atom()) cat->children.push_back(parse_repeat());
+    std::size_t states = 0;
+    while (starts_atom()) {
+      cat->children.push_back(parse_repeat());
+      check_nfa_states(states += cat->children.back()->nfa_states);
+    }
     if (cat->children.size() == 1) return std::move(cat->children.front());
-    return cat;
+    return finish(std::move(cat), begin);
   }
 
   int parse_number() {
@@ -128,6 +173,7 @@ class Parser {
     auto node = parse_atom();
     for (;;) {
       skip_space();
+      const std::size_t op = pos_;
       const char c = peek();
       int lo, hi;
       if (c == '*') {
@@ -159,7 +205,7 @@ class Parser {
       rep->min = lo;
       rep->max = hi;
       rep->children.push_back(std::move(node));
-      node = std::move(rep);
+      node = finish(std::move(rep), op);
     }
   }
 
@@ -313,9 +359,11 @@ class Parser {
     skip_space();
     const char c = peek();
     if (c == '(') {
+      if (++open_groups_ > LpeLimits::kMaxNesting) throw_nesting_error(text_, pos_);
       ++pos_;
       auto inner = parse_alternation();
       expect(')', "')'");
+      --open_groups_;
       return inner;
     }
     if (c == '[') return symbols(parse_set());
@@ -325,6 +373,11 @@ class Parser {
 
 }  // namespace
 
-std::unique_ptr<Node> parse(const std::string& expression) { return Parser(expression).parse_all(); }
+std::unique_ptr<Node> parse(const std::string& expression) {
+  if (character_position(expression, expression.size()) > LpeLimits::kMaxCharacters)
+    throw LpeLimitError(expression, byte_offset_of_character(expression, LpeLimits::kMaxCharacters),
+                        "the expression exceeds " + std::to_string(LpeLimits::kMaxCharacters) + " characters");
+  return Parser(expression).parse_all();
+}
 
 }  // namespace strata::lpe

@@ -1,6 +1,7 @@
 // Parser of light path expressions into a small syntax tree (internal to lpe/).
 #pragma once
 
+#include <cstddef>
 #include <memory>
 #include <string>
 #include <vector>
@@ -11,12 +12,16 @@ namespace strata::lpe {
 
 struct Node {
   enum class Kind { Symbols, Concat, Alternation, Repeat } kind = Kind::Symbols;
-  SymbolSet symbols = 0;                     ///< Symbols: the events this item matches
+  SymbolSet symbols = 0;  ///< Symbols: the events this item matches
   std::vector<std::unique_ptr<Node>> children;
-  int min = 0, max = 0;                      ///< Repeat: max < 0 means unbounded
+  int min = 0, max = 0;        ///< Repeat: max < 0 means unbounded
+  int height = 1;              ///< levels of nodes from here down, this one included
+  std::size_t nfa_states = 2;  ///< states Nfa::build adds for this subtree
 };
 
-/// Throws LpeSyntaxError (lpe_automaton.h) with the position and what was expected.
+/// Throws LpeSyntaxError with the position and what was expected, LpeLimitError for
+/// an expression beyond LpeLimits' characters or NFA states. The tree is at most
+/// LpeLimits::kMaxNesting high, so recursion over it is safe.
 std::unique_ptr<Node> parse(const std::string& expression);
 
 }  // namespace strata::lpe

@@ -1,6 +1,6 @@
 // Strata's default path-class passes. They partition every light path: each path
 // that reaches a lamp, an emissive surface or the world lands in exactly one of them
-// (tests/cpp/lpe/default_passes_test.cpp proves it on the compiled automaton), so
+// (tests/cpp/lpe/lpe_automaton_test.cpp proves it on the compiled automaton), so
 // they sum to Combined. Eye-first, as Heckbert writes them; x = [LB] any emitter or
 // the world, D/G/S the scattering of the first vertex.
 #pragma once

@@ -12,27 +12,19 @@
 //   'label'            a custom label (Strata assigns none yet: matches nothing)
 //   x y  x|y  (x)  x*  x+  x?  x{n}  x{n,}  x{n,m}
 // Whitespace is ignored. Strata's L matches lamps and emissive surfaces (Heckbert's
-// "light"); O matches emissive surfaces only.
+// "light"); O matches emissive surfaces only. Compilation is bounded by LpeLimits
+// (lpe_limits.h): beyond them it fails with LpeLimitError (lpe_error.h).
 #pragma once
 
 #include <cstdint>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "strata/lpe/lpe_error.h"
+#include "strata/lpe/lpe_limits.h"
 #include "strata/lpe/path_event.h"
 
 namespace strata {
-
-/// A syntax error, with the 0-based character position and what was expected there.
-class LpeSyntaxError : public std::runtime_error {
- public:
-  LpeSyntaxError(const std::string& expression, std::size_t position, const std::string& expected);
-  std::size_t position() const { return position_; }
-
- private:
-  std::size_t position_;
-};
 
 using RuleMask = std::uint64_t;  ///< one bit per expression (at most 64)
 
@@ -42,7 +34,8 @@ class LpeAutomaton {
   static constexpr std::size_t kMaxRules = 64;
 
   /// Compiles expressions 0..n-1 (bit i of an accept mask = expression i). Throws
-  /// LpeSyntaxError for a malformed expression.
+  /// LpeSyntaxError for a malformed expression and LpeLimitError for one (or a set)
+  /// beyond LpeLimits; std::invalid_argument for more than kMaxRules expressions.
   explicit LpeAutomaton(const std::vector<std::string>& expressions);
   LpeAutomaton() = default;
 
