@@ -37,7 +37,8 @@ set(strata_blender_tests
   hard_normalmap_terminator 300
   rough_glass 300
   udim 300
-  grey_image 300)
+  grey_image 300
+  hostile_scene 300)
 
 while(strata_blender_tests)
   list(POP_FRONT strata_blender_tests name timeout)

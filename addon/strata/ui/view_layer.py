@@ -102,9 +102,9 @@ class STRATA_VIEWLAYER_PT_passes_light_paths(StrataViewLayerPanel, bpy.types.Pan
         if 0 <= index < len(settings.light_path_passes):
             item = settings.light_path_passes[index]
             layout.prop(item, "expression")
-            ok, message, position = engine.check_light_path_expression(item.expression)
-            if not ok:
-                layout.label(text=f"{message} (at {position})", icon='ERROR')
+            ok, message, _ = engine.check_light_path_expression(item.expression)
+            if not ok:  # the message gives the position where there is one
+                layout.label(text=message, icon='ERROR')
 
 
 classes = (

@@ -110,8 +110,8 @@ std::unique_ptr<LpeAutomaton> compile_path_passes(const RenderSettings& s) {
     return std::make_unique<LpeAutomaton>(expressions);
   } catch (const std::bad_alloc&) {
     throw Error("passes: the path-class passes' expressions together need more memory than there is");
-  } catch (const std::exception& e) {
-    throw Error(std::string("passes: the path-class passes' expressions together: ") + e.what());
+  } catch (const LpeError& e) {  // each compiled alone above: only the limits of the whole remain
+    throw Error(std::string("passes: ") + e.what());
   }
 }
 
