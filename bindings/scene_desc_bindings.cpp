@@ -94,6 +94,23 @@ std::vector<std::uint8_t> packed_bytes(py::handle data, const std::string& image
   return bytes;
 }
 
+/// Blender's Object > Visibility > Ray Visibility flags as a RayVisibility.
+struct RayVisibilityArgs {
+  bool camera = true, diffuse = true, glossy = true, transmission = true, volume_scatter = true, shadow = true;
+
+  RayVisibility bits() const {
+    return RayVisibility((camera ? kRayCamera : 0) | (diffuse ? kRayDiffuse : 0) | (glossy ? kRayGlossy : 0) |
+                         (transmission ? kRayTransmission : 0) | (volume_scatter ? kRayVolumeScatter : 0) |
+                         (shadow ? kRayShadow : 0));
+  }
+};
+
+py::dict visibility_dict(RayVisibility v) {
+  return py::dict("visible_camera"_a = bool(v & kRayCamera), "visible_diffuse"_a = bool(v & kRayDiffuse),
+                  "visible_glossy"_a = bool(v & kRayGlossy), "visible_transmission"_a = bool(v & kRayTransmission),
+                  "visible_volume_scatter"_a = bool(v & kRayVolumeScatter), "visible_shadow"_a = bool(v & kRayShadow));
+}
+
 // ---- add_* methods ------------------------------------------------------------
 
 std::size_t add_mesh(SceneDesc& scene, const std::string& name, py::handle positions,
@@ -158,7 +175,9 @@ std::size_t add_mesh(SceneDesc& scene, const std::string& name, py::handle posit
 
 std::size_t add_instance(SceneDesc& scene, const std::string& name, const Integer& mesh_arg,
                          py::handle matrix, py::handle materials, const Integer& pass_index,
-                         double shadow_terminator_geometry_offset, double shadow_terminator_offset) {
+                         double shadow_terminator_geometry_offset, double shadow_terminator_offset,
+                         bool visible_camera, bool visible_diffuse, bool visible_glossy, bool visible_transmission,
+                         bool visible_volume_scatter, bool visible_shadow) {
   check_name(name, "object");
   const std::int64_t mesh = mesh_arg.fits ? mesh_arg.value : -1;
   if (mesh < 0 || static_cast<std::size_t>(mesh) >= scene.meshes.size()) {
@@ -182,6 +201,9 @@ std::size_t add_instance(SceneDesc& scene, const std::string& name, const Intege
   }
   inst.shadow_terminator_geometry_offset = static_cast<float>(shadow_terminator_geometry_offset);
   inst.shadow_terminator_offset = static_cast<float>(shadow_terminator_offset);
+  inst.visibility = RayVisibilityArgs{visible_camera, visible_diffuse,        visible_glossy,
+                                      visible_transmission, visible_volume_scatter, visible_shadow}
+                        .bits();
   scene.instances.push_back(std::move(inst));
   return scene.instances.size() - 1;
 }
@@ -313,7 +335,10 @@ py::dict texture_info(const SceneDesc& s, std::size_t i) {
 std::size_t add_light(SceneDesc& scene, const std::string& name, const std::string& type,
                       py::handle matrix, py::handle power, py::handle radius,
                       py::handle spot_size, py::handle spot_blend, py::handle angle,
-                      const std::string& shape, py::handle size_x, py::handle size_y) {
+                      const std::string& shape, py::handle size_x, py::handle size_y, bool visible_camera,
+                      bool visible_diffuse, bool visible_glossy, bool visible_transmission,
+                      bool visible_volume_scatter, bool cast_shadow, bool use_multiple_importance_sampling,
+                      const Integer& max_bounces) {
   check_name(name, "light");
   LightDesc light;
   light.name = name;
@@ -339,6 +364,12 @@ std::size_t add_light(SceneDesc& scene, const std::string& name, const std::stri
   light.angle = static_cast<float>(to_finite(angle, {"light", name, "angle"}, 0, pi));
   light.size_x = static_cast<float>(to_finite(size_x, {"light", name, "size_x"}, 0, kInf));
   light.size_y = static_cast<float>(to_finite(size_y, {"light", name, "size_y"}, 0, kInf));
+  light.visibility = RayVisibilityArgs{visible_camera, visible_diffuse,        visible_glossy,
+                                       visible_transmission, visible_volume_scatter, true}
+                         .bits();
+  light.cast_shadow = cast_shadow;
+  light.use_mis = use_multiple_importance_sampling;
+  light.max_bounces = int(to_int(max_bounces, {"light", name, "max_bounces"}, 0, 1 << 20));
   scene.lights.push_back(std::move(light));
   return scene.lights.size() - 1;
 }
@@ -415,7 +446,8 @@ py::dict instance_info(const SceneDesc& s, std::size_t i) {
                   "matrix"_a = matrix_tuple(inst.object_to_world),
                   "materials"_a = inst.materials, "pass_index"_a = inst.pass_index,
                   "shadow_terminator_geometry_offset"_a = inst.shadow_terminator_geometry_offset,
-                  "shadow_terminator_offset"_a = inst.shadow_terminator_offset);
+                  "shadow_terminator_offset"_a = inst.shadow_terminator_offset,
+                  "visibility"_a = visibility_dict(inst.visibility));
 }
 
 std::string closure_type_name(ClosureType t) {
@@ -507,7 +539,9 @@ py::dict light_info(const SceneDesc& s, std::size_t i) {
                   "radius"_a = l.radius, "spot_size"_a = l.spot_size,
                   "spot_blend"_a = l.spot_blend, "angle"_a = l.angle,
                   "shape"_a = area_shape_name(l.shape), "size_x"_a = l.size_x,
-                  "size_y"_a = l.size_y);
+                  "size_y"_a = l.size_y, "visibility"_a = visibility_dict(l.visibility),
+                  "cast_shadow"_a = l.cast_shadow, "use_multiple_importance_sampling"_a = l.use_mis,
+                  "max_bounces"_a = l.max_bounces);
 }
 
 py::dict camera_info(const SceneDesc& s) {
@@ -563,10 +597,13 @@ void bind_scene_desc(py::module_& m) {
            "materials"_a = py::tuple(), "pass_index"_a = 0,
            "shadow_terminator_geometry_offset"_a = static_cast<double>(InstanceDesc{}.shadow_terminator_geometry_offset),
            "shadow_terminator_offset"_a = static_cast<double>(InstanceDesc{}.shadow_terminator_offset),
+           "visible_camera"_a = true, "visible_diffuse"_a = true, "visible_glossy"_a = true,
+           "visible_transmission"_a = true, "visible_volume_scatter"_a = true, "visible_shadow"_a = true,
            "Places mesh `mesh` with the row-major 4x4 object-to-world `matrix`;\n"
            "materials[slot] are material indices (empty: the default material);\n"
            "shadow_terminator_*: Cycles' per-object Shadow Terminator Geometry and Shading\n"
-           "Offset, in [0, 1].")
+           "Offset, in [0, 1]; visible_*: Blender's Object > Visibility > Ray Visibility (an\n"
+           "emissive object lights only the kinds of rays and lobes it is visible to).")
       .def("add_material", &add_material, "name"_a,
            "base_color"_a = py::make_tuple(0.8, 0.8, 0.8),
            "emission"_a = py::make_tuple(0.0, 0.0, 0.0), "closures"_a = py::none(), "pass_index"_a = 0,
@@ -595,8 +632,14 @@ void bind_scene_desc(py::module_& m) {
            "radius"_a = 0.0, "spot_size"_a = static_cast<double>(light_default.spot_size),
            "spot_blend"_a = static_cast<double>(light_default.spot_blend), "angle"_a = 0.0,
            "shape"_a = "SQUARE", "size_x"_a = 1.0, "size_y"_a = 1.0,
+           "visible_camera"_a = false, "visible_diffuse"_a = true, "visible_glossy"_a = true,
+           "visible_transmission"_a = true, "visible_volume_scatter"_a = true, "cast_shadow"_a = true,
+           "use_multiple_importance_sampling"_a = true, "max_bounces"_a = Integer(light_default.max_bounces),
            "Adds a lamp. type: 'POINT', 'SPOT', 'SUN', 'AREA'; shape: 'SQUARE',\n"
-           "'RECTANGLE', 'DISK', 'ELLIPSE'; power: colour x energy (r, g, b).")
+           "'RECTANGLE', 'DISK', 'ELLIPSE'; power: colour x energy (r, g, b).\n"
+           "visible_*: its Object > Visibility > Ray Visibility (Blender makes lamps invisible\n"
+           "to the camera); cast_shadow, use_multiple_importance_sampling, max_bounces: Cycles'\n"
+           "per-light Cast Shadow, Multiple Importance and Max Bounces.")
       .def("set_camera", &set_camera, "projection"_a = "PERSP",
            "matrix"_a = matrix_tuple(cam_default.camera_to_world),
            "half_width"_a = cam_default.half_width, "half_height"_a = cam_default.half_height,

@@ -52,7 +52,7 @@ def add_lamp(scene, name, kind, location, rotation, energy, colour, **data):
     ob = bpy.data.objects.new(name, lamp)
     ob.location = location
     ob.rotation_euler = rotation
-    ob.visible_camera = True   # Blender's default for lamps is False; Strata always shows them
+    ob.visible_camera = True   # Blender's default for lamps is False: these are meant to be seen
     scene.collection.objects.link(ob)
     return ob
 

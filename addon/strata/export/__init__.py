@@ -13,7 +13,7 @@ object's own entry is skipped. Only when no such mesh appears (other Blender
 versions) is the object converted with `to_mesh()` after the walk."""
 from . import camera, light, material, mesh, world
 from .common import ExportError, Warnings, matrix_rows
-from .object import shadow_terminator
+from .object import ray_visibility, shadow_terminator
 
 from .mesh import defect_warnings
 
@@ -95,8 +95,10 @@ class _SceneExport:
         if is_instance and parent is not None and parent.original != ob.original:
             name = f"{parent.name}/{ob.name}"
         kind = ob.type
+        visibility = ray_visibility(ob, parent if is_instance else None)
         if kind == 'LIGHT':
-            light.export_light(self.scene, name, ob.data, instance.matrix_world.copy(), self.warn)
+            light.export_light(self.scene, name, ob.data, instance.matrix_world.copy(), self.warn,
+                               {k: v for k, v in visibility.items() if k != "visible_shadow"})
             self.stats["lights"] += 1
             return
         if kind in _IGNORED_TYPES:
@@ -109,19 +111,19 @@ class _SceneExport:
             return
         matrix = instance.matrix_world.copy()
         if kind != 'MESH':
-            self.deferred.append((ob, name, matrix))
+            self.deferred.append((ob, name, matrix, visibility))
             return
         self.mesh_originals.add(ob.original.as_pointer())
-        self._place(ob, name, matrix, is_instance)
+        self._place(ob, name, matrix, is_instance, visibility)
 
     def finish(self):
         """Curve-like objects whose evaluated mesh did not appear as an entry."""
-        for ob, name, matrix in self.deferred:
+        for ob, name, matrix, visibility in self.deferred:
             if ob.original.as_pointer() not in self.mesh_originals:
-                self._place(ob, name, matrix, False)
+                self._place(ob, name, matrix, False, visibility)
         self.deferred.clear()
 
-    def _place(self, ob, name, matrix, is_instance):
+    def _place(self, ob, name, matrix, is_instance, visibility):
         # Materials first: they say whether the mesh must carry UVs and tangents.
         slot_count = max(len(ob.material_slots), 1)
         materials = self._material_ids(ob, slot_count)
@@ -131,7 +133,7 @@ class _SceneExport:
             return  # no triangles
         try:
             self.scene.add_instance(name, index, matrix_rows(matrix), materials,
-                                    pass_index=int(ob.pass_index), **shadow_terminator(ob))
+                                    pass_index=int(ob.pass_index), **shadow_terminator(ob), **visibility)
         except (TypeError, ValueError) as exc:
             raise ExportError(f"object '{name}': {exc}") from exc
         self.stats["instances" if is_instance else "objects"] += 1

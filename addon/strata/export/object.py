@@ -1,5 +1,10 @@
 """Per-object render settings Strata reads from Blender.
 
+Ray visibility: Blender's own Object > Visibility > Ray Visibility flags
+(`visible_camera`, `visible_diffuse`, ...), for meshes and lamps alike. An instance
+(particles, collection instances) is seen only by the rays both it and the object
+that instances it are visible to, as in Cycles.
+
 Shadow terminator: Strata reads Cycles' own per-object settings
 (`object.cycles.shadow_terminator_geometry_offset` and `shadow_terminator_offset`,
 Object > Shading > Shadow Terminator), so a file tuned in Cycles looks the same in
@@ -17,3 +22,13 @@ def shadow_terminator(ob):
     geometry = getattr(settings, "shadow_terminator_geometry_offset", GEOMETRY_OFFSET_DEFAULT)
     shading = getattr(settings, "shadow_terminator_offset", SHADING_OFFSET_DEFAULT)
     return dict(shadow_terminator_geometry_offset=float(geometry), shadow_terminator_offset=float(shading))
+
+
+RAY_VISIBILITY = ("visible_camera", "visible_diffuse", "visible_glossy", "visible_transmission",
+                  "visible_volume_scatter", "visible_shadow")
+
+
+def ray_visibility(ob, parent=None, flags=RAY_VISIBILITY):
+    """The visible_* keyword arguments of add_instance / add_light for object `ob`
+    (instanced by `parent`, or None)."""
+    return {flag: bool(getattr(ob, flag)) and (parent is None or bool(getattr(parent, flag))) for flag in flags}

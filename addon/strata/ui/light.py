@@ -58,7 +58,26 @@ class STRATA_LIGHT_PT_spot(StrataLightPanel, bpy.types.Panel):
         col.prop(light, "show_cone")
 
 
+class STRATA_LIGHT_PT_settings(StrataLightPanel, bpy.types.Panel):
+    """Cycles' own per-light settings (export/light.py says why)."""
+    bl_label = "Settings"
+    bl_parent_id = "STRATA_LIGHT_PT_light"
+
+    def draw(self, context):
+        layout = self.layout
+        layout.use_property_split = True
+        settings = getattr(context.light, "cycles", None)
+        if settings is None:
+            layout.label(text="Enable the Cycles add-on to edit these (defaults apply)", icon='INFO')
+            return
+        col = layout.column()
+        col.prop(settings, "max_bounces")
+        col.prop(settings, "cast_shadow")
+        col.prop(settings, "use_multiple_importance_sampling", text="Multiple Importance")
+
+
 classes = (
     STRATA_LIGHT_PT_light,
+    STRATA_LIGHT_PT_settings,
     STRATA_LIGHT_PT_spot,
 )

@@ -196,7 +196,8 @@ void EmbreeScene::add_mesh(const EmbreeMeshInput& mesh) {
   mesh_clusters_.push_back(nullptr);
 }
 
-ClusteredMesh* EmbreeScene::attach_triangles(RTCScene scene, const EmbreeMeshInput& mesh, unsigned geom_id) {
+ClusteredMesh* EmbreeScene::attach_triangles(RTCScene scene, const EmbreeMeshInput& mesh, unsigned geom_id,
+                                             unsigned mask) {
   auto clustered = std::make_unique<ClusteredMesh>();
   if (test_ == TriangleTest::Embree) {
     if (mesh.triangle_count > 0) {
@@ -205,6 +206,7 @@ ClusteredMesh* EmbreeScene::attach_triangles(RTCScene scene, const EmbreeMeshInp
                                  mesh.vertex_count);
       rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, mesh.triangles, 0,
                                  sizeof(std::array<std::uint32_t, 3>), mesh.triangle_count);
+      rtcSetGeometryMask(geom, mask);
       rtcCommitGeometry(geom);
       rtcAttachGeometryByID(scene, geom, geom_id);
       rtcReleaseGeometry(geom);
@@ -226,6 +228,7 @@ ClusteredMesh* EmbreeScene::attach_triangles(RTCScene scene, const EmbreeMeshInp
     rtcSetGeometryBoundsFunction(geom, cluster_bounds, nullptr);
     rtcSetGeometryIntersectFunction(geom, cluster_intersect);
     rtcSetGeometryOccludedFunction(geom, cluster_occluded);
+    rtcSetGeometryMask(geom, mask);
     rtcCommitGeometry(geom);
     rtcAttachGeometryByID(scene, geom, geom_id);
     rtcReleaseGeometry(geom);
@@ -247,11 +250,12 @@ RTCScene EmbreeScene::mesh_scene(std::uint32_t mesh) {
   return mesh_scenes_[mesh];
 }
 
-void EmbreeScene::add_instance(std::uint32_t mesh, const Affine& to_world) {
+void EmbreeScene::add_instance(std::uint32_t mesh, const Affine& to_world, RayVisibility visibility) {
   RTCScene scene = mesh_scene(mesh);
   RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_INSTANCE);
   rtcSetGeometryInstancedScene(geom, scene);
   rtcSetGeometryTransform(geom, 0, RTC_FORMAT_FLOAT3X4_ROW_MAJOR, to_world.m.data());
+  rtcSetGeometryMask(geom, visibility);
   rtcCommitGeometry(geom);
   rtcAttachGeometryByID(top_, geom, unsigned(objects_.size()));
   rtcReleaseGeometry(geom);
@@ -259,9 +263,9 @@ void EmbreeScene::add_instance(std::uint32_t mesh, const Affine& to_world) {
   throw_if_error("instance set-up");
 }
 
-void EmbreeScene::add_world_mesh(const EmbreeMeshInput& mesh) {
+void EmbreeScene::add_world_mesh(const EmbreeMeshInput& mesh, RayVisibility visibility) {
   // Its geometry id in the top-level scene is its object id (Hit::instance).
-  ClusteredMesh* clusters = attach_triangles(top_, mesh, unsigned(objects_.size()));
+  ClusteredMesh* clusters = attach_triangles(top_, mesh, unsigned(objects_.size()), visibility);
   objects_.push_back({clusters, Affine{}});
   throw_if_error("world mesh set-up");
 }
@@ -341,7 +345,7 @@ bool EmbreeScene::can_instance(const Affine& to_world, float ray_reach) {
   return farthest <= kMaxLocalCoordinate;
 }
 
-bool EmbreeScene::intersect(const Ray& ray, Hit& hit) const {
+bool EmbreeScene::intersect(const Ray& ray, Hit& hit, RayVisibility kind) const {
   if (!traceable(ray)) return false;
   QueryContext context;
   rtcInitIntersectContext(&context.embree);
@@ -355,7 +359,7 @@ bool EmbreeScene::intersect(const Ray& ray, Hit& hit) const {
   rh.ray.tnear = ray.tmin;
   rh.ray.tfar = far_limit(ray.tmax);
   rh.ray.time = 0;
-  rh.ray.mask = 0xffffffffu;
+  rh.ray.mask = kind;
   rh.ray.id = 0;
   rh.ray.flags = 0;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
@@ -386,7 +390,7 @@ bool EmbreeScene::occluded(const Ray& ray) const {
   r.tnear = ray.tmin;
   r.tfar = far_limit(ray.tmax);
   r.time = 0;
-  r.mask = 0xffffffffu;
+  r.mask = kRayShadow;
   r.id = 0;
   r.flags = 0;
   rtcOccluded1(top_, &context.embree, &r);

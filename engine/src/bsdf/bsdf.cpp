@@ -208,7 +208,12 @@ BsdfEval BsdfView::eval(const Vec3& wi, WalkRandom* walk) const {
   return eval_except(wi, -1, walk);
 }
 
-BsdfEval BsdfView::eval_except(const Vec3& wi_world, int skip, WalkRandom* walk) const {
+BsdfEval BsdfView::eval_families(const Vec3& wi, RayVisibility families, WalkRandom* walk) const {
+  if (bsdf_.single_lambert_) return families & kRayDiffuse ? bsdf_.eval(frames_, wo_, wi) : BsdfEval{};
+  return eval_except(wi, -1, walk, families);
+}
+
+BsdfEval BsdfView::eval_except(const Vec3& wi_world, int skip, WalkRandom* walk, RayVisibility families) const {
   BsdfEval e;
   if (bsdf_.non_delta_weight_ <= 0) return e;
   const Vec3 wi_d = frames_.diffuse.to_local(wi_world), wi_g = frames_.glossy.to_local(wi_world);
@@ -220,6 +225,7 @@ BsdfEval BsdfView::eval_except(const Vec3& wi_world, int skip, WalkRandom* walk)
     const bool reflection_frame = in_reflection_frame(c.lobe);
     const Vec3& wo = reflection_frame ? wo_g_ : wo_d_;
     const Vec3& wi = reflection_frame ? wi_g : wi_d;
+    if (!(families & (diffuse ? kRayDiffuse : wi.z < 0 ? kRayTransmission : kRayGlossy))) continue;
     const Rgb f = std::visit([&](const auto& l) { return lobe_eval(l, wo, wi, walk); }, c.lobe) * c.weight *
                   c.view.at(wo.z);
     if (w_[i] > 0) pdf += w_[i] * std::visit([&](const auto& l) { return l.pdf(wo, wi); }, c.lobe);

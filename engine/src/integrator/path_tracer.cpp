@@ -96,6 +96,14 @@ int lobe_family(Scatter s, bool transmission) {
   return transmission ? kTransmissionDirect : kGlossyDirect;
 }
 
+/// Whether a BSDF ray of `kinds` (a camera ray: kRayCamera) may hit a lamp: Cycles'
+/// lights_intersect and shade_light.
+bool hit_by(const Light& l, RayVisibility kinds) {
+  return sees(l.visibility, kinds) && (kinds == kRayCamera || l.use_mis);
+}
+
+constexpr RayVisibility kLobeFamilies = kRayDiffuse | kRayGlossy | kRayTransmission;
+
 }  // namespace
 
 PathTracer::PathTracer(const RenderScene& scene, const RenderSettings& settings, const LpeAutomaton* classifier,
@@ -114,11 +122,13 @@ PathResult PathTracer::trace(Ray ray, SampleStream& rng, std::uint64_t& rays, st
 }
 
 Rgb PathTracer::lamps_crossed(const Ray& ray, float t_end, bool unweighted, float bsdf_pdf, const Vec3& from,
-                              const Vec3& from_normal) const {
+                              const Vec3& from_normal, RayVisibility kinds) const {
   Rgb sum(0.0f);
   const LightSampler& ls = scene_.lights();
   ls.lamp_bvh().for_each_candidate(ray, t_end, [&](std::uint32_t index) {
-    const auto hit = ls.lights()[index].intersect(ray, t_end);
+    const Light& lamp = ls.lights()[index];
+    if (!hit_by(lamp, kinds)) return;
+    const auto hit = lamp.intersect(ray, t_end);
     if (!hit) return;
     const float w = unweighted ? 1.0f : power_heuristic(bsdf_pdf, ls.pmf(from, from_normal, index) * hit->pdf);
     sum += hit->radiance * w;
@@ -146,6 +156,8 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
   float bsdf_pdf = 0;    // solid-angle pdf of the BSDF sample that made `ray`
   Vec3 prev_p, prev_n;   // the vertex that made `ray` and its light-selection normal, as NEE saw them
   int bounces = 0, diffuse_bounces = 0, glossy_bounces = 0, transmission_bounces = 0;
+  // What the ray is, for the objects and the lamps it may see (scene/ray_visibility.h).
+  RayVisibility object_kind = kRayCamera, lamp_kinds = kRayCamera;
   PassSplit first_split = PassSplit::only(kDiffuseDirect);
   // The base of the random-walk lobes' per-vertex streams (WalkRandom::at_vertex),
   // uniform over the paths: a hash of the first vertex's roulette pair, which
@@ -156,11 +168,11 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
   for (;;) {
     Hit hit;
     ++rays;
-    const bool found = scene_.accel().intersect(ray, hit);
+    const bool found = scene_.accel().intersect(ray, hit, object_kind);
     const float t_end = found ? hit.t : ray.tmax;
     if (features.has_intersectable_lights)
-      L.add(beta * lamps_crossed(ray, t_end, skip_mis, bsdf_pdf, prev_p, prev_n), state, kSymbolLamp, bounces,
-            first_split);
+      L.add(beta * lamps_crossed(ray, t_end, skip_mis, bsdf_pdf, prev_p, prev_n, lamp_kinds), state, kSymbolLamp,
+            bounces, first_split);
 
     if (!found) {
       if (from_camera && settings_.film_transparent) {
@@ -175,6 +187,7 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
       }
       if (features.has_distant_lights) {
         for (std::uint32_t index : lights.distant()) {
+          if (!hit_by(lights.lights()[index], lamp_kinds)) continue;
           const auto sun = lights.lights()[index].eval_distant(ray.direction);
           if (!sun) continue;
           const float w =
@@ -336,7 +349,10 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     // The BSDF sample is drawn before the light sample is used: its work fills the
     // light sample's latency. A random walk's numbers come after NEE's eval, in Cycles' order.
     auto bs = walk ? decltype(sample_bsdf())() : sample_bsdf();
-    if (es && es->sample.pdf > 0 && !is_black(es->sample.radiance)) {
+    // Cycles' per-emitter settings: the lobes its light serves, the bounces it lights.
+    const EmitterRules rules = es ? lights.rules(es->emitter) : EmitterRules{};
+    const RayVisibility families = rules.visibility & kLobeFamilies;
+    if (es && es->sample.pdf > 0 && !is_black(es->sample.radiance) && families && bounces <= rules.max_bounces) {
       const LightSample& s = es->sample;
       const float cos_d = dot(n_diffuse, s.wi), cos_s = dot(n_glossy, s.wi);
       const float cos_g = dot(sp.ng, s.wi);
@@ -357,7 +373,14 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
       // Elsewhere the lobes' normals must agree with the geometry on the side of wi.
       const bool agree = cos_d != 0 && cos_s != 0 && (cos_d > 0) == shading_above && (cos_s > 0) == shading_above;
       if (agree) {
-        BsdfEval e = facets ? facets->eval(s.wi) : view.eval(s.wi, walk);
+        BsdfEval e = facets                        ? facets->eval(s.wi)
+                     : families == kLobeFamilies ? view.eval(s.wi, walk)
+                                                 : view.eval_families(s.wi, families, walk);
+        if (facets && families != kLobeFamilies) {  // the microsurface's value is not split by lobe
+          if (!(families & kRayDiffuse)) e.diffuse = Rgb(0.0f);
+          if (!(families & kRayGlossy)) e.glossy = Rgb(0.0f);
+          if (!(families & kRayTransmission)) e.transmission = Rgb(0.0f);
+        }
         if (bump_shadowing) e.diffuse *= bump_shadowing_term(sp.n_unmapped, n_diffuse, s.wi);
         if (terminator_frequency > 1) e.diffuse *= terminator_shading_factor(cos_d, terminator_frequency);
         if (!is_black(e.total())) {
@@ -371,9 +394,13 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
           // Stop just short of the light's point, so the emitter itself never occludes.
           Ray shadow{shadow_origin, s.wi, 0.0f, std::numeric_limits<float>::infinity()};
           if (std::isfinite(s.distance)) shadow.tmax = length(s.point - shadow_origin) * 0.9999f;
-          ++rays;
-          if (!scene_.accel().occluded(shadow)) {
-            const float w = s.is_delta ? 1.0f : power_heuristic(s.pdf, e.pdf);
+          bool unshadowed = true;
+          if (rules.cast_shadow) {
+            ++rays;
+            unshadowed = !scene_.accel().occluded(shadow);
+          }
+          if (unshadowed) {
+            const float w = s.is_delta || !rules.use_mis ? 1.0f : power_heuristic(s.pdf, e.pdf);
             const Rgb scale = beta * s.radiance * (w / s.pdf);
             const PathSymbol emitter = es->emitter < lights.lights().size() ? kSymbolLamp : kSymbolObjectEmission;
             const bool transmit = !shading_above;
@@ -436,6 +463,8 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
       ++transmission_bounces;
     else
       ++glossy_bounces;
+    object_kind = object_ray_kind(bs->scatter, transmit);
+    lamp_kinds = lamp_ray_kinds(bs->scatter, transmit);
     if constexpr (kClassify) state = classifier_->advance(state, scatter_symbol(transmit, bs->scatter));
     if (kSplit && from_camera && !split_here) first_split = PassSplit::only(lobe_family(bs->scatter, transmit));
     from_camera = false;

@@ -38,6 +38,10 @@ Light make_light(const LightDesc& d, const Vec3d& world_offset) {
   Light l;
   l.type = d.type;
   l.name = d.name;
+  l.visibility = d.visibility;
+  l.cast_shadow = d.cast_shadow;
+  l.use_mis = d.use_mis;
+  l.max_bounces = d.max_bounces;
   l.position = Vec3(m.translation() - world_offset);
   const Vec3d minus_z = -m.column(2);
   const double mz = length(minus_z);

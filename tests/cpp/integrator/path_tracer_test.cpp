@@ -254,6 +254,7 @@ TEST(PathTracer, AreaLightSeenFromBelowMatchesCyclesUnits) {
   l.size_x = 10;
   l.light_to_world = {1, 0, 0, 0, 0, -1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1};  // flipped: emits up (+Z)
   l.power = {400, 400, 400};
+  l.visibility = kVisibleToAllRays;  // Blender's lamps are hidden from the camera unless the user shows them
   s.lights.push_back(l);
   s.camera = test::camera_looking_down(0, 0, 5, Projection::Orthographic, 1.0);
   s.camera.camera_to_world = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 5, 0, 0, 0, 1};
@@ -262,6 +263,9 @@ TEST(PathTracer, AreaLightSeenFromBelowMatchesCyclesUnits) {
   rs.samples = 1;
   const auto px = render(s, rs, test::film(8, 8));
   for (std::size_t i = 0; i < px.size(); i += 4) ASSERT_NEAR(px[i], 400.0 / (4 * 100), 1e-5);
+  // As Blender makes lamps: the camera sees through them.
+  s.lights[0].visibility = LightDesc{}.visibility;
+  for (float v : render(s, rs, test::film(8, 8))) ASSERT_TRUE(v == 0 || v == 1) << v;  // black, alpha 1
 }
 
 TEST(Session, ImagesAreIdenticalForAnyThreadCountAndRegion) {

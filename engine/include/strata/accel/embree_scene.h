@@ -20,6 +20,7 @@
 
 #include "strata/math/ray.h"
 #include "strata/math/transform.h"
+#include "strata/scene/ray_visibility.h"
 
 struct RTCDeviceTy;
 struct RTCSceneTy;
@@ -63,8 +64,9 @@ class EmbreeScene {
   /// (= Hit::instance). An instance traces `mesh` through `to_world` (two-level);
   /// a world mesh is traced as given, in the top-level BVH (its buffers, like those of
   /// add_mesh, stay owned by the caller).
-  void add_instance(std::uint32_t mesh, const Affine& to_world);
-  void add_world_mesh(const EmbreeMeshInput& mesh);
+  /// `visibility`: the kinds of rays (scene/ray_visibility.h) that see the object.
+  void add_instance(std::uint32_t mesh, const Affine& to_world, RayVisibility visibility = kVisibleToAllRays);
+  void add_world_mesh(const EmbreeMeshInput& mesh, RayVisibility visibility = kVisibleToAllRays);
   void commit();  ///< builds every BVH; throws strata::Error on an Embree error
 
   /// The largest |coordinate| of a ray origin (RenderScene sets it from the extent of
@@ -78,7 +80,9 @@ class EmbreeScene {
   /// transform (an object scaled to zero), whose mesh must be added in world space.
   static bool can_instance(const Affine& to_world, float ray_reach);
 
-  bool intersect(const Ray& ray, Hit& hit) const;
+  /// The closest hit among the objects a ray of `kind` sees.
+  bool intersect(const Ray& ray, Hit& hit, RayVisibility kind = kRayCamera) const;
+  /// Whether an object that casts shadows lies on the ray.
   bool occluded(const Ray& ray) const;
   /// Embree's memory and the triangle clusters.
   std::size_t memory_bytes() const { return std::size_t(std::max<long long>(0, memory_.load())); }
@@ -110,7 +114,8 @@ class EmbreeScene {
 
   RTCSceneTy* mesh_scene(std::uint32_t mesh);
   /// Attaches `mesh`'s triangles to `scene` under `geom_id`; returns its clusters.
-  ClusteredMesh* attach_triangles(RTCSceneTy* scene, const EmbreeMeshInput& mesh, unsigned geom_id);
+  ClusteredMesh* attach_triangles(RTCSceneTy* scene, const EmbreeMeshInput& mesh, unsigned geom_id,
+                                  unsigned mask = ~0u);
   std::atomic<long long> memory_{0}, peak_{0};
   mutable std::mutex error_mutex_;
   std::string error_;

@@ -160,12 +160,16 @@ class BsdfView {
   /// `defensive`: Cycles' defensive sampling (Bsdf::set_defensive_sampling) for this view.
   BsdfView(const Bsdf& bsdf, const ShadingFrames& frames, const Vec3& wo, bool defensive = false);
   BsdfEval eval(const Vec3& wi, WalkRandom* walk = nullptr) const;
+  /// eval() of only the lobes of `families` (kRayDiffuse, kRayGlossy, kRayTransmission)
+  /// in value and pdf, as Cycles evaluates a light sample of a lamp hidden from the others.
+  BsdfEval eval_families(const Vec3& wi, RayVisibility families, WalkRandom* walk = nullptr) const;
   float pdf(const Vec3& wi) const;
   std::optional<BsdfSample> sample(float u_lobe, float u1, float u2, float uc, WalkRandom* walk = nullptr) const;
 
  private:
   /// eval() of every closure but `skip` (value and pdf; the pdf still divided by all weights).
-  BsdfEval eval_except(const Vec3& wi, int skip, WalkRandom* walk) const;
+  BsdfEval eval_except(const Vec3& wi, int skip, WalkRandom* walk,
+                       RayVisibility families = kRayDiffuse | kRayGlossy | kRayTransmission) const;
 
   const Bsdf& bsdf_;
   ShadingFrames frames_;

@@ -66,8 +66,10 @@ class PathTracer {
   /// Emission of lamps the ray crosses before `t_end`, MIS-weighted against the
   /// BSDF pdf that produced the ray (unweighted after the camera or a delta lobe) and
   /// the light-selection probability from the vertex `from` (normal `from_normal`).
+  /// Only lamps visible to rays of `kinds` (scene/ray_visibility.h) count, and after
+  /// the camera only those with Multiple Importance on.
   Rgb lamps_crossed(const Ray& ray, float t_end, bool unweighted, float bsdf_pdf, const Vec3& from,
-                    const Vec3& from_normal) const;
+                    const Vec3& from_normal, RayVisibility kinds) const;
 
   const RenderScene& scene_;
   RenderSettings settings_;

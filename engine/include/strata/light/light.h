@@ -51,6 +51,11 @@ struct Light {
   float one_minus_cos_max = 0;  ///< sun: 1 - cos(half angle), 0 for a delta sun
   Rgb emission;       ///< radiance of the surface, or intensity (W/sr) / irradiance for delta
   std::string name;
+  // Cycles' per-lamp settings (scene/scene_desc.h LightDesc).
+  RayVisibility visibility = kVisibleToAllRays & ~kRayCamera;
+  bool cast_shadow = true;
+  bool use_mis = true;
+  int max_bounces = 1024;
 
   bool is_delta() const;
   /// Can a BSDF ray hit it (it has a surface or a solid angle)?

@@ -24,6 +24,16 @@ struct EmissiveTriangle {
   Vec3 p0, e1, e2;  ///< p = p0 + b1 e1 + b2 e2
   Rgb radiance;
   float area;
+  RayVisibility visibility = kVisibleToAllRays;  ///< its object's
+};
+
+/// What Cycles lets a user switch off per emitter: the kinds of lobes its light samples
+/// serve, its shadows, the BSDF rays that may hit it (MIS), the bounces it lights.
+struct EmitterRules {
+  RayVisibility visibility = kVisibleToAllRays;
+  bool cast_shadow = true;
+  bool use_mis = true;
+  int max_bounces = 1024;
 };
 
 /// A light sample with the probability of having chosen its light folded into pdf.
@@ -48,6 +58,12 @@ class LightSampler {
   std::uint32_t emitter_count() const { return std::uint32_t(lights_.size() + triangles_.size()); }
   /// The emissive triangle of an emitter index past the lamps.
   const EmissiveTriangle& triangle_of(std::uint32_t emitter) const { return triangles_[emitter - lights_.size()]; }
+  /// A lamp's own settings; an emissive triangle follows its object's visibility.
+  EmitterRules rules(std::uint32_t emitter) const {
+    if (emitter >= lights_.size()) return {triangle_of(emitter).visibility};
+    const Light& l = lights_[emitter];
+    return {l.visibility, l.cast_shadow, l.use_mis, l.max_bounces};
+  }
   /// Lamps a ray can hit (area, point/spot with a radius), and a BVH over them that
   /// every ray traverses.
   const std::vector<std::uint32_t>& intersectable() const { return intersectable_; }

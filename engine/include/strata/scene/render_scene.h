@@ -55,6 +55,7 @@ struct RenderInstance {
   /// Shadow terminator (scene/shadow_terminator.h); only smooth meshes use them.
   float terminator_cutoff = 0;     ///< Geometry Offset
   float terminator_frequency = 1;  ///< from the Shading Offset; 1: none
+  RayVisibility visibility = kVisibleToAllRays;
 };
 
 /// BSDF nodes a material with texture-bound inputs may have (built per hit on the stack).

@@ -15,6 +15,8 @@
 #include <utility>
 #include <vector>
 
+#include "strata/scene/ray_visibility.h"
+
 namespace strata {
 
 using Matrix4d = std::array<double, 16>;  ///< row-major, m[4*row + col]
@@ -55,6 +57,7 @@ struct InstanceDesc {
   /// Cycles' Object > Shading > Shadow Terminator (scene/shadow_terminator.h), in [0, 1].
   float shadow_terminator_geometry_offset = 0.1f;
   float shadow_terminator_offset = 0.0f;  ///< Shading Offset
+  RayVisibility visibility = kVisibleToAllRays;  ///< the rays that see it (and its emission)
 };
 
 /// One BSDF node of a material, after Mix and Add Shader nodes were folded into its
@@ -160,6 +163,12 @@ struct LightDesc {
   float angle = 0;            ///< sun: angular diameter (rad)
   AreaShape shape = AreaShape::Square;
   float size_x = 1, size_y = 1;  ///< area: extent in light space (before object scale)
+  /// The rays that see the lamp (Blender makes new lamps invisible to the camera); a
+  /// light sample is taken only for the kinds of lobe it is visible to.
+  RayVisibility visibility = kVisibleToAllRays & ~kRayCamera;
+  bool cast_shadow = true;      ///< Cycles' Cast Shadow: false, its light samples trace no shadow ray
+  bool use_mis = true;          ///< Cycles' Multiple Importance: false, only light samples see it
+  int max_bounces = 1024;       ///< Cycles' per-light Max Bounces: no light sample after more bounces
 };
 
 enum class Projection { Perspective, Orthographic };
