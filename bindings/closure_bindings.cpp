@@ -100,7 +100,8 @@ std::vector<ClosureDesc> to_closures(py::handle closures, const std::string& mat
                                        {"REFRACTION", ClosureType::Refraction},
                                        {"TRANSLUCENT", ClosureType::Translucent},
                                        {"PRINCIPLED", ClosureType::Principled},
-                                       {"ANISOTROPIC", ClosureType::Anisotropic}});
+                                       {"ANISOTROPIC", ClosureType::Anisotropic},
+                                       {"TRANSPARENT", ClosureType::Transparent}});
       } else if (key == "distribution") {
         c.distribution = to_enum<Distribution>(py::str(value), name,
                                                {{"SHARP", Distribution::Sharp},

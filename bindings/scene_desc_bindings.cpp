@@ -459,6 +459,7 @@ std::string closure_type_name(ClosureType t) {
     case ClosureType::Translucent: return "TRANSLUCENT";
     case ClosureType::Principled: return "PRINCIPLED";
     case ClosureType::Anisotropic: return "ANISOTROPIC";
+    case ClosureType::Transparent: return "TRANSPARENT";
   }
   return "?";
 }

@@ -33,7 +33,8 @@ int bounces(const Integer& v, const char* field) { return int(to_int(v, setting(
 
 RenderSettings make_settings(const Integer& samples, const Integer& seed, const Integer& max_bounces,
                              const Integer& diffuse_bounces, const Integer& glossy_bounces,
-                             const Integer& transmission_bounces, const std::string& filter, double filter_width,
+                             const Integer& transmission_bounces, const Integer& transparent_max_bounces,
+                             const std::string& filter, double filter_width,
                              const Integer& threads,
                              double time_limit, bool film_transparent, py::handle passes,
                              const std::string& sampler, bool use_adaptive_sampling,
@@ -95,6 +96,7 @@ RenderSettings make_settings(const Integer& samples, const Integer& seed, const 
   s.diffuse_bounces = bounces(diffuse_bounces, "diffuse_bounces");
   s.glossy_bounces = bounces(glossy_bounces, "glossy_bounces");
   s.transmission_bounces = bounces(transmission_bounces, "transmission_bounces");
+  s.transparent_max_bounces = bounces(transparent_max_bounces, "transparent_max_bounces");
   s.filter = to_enum<FilterType>(filter, {"render settings", "", "filter"},
                                  {{"BLACKMAN_HARRIS", FilterType::BlackmanHarris},
                                   {"GAUSSIAN", FilterType::Gaussian},
@@ -145,7 +147,8 @@ void bind_settings(py::module_& m) {
       .def(py::init(&make_settings), py::kw_only(), "samples"_a = d.samples, "seed"_a = d.seed,
            "max_bounces"_a = d.max_bounces, "diffuse_bounces"_a = d.diffuse_bounces,
            "glossy_bounces"_a = d.glossy_bounces,
-           "transmission_bounces"_a = d.transmission_bounces, "filter"_a = "BLACKMAN_HARRIS",
+           "transmission_bounces"_a = d.transmission_bounces,
+           "transparent_max_bounces"_a = d.transparent_max_bounces, "filter"_a = "BLACKMAN_HARRIS",
            "filter_width"_a = static_cast<double>(d.filter_width), "threads"_a = d.threads,
            "time_limit"_a = d.time_limit, "film_transparent"_a = d.film_transparent,
            "passes"_a = py::none(), "sampler"_a = "SOBOL",
@@ -161,6 +164,7 @@ void bind_settings(py::module_& m) {
       .def_readonly("diffuse_bounces", &RenderSettings::diffuse_bounces)
       .def_readonly("glossy_bounces", &RenderSettings::glossy_bounces)
       .def_readonly("transmission_bounces", &RenderSettings::transmission_bounces)
+      .def_readonly("transparent_max_bounces", &RenderSettings::transparent_max_bounces)
       .def_property_readonly("filter", [](const RenderSettings& s) { return filter_name(s.filter); })
       .def_readonly("filter_width", &RenderSettings::filter_width)
       .def_readonly("threads", &RenderSettings::threads)

@@ -19,7 +19,7 @@ DEFAULT_BOUNCES = dict(max_bounces=12, diffuse_bounces=4, glossy_bounces=4,
 
 def apply(scene, *, samples=None, seed=None, resolution=None, percentage=100,
           threads=None, filter_type=None, filter_width=None, bounces=None,
-          time_limit=0.0):
+          transparent_bounces=None, time_limit=0.0):
     """Sets `scene` up so that Strata and Cycles render it alike.
 
     Arguments left at None keep the scene's current value (for the filter and the
@@ -55,6 +55,8 @@ def apply(scene, *, samples=None, seed=None, resolution=None, percentage=100,
         filter_width = src.filter_width
     limits = {k: getattr(src, k) for k in DEFAULT_BOUNCES}
     limits.update(bounces or {})
+    if transparent_bounces is None:  # the scene's own (Cycles' when Strata has none)
+        transparent_bounces = getattr(src, "transparent_max_bounces", cycles.transparent_max_bounces)
 
     # --- Cycles: unbiased path tracing with the same limits ---------------------
     cycles.device = 'CPU'
@@ -73,7 +75,7 @@ def apply(scene, *, samples=None, seed=None, resolution=None, percentage=100,
     cycles.caustics_refractive = True
     cycles.min_light_bounces = 0
     cycles.min_transparent_bounces = 0
-    cycles.transparent_max_bounces = limits["max_bounces"]
+    cycles.transparent_max_bounces = transparent_bounces
     cycles.volume_bounces = 0
     cycles.use_fast_gi = False
     cycles.film_exposure = 1.0
@@ -100,6 +102,8 @@ def apply(scene, *, samples=None, seed=None, resolution=None, percentage=100,
         strata.filter_width = filter_width
         for k, v in limits.items():
             setattr(strata, k, v)
+        if hasattr(strata, "transparent_max_bounces"):
+            strata.transparent_max_bounces = transparent_bounces
         if hasattr(strata, "use_adaptive_sampling"):   # as Cycles' above: every pixel
             strata.use_adaptive_sampling = False        # gets all its samples
 

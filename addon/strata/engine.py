@@ -192,7 +192,8 @@ def render_settings(scene, passes=()):
     return _core.RenderSettings(
         samples=s.samples, seed=s.seed, max_bounces=s.max_bounces,
         diffuse_bounces=s.diffuse_bounces, glossy_bounces=s.glossy_bounces,
-        transmission_bounces=s.transmission_bounces, filter=s.pixel_filter_type,
+        transmission_bounces=s.transmission_bounces, transparent_max_bounces=s.transparent_max_bounces,
+        filter=s.pixel_filter_type,
         filter_width=s.filter_width, threads=threads, time_limit=s.time_limit,
         film_transparent=r.film_transparent, passes=list(passes),
         use_adaptive_sampling=s.use_adaptive_sampling,

@@ -39,7 +39,8 @@ set(strata_blender_tests
   udim 300
   grey_image 300
   hostile_scene 300
-  ray_visibility 300)
+  ray_visibility 300
+  transparency 300)
 
 while(strata_blender_tests)
   list(POP_FRONT strata_blender_tests name timeout)

@@ -14,8 +14,10 @@ space, strength) fed by an Image Texture on a BSDF's Normal input becomes the
 material's normal map. An anisotropic BSDF's Tangent input, unlinked or from a
 Tangent node (radial X/Y/Z, UV map), becomes the material's tangent. Anything else Strata cannot evaluate uses the input's own
 value, with a warning; an unknown shader node gives a warning and grey diffuse.
-Principled Alpha, subsurface radius, bump and clearcoat normal are not used yet (a
-warning when they would change the result)."""
+A Transparent BSDF, and Principled Alpha below 1 (mixed with one, as Cycles expands
+it), let light pass straight through; an alpha from a texture is not evaluated yet (the
+input's own value, with a warning). Subsurface radius, bump and clearcoat normal are not
+used yet (a warning when they would change the result)."""
 import bpy
 
 from .common import rgb
@@ -288,9 +290,9 @@ def _bsdf(node, value, where, warn):
                         ior=_clamp(value("IOR"), 0.0, 1000.0), distribution=node.distribution)
     if kind == 'ShaderNodeBsdfTranslucent':
         return _closure("TRANSLUCENT", color=rgb(value("Color")))
+    if kind == 'ShaderNodeBsdfTransparent':
+        return _closure("TRANSPARENT", color=rgb(value("Color")))
     if kind == 'ShaderNodeBsdfPrincipled':
-        if float(value("Alpha")) < 1.0:
-            warn(f"{where}: Principled BSDF alpha is not supported yet; rendering it opaque")
         return _closure(
             "PRINCIPLED", color=rgb(value("Base Color")), distribution=node.distribution,
             subsurface=_clamp(value("Subsurface"), 0.0, 1.0),
@@ -385,6 +387,10 @@ def _surface(socket, stack, material, warn, depth=0, ctx=None):
         if kind == 'ShaderNodeBsdfPrincipled':
             strength = float(value("Emission Strength"))
             emission = [c * strength for c in rgb(value("Emission"))]
+            alpha = _clamp(value("Alpha"), 0.0, 1.0)
+            if alpha < 1.0:  # as Cycles expands it: a mix with a Transparent BSDF by alpha
+                return (_Surface([closure], emission).scaled(alpha) +
+                        _Surface([_closure("TRANSPARENT", color=(1.0, 1.0, 1.0))]).scaled(1.0 - alpha))
         return _Surface([closure], emission)
     warn(f"{where}: shader node '{node.bl_label}' is not supported yet; using grey diffuse")
     return _Surface([_closure("DIFFUSE", color=DEFAULT_BASE_COLOR, roughness=0.0)])

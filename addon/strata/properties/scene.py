@@ -121,6 +121,12 @@ class StrataSceneSettings(bpy.types.PropertyGroup):
         description="Maximum number of transmission bounces, bounded by total maximum",
         default=12, min=0, max=1024,
     )
+    transparent_max_bounces: IntProperty(
+        name="Transparent Max Bounces",
+        description="Maximum number of transparent bounces. This is independent of maximum "
+                    "number of other bounces",
+        default=8, min=0, max=1024,
+    )
     pixel_filter_type: EnumProperty(
         name="Filter Type",
         description="Pixel filter type",

@@ -58,6 +58,8 @@ class STRATA_RENDER_PT_light_paths_max_bounces(StrataRenderPanel, bpy.types.Pane
         col.prop(settings, "diffuse_bounces", text="Diffuse")
         col.prop(settings, "glossy_bounces", text="Glossy")
         col.prop(settings, "transmission_bounces", text="Transmission")
+        col = layout.column(align=True)
+        col.prop(settings, "transparent_max_bounces", text="Transparent")
 
 
 class STRATA_RENDER_PT_film(StrataRenderPanel, bpy.types.Panel):

@@ -559,6 +559,8 @@ Bsdf build_bsdf(const ClosureDesc* closures, std::size_t count) {
       case ClosureType::Principled:
         add_principled(b, c);
         break;
+      case ClosureType::Transparent:  // no lobe: the integrator passes through (RenderMaterial::transparency)
+        break;
     }
   }
   return b;

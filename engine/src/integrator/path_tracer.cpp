@@ -122,18 +122,43 @@ PathResult PathTracer::trace(Ray ray, SampleStream& rng, std::uint64_t& rays, st
 }
 
 Rgb PathTracer::lamps_crossed(const Ray& ray, float t_end, bool unweighted, float bsdf_pdf, const Vec3& from,
-                              const Vec3& from_normal, RayVisibility kinds) const {
+                              const Vec3& from_normal, RayVisibility kinds, float travelled) const {
   Rgb sum(0.0f);
   const LightSampler& ls = scene_.lights();
-  ls.lamp_bvh().for_each_candidate(ray, t_end, [&](std::uint32_t index) {
+  // The segment seen from `from`, so that a lamp's pdf is next-event estimation's.
+  Ray back = ray;
+  if (travelled > 0) {
+    back.origin = ray.origin - ray.direction * travelled;
+    back.tmin = ray.tmin + travelled;
+    t_end += travelled;
+  }
+  ls.lamp_bvh().for_each_candidate(back, t_end, [&](std::uint32_t index) {
     const Light& lamp = ls.lights()[index];
     if (!hit_by(lamp, kinds)) return;
-    const auto hit = lamp.intersect(ray, t_end);
+    const auto hit = lamp.intersect(back, t_end);
     if (!hit) return;
     const float w = unweighted ? 1.0f : power_heuristic(bsdf_pdf, ls.pmf(from, from_normal, index) * hit->pdf);
     sum += hit->radiance * w;
   });
   return sum;
+}
+
+Rgb PathTracer::shadow_transmittance(Ray ray, int transparent_hits) const {
+  if (!scene_.features().has_transparency) return Rgb(scene_.accel().occluded(ray) ? 0.0f : 1.0f);
+  Rgb through(1.0f);
+  for (int hits = 0;; ++hits) {
+    Hit hit;
+    if (!scene_.accel().intersect(ray, hit, kRayShadow)) return through;
+    const RenderMaterial& m = scene_.material_of(scene_.instance(hit.instance), hit.primitive);
+    if (is_black(m.transparency) || hits >= transparent_hits) return Rgb(0.0f);
+    through *= m.transparency;
+    // On past the surface: from its far side, the rest of the way.
+    const SurfacePoint sp = make_surface_point<false>(scene_, ray, hit);
+    const Vec3 origin = offset_ray_origin(sp.p, sp.p_error, dot(ray.direction, sp.ng) > 0 ? sp.ng : -sp.ng);
+    ray.tmax = std::isfinite(ray.tmax) ? std::max(0.0f, ray.tmax - length(origin - ray.origin)) : ray.tmax;
+    ray.origin = origin;
+    ray.tmin = 0;
+  }
 }
 
 template <unsigned kVariant>
@@ -158,6 +183,11 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
   int bounces = 0, diffuse_bounces = 0, glossy_bounces = 0, transmission_bounces = 0;
   // What the ray is, for the objects and the lamps it may see (scene/ray_visibility.h).
   RayVisibility object_kind = kRayCamera, lamp_kinds = kRayCamera;
+  // Surfaces passed straight through (Transparent BSDF, alpha): they are no bounce and
+  // no path event; `travelled` is the way since the last scatter, for MIS.
+  int transparent_bounces = 0;
+  float travelled = 0;
+  bool first_hit_written = false;  // data passes: the first hit at least half opaque, as Cycles
   PassSplit first_split = PassSplit::only(kDiffuseDirect);
   // The base of the random-walk lobes' per-vertex streams (WalkRandom::at_vertex),
   // uniform over the paths: a hash of the first vertex's roulette pair, which
@@ -171,12 +201,13 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     const bool found = scene_.accel().intersect(ray, hit, object_kind);
     const float t_end = found ? hit.t : ray.tmax;
     if (features.has_intersectable_lights)
-      L.add(beta * lamps_crossed(ray, t_end, skip_mis, bsdf_pdf, prev_p, prev_n, lamp_kinds), state, kSymbolLamp,
-            bounces, first_split);
+      L.add(beta * lamps_crossed(ray, t_end, skip_mis, bsdf_pdf, prev_p, prev_n, lamp_kinds, travelled), state,
+            kSymbolLamp, bounces, first_split);
 
     if (!found) {
       if (from_camera && settings_.film_transparent) {
-        result.alpha = 0;
+        // What the surfaces passed let through of the world is transparent (Cycles' alpha).
+        result.alpha = std::clamp(1.0f - (beta.x + beta.y + beta.z) / 3.0f, 0.0f, 1.0f);
         // Cycles still writes the world into Env behind a transparent film.
         if constexpr (kSplit) {
           result.light[kEnvironment] += scene_.background();
@@ -200,6 +231,8 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
 
     const SurfacePoint sp = make_surface_point<kDetail>(scene_, ray, hit);
     const RenderMaterial& mat = *sp.material;
+    // The vertex's random numbers: a surface passed straight through has its own.
+    const auto vertex = std::uint32_t(bounces + transparent_bounces);
     const Vec3 wo = -ray.direction;
     // Textured materials build their BSDF here; the others use the prebuilt one.
     // (Deferred: a Bsdf is ~1 KB, and zeroing unused ones on every bounce showed in profiles)
@@ -207,7 +240,12 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     const Bsdf* material_bsdf = &mat.bsdf;
     if (kDetail && mat.textured())
       material_bsdf = &textured.emplace(material_bsdf_at(scene_.textures(), mat, sp.u, sp.v, sp.uv_footprint));
-    if (kFirstHit && from_camera) {
+    // Cycles' pass_alpha_threshold (0.5): data passes come from the first surface the
+    // camera sees that is at least half opaque.
+    const bool first_hit = from_camera && !first_hit_written &&
+                           (mat.transparency.x + mat.transparency.y + mat.transparency.z) / 3.0f <= 0.5f;
+    if (kFirstHit && first_hit) {
+      first_hit_written = true;
       FirstHit& f = result.first;
       f.depth = scene_.camera().view_depth(sp.p);
       f.normal = sp.ns;
@@ -227,12 +265,29 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
         // be sampled is no emitter: pdf 0).
         const std::uint32_t emitter = scene_.emitter_of(hit.instance, hit.primitive);
         const float light_pdf = emitter != LightTree::kNone && cos_l > 0
-                                    ? lights.pmf(prev_p, prev_n, emitter) * hit.t * hit.t /
+                                    ? lights.pmf(prev_p, prev_n, emitter) * (travelled + hit.t) * (travelled + hit.t) /
                                           (lights.triangle_of(emitter).area * cos_l)
                                     : 0.0f;
         w = power_heuristic(bsdf_pdf, light_pdf);
       }
       L.add(beta * mat.emission * w, state, kSymbolObjectEmission, bounces, first_split);
+    }
+
+    // Transparency: the path goes straight on with probability the mean transparency,
+    // weighted so that it carries the transparency, and scatters otherwise; also past
+    // the bounce limits (Cycles' terminate-after-transparent), up to its own limit.
+    if (features.has_transparency && !is_black(mat.transparency)) {
+      const float pass = std::min(1.0f, (mat.transparency.x + mat.transparency.y + mat.transparency.z) / 3.0f);
+      if (rng.at(vertex, PathSlot::LobeChoice).y < pass) {
+        if (transparent_bounces >= settings_.transparent_max_bounces) break;
+        ++transparent_bounces;
+        beta *= mat.transparency / pass;
+        travelled += hit.t;
+        const Vec3 side = dot(ray.direction, sp.ng) > 0 ? sp.ng : -sp.ng;
+        ray = Ray{offset_ray_origin(sp.p, sp.p_error, side), ray.direction, 0.0f, ray.tmax - hit.t};
+        continue;
+      }
+      beta = beta / (1.0f - pass);
     }
 
     // Bounce limits, as Cycles counts them: a vertex reached after more scatters than
@@ -253,7 +308,7 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     // lamp had 5x Cycles' variance in its Glossy Direct pass).
     if (const float carried = max_component(beta) * eta_scale; bounces > 0 && carried < kRouletteThroughput) {
       const float survive = carried / kRouletteThroughput;
-      if (!(rng.at_1d(bounces, PathSlot::Roulette) < survive)) break;
+      if (!(rng.at_1d(vertex, PathSlot::Roulette) < survive)) break;
       beta = beta / survive;
     }
 
@@ -289,7 +344,7 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
         const Point2 u = rng.at(0, PathSlot::Roulette);
         walk_base = walk_seed(std::bit_cast<std::uint32_t>(u.x), std::bit_cast<std::uint32_t>(u.y), 0x57a1u);
       }
-      walk_stream = WalkRandom::at_vertex(*walk_base, std::uint32_t(bounces));
+      walk_stream = WalkRandom::at_vertex(*walk_base, vertex);
     }
     WalkRandom* const walk = walk_stream ? &*walk_stream : nullptr;
     // Diffuse and dielectric lobes shade around the shading normal, glossy and mirror
@@ -310,7 +365,7 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     // Shadow terminator remedies of the object (smooth meshes only; not on mapped normals).
     const float terminator_cutoff = sp.normal_mapped ? 0.0f : sp.instance->terminator_cutoff;
     const float terminator_frequency = sp.normal_mapped ? 1.0f : sp.instance->terminator_frequency;
-    if (kFirstHit && from_camera) {  // the Color passes, with glass split by Fresnel as Cycles splits it
+    if (kFirstHit && first_hit) {  // the Color passes, with glass split by Fresnel as Cycles splits it
       FirstHit& f = result.first;
       bsdf->split_colors(dot(n_diffuse, wo), f.diffuse_color, f.glossy_color, f.transmission_color);
     }
@@ -319,7 +374,7 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     const auto sample_bsdf = [&] {
       // The facet pair (multiple scattering or facet, escape) is drawn only on the
       // microsurface, so other points keep their random numbers.
-      const Point2 u_facet = facets ? rng.at(bounces, PathSlot::Facet) : Point2{};
+      const Point2 u_facet = facets ? rng.at(vertex, PathSlot::Facet) : Point2{};
       // The lobe is picked by a third dimension of the direction's Sobol points, so the
       // directions each lobe draws stay stratified (a separate pair made them a random
       // subset of a stratified set: 1.3-3.2x the Diffuse Direct variance of Cycles' on
@@ -327,13 +382,13 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
       // which stretches it by a per-sample factor where the lobe weights vary inside a
       // pixel (normal maps: 1.3x the error at 64 spp).
       // (One lobe and no facets: no choice, so the third number is not computed.)
-      const Point3 u_bsdf = facets || bsdf->size() > 1 ? rng.at_3d(bounces, PathSlot::BsdfDirection) : [&] {
-        const Point2 u = rng.at(bounces, PathSlot::BsdfDirection);
+      const Point3 u_bsdf = facets || bsdf->size() > 1 ? rng.at_3d(vertex, PathSlot::BsdfDirection) : [&] {
+        const Point2 u = rng.at(vertex, PathSlot::BsdfDirection);
         return Point3{u.x, u.y, 0.5f};
       }();
       // Only dielectrics (choosing reflection or refraction) and the walks read it.
       const float u_choice = bsdf->has_transmission_lobes() || bsdf->has_stochastic_lobes()
-                                 ? rng.at_1d(bounces, PathSlot::LobeChoice)
+                                 ? rng.at_1d(vertex, PathSlot::LobeChoice)
                                  : 0.5f;
       return facets ? facets->sample(u_facet, u_bsdf.z, u_bsdf.x, u_bsdf.y, u_choice)
                     : view.sample(u_bsdf.z, u_bsdf.x, u_bsdf.y, u_choice, walk);
@@ -342,8 +397,8 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     std::optional<EmitterSample> es;
     if (features.has_lights && (facets || bsdf->has_non_delta())) {
       // One emitter needs no choice: its scramble is skipped (the Cornell box's lamp).
-      const float u_select = lights.emitter_count() > 1 ? rng.at_1d(bounces, PathSlot::LightSelect) : 0.5f;
-      const Point2 u = rng.at(bounces, PathSlot::LightPosition);
+      const float u_select = lights.emitter_count() > 1 ? rng.at_1d(vertex, PathSlot::LightSelect) : 0.5f;
+      const Point2 u = rng.at(vertex, PathSlot::LightPosition);
       es = lights.sample(sp.p, n_diffuse, u_select, u.x, u.y);
     }
     // The BSDF sample is drawn before the light sample is used: its work fills the
@@ -394,14 +449,14 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
           // Stop just short of the light's point, so the emitter itself never occludes.
           Ray shadow{shadow_origin, s.wi, 0.0f, std::numeric_limits<float>::infinity()};
           if (std::isfinite(s.distance)) shadow.tmax = length(s.point - shadow_origin) * 0.9999f;
-          bool unshadowed = true;
+          Rgb through(1.0f);
           if (rules.cast_shadow) {
             ++rays;
-            unshadowed = !scene_.accel().occluded(shadow);
+            through = shadow_transmittance(shadow, settings_.transparent_max_bounces - transparent_bounces);
           }
-          if (unshadowed) {
+          if (!is_black(through)) {
             const float w = s.is_delta || !rules.use_mis ? 1.0f : power_heuristic(s.pdf, e.pdf);
-            const Rgb scale = beta * s.radiance * (w / s.pdf);
+            const Rgb scale = beta * through * s.radiance * (w / s.pdf);
             const PathSymbol emitter = es->emitter < lights.lights().size() ? kSymbolLamp : kSymbolObjectEmission;
             const bool transmit = !shading_above;
             const auto advanced = [&](Scatter sc) {
@@ -463,6 +518,7 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
       ++transmission_bounces;
     else
       ++glossy_bounces;
+    travelled = 0;
     object_kind = object_ray_kind(bs->scatter, transmit);
     lamp_kinds = lamp_ray_kinds(bs->scatter, transmit);
     if constexpr (kClassify) state = classifier_->advance(state, scatter_symbol(transmit, bs->scatter));

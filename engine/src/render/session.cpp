@@ -272,6 +272,7 @@ void validate(const RenderSettings& s, const FilmDesc& f) {
   if (s.samples < 1) throw Error("render settings: samples must be at least 1");
   if (s.max_bounces < 0 || s.diffuse_bounces < 0 || s.glossy_bounces < 0 || s.transmission_bounces < 0)
     throw Error("render settings: bounce limits must not be negative");
+  if (s.transparent_max_bounces < 0) throw Error("render settings: transparent bounces must not be negative");
   if (s.threads < 0 || s.threads > kMaxThreads)
     throw Error("render settings: threads must be in [0, " + std::to_string(kMaxThreads) + "] (0: all cores)");
   if (!(s.time_limit >= 0)) throw Error("render settings: the time limit must not be negative");

@@ -21,6 +21,8 @@ std::string quoted(const std::string& s) { return "'" + s + "'"; }
 
 Rgb to_rgb(const Color3& c) { return {c.r, c.g, c.b}; }
 
+Rgb rgb_product(const Color3& a, const Color3& b) { return {a.r * b.r, a.g * b.g, a.b * b.b}; }
+
 bool is_finite_matrix(const Matrix4d& m) {
   for (double v : m)
     if (!std::isfinite(v)) return false;
@@ -209,6 +211,8 @@ RenderScene::RenderScene(const SceneDesc& desc, const FilmDesc& film, const Rend
       for (ClosureDesc& c : m.closures) c.textures.clear();
     }
     m.bsdf = build_bsdf(closures);
+    for (const ClosureDesc& c : closures)
+      if (c.type == ClosureType::Transparent) m.transparency += max(rgb_product(c.weight, c.color), Rgb(0.0f));
     m.emission = emission;
     m.pass_index = pass_index;
     for (int i = 0; i < m.bsdf.size(); ++i) m.has_dielectric |= m.bsdf.closure(i).dielectric;
@@ -439,6 +443,7 @@ RenderScene::RenderScene(const SceneDesc& desc, const FilmDesc& film, const Rend
   features_.has_distant_lights = !lights_.distant().empty();
   features_.has_emissive_triangles = !lights_.triangles().empty();
   features_.has_background = !is_black(background_);
+  for (const RenderMaterial& m : materials_) features_.has_transparency |= !is_black(m.transparency);
   for (const RenderMaterial& m : materials_) {
     features_.has_surface_detail |= m.textured() || m.normal_map.texture >= 0 || m.tangent != TangentSource::None;
     features_.has_dielectrics |= m.has_dielectric;

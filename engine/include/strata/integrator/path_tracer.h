@@ -67,9 +67,14 @@ class PathTracer {
   /// BSDF pdf that produced the ray (unweighted after the camera or a delta lobe) and
   /// the light-selection probability from the vertex `from` (normal `from_normal`).
   /// Only lamps visible to rays of `kinds` (scene/ray_visibility.h) count, and after
-  /// the camera only those with Multiple Importance on.
+  /// the camera only those with Multiple Importance on. `travelled`: how far the ray
+  /// already went from `from` through transparent surfaces (the pdfs are from `from`).
   Rgb lamps_crossed(const Ray& ray, float t_end, bool unweighted, float bsdf_pdf, const Vec3& from,
-                    const Vec3& from_normal, RayVisibility kinds) const;
+                    const Vec3& from_normal, RayVisibility kinds, float travelled) const;
+  /// What reaches the end of a shadow ray: 1, 0 when an opaque object that casts
+  /// shadows is on it, or the product of the transparencies it passes (at most
+  /// `transparent_hits` of them; Cycles' transparent shadows).
+  Rgb shadow_transmittance(Ray ray, int transparent_hits) const;
 
   const RenderScene& scene_;
   RenderSettings settings_;

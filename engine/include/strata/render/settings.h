@@ -55,6 +55,9 @@ struct RenderSettings {
   int diffuse_bounces = 4;
   int glossy_bounces = 4;
   int transmission_bounces = 12;
+  /// Cycles' Transparent bounces: surfaces a path or a shadow ray passes straight
+  /// through (not counted as bounces above).
+  int transparent_max_bounces = 8;
   FilterType filter = FilterType::BlackmanHarris;
   float filter_width = 1.5f;  ///< pixels
   int threads = 0;            ///< 0: all cores; at most kMaxThreads

@@ -70,6 +70,9 @@ struct MaterialTexture {
 struct RenderMaterial {
   Bsdf bsdf;  ///< prebuilt from the constant inputs (textured inputs at their defaults)
   Rgb emission;
+  /// What passes straight through (Transparent BSDF nodes, Principled Alpha): the
+  /// integrator continues a path through the surface with probability of its mean.
+  Rgb transparency{0.0f};
   float pass_index = 0;
   bool has_dielectric = false;  ///< eta depends on the side a ray arrives from
   Rgb diffuse_color, glossy_color, transmission_color;  ///< for the Color passes
@@ -95,6 +98,7 @@ struct SceneFeatures {
   bool has_distant_lights = false;
   bool has_emissive_triangles = false;
   bool has_background = false;      ///< non-black world
+  bool has_transparency = false;    ///< some material lets light pass straight through
   /// Per-hit surface work beyond a constant BSDF: textured inputs, normal maps,
   /// anisotropic tangents.
   bool has_surface_detail = false;

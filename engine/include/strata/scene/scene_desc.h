@@ -63,7 +63,9 @@ struct InstanceDesc {
 /// One BSDF node of a material, after Mix and Add Shader nodes were folded into its
 /// weight. Parameters are Blender 3.4's node inputs (roughness as the user sets it).
 /// Anisotropic: Blender 3.4's Anisotropic BSDF node (its own roughness-to-alpha mapping).
-enum class ClosureType { Diffuse, Glossy, Glass, Refraction, Translucent, Principled, Anisotropic };
+/// Transparent: Blender's Transparent BSDF, light passing straight through, tinted by
+/// weight x color (Principled Alpha below 1 is exported as one beside the Principled).
+enum class ClosureType { Diffuse, Glossy, Glass, Refraction, Translucent, Principled, Anisotropic, Transparent };
 enum class Distribution { Sharp, Beckmann, GGX, MultiscatterGGX };
 
 /// ClosureDesc inputs that may be bound to an image texture.

@@ -1,0 +1,194 @@
+"""Transparency as Cycles renders it: Transparent BSDF, a Mix Shader of Transparent and
+Diffuse (a leaf card), Principled Alpha, transparent shadows, Transparent Max Bounces,
+and the film's alpha behind them.
+
+The scene (built here, 48 x 48 px, 256 samples, both engines matched): a white floor lit
+by an area lamp; over it a red Transparent BSDF pane (a red shadow), a card mixing
+Transparent and green Diffuse half and half, a Principled card of Alpha 0.3, and a stack
+of five clear panes. Checks, each against Cycles at the same settings:
+- the image mean within 2 %, and every 8 x 8 block mean within 3 times Cycles against
+  itself at another seed (plus 1 % of the block);
+- the floor under the red pane is red (its shadow lets red through): red/green ratio
+  as Cycles' within 10 %;
+- without the floor, with Film > Transparent, the alpha mean within 0.02 of Cycles';
+- the floor through the five-pane stack, with Transparent Max Bounces 8 and 2 (which
+  stops the paths inside the stack), within 5 % of Cycles';
+- every object Transparent BSDF: the render ends and shows the world, as Cycles.
+Without the transparency (`-- --opaque`: Transparent BSDF exported as black Diffuse)
+the checks fail.
+
+    blender -b --factory-startup --addons strata --python-exit-code 1 \
+        --python test_transparency.py [-- --opaque]
+"""
+import os
+import sys
+
+import bpy
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import strata_test_utils as U  # noqa: E402
+
+U.require_strata()
+import strata.export.material as M  # noqa: E402
+
+RES = 48
+SAMPLES = 256
+OPAQUE = "--opaque" in U.args()
+if OPAQUE:
+    original_bsdf = M._bsdf
+    M._bsdf = lambda node, value, where, warn: (
+        M._closure("DIFFUSE", color=(0.0, 0.0, 0.0), roughness=0.0)
+        if node.bl_idname == 'ShaderNodeBsdfTransparent' else original_bsdf(node, value, where, warn))
+
+
+def node_material(name, build):
+    mat = bpy.data.materials.new(name)
+    mat.use_nodes = True
+    nodes, links = mat.node_tree.nodes, mat.node_tree.links
+    nodes.clear()
+    out = nodes.new("ShaderNodeOutputMaterial")
+    links.new(build(nodes, links).outputs[0], out.inputs["Surface"])
+    return mat
+
+
+def transparent(nodes, links, color=(1.0, 1.0, 1.0)):
+    node = nodes.new("ShaderNodeBsdfTransparent")
+    node.inputs["Color"].default_value = (*color, 1.0)
+    return node
+
+
+def diffuse(nodes, links, color):
+    node = nodes.new("ShaderNodeBsdfDiffuse")
+    node.inputs["Color"].default_value = (*color, 1.0)
+    return node
+
+
+def leaf(nodes, links):
+    mix = nodes.new("ShaderNodeMixShader")
+    mix.inputs["Fac"].default_value = 0.5
+    links.new(transparent(nodes, links).outputs[0], mix.inputs[1])
+    links.new(diffuse(nodes, links, (0.1, 0.7, 0.1)).outputs[0], mix.inputs[2])
+    return mix
+
+
+def principled(nodes, links):
+    node = nodes.new("ShaderNodeBsdfPrincipled")
+    node.inputs["Base Color"].default_value = (0.2, 0.3, 0.9, 1.0)
+    node.inputs["Alpha"].default_value = 0.3
+    return node
+
+
+def plane(name, mat, size, location, rotation=(0.0, 0.0, 0.0)):
+    bpy.ops.mesh.primitive_plane_add(size=size, location=location, rotation=rotation)
+    ob = bpy.context.object
+    ob.name = name
+    ob.data.materials.append(mat)
+    return ob
+
+
+def build_scene():
+    for ob in list(bpy.data.objects):
+        bpy.data.objects.remove(ob)
+    for data in (bpy.data.meshes, bpy.data.materials, bpy.data.lights, bpy.data.cameras, bpy.data.worlds):
+        for block in list(data):
+            data.remove(block)
+    scene = bpy.context.scene
+    scene.render.engine = 'STRATA'
+    world = bpy.data.worlds.new("World")
+    world.color = (0.05, 0.05, 0.06)
+    scene.world = world
+    plane("Floor", node_material("White", lambda n, l: diffuse(n, l, (0.8, 0.8, 0.8))), 8.0, (0.0, 0.0, 0.0))
+    plane("RedPane", node_material("Red", lambda n, l: transparent(n, l, (1.0, 0.15, 0.15))), 1.0,
+          (-1.0, -0.8, 1.0))
+    plane("Leaf", node_material("Leaf", leaf), 1.0, (1.0, -0.8, 1.0))
+    plane("Card", node_material("Card", principled), 1.0, (1.0, 1.0, 1.0))
+    clear = node_material("Clear", lambda n, l: transparent(n, l, (0.9, 0.9, 0.9)))
+    for k in range(5):
+        plane(f"Stack{k}", clear, 1.0, (-1.0, 1.0, 0.6 + 0.15 * k))
+    bpy.ops.object.light_add(type='AREA', location=(0.0, 0.0, 3.0))
+    lamp = bpy.context.object
+    lamp.data.energy = 300.0
+    lamp.data.size = 1.0
+    bpy.ops.object.camera_add(location=(0.0, 0.0, 6.0))
+    scene.camera = bpy.context.object
+    scene.camera.data.lens = 24.0
+    U.matched_settings.apply(scene, samples=SAMPLES, seed=0, resolution=(RES, RES), threads=2,
+                             transparent_bounces=8)
+    return scene
+
+
+def blocks(a, k=8):
+    h, w = a.shape[0] // k, a.shape[1] // k
+    return a[:h * k, :w * k, :3].reshape(h, k, w, k, 3).mean(axis=(1, 3))
+
+
+failures = []
+
+
+def check(condition, message):
+    U.log(("ok: " if condition else "FAILED: ") + message)
+    if not condition:
+        failures.append(message)
+
+
+# ---- the scene against Cycles, and Cycles against itself ---------------------------
+scene = build_scene()
+cycles, strata = U.render_against_cycles(scene, 'STRATA')
+scene.cycles.seed = 1
+cycles_other, _ = U.render(scene, 'CYCLES')
+ratio = strata[..., :3].mean() / cycles[..., :3].mean()
+check(abs(ratio - 1) < 0.02, f"image mean Strata / Cycles {ratio:.4f}")
+noise = np.abs(blocks(cycles_other) - blocks(cycles))
+worst = np.max(np.abs(blocks(strata) - blocks(cycles)) - (3 * noise.max() + 0.01 * blocks(cycles)))
+check(worst <= 0, f"8 x 8 blocks within 3x Cycles' own noise (worst excess {worst:+.4f}, Cycles' noise {noise.max():.4f})")
+
+# The red shadow: the floor beside the red pane's shadow, lit through it (rows and
+# columns of the lower-left quadrant, away from the panes themselves).
+from bpy_extras.object_utils import world_to_camera_view  # noqa: E402
+from mathutils import Vector  # noqa: E402
+p = world_to_camera_view(scene, scene.camera, Vector((-1.3, -1.1, 0.0)))
+y, x = int(p.y * RES), int(p.x * RES)
+patch_s, patch_c = strata[y - 2:y + 2, x - 2:x + 2, :3].mean(axis=(0, 1)), cycles[y - 2:y + 2, x - 2:x + 2, :3].mean(axis=(0, 1))
+rs, rc = patch_s[0] / max(patch_s[1], 1e-6), patch_c[0] / max(patch_c[1], 1e-6)
+check(abs(rs / rc - 1) < 0.10, f"the floor under the red pane: red/green {rs:.3f} in Strata, {rc:.3f} in Cycles")
+
+# ---- alpha behind transparent surfaces ---------------------------------------------
+scene = build_scene()
+bpy.data.objects.remove(bpy.data.objects["Floor"])  # the panes against the world
+scene.render.film_transparent = True
+cycles, strata = U.render_against_cycles(scene, 'STRATA')
+da = float(strata[..., 3].mean() - cycles[..., 3].mean())
+check(abs(da) < 0.02, f"alpha mean {strata[..., 3].mean():.4f} in Strata, {cycles[..., 3].mean():.4f} in Cycles")
+
+# ---- Transparent Max Bounces: the floor seen through the five-pane stack -----------
+def stack_region(scene):
+    p = world_to_camera_view(scene, scene.camera, Vector((-1.0, 1.0, 0.0)))
+    y, x = int(p.y * RES), int(p.x * RES)
+    return y - 3, y + 3, x - 3, x + 3
+
+
+region_means = {}
+for limit in (8, 2):
+    scene = build_scene()
+    U.matched_settings.apply(scene, transparent_bounces=limit)
+    cycles, strata = U.render_against_cycles(scene, 'STRATA')
+    y0, y1, x0, x1 = stack_region(scene)
+    region_means[limit] = (strata[y0:y1, x0:x1, :3].mean(), cycles[y0:y1, x0:x1, :3].mean())
+(s8, c8), (s2, c2) = region_means[8], region_means[2]
+check(abs(s2 / c2 - 1) < 0.05 and abs(s8 / c8 - 1) < 0.05,
+      f"through five panes, Transparent Max Bounces 8: {s8:.4f} in Strata, {c8:.4f} in Cycles; "
+      f"2: {s2:.4f} / {c2:.4f}")
+
+# ---- everything transparent --------------------------------------------------------
+scene = build_scene()
+glass = node_material("AllClear", lambda n, l: transparent(n, l))
+for ob in bpy.data.objects:
+    if ob.type == 'MESH':
+        ob.data.materials[0] = glass
+cycles, strata = U.render_against_cycles(scene, 'STRATA')
+ratio = strata[..., :3].mean() / cycles[..., :3].mean()
+check(abs(ratio - 1) < 0.02, f"every object transparent: image mean Strata / Cycles {ratio:.4f}")
+
+U.check(not failures, "transparency differs from Cycles:\n" + "\n".join(failures))
+U.log("passed")
