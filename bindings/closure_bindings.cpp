@@ -101,7 +101,8 @@ std::vector<ClosureDesc> to_closures(py::handle closures, const std::string& mat
                                        {"TRANSLUCENT", ClosureType::Translucent},
                                        {"PRINCIPLED", ClosureType::Principled},
                                        {"ANISOTROPIC", ClosureType::Anisotropic},
-                                       {"TRANSPARENT", ClosureType::Transparent}});
+                                       {"TRANSPARENT", ClosureType::Transparent},
+                                       {"HOLDOUT", ClosureType::Holdout}});
       } else if (key == "distribution") {
         c.distribution = to_enum<Distribution>(py::str(value), name,
                                                {{"SHARP", Distribution::Sharp},

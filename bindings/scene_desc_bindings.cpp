@@ -177,7 +177,7 @@ std::size_t add_instance(SceneDesc& scene, const std::string& name, const Intege
                          py::handle matrix, py::handle materials, const Integer& pass_index,
                          double shadow_terminator_geometry_offset, double shadow_terminator_offset,
                          bool visible_camera, bool visible_diffuse, bool visible_glossy, bool visible_transmission,
-                         bool visible_volume_scatter, bool visible_shadow) {
+                         bool visible_volume_scatter, bool visible_shadow, bool is_holdout) {
   check_name(name, "object");
   const std::int64_t mesh = mesh_arg.fits ? mesh_arg.value : -1;
   if (mesh < 0 || static_cast<std::size_t>(mesh) >= scene.meshes.size()) {
@@ -204,6 +204,7 @@ std::size_t add_instance(SceneDesc& scene, const std::string& name, const Intege
   inst.visibility = RayVisibilityArgs{visible_camera, visible_diffuse,        visible_glossy,
                                       visible_transmission, visible_volume_scatter, visible_shadow}
                         .bits();
+  inst.is_holdout = is_holdout;
   scene.instances.push_back(std::move(inst));
   return scene.instances.size() - 1;
 }
@@ -447,7 +448,7 @@ py::dict instance_info(const SceneDesc& s, std::size_t i) {
                   "materials"_a = inst.materials, "pass_index"_a = inst.pass_index,
                   "shadow_terminator_geometry_offset"_a = inst.shadow_terminator_geometry_offset,
                   "shadow_terminator_offset"_a = inst.shadow_terminator_offset,
-                  "visibility"_a = visibility_dict(inst.visibility));
+                  "visibility"_a = visibility_dict(inst.visibility), "is_holdout"_a = inst.is_holdout);
 }
 
 std::string closure_type_name(ClosureType t) {
@@ -460,6 +461,7 @@ std::string closure_type_name(ClosureType t) {
     case ClosureType::Principled: return "PRINCIPLED";
     case ClosureType::Anisotropic: return "ANISOTROPIC";
     case ClosureType::Transparent: return "TRANSPARENT";
+    case ClosureType::Holdout: return "HOLDOUT";
   }
   return "?";
 }
@@ -600,11 +602,13 @@ void bind_scene_desc(py::module_& m) {
            "shadow_terminator_offset"_a = static_cast<double>(InstanceDesc{}.shadow_terminator_offset),
            "visible_camera"_a = true, "visible_diffuse"_a = true, "visible_glossy"_a = true,
            "visible_transmission"_a = true, "visible_volume_scatter"_a = true, "visible_shadow"_a = true,
+           "is_holdout"_a = false,
            "Places mesh `mesh` with the row-major 4x4 object-to-world `matrix`;\n"
            "materials[slot] are material indices (empty: the default material);\n"
            "shadow_terminator_*: Cycles' per-object Shadow Terminator Geometry and Shading\n"
            "Offset, in [0, 1]; visible_*: Blender's Object > Visibility > Ray Visibility (an\n"
-           "emissive object lights only the kinds of rays and lobes it is visible to).")
+           "emissive object lights only the kinds of rays and lobes it is visible to); is_holdout:\n"
+           "a cut-out of the camera's view (Object > Visibility > Mask > Holdout).")
       .def("add_material", &add_material, "name"_a,
            "base_color"_a = py::make_tuple(0.8, 0.8, 0.8),
            "emission"_a = py::make_tuple(0.0, 0.0, 0.0), "closures"_a = py::none(), "pass_index"_a = 0,

@@ -1,6 +1,7 @@
-"""Transparency as Cycles renders it: Transparent BSDF, a Mix Shader of Transparent and
-Diffuse (a leaf card), Principled Alpha, transparent shadows, Transparent Max Bounces,
-and the film's alpha behind them.
+"""Transparency and holdouts as Cycles renders them: Transparent BSDF, a Mix Shader of
+Transparent and Diffuse (a leaf card), Principled Alpha, transparent shadows,
+Transparent Max Bounces, the film's alpha behind them, holdout objects, collections
+and the Holdout shader.
 
 The scene (built here, 48 x 48 px, 256 samples, both engines matched): a white floor lit
 by an area lamp; over it a red Transparent BSDF pane (a red shadow), a card mixing
@@ -13,9 +14,12 @@ of five clear panes. Checks, each against Cycles at the same settings:
 - without the floor, with Film > Transparent, the alpha mean within 0.02 of Cycles';
 - the floor through the five-pane stack, with Transparent Max Bounces 8 and 2 (which
   stops the paths inside the stack), within 5 % of Cycles';
+- holdouts (the Leaf's own mask, the Card's collection Holdout, a plane with a Holdout
+  shader), with and without Film > Transparent: image mean within 2 %, alpha mean within
+  0.01 of Cycles';
 - every object Transparent BSDF: the render ends and shows the world, as Cycles.
-Without the transparency (`-- --opaque`: Transparent BSDF exported as black Diffuse)
-the checks fail.
+Without transparency and holdouts (`-- --opaque`: Transparent BSDF and Holdout exported
+as black Diffuse, no object held out) the checks fail.
 
     blender -b --factory-startup --addons strata --python-exit-code 1 \
         --python test_transparency.py [-- --opaque]
@@ -36,10 +40,13 @@ RES = 48
 SAMPLES = 256
 OPAQUE = "--opaque" in U.args()
 if OPAQUE:
+    import strata.export  # noqa: E402
     original_bsdf = M._bsdf
     M._bsdf = lambda node, value, where, warn: (
         M._closure("DIFFUSE", color=(0.0, 0.0, 0.0), roughness=0.0)
-        if node.bl_idname == 'ShaderNodeBsdfTransparent' else original_bsdf(node, value, where, warn))
+        if node.bl_idname in {'ShaderNodeBsdfTransparent', 'ShaderNodeHoldout'}
+        else original_bsdf(node, value, where, warn))
+    strata.export.holdout_and_indirect_only = lambda ob, view_layer: (False, False)
 
 
 def node_material(name, build):
@@ -179,6 +186,27 @@ for limit in (8, 2):
 check(abs(s2 / c2 - 1) < 0.05 and abs(s8 / c8 - 1) < 0.05,
       f"through five panes, Transparent Max Bounces 8: {s8:.4f} in Strata, {c8:.4f} in Cycles; "
       f"2: {s2:.4f} / {c2:.4f}")
+
+# ---- holdouts: an object's mask, a collection's, the Holdout shader ------------------
+for film_transparent in (True, False):
+    scene = build_scene()
+    scene.render.film_transparent = film_transparent
+    bpy.data.objects["Leaf"].is_holdout = True
+    plane("HeldOut", node_material("Holdout", lambda n, l: n.new("ShaderNodeHoldout")), 0.8, (0.0, -1.6, 0.5))
+    held = bpy.data.collections.new("HeldOutCollection")
+    scene.collection.children.link(held)
+    card = bpy.data.objects["Card"]
+    for collection in list(card.users_collection):
+        collection.objects.unlink(card)
+    held.objects.link(card)
+    bpy.context.view_layer.layer_collection.children["HeldOutCollection"].holdout = True
+    cycles, strata = U.render_against_cycles(scene, 'STRATA')
+    ratio = strata[..., :3].mean() / cycles[..., :3].mean()
+    check(abs(ratio - 1) < 0.02, f"holdouts, Film Transparent {film_transparent}: image mean Strata / Cycles "
+                                 f"{ratio:.4f}")
+    da = float(strata[..., 3].mean() - cycles[..., 3].mean())
+    check(abs(da) < 0.01, f"holdouts, Film Transparent {film_transparent}: alpha mean "
+                          f"{strata[..., 3].mean():.4f} in Strata, {cycles[..., 3].mean():.4f} in Cycles")
 
 # ---- everything transparent --------------------------------------------------------
 scene = build_scene()

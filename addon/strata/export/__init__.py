@@ -13,7 +13,7 @@ object's own entry is skipped. Only when no such mesh appears (other Blender
 versions) is the object converted with `to_mesh()` after the walk."""
 from . import camera, light, material, mesh, world
 from .common import ExportError, Warnings, matrix_rows
-from .object import ray_visibility, shadow_terminator
+from .object import holdout_and_indirect_only, ray_visibility, shadow_terminator
 
 from .mesh import defect_warnings
 
@@ -96,6 +96,9 @@ class _SceneExport:
             name = f"{parent.name}/{ob.name}"
         kind = ob.type
         visibility = ray_visibility(ob, parent if is_instance else None)
+        holdout, indirect_only = holdout_and_indirect_only(ob, self.depsgraph.view_layer)
+        if indirect_only:
+            visibility["visible_camera"] = False
         if kind == 'LIGHT':
             light.export_light(self.scene, name, ob.data, instance.matrix_world.copy(), self.warn,
                                {k: v for k, v in visibility.items() if k != "visible_shadow"})
@@ -111,10 +114,10 @@ class _SceneExport:
             return
         matrix = instance.matrix_world.copy()
         if kind != 'MESH':
-            self.deferred.append((ob, name, matrix, visibility))
+            self.deferred.append((ob, name, matrix, dict(visibility, is_holdout=holdout)))
             return
         self.mesh_originals.add(ob.original.as_pointer())
-        self._place(ob, name, matrix, is_instance, visibility)
+        self._place(ob, name, matrix, is_instance, dict(visibility, is_holdout=holdout))
 
     def finish(self):
         """Curve-like objects whose evaluated mesh did not appear as an entry."""

@@ -292,6 +292,8 @@ def _bsdf(node, value, where, warn):
         return _closure("TRANSLUCENT", color=rgb(value("Color")))
     if kind == 'ShaderNodeBsdfTransparent':
         return _closure("TRANSPARENT", color=rgb(value("Color")))
+    if kind == 'ShaderNodeHoldout':
+        return _closure("HOLDOUT", color=(1.0, 1.0, 1.0))
     if kind == 'ShaderNodeBsdfPrincipled':
         return _closure(
             "PRINCIPLED", color=rgb(value("Base Color")), distribution=node.distribution,

@@ -1,5 +1,9 @@
 """Per-object render settings Strata reads from Blender.
 
+Holdout: the object's own mask (Object > Visibility > Mask > Holdout) or its
+collection's Holdout in the view layer; a collection's Indirect Only hides its objects
+from the camera, as in Cycles.
+
 Ray visibility: Blender's own Object > Visibility > Ray Visibility flags
 (`visible_camera`, `visible_diffuse`, ...), for meshes and lamps alike. An instance
 (particles, collection instances) is seen only by the rays both it and the object
@@ -32,3 +36,19 @@ def ray_visibility(ob, parent=None, flags=RAY_VISIBILITY):
     """The visible_* keyword arguments of add_instance / add_light for object `ob`
     (instanced by `parent`, or None)."""
     return {flag: bool(getattr(ob, flag)) and (parent is None or bool(getattr(parent, flag))) for flag in flags}
+
+
+def _in_layer(ob, view_layer, getter):
+    """Object.holdout_get / indirect_only_get on the original for `view_layer`; False
+    for an object that is not in it (an instance's source)."""
+    try:
+        return bool(getattr(ob.original, getter)(view_layer=view_layer))
+    except (RuntimeError, TypeError, ValueError):
+        return False
+
+
+def holdout_and_indirect_only(ob, view_layer):
+    """(is_holdout, indirect_only) of `ob` in `view_layer`: its own Holdout mask, or its
+    collection's Holdout / Indirect Only in the view layer (Cycles reads the same)."""
+    holdout = bool(ob.is_holdout) or _in_layer(ob, view_layer, "holdout_get")
+    return holdout, _in_layer(ob, view_layer, "indirect_only_get")

@@ -560,6 +560,7 @@ Bsdf build_bsdf(const ClosureDesc* closures, std::size_t count) {
         add_principled(b, c);
         break;
       case ClosureType::Transparent:  // no lobe: the integrator passes through (RenderMaterial::transparency)
+      case ClosureType::Holdout:      // no lobe: the camera's cut-out (RenderMaterial::holdout)
         break;
     }
   }

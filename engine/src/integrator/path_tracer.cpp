@@ -188,6 +188,9 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
   int transparent_bounces = 0;
   float travelled = 0;
   bool first_hit_written = false;  // data passes: the first hit at least half opaque, as Cycles
+  // Cycles' transparent sum: what the camera's paths carry to a transparent film's
+  // world and into holdouts; alpha is 1 minus it.
+  float transparent_sum = 0;
   PassSplit first_split = PassSplit::only(kDiffuseDirect);
   // The base of the random-walk lobes' per-vertex streams (WalkRandom::at_vertex),
   // uniform over the paths: a hash of the first vertex's roulette pair, which
@@ -206,8 +209,7 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
 
     if (!found) {
       if (from_camera && settings_.film_transparent) {
-        // What the surfaces passed let through of the world is transparent (Cycles' alpha).
-        result.alpha = std::clamp(1.0f - (beta.x + beta.y + beta.z) / 3.0f, 0.0f, 1.0f);
+        transparent_sum += (beta.x + beta.y + beta.z) / 3.0f;
         // Cycles still writes the world into Env behind a transparent film.
         if constexpr (kSplit) {
           result.light[kEnvironment] += scene_.background();
@@ -254,6 +256,25 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
       f.uv_valid = 1;
       f.object_index = sp.instance->pass_index;
       f.material_index = mat.pass_index;
+    }
+
+    // Holdout (Cycles' integrate_surface_holdout): on the camera's paths only (through
+    // transparent surfaces too), the held-out part ends there, black and transparent in
+    // alpha. A holdout object keeps only its transparency, passed straight through.
+    if (features.has_holdout && from_camera) {
+      const bool object_holdout = sp.instance->is_holdout;
+      const Rgb held = object_holdout ? max(Rgb(1.0f) - mat.transparency, Rgb(0.0f)) : min(mat.holdout, Rgb(1.0f));
+      transparent_sum += (beta.x * held.x + beta.y * held.y + beta.z * held.z) / 3.0f;
+      beta *= Rgb(1.0f) - held;
+      if (is_black(beta)) break;
+      if (object_holdout) {
+        if (transparent_bounces >= settings_.transparent_max_bounces) break;
+        ++transparent_bounces;
+        travelled += hit.t;
+        const Vec3 side = dot(ray.direction, sp.ng) > 0 ? sp.ng : -sp.ng;
+        ray = Ray{offset_ray_origin(sp.p, sp.p_error, side), ray.direction, 0.0f, ray.tmax - hit.t};
+        continue;
+      }
     }
 
     // Emission of the surface hit, weighted against next-event estimation.
@@ -528,6 +549,8 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     ray = Ray{offset_ray_origin(sp.p, sp.p_error, transmit ? -sp.ng : sp.ng), wi, 0.0f, std::numeric_limits<float>::infinity()};
   }
   result.radiance = L.combined;
+  // (Holdouts are transparent in alpha also without Film > Transparent, as in Cycles.)
+  if (transparent_sum > 0) result.alpha = std::clamp(1.0f - transparent_sum, 0.0f, 1.0f);
   return result;
 }
 

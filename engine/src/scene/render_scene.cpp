@@ -212,7 +212,10 @@ RenderScene::RenderScene(const SceneDesc& desc, const FilmDesc& film, const Rend
     }
     m.bsdf = build_bsdf(closures);
     for (const ClosureDesc& c : closures)
-      if (c.type == ClosureType::Transparent) m.transparency += max(rgb_product(c.weight, c.color), Rgb(0.0f));
+      if (c.type == ClosureType::Transparent)
+        m.transparency += max(rgb_product(c.weight, c.color), Rgb(0.0f));
+      else if (c.type == ClosureType::Holdout)
+        m.holdout += max(rgb_product(c.weight, c.color), Rgb(0.0f));
     m.emission = emission;
     m.pass_index = pass_index;
     for (int i = 0; i < m.bsdf.size(); ++i) m.has_dielectric |= m.bsdf.closure(i).dielectric;
@@ -343,6 +346,8 @@ RenderScene::RenderScene(const SceneDesc& desc, const FilmDesc& film, const Rend
     inst.negative_scale = m.determinant3() < 0;
     inst.pass_index = float(id.pass_index);
     inst.visibility = id.visibility;
+    inst.is_holdout = id.is_holdout;
+    features_.has_holdout |= id.is_holdout;
     for (const float offset : {id.shadow_terminator_geometry_offset, id.shadow_terminator_offset})
       if (!(offset >= 0.0f && offset <= 1.0f))
         throw Error(what + ": shadow terminator offsets must be in [0, 1]");
@@ -443,7 +448,10 @@ RenderScene::RenderScene(const SceneDesc& desc, const FilmDesc& film, const Rend
   features_.has_distant_lights = !lights_.distant().empty();
   features_.has_emissive_triangles = !lights_.triangles().empty();
   features_.has_background = !is_black(background_);
-  for (const RenderMaterial& m : materials_) features_.has_transparency |= !is_black(m.transparency);
+  for (const RenderMaterial& m : materials_) {
+    features_.has_transparency |= !is_black(m.transparency);
+    features_.has_holdout |= !is_black(m.holdout);
+  }
   for (const RenderMaterial& m : materials_) {
     features_.has_surface_detail |= m.textured() || m.normal_map.texture >= 0 || m.tangent != TangentSource::None;
     features_.has_dielectrics |= m.has_dielectric;

@@ -56,6 +56,7 @@ struct RenderInstance {
   float terminator_cutoff = 0;     ///< Geometry Offset
   float terminator_frequency = 1;  ///< from the Shading Offset; 1: none
   RayVisibility visibility = kVisibleToAllRays;
+  bool is_holdout = false;
 };
 
 /// BSDF nodes a material with texture-bound inputs may have (built per hit on the stack).
@@ -73,6 +74,8 @@ struct RenderMaterial {
   /// What passes straight through (Transparent BSDF nodes, Principled Alpha): the
   /// integrator continues a path through the surface with probability of its mean.
   Rgb transparency{0.0f};
+  /// Holdout shader nodes: how much of the surface is cut out of the camera's view.
+  Rgb holdout{0.0f};
   float pass_index = 0;
   bool has_dielectric = false;  ///< eta depends on the side a ray arrives from
   Rgb diffuse_color, glossy_color, transmission_color;  ///< for the Color passes
@@ -99,6 +102,7 @@ struct SceneFeatures {
   bool has_emissive_triangles = false;
   bool has_background = false;      ///< non-black world
   bool has_transparency = false;    ///< some material lets light pass straight through
+  bool has_holdout = false;         ///< a holdout object or Holdout shader
   /// Per-hit surface work beyond a constant BSDF: textured inputs, normal maps,
   /// anisotropic tangents.
   bool has_surface_detail = false;

@@ -58,6 +58,9 @@ struct InstanceDesc {
   float shadow_terminator_geometry_offset = 0.1f;
   float shadow_terminator_offset = 0.0f;  ///< Shading Offset
   RayVisibility visibility = kVisibleToAllRays;  ///< the rays that see it (and its emission)
+  /// Object > Visibility > Mask > Holdout, or its view layer's collection Holdout: the
+  /// camera sees a cut-out where it is (black; alpha 0 with Film > Transparent).
+  bool is_holdout = false;
 };
 
 /// One BSDF node of a material, after Mix and Add Shader nodes were folded into its
@@ -65,7 +68,8 @@ struct InstanceDesc {
 /// Anisotropic: Blender 3.4's Anisotropic BSDF node (its own roughness-to-alpha mapping).
 /// Transparent: Blender's Transparent BSDF, light passing straight through, tinted by
 /// weight x color (Principled Alpha below 1 is exported as one beside the Principled).
-enum class ClosureType { Diffuse, Glossy, Glass, Refraction, Translucent, Principled, Anisotropic, Transparent };
+/// Holdout: Blender's Holdout shader, a cut-out of the camera's view (weight x color).
+enum class ClosureType { Diffuse, Glossy, Glass, Refraction, Translucent, Principled, Anisotropic, Transparent, Holdout };
 enum class Distribution { Sharp, Beckmann, GGX, MultiscatterGGX };
 
 /// ClosureDesc inputs that may be bound to an image texture.
