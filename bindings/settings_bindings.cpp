@@ -41,8 +41,13 @@ RenderSettings make_settings(const Integer& samples, const Integer& seed, const 
                              double adaptive_threshold, const Integer& adaptive_min_samples,
                              const std::string& shading_normals, const std::string& light_sampling,
                              const std::string& normal_map_mode, bool general_kernel,
-                             bool watertight_intersection, bool flatten_meshes) {
+                             bool watertight_intersection, bool flatten_meshes, double blur_glossy) {
   RenderSettings s;
+  if (!std::isfinite(blur_glossy) || blur_glossy < 0 || blur_glossy > 10) {
+    throw py::value_error("render settings: blur_glossy must be in [0, 10] (0: off), got " +
+                          std::to_string(blur_glossy));
+  }
+  s.blur_glossy = static_cast<float>(blur_glossy);
   s.general_kernel = general_kernel;
   s.flatten_meshes = flatten_meshes;
   s.watertight_intersection = watertight_intersection;
@@ -157,7 +162,7 @@ void bind_settings(py::module_& m) {
            "adaptive_min_samples"_a = d.adaptive_min_samples, "shading_normals"_a = "VALID_REFLECTION",
            "light_sampling"_a = "TREE", "normal_map_mode"_a = "CYCLES",
            "general_kernel"_a = d.general_kernel, "watertight_intersection"_a = d.watertight_intersection,
-           "flatten_meshes"_a = d.flatten_meshes)
+           "flatten_meshes"_a = d.flatten_meshes, "blur_glossy"_a = static_cast<double>(d.blur_glossy))
       .def_readonly("samples", &RenderSettings::samples)
       .def_readonly("seed", &RenderSettings::seed)
       .def_readonly("max_bounces", &RenderSettings::max_bounces)
@@ -182,6 +187,7 @@ void bind_settings(py::module_& m) {
       .def_readonly("general_kernel", &RenderSettings::general_kernel)
       .def_readonly("watertight_intersection", &RenderSettings::watertight_intersection)
       .def_readonly("flatten_meshes", &RenderSettings::flatten_meshes)
+      .def_readonly("blur_glossy", &RenderSettings::blur_glossy)
       .def_property_readonly("light_sampling",
                              [](const RenderSettings& s) {
                                return s.light_sampling == LightSampling::Tree ? "TREE" : "POWER";

@@ -104,6 +104,8 @@ def apply(scene, *, samples=None, seed=None, resolution=None, percentage=100,
             setattr(strata, k, v)
         if hasattr(strata, "transparent_max_bounces"):
             strata.transparent_max_bounces = transparent_bounces
+        if hasattr(strata, "blur_glossy"):   # as Cycles' above: no blur
+            strata.blur_glossy = 0.0
         if hasattr(strata, "use_adaptive_sampling"):   # as Cycles' above: every pixel
             strata.use_adaptive_sampling = False        # gets all its samples
 

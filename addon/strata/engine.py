@@ -204,7 +204,7 @@ def render_settings(scene, passes=()):
         normal_map_mode=s.normal_map_mode,
         general_kernel=s.debug_general_kernel,
         watertight_intersection=s.watertight_intersection,
-        flatten_meshes=s.debug_flatten_meshes)
+        flatten_meshes=s.debug_flatten_meshes, blur_glossy=s.blur_glossy)
 
 
 # ---- pixels ---------------------------------------------------------------------

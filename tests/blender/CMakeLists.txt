@@ -40,7 +40,8 @@ set(strata_blender_tests
   grey_image 300
   hostile_scene 300
   ray_visibility 300
-  transparency 300)
+  transparency 300
+  filter_glossy 120)
 
 while(strata_blender_tests)
   list(POP_FRONT strata_blender_tests name timeout)

@@ -127,6 +127,12 @@ class StrataSceneSettings(bpy.types.PropertyGroup):
                     "number of other bounces",
         default=8, min=0, max=1024,
     )
+    blur_glossy: FloatProperty(
+        name="Filter Glossy",
+        description="Adaptively blur glossy shaders after blurry bounces, "
+                    "to reduce noise at the cost of accuracy",
+        default=1.0, min=0.0, max=10.0,
+    )
     pixel_filter_type: EnumProperty(
         name="Filter Type",
         description="Pixel filter type",

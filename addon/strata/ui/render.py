@@ -62,6 +62,18 @@ class STRATA_RENDER_PT_light_paths_max_bounces(StrataRenderPanel, bpy.types.Pane
         col.prop(settings, "transparent_max_bounces", text="Transparent")
 
 
+class STRATA_RENDER_PT_light_paths_caustics(StrataRenderPanel, bpy.types.Panel):
+    bl_label = "Caustics"
+    bl_parent_id = "STRATA_RENDER_PT_light_paths"
+    bl_options = {'DEFAULT_CLOSED'}
+
+    def draw(self, context):
+        layout = self.layout
+        layout.use_property_split = True
+        layout.use_property_decorate = False
+        layout.prop(context.scene.strata, "blur_glossy")
+
+
 class STRATA_RENDER_PT_film(StrataRenderPanel, bpy.types.Panel):
     bl_label = "Film"
     bl_options = {'DEFAULT_CLOSED'}
@@ -99,6 +111,7 @@ classes = (
     STRATA_RENDER_PT_sampling,
     STRATA_RENDER_PT_light_paths,
     STRATA_RENDER_PT_light_paths_max_bounces,
+    STRATA_RENDER_PT_light_paths_caustics,
     STRATA_RENDER_PT_film,
     STRATA_RENDER_PT_performance,
 )

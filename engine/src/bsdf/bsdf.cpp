@@ -347,6 +347,17 @@ MicrofacetDistribution distribution(Distribution d, float roughness, float aniso
   return m;
 }
 
+/// Cycles' Filter Glossy: a microfacet closure's alpha raised to at least `min_alpha`
+/// (its blur functions); a smooth one then becomes GGX of that alpha, as Cycles makes
+/// sharp closures GGX whenever Filter Glossy is on so that they can be blurred.
+MicrofacetDistribution blurred(MicrofacetDistribution d, float min_alpha) {
+  if (min_alpha > 0) {
+    d.alpha_x = std::max(d.alpha_x, min_alpha);
+    d.alpha_y = std::max(d.alpha_y, min_alpha);
+  }
+  return d;
+}
+
 /// Cycles scales a Fresnel-weighted microfacet closure's sample weight by its Fresnel
 /// colour seen from the viewer.
 SampleScale view_scale(const Fresnel& f) {
@@ -444,7 +455,7 @@ void add_multiscatter_glass(Bsdf& b, float alpha, float ior, bool principled, co
 
 /// Cycles 3.4's Principled BSDF (v1): diffuse with retro-reflection, sheen, specular
 /// with tint and metallic colour, glass transmission, clearcoat.
-void add_principled(Bsdf& b, const ClosureDesc& c) {
+void add_principled(Bsdf& b, const ClosureDesc& c, float blur_alpha) {
   const Rgb w = rgb(c.weight);
   const Rgb base = max(rgb(c.color), Rgb(0.0f));
   const float metallic = std::clamp(c.metallic, 0.0f, 1.0f);
@@ -472,13 +483,15 @@ void add_principled(Bsdf& b, const ClosureDesc& c) {
     f.f0 = spec_tint * (c.specular * 0.08f) * (1.0f - metallic) + base * metallic;
     f.ior = 2.0f / (1.0f - std::sqrt(0.08f * std::max(c.specular, 0.0f))) - 1.0f;
     // Cycles 3.4 uses single-scattering GGX up to roughness 0.075 even for Multiscatter GGX.
-    const MicrofacetDistribution d = distribution(Distribution::GGX, c.roughness, c.anisotropic);
+    const MicrofacetDistribution d = blurred(distribution(Distribution::GGX, c.roughness, c.anisotropic), blur_alpha);
     if (c.distribution == Distribution::MultiscatterGGX && c.roughness > 0.075f)
       add_multiscatter_reflection(b, d, f, base, w * specular_weight, c.anisotropic_rotation);
     else
-      add_reflection(b, distribution(c.distribution == Distribution::MultiscatterGGX ? Distribution::GGX
-                                                                                      : c.distribution,
-                                     c.roughness, c.anisotropic),
+      add_reflection(b,
+                     blurred(distribution(c.distribution == Distribution::MultiscatterGGX ? Distribution::GGX
+                                                                                           : c.distribution,
+                                          c.roughness, c.anisotropic),
+                             blur_alpha),
                      f, w * specular_weight, c.anisotropic_rotation);
   }
   const float roughness = std::clamp(c.roughness, 0.0f, 1.0f);
@@ -486,7 +499,8 @@ void add_principled(Bsdf& b, const ClosureDesc& c) {
     // Cycles' Multiscatter GGX glass: Roughness only (Transmission Roughness unused),
     // the base colour on refractions.
     const Rgb cspec0 = base * c.specular_tint + Rgb(1.0f - c.specular_tint);
-    add_multiscatter_glass(b, roughness * roughness, c.ior, true, base, cspec0, w * final_transmission);
+    add_multiscatter_glass(b, std::max(roughness * roughness, blur_alpha), c.ior, true, base, cspec0,
+                           w * final_transmission);
   } else if (final_transmission > 1e-5f) {
     // Cycles' single-scattering glass: reflection of Roughness, white unless tinted
     // (cspec0), refraction of the base colour and, for GGX, Roughness combined with
@@ -499,7 +513,8 @@ void add_principled(Bsdf& b, const ClosureDesc& c) {
     f.mode = Fresnel::Mode::Principled;
     f.f0 = min(max(base * c.specular_tint + Rgb(1.0f - c.specular_tint), Rgb(0.0f)), Rgb(1.0f));
     f.ior = std::max(c.ior, 1e-5f);
-    add_split_glass(b, distribution(Distribution::GGX, roughness), distribution(Distribution::GGX, refraction_roughness),
+    add_split_glass(b, blurred(distribution(Distribution::GGX, roughness), blur_alpha),
+                    blurred(distribution(Distribution::GGX, refraction_roughness), blur_alpha),
                     c.ior, f, w * final_transmission, w * base * final_transmission);
   }
   if (c.clearcoat > 1e-5f) {
@@ -508,16 +523,17 @@ void add_principled(Bsdf& b, const ClosureDesc& c) {
     f.f0 = Rgb(0.04f);
     f.ior = 1.5f;
     const float r = std::clamp(c.clearcoat_roughness, 0.0f, 1.0f);
-    if (r * r < MicrofacetDistribution::kSmoothAlpha)
+    const float alpha = std::max(r * r, blur_alpha);
+    if (alpha < MicrofacetDistribution::kSmoothAlpha)
       b.add(SpecularReflectionLobe{f}, w * (0.25f * c.clearcoat), view_scale(f), w);
     else
-      b.add(ClearcoatLobe{r * r, f}, w * (0.25f * c.clearcoat), view_scale(f), w);
+      b.add(ClearcoatLobe{alpha, f}, w * (0.25f * c.clearcoat), view_scale(f), w);
   }
 }
 
 }  // namespace
 
-Bsdf build_bsdf(const ClosureDesc* closures, std::size_t count) {
+Bsdf build_bsdf(const ClosureDesc* closures, std::size_t count, float blur_alpha) {
   Bsdf b;
   for (std::size_t i = 0; i < count; ++i) {
     const ClosureDesc& c = closures[i];
@@ -534,7 +550,8 @@ Bsdf build_bsdf(const ClosureDesc* closures, std::size_t count) {
         // Blender 3.4's Glossy BSDF is isotropic; its Anisotropic BSDF maps anisotropy its own way.
         const Rgb colour = rgb(c.color);
         const float anisotropy = c.type == ClosureType::Anisotropic ? c.anisotropic : 0.0f;
-        const MicrofacetDistribution d = distribution(c.distribution, c.roughness, anisotropy, Anisotropy::Node);
+        const MicrofacetDistribution d =
+            blurred(distribution(c.distribution, c.roughness, anisotropy, Anisotropy::Node), blur_alpha);
         if (c.distribution == Distribution::MultiscatterGGX)
           add_multiscatter_reflection(b, d, Fresnel{}, colour, weight, c.anisotropic_rotation);
         else
@@ -544,20 +561,20 @@ Bsdf build_bsdf(const ClosureDesc* closures, std::size_t count) {
       case ClosureType::Glass:
         if (c.distribution == Distribution::MultiscatterGGX) {
           const float r = std::clamp(c.roughness, 0.0f, 1.0f);
-          add_multiscatter_glass(b, r * r, c.ior, false, rgb(c.color), Rgb(0.0f), weight);
+          add_multiscatter_glass(b, std::max(r * r, blur_alpha), c.ior, false, rgb(c.color), Rgb(0.0f), weight);
         } else {
-          const MicrofacetDistribution d = distribution(c.distribution, c.roughness);
+          const MicrofacetDistribution d = blurred(distribution(c.distribution, c.roughness), blur_alpha);
           add_split_glass(b, d, d, c.ior, Fresnel{}, weight, weight);
         }
         break;
       case ClosureType::Refraction:
-        add_refraction(b, distribution(c.distribution, c.roughness), c.ior, weight);
+        add_refraction(b, blurred(distribution(c.distribution, c.roughness), blur_alpha), c.ior, weight);
         break;
       case ClosureType::Translucent:
         b.add(TranslucentLobe{}, weight);
         break;
       case ClosureType::Principled:
-        add_principled(b, c);
+        add_principled(b, c, blur_alpha);
         break;
       case ClosureType::Transparent:  // no lobe: the integrator passes through (RenderMaterial::transparency)
       case ClosureType::Holdout:      // no lobe: the camera's cut-out (RenderMaterial::holdout)

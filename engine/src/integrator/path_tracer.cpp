@@ -179,6 +179,7 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
   bool from_camera = true;
   bool skip_mis = true;  // the ray came from the camera or a delta lobe: no light sample could make it
   float bsdf_pdf = 0;    // solid-angle pdf of the BSDF sample that made `ray`
+  float min_ray_pdf = std::numeric_limits<float>::infinity();  // the least of the non-delta ones so far
   Vec3 prev_p, prev_n;   // the vertex that made `ray` and its light-selection normal, as NEE saw them
   int bounces = 0, diffuse_bounces = 0, glossy_bounces = 0, transmission_bounces = 0;
   // What the ray is, for the objects and the lamps it may see (scene/ray_visibility.h).
@@ -236,12 +237,21 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     // The vertex's random numbers: a surface passed straight through has its own.
     const auto vertex = std::uint32_t(bounces + transparent_bounces);
     const Vec3 wo = -ray.direction;
-    // Textured materials build their BSDF here; the others use the prebuilt one.
+    // Cycles' Filter Glossy: after a blurry bounce (a BSDF pdf below blur_glossy), the
+    // glossy closures are rougher, for the light sample and the BSDF sample alike.
+    const float blur_alpha = settings_.blur_glossy > 0 && min_ray_pdf < settings_.blur_glossy &&
+                                     (mat.bsdf.has_reflection_lobes() || mat.bsdf.has_transmission_lobes())
+                                 ? 0.5f * std::sqrt(1.0f - min_ray_pdf / settings_.blur_glossy)
+                                 : 0.0f;
+    // Textured and blurred materials build their BSDF here; the others use the prebuilt one.
     // (Deferred: a Bsdf is ~1 KB, and zeroing unused ones on every bounce showed in profiles)
     Deferred<Bsdf> textured;
     const Bsdf* material_bsdf = &mat.bsdf;
     if (kDetail && mat.textured())
-      material_bsdf = &textured.emplace(material_bsdf_at(scene_.textures(), mat, sp.u, sp.v, sp.uv_footprint));
+      material_bsdf =
+          &textured.emplace(material_bsdf_at(scene_.textures(), mat, sp.u, sp.v, sp.uv_footprint, blur_alpha));
+    else if (blur_alpha > 0)
+      material_bsdf = &textured.emplace(build_bsdf(mat.closures, blur_alpha));
     // Cycles' pass_alpha_threshold (0.5): data passes come from the first surface the
     // camera sees that is at least half opaque.
     const bool first_hit = from_camera && !first_hit_written &&
@@ -528,6 +538,7 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
       beta *= bs->weight;
     }
     bsdf_pdf = bs->pdf;
+    if (!bs->delta) min_ray_pdf = std::min(min_ray_pdf, bs->pdf);
     skip_mis = bs->delta;
     if constexpr (kDielectrics) eta_scale *= bs->eta * bs->eta;
     prev_p = sp.p;

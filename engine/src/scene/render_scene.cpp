@@ -206,11 +206,12 @@ RenderScene::RenderScene(const SceneDesc& desc, const FilmDesc& film, const Rend
     RenderMaterial m;
     for (std::uint32_t i = 0; i < closures.size(); ++i)
       for (const TextureBinding& b : closures[i].textures) m.textures.push_back({i, b});
-    if (m.textured()) {
+    m.bsdf = build_bsdf(closures);
+    // Glossy and transmitting materials are rebuilt blurred by Filter Glossy.
+    if (m.textured() || m.bsdf.has_reflection_lobes() || m.bsdf.has_transmission_lobes()) {
       m.closures = closures;
       for (ClosureDesc& c : m.closures) c.textures.clear();
     }
-    m.bsdf = build_bsdf(closures);
     for (const ClosureDesc& c : closures)
       if (c.type == ClosureType::Transparent)
         m.transparency += max(rgb_product(c.weight, c.color), Rgb(0.0f));

@@ -30,7 +30,7 @@ float* float_input(ClosureDesc& c, ClosureInput input) {
 }  // namespace
 
 Bsdf material_bsdf_at(const TextureSet& textures, const RenderMaterial& material, float u, float v,
-                      const UvFootprint& footprint) {
+                      const UvFootprint& footprint, float blur_alpha) {
   std::array<ClosureDesc, kMaxTexturedClosures> closures;
   const std::size_t n = std::min(material.closures.size(), closures.size());
   std::copy_n(material.closures.begin(), n, closures.begin());
@@ -50,7 +50,7 @@ Bsdf material_bsdf_at(const TextureSet& textures, const RenderMaterial& material
       *dst = unit ? std::clamp(value, 0.0f, 1.0f) : std::max(value, 0.0f);
     }
   }
-  return build_bsdf(closures.data(), n);
+  return build_bsdf(closures.data(), n, blur_alpha);
 }
 
 Vec3 ensure_valid_reflection(const Vec3& ng, const Vec3& wo, const Vec3& n) {

@@ -180,8 +180,11 @@ class BsdfView {
 
 /// Builds the lobes of a material's closures as Cycles 3.4 builds them (Principled v1
 /// included). Multiscatter GGX reflection and glass are Cycles' random walks
-/// (bsdf/microfacet_walk.h).
-Bsdf build_bsdf(const ClosureDesc* closures, std::size_t count);
-inline Bsdf build_bsdf(const std::vector<ClosureDesc>& closures) { return build_bsdf(closures.data(), closures.size()); }
+/// (bsdf/microfacet_walk.h). `blur_alpha` > 0: Cycles' Filter Glossy, every microfacet
+/// closure (smooth ones as GGX) of at least that alpha.
+Bsdf build_bsdf(const ClosureDesc* closures, std::size_t count, float blur_alpha = 0);
+inline Bsdf build_bsdf(const std::vector<ClosureDesc>& closures, float blur_alpha = 0) {
+  return build_bsdf(closures.data(), closures.size(), blur_alpha);
+}
 
 }  // namespace strata

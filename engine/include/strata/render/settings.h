@@ -67,6 +67,10 @@ struct RenderSettings {
   ShadingNormals shading_normals = ShadingNormals::ValidReflection;
   LightSampling light_sampling = LightSampling::Tree;
   NormalMapMode normal_map_mode = NormalMapMode::Cycles;
+  /// Cycles' Filter Glossy (its default in Blender is 1): after a bounce of BSDF pdf p
+  /// (the least so far), microfacet closures get an alpha of at least
+  /// 0.5 sqrt(1 - p / blur_glossy) where p < blur_glossy. 0: off, unbiased.
+  float blur_glossy = 0.0f;
   /// Ray queries with Strata's watertight triangle test (accel/embree_scene.h): no ray
   /// slips between triangles, not even through a shared vertex; off: Embree's own
   /// triangles, faster (up to ~15 % of the render on small scenes) but lose ~0.5-1 % of

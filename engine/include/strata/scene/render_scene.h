@@ -80,7 +80,7 @@ struct RenderMaterial {
   bool has_dielectric = false;  ///< eta depends on the side a ray arrives from
   Rgb diffuse_color, glossy_color, transmission_color;  ///< for the Color passes
   // Only for materials whose BSDF varies over the surface (built per hit):
-  std::vector<ClosureDesc> closures;  ///< without their texture bindings
+  std::vector<ClosureDesc> closures;  ///< without their texture bindings; also of glossy ones (Filter Glossy)
   std::vector<MaterialTexture> textures;
   NormalMapDesc normal_map;
   TangentSource tangent = TangentSource::None;  ///< only when a closure is anisotropic

@@ -9,9 +9,9 @@ namespace strata {
 
 /// The BSDF of a textured material at UV (u, v): its closures with the bound inputs
 /// read from the textures, filtered over the pixel's UV footprint, built on the stack
-/// (no allocation).
+/// (no allocation). `blur_alpha`: as build_bsdf's (Filter Glossy).
 Bsdf material_bsdf_at(const TextureSet& textures, const RenderMaterial& material, float u, float v,
-                      const UvFootprint& footprint);
+                      const UvFootprint& footprint, float blur_alpha = 0);
 
 /// Cycles 3.4's ensure_valid_reflection (kernel/closure/bsdf_util.h): bends the unit
 /// shading normal `n` towards the unit geometric normal `ng` just enough that the
