@@ -41,7 +41,8 @@ set(strata_blender_tests
   hostile_scene 300
   ray_visibility 300
   transparency 300
-  filter_glossy 120)
+  filter_glossy 120
+  glass_mirror_box 120)
 
 while(strata_blender_tests)
   list(POP_FRONT strata_blender_tests name timeout)
