@@ -36,7 +36,8 @@ RenderSettings make_settings(const Integer& samples, const Integer& seed, const 
                              const Integer& transmission_bounces, const Integer& transparent_max_bounces,
                              const std::string& filter, double filter_width,
                              const Integer& threads,
-                             double time_limit, bool film_transparent, py::handle passes,
+                             double time_limit, bool film_transparent, bool film_transparent_glass,
+                             double film_transparent_roughness, py::handle passes,
                              const std::string& sampler, bool use_adaptive_sampling,
                              double adaptive_threshold, const Integer& adaptive_min_samples,
                              const std::string& shading_normals, const std::string& light_sampling,
@@ -119,6 +120,11 @@ RenderSettings make_settings(const Integer& samples, const Integer& seed, const 
   }
   s.time_limit = time_limit;
   s.film_transparent = film_transparent;
+  s.film_transparent_glass = film_transparent_glass;
+  if (!(film_transparent_roughness >= 0 && film_transparent_roughness <= 1))
+    throw py::value_error("render settings: film_transparent_roughness must be in [0, 1], got " +
+                          std::to_string(film_transparent_roughness));
+  s.film_transparent_roughness = float(film_transparent_roughness);
   return s;
 }
 
@@ -156,6 +162,8 @@ void bind_settings(py::module_& m) {
            "transparent_max_bounces"_a = d.transparent_max_bounces, "filter"_a = "BLACKMAN_HARRIS",
            "filter_width"_a = static_cast<double>(d.filter_width), "threads"_a = d.threads,
            "time_limit"_a = d.time_limit, "film_transparent"_a = d.film_transparent,
+           "film_transparent_glass"_a = d.film_transparent_glass,
+           "film_transparent_roughness"_a = double(d.film_transparent_roughness),
            "passes"_a = py::none(), "sampler"_a = "SOBOL",
            "use_adaptive_sampling"_a = d.use_adaptive_sampling,
            "adaptive_threshold"_a = static_cast<double>(d.adaptive_threshold),
@@ -175,6 +183,8 @@ void bind_settings(py::module_& m) {
       .def_readonly("threads", &RenderSettings::threads)
       .def_readonly("time_limit", &RenderSettings::time_limit)
       .def_readonly("film_transparent", &RenderSettings::film_transparent)
+      .def_readonly("film_transparent_glass", &RenderSettings::film_transparent_glass)
+      .def_readonly("film_transparent_roughness", &RenderSettings::film_transparent_roughness)
       .def_readonly("use_adaptive_sampling", &RenderSettings::use_adaptive_sampling)
       .def_readonly("adaptive_threshold", &RenderSettings::adaptive_threshold)
       .def_readonly("adaptive_min_samples", &RenderSettings::adaptive_min_samples)

@@ -12,6 +12,8 @@ of five clear panes. Checks, each against Cycles at the same settings:
 - the floor under the red pane is red (its shadow lets red through): red/green ratio
   as Cycles' within 10 %;
 - without the floor, with Film > Transparent, the alpha mean within 0.02 of Cycles';
+  with a smooth and a rough glass pane, with and without Transparent Glass (threshold
+  0.1), within 0.01;
 - the floor through the five-pane stack, with Transparent Max Bounces 8 and 2 (which
   stops the paths inside the stack), within 5 % of Cycles';
 - holdouts (the Leaf's own mask, the Card's collection Holdout, a plane with a Holdout
@@ -167,6 +169,32 @@ scene.render.film_transparent = True
 cycles, strata = U.render_against_cycles(scene, 'STRATA')
 da = float(strata[..., 3].mean() - cycles[..., 3].mean())
 check(abs(da) < 0.02, f"alpha mean {strata[..., 3].mean():.4f} in Strata, {cycles[..., 3].mean():.4f} in Cycles")
+
+# ---- Film > Transparent Glass: a smooth and a rough glass pane against the world ----
+def glass(roughness):
+    def build(nodes, links):
+        node = nodes.new("ShaderNodeBsdfGlass")
+        node.distribution = 'GGX'
+        node.inputs["Roughness"].default_value = roughness
+        node.inputs["IOR"].default_value = 1.45
+        return node
+    return build
+
+
+for use_glass in (True, False):
+    scene = build_scene()
+    bpy.data.objects.remove(bpy.data.objects["Floor"])
+    plane("SmoothGlass", node_material("Smooth", glass(0.0)), 1.2, (0.0, -1.4, 0.5))
+    plane("RoughGlass", node_material("Rough", glass(0.6)), 1.2, (0.0, 1.4, 0.5))
+    scene.render.film_transparent = True
+    scene.cycles.film_transparent_glass = use_glass
+    scene.cycles.film_transparent_roughness = 0.1
+    scene.strata.film_transparent_glass = use_glass
+    scene.strata.film_transparent_roughness = 0.1
+    cycles, strata = U.render_against_cycles(scene, 'STRATA')
+    da = float(strata[..., 3].mean() - cycles[..., 3].mean())
+    check(abs(da) < 0.01, f"Transparent Glass {use_glass}: alpha mean {strata[..., 3].mean():.4f} in Strata, "
+                          f"{cycles[..., 3].mean():.4f} in Cycles")
 
 # ---- Transparent Max Bounces: the floor seen through the five-pane stack -----------
 def stack_region(scene):

@@ -121,6 +121,18 @@ class StrataSceneSettings(bpy.types.PropertyGroup):
         description="Maximum number of transmission bounces, bounded by total maximum",
         default=12, min=0, max=1024,
     )
+    film_transparent_glass: BoolProperty(
+        name="Transparent Glass",
+        description="Render transmissive surfaces as transparent, for compositing glass over "
+                    "another background",
+        default=False,
+    )
+    film_transparent_roughness: FloatProperty(
+        name="Roughness Threshold",
+        description="For transparent transmission, keep surfaces with roughness above the "
+                    "threshold opaque",
+        default=0.1, min=0.0, max=1.0,
+    )
     transparent_max_bounces: IntProperty(
         name="Transparent Max Bounces",
         description="Maximum number of transparent bounces. This is independent of maximum "

@@ -89,6 +89,12 @@ class STRATA_RENDER_PT_film(StrataRenderPanel, bpy.types.Panel):
         sub.active = settings.pixel_filter_type != 'BOX'
         sub.prop(settings, "filter_width", text="Width")
         col.prop(context.scene.render, "film_transparent", text="Transparent")
+        sub = col.column(heading="Transparent Glass")
+        sub.active = context.scene.render.film_transparent
+        sub.prop(settings, "film_transparent_glass", text="")
+        sub = col.column()
+        sub.active = context.scene.render.film_transparent and settings.film_transparent_glass
+        sub.prop(settings, "film_transparent_roughness", text="Roughness Threshold")
 
 
 class STRATA_RENDER_PT_performance(StrataRenderPanel, bpy.types.Panel):

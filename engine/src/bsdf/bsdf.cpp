@@ -261,7 +261,7 @@ std::optional<BsdfSample> BsdfView::sample(float u_lobe, float u1, float u2, flo
     const Vec3 local = sample_cosine_hemisphere(u1, u2);
     if (!(local.z > 0)) return std::nullopt;
     return BsdfSample{frames_.diffuse.to_world(local), bsdf_.closures_[0].weight, local.z * kInvPi, Scatter::Diffuse,
-                      false, false, 1.0f};
+                      false, false};
   }
   // Pick a closure in proportion to its sample weight.
   float target = u_lobe * total_;
@@ -288,19 +288,25 @@ std::optional<BsdfSample> BsdfView::sample(float u_lobe, float u1, float u2, flo
   const Vec3 wi = frame.to_world(s->wi);
   const bool transmission = s->wi.z < 0;
   const float pick_probability = w_[pick] / total_;
-  float eta = 1.0f;
+  float roughness_squared = 1.0f;
   if (transmission) {
-    if (const auto* d = std::get_if<MicrofacetDielectricLobe>(&c.lobe)) eta = d->eta;
-    if (const auto* d = std::get_if<SpecularDielectricLobe>(&c.lobe)) eta = d->eta;
+    if (const auto* d = std::get_if<MicrofacetDielectricLobe>(&c.lobe))
+      roughness_squared = d->dist.alpha_x * d->dist.alpha_y;
+    if (std::get_if<SpecularDielectricLobe>(&c.lobe)) roughness_squared = 0;
+    if (const auto* d = std::get_if<MultiscatterGgxGlassLobe>(&c.lobe)) roughness_squared = d->alpha * d->alpha;
   }
-  if (s->delta)
-    return BsdfSample{wi, s->weight * c.weight * (c.view.at(wo_local.z) / pick_probability), pick_probability,
-                      s->scatter, true, transmission, eta};
+  if (s->delta) {
+    BsdfSample out{wi, s->weight * c.weight * (c.view.at(wo_local.z) / pick_probability), pick_probability,
+                   s->scatter, true, transmission};
+    out.roughness_squared = transmission ? roughness_squared : 0.0f;
+    return out;
+  }
   // A non-delta direction: the whole mixture's f and pdf (one-sample MIS over lobes).
   if (!is_stochastic(c.lobe)) {
     const BsdfEval e = eval_except(wi, -1, walk);
     if (!(e.pdf > 0)) return std::nullopt;
-    BsdfSample out{wi, e.total() / e.pdf, e.pdf, s->scatter, false, transmission, eta};
+    BsdfSample out{wi, e.total() / e.pdf, e.pdf, s->scatter, false, transmission};
+    out.roughness_squared = roughness_squared;
     if (!bsdf_.has_stochastic_lobes_) out.value = e;  // a walk's eval would have drawn from `walk`
     return out;
   }
@@ -310,7 +316,7 @@ std::optional<BsdfSample> BsdfView::sample(float u_lobe, float u1, float u2, flo
   const float pdf = others.pdf + pick_probability * s->pdf;
   if (!(pdf > 0)) return std::nullopt;
   const Rgb f = others.total() + s->weight * (s->pdf * c.view.at(wo_local.z)) * c.weight;
-  return BsdfSample{wi, f / pdf, pdf, s->scatter, false, transmission, eta};
+  return BsdfSample{wi, f / pdf, pdf, s->scatter, false, transmission};
 }
 
 // --- From Blender's nodes ----------------------------------------------------------

@@ -284,7 +284,7 @@ Rgb MicrofacetDielectricLobe::eval(const Vec3& wo, const Vec3& wi) const {
     float denom;
     if (!cycles_refraction_half_vector(wo, wi, eta, h, denom)) return Rgb(0.0f);
     const float ft = dist.D(h) * dist.G(wo, wi) * std::abs(dot(wi, h) * dot(wo, h) / (wo.z * denom * denom));
-    return Rgb(ft / (eta * eta));
+    return Rgb(ft);  // as Cycles: no radiance 1 / eta^2 (it cancels on closed objects)
   }
   Vec3 h;
   float etap;
@@ -298,7 +298,9 @@ Rgb MicrofacetDielectricLobe::eval(const Vec3& wo, const Vec3& wi) const {
   const float denom = dot(wi, h) + dot(wo, h) / etap;
   const float ft = dist.D(h) * (fresnel ? 1.0f - F : 1.0f) * dist.G(wo, wi) *
                    std::abs(dot(wi, h) * dot(wo, h) / (wo.z * denom * denom));
-  return Rgb(ft / (etap * etap));  // radiance is compressed entering a denser medium
+  // Cycles carries no radiance 1 / eta^2 across an interface (it cancels on closed
+  // objects; an open glass plane is as bright as in Cycles only without it).
+  return Rgb(ft);
 }
 
 float MicrofacetDielectricLobe::pdf(const Vec3& wo, const Vec3& wi) const {
@@ -436,7 +438,7 @@ std::optional<LobeSample> SpecularDielectricLobe::sample(const Vec3& wo, float, 
   Vec3 wi;
   if (!strata::refract(wo, {0, 0, 1}, eta, wi)) return std::nullopt;
   const float p = pt / (pr + pt);
-  return LobeSample{wi, Rgb(ft / p / (eta * eta)), p, Scatter::Singular, true};
+  return LobeSample{wi, Rgb(ft / p), p, Scatter::Singular, true};  // no 1 / eta^2, as Cycles
 }
 
 }  // namespace strata

@@ -172,10 +172,6 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
   Contributions<kClassify, kSplit> L{Rgb(0.0f), classifier_, classes, &result};
   std::int32_t state = kClassify ? classifier_->start() : LpeAutomaton::kDeadState;  // events so far
   Rgb beta(1.0f);
-  // Product of eta^2 over the refractions so far: beta x eta_scale is the throughput
-  // without radiance's 1 / eta^2 inside denser media, which Russian roulette looks at
-  // (pbrt-v4's etaScale), so paths inside glass are not ended for it.
-  float eta_scale = 1.0f;
   bool from_camera = true;
   bool skip_mis = true;  // the ray came from the camera or a delta lobe: no light sample could make it
   float bsdf_pdf = 0;    // solid-angle pdf of the BSDF sample that made `ray`
@@ -192,6 +188,12 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
   // Cycles' transparent sum: what the camera's paths carry to a transparent film's
   // world and into holdouts; alpha is 1 minus it.
   float transparent_sum = 0;
+  // Cycles' PATH_RAY_TRANSPARENT_BACKGROUND: the camera's paths, through transparent
+  // surfaces and, with Film > Transparent Glass, through smooth enough glass.
+  bool transparent_background = true;
+  const float glass_threshold = settings_.film_transparent && settings_.film_transparent_glass
+                                    ? settings_.film_transparent_roughness * settings_.film_transparent_roughness
+                                    : -1.0f;
   PassSplit first_split = PassSplit::only(kDiffuseDirect);
   // The base of the random-walk lobes' per-vertex streams (WalkRandom::at_vertex),
   // uniform over the paths: a hash of the first vertex's roulette pair, which
@@ -209,7 +211,7 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
             kSymbolLamp, bounces, first_split);
 
     if (!found) {
-      if (from_camera && settings_.film_transparent) {
+      if (transparent_background && settings_.film_transparent) {
         transparent_sum += (beta.x + beta.y + beta.z) / 3.0f;
         // Cycles still writes the world into Env behind a transparent film.
         if constexpr (kSplit) {
@@ -271,7 +273,7 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     // Holdout (Cycles' integrate_surface_holdout): on the camera's paths only (through
     // transparent surfaces too), the held-out part ends there, black and transparent in
     // alpha. A holdout object keeps only its transparency, passed straight through.
-    if (features.has_holdout && from_camera) {
+    if (features.has_holdout && transparent_background) {
       const bool object_holdout = sp.instance->is_holdout;
       const Rgb held = object_holdout ? max(Rgb(1.0f) - mat.transparency, Rgb(0.0f)) : min(mat.holdout, Rgb(1.0f));
       transparent_sum += (beta.x * held.x + beta.y * held.y + beta.z * held.z) / 3.0f;
@@ -337,7 +339,7 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     // Cycles does: before tracing the ray, it also ended the light a dim lobe's own
     // sample reaches, whose MIS weight is near 1 (a clearcoat's highlight of the
     // lamp had 5x Cycles' variance in its Glossy Direct pass).
-    if (const float carried = max_component(beta) * eta_scale; bounces > 0 && carried < kRouletteThroughput) {
+    if (const float carried = max_component(beta); bounces > 0 && carried < kRouletteThroughput) {
       const float survive = carried / kRouletteThroughput;
       if (!(rng.at_1d(vertex, PathSlot::Roulette) < survive)) break;
       beta = beta / survive;
@@ -540,7 +542,6 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     bsdf_pdf = bs->pdf;
     if (!bs->delta) min_ray_pdf = std::min(min_ray_pdf, bs->pdf);
     skip_mis = bs->delta;
-    if constexpr (kDielectrics) eta_scale *= bs->eta * bs->eta;
     prev_p = sp.p;
     prev_n = n_diffuse;
     ++bounces;
@@ -551,6 +552,8 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     else
       ++glossy_bounces;
     travelled = 0;
+    transparent_background = transparent_background && transmit && bs->scatter != Scatter::Diffuse &&
+                             bs->roughness_squared <= glass_threshold;
     object_kind = object_ray_kind(bs->scatter, transmit);
     lamp_kinds = lamp_ray_kinds(bs->scatter, transmit);
     if constexpr (kClassify) state = classifier_->advance(state, scatter_symbol(transmit, bs->scatter));

@@ -362,7 +362,7 @@ TEST(Lobes, MultiscatterGgxGlassWalkWhiteFurnace) {
         const double m = walk_albedo(white_glass(r * r, eta), wo);
         double t1 = 0;
         const double s1 = walk_albedo(single, wo, &t1);
-        std::printf(" %.4f (%.4f)", m, s1 - t1 + t1 * eta * eta);
+        std::printf(" %.4f (%.4f)", m, s1);
         EXPECT_NEAR(m, 1.0, 0.01) << "eta " << eta << " roughness " << r << " theta " << theta;
       }
       std::printf("\n");
@@ -487,33 +487,31 @@ TEST(Lobes, ClearcoatSamplesGgxVisibleNormalsOfItsAlpha) {
 TEST(Lobes, RoughDielectric) {
   for (float eta : {1.5f, 1.0f / 1.5f})
     for (float a : {0.1f, 0.4f, 0.9f}) {
-      // Transmitted radiance is scaled by 1/eta^2, so energy is checked on the
-      // importance form: compare with the expected total of R + T.
+      // As Cycles', transmitted light carries no radiance 1/eta^2: R + T conserves energy.
       check_lobe({"dielectric eta " + std::to_string(eta) + " alpha " + std::to_string(a),
                   MicrofacetDielectricLobe{dist(MicrofacetModel::GGX, a, a), eta, true, true}, false, false, true, 1.0,
-                  a < 0.3f ? 1.5f : 2.0f, eta * eta});
+                  a < 0.3f ? 1.5f : 2.0f, 1.0f});
     }
 }
 
 TEST(Lobes, RoughRefractionWithoutFresnel) {
   // Cycles' refraction closure: all light refracted (up to masking and total internal
-  // reflection), energy counted without radiance's 1 / eta^2. Its pdf also covers
+  // reflection), without radiance's 1 / eta^2 (as Cycles). Its pdf also covers
   // pairs sample() never makes (facets facing away, as Cycles evaluates them): no χ².
   for (float eta : {1.5f, 1.0f / 1.5f})
     for (float a : {0.1f, 0.4f}) {
       check_lobe({"refraction without Fresnel, eta " + std::to_string(eta) + " alpha " + std::to_string(a),
                   MicrofacetDielectricLobe{dist(MicrofacetModel::GGX, a, a), eta, false, true, false}, false, false,
-                  false, 1.0, 2.0f, eta * eta});
+                  false, 1.0, 2.0f, 1.0f});
     }
   // Cycles 3.4's bsdf_microfacet_ggx_eval_transmit leaving glass of 1.45 along the
   // normal (alpha 0.25): 0.20686 at 20 degrees outside, where the facet faces both
-  // directions, and 0.00726 at 59 degrees, where it faces away (the importance form:
-  // Strata's value times eta^2).
+  // directions, and 0.00726 at 59 degrees, where it faces away: Strata's own values.
   const float eta_out = 1.0f / 1.45f;
   const MicrofacetDielectricLobe out{dist(MicrofacetModel::GGX, 0.25f, 0.25f), eta_out, false, true, false};
   const auto cycles = [&](float degrees) {
     const float t = degrees * kPi / 180.0f;
-    return out.eval({0, 0, 1}, {std::sin(t), 0, -std::cos(t)}).x * eta_out * eta_out;
+    return out.eval({0, 0, 1}, {std::sin(t), 0, -std::cos(t)}).x;
   };
   EXPECT_NEAR(cycles(20.0f), 0.20686f, 2e-4f);
   EXPECT_NEAR(cycles(59.0f), 0.00726f, 2e-5f);
@@ -524,7 +522,7 @@ TEST(Lobes, RoughRefractionWithoutFresnel) {
   walk_albedo(MicrofacetDielectricLobe{dist(MicrofacetModel::GGX, 0.1f, 0.1f), 1.5f, false, true, false}, wo, &t_off);
   walk_albedo(MicrofacetDielectricLobe{dist(MicrofacetModel::GGX, 0.1f, 0.1f), 1.5f, false, true, true}, wo, &t_on);
   EXPECT_GT(t_off, t_on * 1.08);
-  EXPECT_LT(t_off * 2.25, 1.0);
+  EXPECT_LT(t_off, 1.0);
 }
 
 TEST(Lobes, SmoothDielectricAndMirror) {
@@ -546,7 +544,7 @@ TEST(Lobes, SmoothDielectricAndMirror) {
           // Snell: eta sin(theta_t) = sin(theta_i)
           const float sin_t = std::sqrt(s->wi.x * s->wi.x + s->wi.y * s->wi.y);
           ASSERT_NEAR(eta * sin_t, std::sin(theta), 1e-4f);
-          transmitted += s->weight.x * eta * eta;  // undo the radiance scaling
+          transmitted += s->weight.x;  // no radiance 1 / eta^2, as Cycles
         }
       }
       EXPECT_NEAR((reflected + transmitted) / n, 1.0, 1e-6) << "eta " << eta << " theta " << theta;

@@ -34,9 +34,9 @@ struct BsdfSample {
   Scatter scatter;
   bool delta;
   bool transmission;  ///< wi lies behind the sampled lobe's normal
-  /// Relative index crossed when wi refracts through a dielectric lobe (its weight
-  /// carries radiance's 1 / eta^2), else 1: Russian roulette divides it out again.
-  float eta = 1.0f;
+  /// The sampled lobe's alpha_x x alpha_y (0 for a smooth one, 1 for diffuse and
+  /// others), for Cycles' Film > Transparent Glass threshold.
+  float roughness_squared = 1.0f;
   /// The mixture's eval in wi, split by lobe family, where sample() computed it (a
   /// non-delta direction of a BSDF without random-walk lobes): the path's pass split
   /// and bump shadowing read it instead of evaluating the BSDF again.

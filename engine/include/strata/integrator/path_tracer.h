@@ -80,8 +80,8 @@ class PathTracer {
   RenderSettings settings_;
   const LpeAutomaton* classifier_;
   TraceFunction trace_function_;
-  /// Paths carrying less (max throughput, pbrt-v4's etaScale applied) face Russian
-  /// roulette after every bounce; measured best of 1/8-1 on the bench scenes.
+  /// Paths carrying less (max throughput) face Russian roulette after every bounce;
+  /// measured best of 1/8-1 on the bench scenes.
   static constexpr float kRouletteThroughput = 0.25f;
 };
 

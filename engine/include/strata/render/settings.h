@@ -63,6 +63,10 @@ struct RenderSettings {
   int threads = 0;            ///< 0: all cores; at most kMaxThreads
   double time_limit = 0;      ///< seconds, 0: none
   bool film_transparent = false;  ///< the world seen directly is transparent (alpha 0)
+  /// Cycles' Film > Transparent Glass: with film_transparent, the world seen through
+  /// glass whose roughness is at most film_transparent_roughness is transparent too.
+  bool film_transparent_glass = false;
+  float film_transparent_roughness = 0.1f;
   SamplerType sampler = SamplerType::Sobol;
   ShadingNormals shading_normals = ShadingNormals::ValidReflection;
   LightSampling light_sampling = LightSampling::Tree;
