@@ -90,6 +90,8 @@ CAMERA_EXTREMES = [  # (the field the message must name, the camera's values)
     ("focus_distance", dict(aperture_radius=0.1, focus_distance=1e39)),
     ("aperture_rotation", dict(aperture_radius=0.1, focus_distance=5.0, aperture_blades=5, aperture_rotation=1e300)),
     ("aperture_ratio", dict(aperture_radius=0.1, focus_distance=5.0, aperture_ratio=1e-300)),
+    ("focus_distance", dict(aperture_radius=0.1, focus_distance=1e-300)),  # renders: Embree saw a negative tnear
+    ("focus_distance", dict(projection="ORTHO", half_width=1.0, aperture_radius=0.1, focus_distance=5e-324)),
 ]
 
 

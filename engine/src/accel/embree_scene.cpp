@@ -326,8 +326,7 @@ bool EmbreeScene::traceable(const Ray& ray) const {
   const auto within = [](const Vec3& v, float limit) {
     return std::abs(v.x) <= limit && std::abs(v.y) <= limit && std::abs(v.z) <= limit;
   };
-  return within(ray.origin, ray_reach_) && within(ray.direction, 2.0f) && !std::isnan(ray.tmin) &&
-         !std::isnan(ray.tmax);
+  return within(ray.origin, ray_reach_) && within(ray.direction, 2.0f) && ray.tmin >= 0 && !std::isnan(ray.tmax);
 }
 
 bool EmbreeScene::can_instance(const Affine& to_world, float ray_reach) {

@@ -56,7 +56,8 @@ Camera::Camera(const CameraDesc& d, const FilmDesc& film, const Vec3d& world_off
       clip_start_(float(d.clip_start)),
       clip_end_(float(d.clip_end)),
       aperture_radius_(float(d.aperture_radius)),
-      focus_distance_(float(d.focus_distance)),
+      // A focus closer than a micrometre would put the sharp plane at the lens itself.
+      focus_distance_(std::max(float(d.focus_distance), 1e-6f)),
       blades_(d.aperture_blades >= 3 ? d.aperture_blades : 0),
       // Reduced in double: a huge rotation would round to an infinite float angle.
       blade_rotation_(float(std::remainder(d.aperture_rotation, 2 * 3.14159265358979323846))),

@@ -44,6 +44,7 @@ TEST_P(RayValidity, InvalidRaysHitNothingInsteadOfReachingEmbree) {
       {{0, 0, 5}, {0, kNaN, -1}, 0, kInf},      {{0, 0, 5}, {0, 0, -kInf}, 0, kInf},
       {{0, 0, 5}, {0, 0, -1e30f}, 0, kInf},     {{0, 0, 5}, {0, 0, -1}, kNaN, kInf},
       {{0, 0, 5}, {0, 0, -1}, 0, kNaN},         {{1e30f, 0, 5}, {-1, 0, 0}, 0, kInf},
+      {{0, 0, 5}, {0, 0, -1}, -1.0f, kInf},     // a negative start (Embree asserts tnear >= 0)
       {{0, 0, 101}, {0, 0, -1}, 0, kInf},  // beyond the scene's reach
   };
   for (const Ray& r : bad) {
