@@ -63,9 +63,32 @@ elseif(NOT STRATA_PROFILE STREQUAL "")
   message(FATAL_ERROR "STRATA_PROFILE is generate, use or empty, not '${STRATA_PROFILE}'")
 endif()
 
+# AddressSanitizer and UndefinedBehaviorSanitizer on every project target, for CI's
+# sanitizer build (scripts/run_tests.sh). Undefined behaviour stops the program like a
+# memory error does, so no report scrolls past unnoticed. Python must load the ASan
+# runtime first: tests/fuzz/CMakeLists.txt preloads it for the fuzz suite. The checks'
+# code changes inlining, and GCC's flow-dependent warnings then see false overflows in
+# library code: they stay warnings here (the plain build keeps them errors).
+option(STRATA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(STRATA_SANITIZE)
+  if(NOT STRATA_PROFILE STREQUAL "")
+    message(FATAL_ERROR "STRATA_SANITIZE and STRATA_PROFILE are separate builds")
+  endif()
+  set(STRATA_SANITIZE_OPTIONS -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_compile_options(${STRATA_SANITIZE_OPTIONS} -g -Wno-error=restrict -Wno-error=stringop-overflow
+                      -Wno-error=stringop-overread -Wno-error=array-bounds -Wno-error=maybe-uninitialized
+                      -Wno-error=free-nonheap-object -Wno-error=null-dereference)
+  add_link_options(${STRATA_SANITIZE_OPTIONS})
+endif()
+
 add_subdirectory(engine)
 add_subdirectory(bindings)
 add_subdirectory(addon)
+if(STRATA_SANITIZE)
+  # Link-time optimisation would compile the instrumented core again for each program
+  # linking it (the C++ tests, the extension): the sanitizer build skips it.
+  set_target_properties(strata_engine _core PROPERTIES INTERPROCEDURAL_OPTIMIZATION OFF)
+endif()
 
 if(STRATA_BUILD_TESTS)
   enable_testing()

@@ -94,7 +94,8 @@ class BufferView {
 
   /// Copies all elements (4 bytes each) in C order into `dst`.
   void copy_to(void* dst) const {
-    if (view_.ndim == 0 || view_.len == 0) {
+    if (view_.len == 0) return;  // an empty buffer's pointer may be null
+    if (view_.ndim == 0) {
       std::memcpy(dst, view_.buf, static_cast<std::size_t>(view_.len));
       return;
     }

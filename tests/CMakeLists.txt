@@ -1,7 +1,8 @@
-# Every test runs through ctest: C++ unit tests, Python tests of the bindings,
-# end-to-end tests inside `blender -b`.
+# Every test runs through ctest: C++ unit tests, Python tests of the bindings, the
+# bindings' fuzz suite, end-to-end tests inside `blender -b`.
 add_subdirectory(cpp)
 add_subdirectory(python)
+add_subdirectory(fuzz)
 add_subdirectory(blender)
 
 # A profile-guided build (STRATA_PROFILE=use, as scripts/setup.sh builds) has counts

@@ -66,7 +66,8 @@ TEST(LpeLimits, DeeplyNestedGroupsAreASyntaxErrorNotAStackOverflow) {
   const Outcome deep = compile(std::string(30000, '(') + "D" + std::string(30000, ')'));
   EXPECT_EQ(deep.kind, Outcome::Kind::SyntaxError);
   EXPECT_EQ(deep.position, std::size_t(LpeLimits::kMaxNesting));  // the first '(' too many
-  EXPECT_NE(deep.message.find("256 levels of nested groups"), std::string::npos) << deep.message;
+  EXPECT_NE(deep.message.find(std::to_string(LpeLimits::kMaxNesting) + " levels of nested groups"), std::string::npos)
+      << deep.message;
   // Longer than the character limit: refused before parsing.
   EXPECT_EQ(compile(std::string(100000, '(') + "D" + std::string(100000, ')')).kind, Outcome::Kind::LimitError);
 }

@@ -13,8 +13,9 @@ struct LpeLimits {
   /// Characters (code points) of one expression: longer ones are LpeLimitError.
   static constexpr std::size_t kMaxCharacters = 65536;
   /// Groups and repeat operators nested in one another: deeper is LpeSyntaxError.
-  /// It bounds every recursion over the syntax tree, the parser's included.
-  static constexpr int kMaxNesting = 256;
+  /// It bounds every recursion over the syntax tree, the parser's included, within a
+  /// 1 MiB thread stack also under AddressSanitizer (its frames are several times larger).
+  static constexpr int kMaxNesting = 64;
   /// States of the NFA with every repeat expanded, which repeat counts multiply.
   static constexpr std::size_t kMaxNfaStates = std::size_t(1) << 18;
   /// States of the DFA before minimization (subset construction).
