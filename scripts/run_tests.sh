@@ -16,9 +16,6 @@ sanitize_build="$build/sanitize"
 cmake -S "$root" -B "$sanitize_build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSTRATA_PYTHON=/usr/bin/python3.11 \
   -DSTRATA_SANITIZE=ON -DSTRATA_BUILD_BENCH=OFF >/dev/null
 cmake --build "$sanitize_build" --target strata_cpp_tests _core -j "$(nproc)"
-# The fuzz suite sets its own sanitizer options (tests/fuzz/CMakeLists.txt). Left out:
-# the two tests that parse at the nesting limit on a 1 MiB thread stack, which
-# AddressSanitizer's larger frames overflow.
+# The fuzz suite sets its own sanitizer options (tests/fuzz/CMakeLists.txt).
 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-  ctest --test-dir "$sanitize_build" --output-on-failure --timeout 1800 -j "$(nproc)" \
-    -R '^(cpp\.|fuzz_bindings$)' -E '^cpp\.LpeLimits\..*SmallThreadStack$'
+  ctest --test-dir "$sanitize_build" --output-on-failure --timeout 1800 -j "$(nproc)" -R '^(cpp\.|fuzz_bindings$)'
