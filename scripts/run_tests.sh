@@ -16,6 +16,9 @@ sanitize_build="$build/sanitize"
 cmake -S "$root" -B "$sanitize_build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSTRATA_PYTHON=/usr/bin/python3.11 \
   -DSTRATA_SANITIZE=ON -DSTRATA_BUILD_BENCH=OFF >/dev/null
 cmake --build "$sanitize_build" --target strata_cpp_tests _core -j "$(nproc)"
-# The fuzz suite sets its own sanitizer options (tests/fuzz/CMakeLists.txt).
+# The fuzz suite sets its own sanitizer options (tests/fuzz/CMakeLists.txt). Left out:
+# the test that the finest-level lookups equal OpenImageIO's bit for bit, which holds
+# for the optimised build's arithmetic only (the main ctest above runs it).
 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-  ctest --test-dir "$sanitize_build" --output-on-failure --timeout 1800 -j "$(nproc)" -R '^(cpp\.|fuzz_bindings$)'
+  ctest --test-dir "$sanitize_build" --output-on-failure --timeout 1800 -j "$(nproc)" -R '^(cpp\.|fuzz_bindings$)' \
+    -E '^cpp\.FinestLevelImage\.ReturnsTheTextureSystemsValuesBitForBit$'
