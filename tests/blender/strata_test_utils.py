@@ -399,7 +399,7 @@ def rgb(a):
 
 
 def rel_mse(a, ref):
-    """mean((a - ref)^2 / (ref^2 + 0.01)) over pixels and RGB (REFERENCES.md §7)."""
+    """mean((a - ref)^2 / (ref^2 + 0.01)) over pixels and RGB (relMSE, as Cycles' and pbrt-v4's benches)."""
     a, ref = rgb(a), rgb(ref)
     return float(np.mean((a - ref) ** 2 / (ref ** 2 + 0.01)))
 
@@ -571,9 +571,9 @@ def camera(scene, location, rotation, *, type='PERSP', lens=35.0, ortho_scale=2.
     return ob
 
 
-# The pbrt-v4 analytic scene (REFERENCES.md §5): inside a diffuse sphere of radius
+# The pbrt-v4 analytic scene (pbrt-v4's furnace tests): inside a diffuse sphere of radius
 # 1 and albedo 0.5, a point light of intensity pi W/sr at the centre. Blender's point
-# light of radius 0 has intensity P / (4 pi) W/sr (BLENDER_NOTES "Lights"), so
+# light of radius 0 has intensity P / (4 pi) W/sr (Cycles 3.4's light units), so
 # intensity pi needs P = 4 pi^2 W. Irradiance on the sphere: E = I / r^2 = pi; direct
 # radiance rho E / pi = 0.5; each further diffuse bounce adds half of the previous
 # term (the sphere sees only itself, uniformly lit), so with at most n diffuse

@@ -1,5 +1,5 @@
 """Same seed, samples and scene give the same image bit for bit, whatever the
-thread count (DESIGN.md: render farms merge frames and tiles from many machines);
+thread count (render farms merge frames and tiles from many machines);
 a different seed gives a different image.
 
 The Cornell box at 64 x 64, 16 samples, rendered with threads_mode FIXED and 2

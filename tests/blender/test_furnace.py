@@ -1,4 +1,4 @@
-"""Analytic scenes converge to their closed-form values (REFERENCES.md §5).
+"""Analytic scenes converge to their closed-form values (pbrt-v4's furnace scenes).
 
 1. pbrt-v4's furnace: the camera inside a diffuse sphere (radius 1, albedo 0.5) with
    a point light of intensity pi W/sr (4 pi^2 W in Blender) at its centre. With at

@@ -76,16 +76,8 @@ def add_mesh(op, name, mat, **kwargs):
 
 
 def build_scene():
-    for ob in list(bpy.data.objects):
-        bpy.data.objects.remove(ob)
-    for data in (bpy.data.meshes, bpy.data.materials, bpy.data.lights, bpy.data.cameras, bpy.data.worlds):
-        for block in list(data):
-            data.remove(block)
-    scene = bpy.context.scene
-    scene.render.engine = 'STRATA'
-    world = bpy.data.worlds.new("World")
-    world.color = (0.02, 0.02, 0.02)
-    scene.world = world
+    scene = U.empty_scene()
+    U.world(scene, (0.02, 0.02, 0.02))
     add_mesh(bpy.ops.mesh.primitive_plane_add, "Floor", material("White", (0.8, 0.8, 0.8)), size=8.0)
     add_mesh(bpy.ops.mesh.primitive_cube_add, "Occluder", material("Grey", (0.5, 0.5, 0.5)),
              size=0.8, location=(-1.2, -1.2, 1.2))

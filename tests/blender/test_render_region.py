@@ -8,7 +8,7 @@ border x 0.25-0.625, y 0.5-0.9 (pixels x 20-49, y 30-53 from the lower left):
 - without crop the result is the full 80 x 60 frame: the rectangle equals the full
   render bit for bit and every pixel outside it is 0 (RGBA).
 Exact equality is required because a sample's random numbers depend only on
-(pixel, sample index, seed) (DESIGN.md) and the filter must not depend on the
+(pixel, sample index, seed) and the filter must not depend on the
 region: a region is one tile of a farm render, and tiles must merge seamlessly.
 
     blender -b --factory-startup --addons strata --python-exit-code 1 \

@@ -97,16 +97,8 @@ def plane(name, mat, size, location, rotation=(0.0, 0.0, 0.0)):
 
 
 def build_scene():
-    for ob in list(bpy.data.objects):
-        bpy.data.objects.remove(ob)
-    for data in (bpy.data.meshes, bpy.data.materials, bpy.data.lights, bpy.data.cameras, bpy.data.worlds):
-        for block in list(data):
-            data.remove(block)
-    scene = bpy.context.scene
-    scene.render.engine = 'STRATA'
-    world = bpy.data.worlds.new("World")
-    world.color = (0.05, 0.05, 0.06)
-    scene.world = world
+    scene = U.empty_scene()
+    U.world(scene, (0.05, 0.05, 0.06))
     plane("Floor", node_material("White", lambda n, l: diffuse(n, l, (0.8, 0.8, 0.8))), 8.0, (0.0, 0.0, 0.0))
     plane("RedPane", node_material("Red", lambda n, l: transparent(n, l, (1.0, 0.15, 0.15))), 1.0,
           (-1.0, -0.8, 1.0))

@@ -1,5 +1,5 @@
 // Consistent normal interpolation (Reshetov, Soupikov, Mark 2010, "Consistent Normal
-// Interpolation"; formulas in REFERENCES.md §3): a view-dependent shading normal n'
+// Interpolation", section 3): a view-dependent shading normal n'
 // whose mirror reflection of the view direction never goes below the geometric
 // surface, smooth across triangles. Each smooth vertex (or split-normal corner) keeps
 // one angle alpha >= the angle between its normal and its faces' normals; at a hit the
