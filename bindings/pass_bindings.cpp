@@ -64,7 +64,7 @@ void bind_passes(py::module_& m) {
       "cycles_pass_names",
       [] {
         py::list out;
-        for (int t = int(PassType::DiffuseDirect); t <= int(PassType::DenoisingNormal); ++t) {
+        for (int t = int(PassType::DiffuseDirect); t <= int(PassType::ShadowCatcher); ++t) {
           const auto type = PassType(t);
           out.append(py::make_tuple(std::string(blender_pass_name(type)), pass_channels(type)));
         }

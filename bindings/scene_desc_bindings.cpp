@@ -177,7 +177,8 @@ std::size_t add_instance(SceneDesc& scene, const std::string& name, const Intege
                          py::handle matrix, py::handle materials, const Integer& pass_index,
                          double shadow_terminator_geometry_offset, double shadow_terminator_offset,
                          bool visible_camera, bool visible_diffuse, bool visible_glossy, bool visible_transmission,
-                         bool visible_volume_scatter, bool visible_shadow, bool is_holdout) {
+                         bool visible_volume_scatter, bool visible_shadow, bool is_holdout,
+                         bool is_shadow_catcher) {
   check_name(name, "object");
   const std::int64_t mesh = mesh_arg.fits ? mesh_arg.value : -1;
   if (mesh < 0 || static_cast<std::size_t>(mesh) >= scene.meshes.size()) {
@@ -205,6 +206,7 @@ std::size_t add_instance(SceneDesc& scene, const std::string& name, const Intege
                                       visible_transmission, visible_volume_scatter, visible_shadow}
                         .bits();
   inst.is_holdout = is_holdout;
+  inst.is_shadow_catcher = is_shadow_catcher;
   scene.instances.push_back(std::move(inst));
   return scene.instances.size() - 1;
 }
@@ -339,7 +341,7 @@ std::size_t add_light(SceneDesc& scene, const std::string& name, const std::stri
                       const std::string& shape, py::handle size_x, py::handle size_y, bool visible_camera,
                       bool visible_diffuse, bool visible_glossy, bool visible_transmission,
                       bool visible_volume_scatter, bool cast_shadow, bool use_multiple_importance_sampling,
-                      const Integer& max_bounces) {
+                      const Integer& max_bounces, bool is_shadow_catcher) {
   check_name(name, "light");
   LightDesc light;
   light.name = name;
@@ -371,6 +373,7 @@ std::size_t add_light(SceneDesc& scene, const std::string& name, const std::stri
   light.cast_shadow = cast_shadow;
   light.use_mis = use_multiple_importance_sampling;
   light.max_bounces = int(to_int(max_bounces, {"light", name, "max_bounces"}, 0, 1 << 20));
+  light.is_shadow_catcher = is_shadow_catcher;
   scene.lights.push_back(std::move(light));
   return scene.lights.size() - 1;
 }
@@ -448,7 +451,8 @@ py::dict instance_info(const SceneDesc& s, std::size_t i) {
                   "materials"_a = inst.materials, "pass_index"_a = inst.pass_index,
                   "shadow_terminator_geometry_offset"_a = inst.shadow_terminator_geometry_offset,
                   "shadow_terminator_offset"_a = inst.shadow_terminator_offset,
-                  "visibility"_a = visibility_dict(inst.visibility), "is_holdout"_a = inst.is_holdout);
+                  "visibility"_a = visibility_dict(inst.visibility), "is_holdout"_a = inst.is_holdout,
+                  "is_shadow_catcher"_a = inst.is_shadow_catcher);
 }
 
 std::string closure_type_name(ClosureType t) {
@@ -544,7 +548,7 @@ py::dict light_info(const SceneDesc& s, std::size_t i) {
                   "shape"_a = area_shape_name(l.shape), "size_x"_a = l.size_x,
                   "size_y"_a = l.size_y, "visibility"_a = visibility_dict(l.visibility),
                   "cast_shadow"_a = l.cast_shadow, "use_multiple_importance_sampling"_a = l.use_mis,
-                  "max_bounces"_a = l.max_bounces);
+                  "max_bounces"_a = l.max_bounces, "is_shadow_catcher"_a = l.is_shadow_catcher);
 }
 
 py::dict camera_info(const SceneDesc& s) {
@@ -602,13 +606,14 @@ void bind_scene_desc(py::module_& m) {
            "shadow_terminator_offset"_a = static_cast<double>(InstanceDesc{}.shadow_terminator_offset),
            "visible_camera"_a = true, "visible_diffuse"_a = true, "visible_glossy"_a = true,
            "visible_transmission"_a = true, "visible_volume_scatter"_a = true, "visible_shadow"_a = true,
-           "is_holdout"_a = false,
+           "is_holdout"_a = false, "is_shadow_catcher"_a = false,
            "Places mesh `mesh` with the row-major 4x4 object-to-world `matrix`;\n"
            "materials[slot] are material indices (empty: the default material);\n"
            "shadow_terminator_*: Cycles' per-object Shadow Terminator Geometry and Shading\n"
            "Offset, in [0, 1]; visible_*: Blender's Object > Visibility > Ray Visibility (an\n"
            "emissive object lights only the kinds of rays and lobes it is visible to); is_holdout:\n"
-           "a cut-out of the camera's view (Object > Visibility > Mask > Holdout).")
+           "a cut-out of the camera's view (Object > Visibility > Mask > Holdout);\n"
+           "is_shadow_catcher: Object > Visibility > Mask > Shadow Catcher (Cycles' compositing).")
       .def("add_material", &add_material, "name"_a,
            "base_color"_a = py::make_tuple(0.8, 0.8, 0.8),
            "emission"_a = py::make_tuple(0.0, 0.0, 0.0), "closures"_a = py::none(), "pass_index"_a = 0,
@@ -640,11 +645,13 @@ void bind_scene_desc(py::module_& m) {
            "visible_camera"_a = false, "visible_diffuse"_a = true, "visible_glossy"_a = true,
            "visible_transmission"_a = true, "visible_volume_scatter"_a = true, "cast_shadow"_a = true,
            "use_multiple_importance_sampling"_a = true, "max_bounces"_a = Integer(light_default.max_bounces),
+           "is_shadow_catcher"_a = false,
            "Adds a lamp. type: 'POINT', 'SPOT', 'SUN', 'AREA'; shape: 'SQUARE',\n"
            "'RECTANGLE', 'DISK', 'ELLIPSE'; power: colour x energy (r, g, b).\n"
            "visible_*: its Object > Visibility > Ray Visibility (Blender makes lamps invisible\n"
            "to the camera); cast_shadow, use_multiple_importance_sampling, max_bounces: Cycles'\n"
-           "per-light Cast Shadow, Multiple Importance and Max Bounces.")
+           "per-light Cast Shadow, Multiple Importance and Max Bounces; is_shadow_catcher: the\n"
+           "lamp object's Shadow Catcher flag (only such lamps light a shadow catcher's divisor).")
       .def("set_camera", &set_camera, "projection"_a = "PERSP",
            "matrix"_a = matrix_tuple(cam_default.camera_to_world),
            "half_width"_a = cam_default.half_width, "half_height"_a = cam_default.half_height,

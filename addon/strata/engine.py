@@ -114,6 +114,9 @@ def list_passes(view_layer):
     settings = getattr(view_layer, "strata", None)
     if settings is None:
         return entries, problems
+    cycles_layer = getattr(view_layer, "cycles", None)  # Cycles' own toggle, as Cycles shows it
+    if getattr(cycles_layer, "use_pass_shadow_catcher", False):
+        add(PassEntry("Shadow Catcher", "Shadow Catcher", "", "RGB", 'COLOR'), "use_pass_shadow_catcher")
     if settings.use_pass_denoising_data:
         add(PassEntry("Denoising Normal", "Denoising Normal", "", "XYZ", 'VECTOR'), "denoising data")
         add(PassEntry("Denoising Albedo", "Denoising Albedo", "", "RGB", 'COLOR'), "denoising data")

@@ -42,7 +42,8 @@ set(strata_blender_tests
   ray_visibility 300
   transparency 300
   filter_glossy 120
-  glass_mirror_box 120)
+  glass_mirror_box 120
+  shadow_catcher 300)
 
 while(strata_blender_tests)
   list(POP_FRONT strata_blender_tests name timeout)

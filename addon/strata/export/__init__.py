@@ -13,7 +13,7 @@ object's own entry is skipped. Only when no such mesh appears (other Blender
 versions) is the object converted with `to_mesh()` after the walk."""
 from . import camera, light, material, mesh, world
 from .common import ExportError, Warnings, matrix_rows
-from .object import holdout_and_indirect_only, ray_visibility, shadow_terminator
+from .object import holdout_and_indirect_only, is_shadow_catcher, ray_visibility, shadow_terminator
 
 from .mesh import defect_warnings
 
@@ -99,9 +99,11 @@ class _SceneExport:
         holdout, indirect_only = holdout_and_indirect_only(ob, self.depsgraph.view_layer)
         if indirect_only:
             visibility["visible_camera"] = False
+        catcher = is_shadow_catcher(ob, parent if is_instance else None)
         if kind == 'LIGHT':
             light.export_light(self.scene, name, ob.data, instance.matrix_world.copy(), self.warn,
-                               {k: v for k, v in visibility.items() if k != "visible_shadow"})
+                               dict({k: v for k, v in visibility.items() if k != "visible_shadow"},
+                                    is_shadow_catcher=catcher))
             self.stats["lights"] += 1
             return
         if kind in _IGNORED_TYPES:
@@ -114,10 +116,10 @@ class _SceneExport:
             return
         matrix = instance.matrix_world.copy()
         if kind != 'MESH':
-            self.deferred.append((ob, name, matrix, dict(visibility, is_holdout=holdout)))
+            self.deferred.append((ob, name, matrix, dict(visibility, is_holdout=holdout, is_shadow_catcher=catcher)))
             return
         self.mesh_originals.add(ob.original.as_pointer())
-        self._place(ob, name, matrix, is_instance, dict(visibility, is_holdout=holdout))
+        self._place(ob, name, matrix, is_instance, dict(visibility, is_holdout=holdout, is_shadow_catcher=catcher))
 
     def finish(self):
         """Curve-like objects whose evaluated mesh did not appear as an entry."""

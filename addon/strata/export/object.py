@@ -1,5 +1,10 @@
 """Per-object render settings Strata reads from Blender.
 
+Shadow catcher: Object > Visibility > Mask > Shadow Catcher, for meshes and lamps (a
+lamp so marked lights the catcher as it would look without the other objects, the
+divisor of the Shadow Catcher pass); an instance is a catcher when it or the object
+that instances it is, as in Cycles.
+
 Holdout: the object's own mask (Object > Visibility > Mask > Holdout) or its
 collection's Holdout in the view layer; a collection's Indirect Only hides its objects
 from the camera, as in Cycles.
@@ -36,6 +41,11 @@ def ray_visibility(ob, parent=None, flags=RAY_VISIBILITY):
     """The visible_* keyword arguments of add_instance / add_light for object `ob`
     (instanced by `parent`, or None)."""
     return {flag: bool(getattr(ob, flag)) and (parent is None or bool(getattr(parent, flag))) for flag in flags}
+
+
+def is_shadow_catcher(ob, parent=None):
+    """The is_shadow_catcher argument of add_instance / add_light for `ob`."""
+    return bool(ob.is_shadow_catcher) or (parent is not None and bool(parent.is_shadow_catcher))
 
 
 def _in_layer(ob, view_layer, getter):

@@ -50,6 +50,10 @@ class STRATA_OBJECT_PT_ray_visibility(StrataPanel, bpy.types.Panel):
         col.prop(ob, "visible_volume_scatter", text="Volume Scatter", toggle=False)
         if ob.type != 'LIGHT':
             col.prop(ob, "visible_shadow", text="Shadow", toggle=False)
+        col = layout.column(heading="Mask", align=True)
+        col.prop(ob, "is_shadow_catcher")
+        if ob.type != 'LIGHT':
+            col.prop(ob, "is_holdout")
 
 
 classes = (

@@ -55,6 +55,9 @@ class STRATA_VIEWLAYER_PT_passes_light(StrataViewLayerPanel, bpy.types.Panel):
         col = layout.column(heading="Other", align=True)
         col.prop(view_layer, "use_pass_emit", text="Emission")
         col.prop(view_layer, "use_pass_environment")
+        cycles_layer = getattr(view_layer, "cycles", None)  # Cycles' own toggle (engine.list_passes)
+        if cycles_layer is not None:
+            col.prop(cycles_layer, "use_pass_shadow_catcher")
 
 
 class STRATA_VIEWLAYER_PT_passes_path_classes(StrataViewLayerPanel, bpy.types.Panel):

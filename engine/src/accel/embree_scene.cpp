@@ -250,12 +250,12 @@ RTCScene EmbreeScene::mesh_scene(std::uint32_t mesh) {
   return mesh_scenes_[mesh];
 }
 
-void EmbreeScene::add_instance(std::uint32_t mesh, const Affine& to_world, RayVisibility visibility) {
+void EmbreeScene::add_instance(std::uint32_t mesh, const Affine& to_world, unsigned mask) {
   RTCScene scene = mesh_scene(mesh);
   RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_INSTANCE);
   rtcSetGeometryInstancedScene(geom, scene);
   rtcSetGeometryTransform(geom, 0, RTC_FORMAT_FLOAT3X4_ROW_MAJOR, to_world.m.data());
-  rtcSetGeometryMask(geom, visibility);
+  rtcSetGeometryMask(geom, mask);
   rtcCommitGeometry(geom);
   rtcAttachGeometryByID(top_, geom, unsigned(objects_.size()));
   rtcReleaseGeometry(geom);
@@ -263,9 +263,9 @@ void EmbreeScene::add_instance(std::uint32_t mesh, const Affine& to_world, RayVi
   throw_if_error("instance set-up");
 }
 
-void EmbreeScene::add_world_mesh(const EmbreeMeshInput& mesh, RayVisibility visibility) {
+void EmbreeScene::add_world_mesh(const EmbreeMeshInput& mesh, unsigned mask) {
   // Its geometry id in the top-level scene is its object id (Hit::instance).
-  ClusteredMesh* clusters = attach_triangles(top_, mesh, unsigned(objects_.size()), visibility);
+  ClusteredMesh* clusters = attach_triangles(top_, mesh, unsigned(objects_.size()), mask);
   objects_.push_back({clusters, Affine{}});
   throw_if_error("world mesh set-up");
 }
@@ -344,7 +344,7 @@ bool EmbreeScene::can_instance(const Affine& to_world, float ray_reach) {
   return farthest <= kMaxLocalCoordinate;
 }
 
-bool EmbreeScene::intersect(const Ray& ray, Hit& hit, RayVisibility kind) const {
+bool EmbreeScene::intersect(const Ray& ray, Hit& hit, unsigned mask) const {
   if (!traceable(ray)) return false;
   QueryContext context;
   rtcInitIntersectContext(&context.embree);
@@ -358,7 +358,7 @@ bool EmbreeScene::intersect(const Ray& ray, Hit& hit, RayVisibility kind) const 
   rh.ray.tnear = ray.tmin;
   rh.ray.tfar = far_limit(ray.tmax);
   rh.ray.time = 0;
-  rh.ray.mask = kind;
+  rh.ray.mask = mask;
   rh.ray.id = 0;
   rh.ray.flags = 0;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
@@ -375,7 +375,7 @@ bool EmbreeScene::intersect(const Ray& ray, Hit& hit, RayVisibility kind) const 
   return true;
 }
 
-bool EmbreeScene::occluded(const Ray& ray) const {
+bool EmbreeScene::occluded(const Ray& ray, unsigned mask) const {
   if (!traceable(ray)) return false;
   QueryContext context;
   rtcInitIntersectContext(&context.embree);
@@ -389,7 +389,7 @@ bool EmbreeScene::occluded(const Ray& ray) const {
   r.tnear = ray.tmin;
   r.tfar = far_limit(ray.tmax);
   r.time = 0;
-  r.mask = kRayShadow;
+  r.mask = mask;
   r.id = 0;
   r.flags = 0;
   rtcOccluded1(top_, &context.embree, &r);

@@ -61,11 +61,15 @@ struct Contributions {
   const LpeAutomaton* lpe;
   std::span<Rgb> classes;
   PathResult* result;  ///< its light and light_added, when splitting
+  /// After a shadow catcher split, and on catcher paths: light goes to Combined only
+  /// (Cycles writes no light passes for it).
+  bool caught = false;
 
   /// `scatters`: scattering events before the light's event; `split`: how the first
   /// vertex shares it among the Cycles pass families.
   void add(const Rgb& value, std::int32_t state, PathSymbol terminal, int scatters, const PassSplit& split) {
     combined += value;
+    if (caught) return;
     if constexpr (kClassify) {
       if (state != LpeAutomaton::kDeadState)
         for (RuleMask m = lpe->accepted(lpe->advance(state, terminal)); m; m &= m - 1)
@@ -102,6 +106,9 @@ bool hit_by(const Light& l, RayVisibility kinds) {
   return sees(l.visibility, kinds) && (kinds == kRayCamera || l.use_mis);
 }
 
+/// Whether a lamp lights a path: catcher paths see only the lamps marked Shadow Catcher.
+bool lights_path(const Light& l, bool catcher_path) { return !catcher_path || l.is_shadow_catcher; }
+
 constexpr RayVisibility kLobeFamilies = kRayDiffuse | kRayGlossy | kRayTransmission;
 
 }  // namespace
@@ -118,11 +125,19 @@ PathTracer::TraceFunction PathTracer::variant_function(unsigned variant) {
 }
 
 PathResult PathTracer::trace(Ray ray, SampleStream& rng, std::uint64_t& rays, std::span<Rgb> classes) const {
-  return (this->*trace_function_)(ray, rng, rays, classes);
+  std::optional<CatcherSplit> split;
+  PathResult r = (this->*trace_function_)(ray, rng, rays, classes, PathStart{}, &split);
+  if (split) {
+    // The catcher path, from the split with the camera path's state and numbers.
+    const PathStart start{split->beta, split->transparent_bounces, true};
+    r.catcher.catcher = (this->*trace_function_)(split->ray, split->rng, rays, {}, start, nullptr).radiance;
+  }
+  return r;
 }
 
 Rgb PathTracer::lamps_crossed(const Ray& ray, float t_end, bool unweighted, float bsdf_pdf, const Vec3& from,
-                              const Vec3& from_normal, RayVisibility kinds, float travelled) const {
+                              const Vec3& from_normal, RayVisibility kinds, float travelled,
+                              bool catcher_path) const {
   Rgb sum(0.0f);
   const LightSampler& ls = scene_.lights();
   // The segment seen from `from`, so that a lamp's pdf is next-event estimation's.
@@ -134,7 +149,7 @@ Rgb PathTracer::lamps_crossed(const Ray& ray, float t_end, bool unweighted, floa
   }
   ls.lamp_bvh().for_each_candidate(back, t_end, [&](std::uint32_t index) {
     const Light& lamp = ls.lights()[index];
-    if (!hit_by(lamp, kinds)) return;
+    if (!hit_by(lamp, kinds) || !lights_path(lamp, catcher_path)) return;
     const auto hit = lamp.intersect(back, t_end);
     if (!hit) return;
     const float w = unweighted ? 1.0f : power_heuristic(bsdf_pdf, ls.pmf(from, from_normal, index) * hit->pdf);
@@ -143,12 +158,13 @@ Rgb PathTracer::lamps_crossed(const Ray& ray, float t_end, bool unweighted, floa
   return sum;
 }
 
-Rgb PathTracer::shadow_transmittance(Ray ray, int transparent_hits) const {
-  if (!scene_.features().has_transparency) return Rgb(scene_.accel().occluded(ray) ? 0.0f : 1.0f);
+Rgb PathTracer::shadow_transmittance(Ray ray, int transparent_hits, bool catcher_path) const {
+  const unsigned mask = ray_mask(kRayShadow, catcher_path);
+  if (!scene_.features().has_transparency) return Rgb(scene_.accel().occluded(ray, mask) ? 0.0f : 1.0f);
   Rgb through(1.0f);
   for (int hits = 0;; ++hits) {
     Hit hit;
-    if (!scene_.accel().intersect(ray, hit, kRayShadow)) return through;
+    if (!scene_.accel().intersect(ray, hit, mask)) return through;
     const RenderMaterial& m = scene_.material_of(scene_.instance(hit.instance), hit.primitive);
     if (is_black(m.transparency) || hits >= transparent_hits) return Rgb(0.0f);
     through *= m.transparency;
@@ -162,16 +178,18 @@ Rgb PathTracer::shadow_transmittance(Ray ray, int transparent_hits) const {
 }
 
 template <unsigned kVariant>
-PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& rays, std::span<Rgb> classes) const {
+PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& rays, std::span<Rgb> classes,
+                                  const PathStart& start, std::optional<CatcherSplit>* split) const {
   constexpr bool kClassify = kVariant & kKernelClassify, kSplit = kVariant & kKernelSplitLight;
   constexpr bool kFirstHit = kVariant & kKernelFirstHit, kDetail = kVariant & kKernelSurfaceDetail;
   constexpr bool kDielectrics = kVariant & kKernelDielectrics;
   const SceneFeatures& features = scene_.features();
   const LightSampler& lights = scene_.lights();
   PathResult result;
-  Contributions<kClassify, kSplit> L{Rgb(0.0f), classifier_, classes, &result};
+  const bool catcher_path = start.catcher_path;
+  Contributions<kClassify, kSplit> L{Rgb(0.0f), classifier_, classes, &result, catcher_path};
   std::int32_t state = kClassify ? classifier_->start() : LpeAutomaton::kDeadState;  // events so far
-  Rgb beta(1.0f);
+  Rgb beta = start.beta;
   bool from_camera = true;
   bool skip_mis = true;  // the ray came from the camera or a delta lobe: no light sample could make it
   float bsdf_pdf = 0;    // solid-angle pdf of the BSDF sample that made `ray`
@@ -182,7 +200,7 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
   RayVisibility object_kind = kRayCamera, lamp_kinds = kRayCamera;
   // Surfaces passed straight through (Transparent BSDF, alpha): they are no bounce and
   // no path event; `travelled` is the way since the last scatter, for MIS.
-  int transparent_bounces = 0;
+  int transparent_bounces = start.transparent_bounces;
   float travelled = 0;
   bool first_hit_written = false;  // data passes: the first hit at least half opaque, as Cycles
   // Cycles' transparent sum: what the camera's paths carry to a transparent film's
@@ -204,13 +222,14 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
   for (;;) {
     Hit hit;
     ++rays;
-    const bool found = scene_.accel().intersect(ray, hit, object_kind);
+    const bool found = scene_.accel().intersect(ray, hit, ray_mask(object_kind, catcher_path));
     const float t_end = found ? hit.t : ray.tmax;
     if (features.has_intersectable_lights)
-      L.add(beta * lamps_crossed(ray, t_end, skip_mis, bsdf_pdf, prev_p, prev_n, lamp_kinds, travelled), state,
-            kSymbolLamp, bounces, first_split);
+      L.add(beta * lamps_crossed(ray, t_end, skip_mis, bsdf_pdf, prev_p, prev_n, lamp_kinds, travelled, catcher_path),
+            state, kSymbolLamp, bounces, first_split);
 
     if (!found) {
+      if (features.has_shadow_catcher && bounces == 0) result.catcher.backdrop += beta * scene_.background();
       if (transparent_background && settings_.film_transparent) {
         transparent_sum += (beta.x + beta.y + beta.z) / 3.0f;
         // Cycles still writes the world into Env behind a transparent film.
@@ -223,7 +242,8 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
       }
       if (features.has_distant_lights) {
         for (std::uint32_t index : lights.distant()) {
-          if (!hit_by(lights.lights()[index], lamp_kinds)) continue;
+          if (!hit_by(lights.lights()[index], lamp_kinds) || !lights_path(lights.lights()[index], catcher_path))
+            continue;
           const auto sun = lights.lights()[index].eval_distant(ray.direction);
           if (!sun) continue;
           const float w =
@@ -235,6 +255,23 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     }
 
     const SurfacePoint sp = make_surface_point<kDetail>(scene_, ray, hit);
+    // Cycles' shadow catcher split: where a camera path (through transparent surfaces)
+    // meets a catcher that is no holdout, the matte ends, seeing the catcher as
+    // transparent; the path goes on for Combined, and trace() starts the catcher path.
+    if (features.has_shadow_catcher && !L.caught && transparent_background && sp.instance->is_shadow_catcher &&
+        !sp.instance->is_holdout) {
+      L.caught = true;
+      CatcherResult& c = result.catcher;
+      c.caught = true;
+      c.matte = L.combined;
+      c.matte_alpha = std::clamp(1.0f - transparent_sum - (beta.x + beta.y + beta.z) / 3.0f, 0.0f, 1.0f);
+      c.backdrop += beta * scene_.background();
+      if constexpr (kSplit) {  // Cycles' Env pass holds the world behind the catcher
+        result.light[kEnvironment] += beta * scene_.background();
+        result.light_added |= 1u << kEnvironment;
+      }
+      if (split) *split = CatcherSplit{ray, beta, transparent_bounces, rng};
+    }
     const RenderMaterial& mat = *sp.material;
     // The vertex's random numbers: a surface passed straight through has its own.
     const auto vertex = std::uint32_t(bounces + transparent_bounces);
@@ -440,7 +477,8 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     // Cycles' per-emitter settings: the lobes its light serves, the bounces it lights.
     const EmitterRules rules = es ? lights.rules(es->emitter) : EmitterRules{};
     const RayVisibility families = rules.visibility & kLobeFamilies;
-    if (es && es->sample.pdf > 0 && !is_black(es->sample.radiance) && families && bounces <= rules.max_bounces) {
+    if (es && es->sample.pdf > 0 && !is_black(es->sample.radiance) && families && bounces <= rules.max_bounces &&
+        (!catcher_path || rules.is_shadow_catcher)) {
       const LightSample& s = es->sample;
       const float cos_d = dot(n_diffuse, s.wi), cos_s = dot(n_glossy, s.wi);
       const float cos_g = dot(sp.ng, s.wi);
@@ -485,7 +523,7 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
           Rgb through(1.0f);
           if (rules.cast_shadow) {
             ++rays;
-            through = shadow_transmittance(shadow, settings_.transparent_max_bounces - transparent_bounces);
+            through = shadow_transmittance(shadow, settings_.transparent_max_bounces - transparent_bounces, catcher_path);
           }
           if (!is_black(through)) {
             const float w = s.is_delta || !rules.use_mis ? 1.0f : power_heuristic(s.pdf, e.pdf);
@@ -565,6 +603,10 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
   result.radiance = L.combined;
   // (Holdouts are transparent in alpha also without Film > Transparent, as in Cycles.)
   if (transparent_sum > 0) result.alpha = std::clamp(1.0f - transparent_sum, 0.0f, 1.0f);
+  if (features.has_shadow_catcher && !result.catcher.caught) {
+    result.catcher.matte = result.radiance;
+    result.catcher.matte_alpha = result.alpha;
+  }
   return result;
 }
 

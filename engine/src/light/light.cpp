@@ -42,6 +42,7 @@ Light make_light(const LightDesc& d, const Vec3d& world_offset) {
   l.cast_shadow = d.cast_shadow;
   l.use_mis = d.use_mis;
   l.max_bounces = d.max_bounces;
+  l.is_shadow_catcher = d.is_shadow_catcher;
   l.position = Vec3(m.translation() - world_offset);
   const Vec3d minus_z = -m.column(2);
   const double mz = length(minus_z);

@@ -8,7 +8,7 @@ namespace strata {
 
 namespace {
 
-constexpr std::array<std::pair<PassType, std::string_view>, 18> kBlenderNames{{
+constexpr std::array<std::pair<PassType, std::string_view>, 19> kBlenderNames{{
     {PassType::DiffuseDirect, "DiffDir"},
     {PassType::DiffuseIndirect, "DiffInd"},
     {PassType::DiffuseColor, "DiffCol"},
@@ -27,6 +27,7 @@ constexpr std::array<std::pair<PassType, std::string_view>, 18> kBlenderNames{{
     {PassType::MaterialIndex, "IndexMA"},
     {PassType::DenoisingAlbedo, "Denoising Albedo"},
     {PassType::DenoisingNormal, "Denoising Normal"},
+    {PassType::ShadowCatcher, "Shadow Catcher"},
 }};
 
 }  // namespace
@@ -36,7 +37,10 @@ int pass_channels(PassType type) {
     case PassType::Depth:
     case PassType::ObjectIndex:
     case PassType::MaterialIndex:
+    case PassType::CatcherSamples:
       return 1;
+    case PassType::CatcherMatte:
+      return 4;
     default:
       return 3;
   }

@@ -24,6 +24,7 @@
 #include "strata/film/film.h"
 #include "strata/film/pixel_filter.h"
 #include "strata/film/sample_classes.h"
+#include "strata/film/shadow_catcher.h"
 #include "strata/integrator/kernel_variant.h"
 #include "strata/integrator/path_tracer.h"
 #include "strata/render/adaptive_schedule.h"
@@ -56,10 +57,17 @@ std::optional<PassType> color_of(PassType t) {
   }
 }
 
+/// The film's own accumulators for a scene with a shadow catcher (film/shadow_catcher.h).
+constexpr std::array<PassType, 4> kCatcherAccumulators{PassType::CatcherMatte, PassType::CatcherLight,
+                                                       PassType::CatcherSamples, PassType::CatcherBackdrop};
+
 /// The requested passes, then hidden Color accumulators that requested Direct /
-/// Indirect passes divide by when their Color pass itself was not requested.
-std::vector<PassRequest> expand_passes(const RenderSettings& s) {
+/// Indirect passes divide by when their Color pass itself was not requested, then the
+/// shadow catcher's accumulators when the scene has a catcher.
+std::vector<PassRequest> expand_passes(const RenderSettings& s, bool has_shadow_catcher) {
   std::vector<PassRequest> all = s.passes;
+  if (has_shadow_catcher)
+    for (const PassType t : kCatcherAccumulators) all.push_back({"__Catcher" + std::to_string(int(t)), t, ""});
   for (const PassRequest& p : s.passes) {
     const auto color = color_of(p.type);
     if (!color) continue;
@@ -69,8 +77,8 @@ std::vector<PassRequest> expand_passes(const RenderSettings& s) {
   return all;
 }
 
-std::vector<PassSpec> film_passes(const RenderSettings& s) {
-  const std::vector<PassRequest> all = expand_passes(s);
+std::vector<PassSpec> film_passes(const RenderSettings& s, bool has_shadow_catcher) {
+  const std::vector<PassRequest> all = expand_passes(s, has_shadow_catcher);
   std::vector<PassSpec> passes{{"Combined", 4}};
   for (std::size_t k = 0; k < all.size(); ++k) {
     const PassRequest& p = all[k];
@@ -121,10 +129,10 @@ struct PassSource {
   int index;  ///< PathClass: rule; Cycles light passes: CyclesLight entry
 };
 
-std::vector<PassSource> pass_sources(const RenderSettings& s) {
+std::vector<PassSource> pass_sources(const RenderSettings& s, bool has_shadow_catcher) {
   std::vector<PassSource> out;
   int rule = 0;
-  for (const PassRequest& p : expand_passes(s)) {
+  for (const PassRequest& p : expand_passes(s, has_shadow_catcher)) {
     int index = 0;
     switch (p.type) {
       case PassType::PathClass: index = rule++; break;
@@ -176,6 +184,8 @@ struct FirstHitNeeds {
         case PassType::PathClass: case PassType::DiffuseDirect: case PassType::DiffuseIndirect:
         case PassType::GlossyDirect: case PassType::GlossyIndirect: case PassType::TransmissionDirect:
         case PassType::TransmissionIndirect: case PassType::Emission: case PassType::Environment:
+        case PassType::ShadowCatcher: case PassType::CatcherMatte: case PassType::CatcherLight:
+        case PassType::CatcherSamples: case PassType::CatcherBackdrop:
           break;
       }
     return n;
@@ -193,6 +203,9 @@ struct PixelSums {
   std::array<Sum, LpeAutomaton::kMaxRules> classes;
   FirstHit first_sample;  ///< sample 0's, for the passes that hold one sample's value
   bool has_first_sample = false;
+  // Shadow catcher scenes (film/shadow_catcher.h).
+  Sum matte, catcher, backdrop;
+  double matte_alpha = 0, caught = 0;
 
   static void add(Sum& sum, const Vec3& v) {
     sum[0] += v.x;
@@ -205,6 +218,15 @@ struct PixelSums {
     diffuse_color = glossy_color = transmission_color = normal = uv = Sum{};
     std::fill_n(classes.begin(), class_count, Sum{});
     has_first_sample = false;
+    matte = catcher = backdrop = Sum{};
+    matte_alpha = caught = 0;
+  }
+  void add_catcher(const CatcherResult& c) {
+    add(matte, c.matte);
+    matte_alpha += c.matte_alpha;
+    add(catcher, c.catcher);
+    caught += c.caught ? 1.0 : 0.0;
+    add(backdrop, c.backdrop);
   }
   /// Adds one sample: its light by Cycles' classes (the ones it added to: the others
   /// are zero), the parts of its first hit that `needs` names, and its path classes.
@@ -243,6 +265,8 @@ bool sample_in_film_range(const PathResult& r, std::span<const Rgb> classes) {
     if (!in_film_range(r.light[std::size_t(std::countr_zero(m))])) return false;
   for (const Rgb& c : classes)
     if (!in_film_range(c)) return false;
+  const CatcherResult& c = r.catcher;
+  if (!in_film_range(c.matte) || !in_film_range(c.catcher) || !in_film_range(c.backdrop)) return false;
   const FirstHit& f = r.first;
   return in_film_range(f.diffuse_color) && in_film_range(f.glossy_color) && in_film_range(f.transmission_color) &&
          in_film_range(f.normal) && std::isfinite(f.depth) && std::isfinite(f.u) && std::isfinite(f.v);
@@ -264,6 +288,11 @@ void pass_value(const PassSource& src, const PixelSums& p, double* dst) {
     case PassType::Depth: dst[0] = p.has_first_sample ? p.first_sample.depth : 0.0; break;
     case PassType::ObjectIndex: dst[0] = p.has_first_sample ? p.first_sample.object_index : 0.0; break;
     case PassType::MaterialIndex: dst[0] = p.has_first_sample ? p.first_sample.material_index : 0.0; break;
+    case PassType::ShadowCatcher: put(PixelSums::Sum{}); break;  // composed when read
+    case PassType::CatcherMatte: put(p.matte), dst[3] = p.matte_alpha; break;
+    case PassType::CatcherLight: put(p.catcher); break;
+    case PassType::CatcherSamples: dst[0] = p.caught; break;
+    case PassType::CatcherBackdrop: put(p.backdrop); break;
     default: put(p.light[std::size_t(src.index)]); break;  // Cycles-compatible light passes
   }
 }
@@ -299,6 +328,7 @@ struct Session::Impl {
   std::unique_ptr<LpeAutomaton> classifier;  ///< null when no path pass is requested
   std::vector<PassSource> sources;           ///< film pass k + 1 comes from sources[k]
   bool split_light = false;                  ///< a Cycles-compatible light pass is requested
+  CatcherCombined catcher_combined = CatcherCombined::ShadowInAlpha;  ///< shadow catcher scenes
   FirstHitNeeds first_hit;                   ///< what data and Color passes read of the camera ray's first hit
   unsigned kernel_variant = 0;               ///< integrator/kernel_variant.h
 
@@ -325,10 +355,16 @@ struct Session::Impl {
         film_desc((validate(s, f), f)),
         scene(std::make_unique<RenderScene>(desc, f, s, warnings)),
         filter(s.filter, s.filter == FilterType::Box ? std::max(s.filter_width, 1e-3f) : s.filter_width),
-        film(f, film_passes(s), s.use_adaptive_sampling),
+        film(f, film_passes(s, scene->features().has_shadow_catcher), s.use_adaptive_sampling),
         classifier(compile_path_passes(s)),
-        sources(pass_sources(s)) {
+        sources(pass_sources(s, scene->features().has_shadow_catcher)) {
     for (const PassRequest& p : s.passes) split_light |= is_cycles_light_pass(p.type);
+    // Cycles composes Combined as the matte when the Shadow Catcher pass is asked for.
+    const bool catcher_pass = std::any_of(s.passes.begin(), s.passes.end(),
+                                          [](const PassRequest& p) { return p.type == PassType::ShadowCatcher; });
+    catcher_combined = catcher_pass        ? CatcherCombined::Matte
+                       : s.film_transparent ? CatcherCombined::ShadowInAlpha
+                                            : CatcherCombined::OverBackdrop;
     first_hit = FirstHitNeeds::of(sources);
     kernel_variant = strata::kernel_variant(scene->features(), classifier && classifier->rule_count() > 0,
                                             split_light, first_hit.any(), s.general_kernel);
@@ -347,6 +383,7 @@ struct Session::Impl {
     std::uint64_t tile_rays = 0, dropped = 0;
     std::vector<double>& combined = tile.passes[0];
     const std::size_t class_count = classifier ? classifier->rule_count() : 0;
+    const bool has_catcher = scene->features().has_shadow_catcher;
     // Adaptive sampling: skip the tile when none of its pixels is still active.
     if (settings.use_adaptive_sampling) {
       bool any = false;
@@ -388,8 +425,10 @@ struct Session::Impl {
             r.light.fill(Rgb(0.0f));
             r.light_added = 0;
             r.first = FirstHit{};
+            r.catcher = CatcherResult{};
             std::fill_n(classes.begin(), class_count, Rgb(0.0f));
           }
+          if (has_catcher) pixel_sums.add_catcher(r.catcher);
           const Rgb radiance = r.radiance;
           pixel_sums.add_sample(r, std::span<const Rgb>(classes.data(), class_count), first_hit,
                                 s == 0);
@@ -467,6 +506,70 @@ struct Session::Impl {
                          " samples gave a non-finite or out-of-range value and were dropped");
     }
   }
+
+  /// The film index of the first pass of `type` (-1: none).
+  int film_index_of(PassType type) const {
+    for (std::size_t k = 0; k < sources.size(); ++k)
+      if (sources[k].type == type) return int(k) + 1;
+    return -1;
+  }
+  /// Whether the path-class pass at film index `index` holds the light of the path
+  /// "C B" (the world seen directly), which gets the world behind a catcher.
+  bool sees_backdrop(int index) const {
+    const PassSource& src = sources[std::size_t(index - 1)];
+    if (src.type != PassType::PathClass || !classifier) return false;
+    const RuleMask m = classifier->accepted(classifier->advance(classifier->start(), kSymbolBackground));
+    return (m >> src.index) & 1u;
+  }
+  /// Whether film pass `index` is read composed from the shadow catcher's accumulators.
+  bool composed(int index) const {
+    const bool catcher_pass = index > 0 && sources[std::size_t(index - 1)].type == PassType::ShadowCatcher;
+    if (!scene->features().has_shadow_catcher) return catcher_pass;
+    return index == 0 || catcher_pass || (catcher_combined == CatcherCombined::OverBackdrop && sees_backdrop(index));
+  }
+  std::vector<float> read_all(int index) const {
+    const std::size_t pixels = std::size_t(film_desc.width) * film_desc.height;
+    std::vector<float> v(pixels * std::size_t(film.passes()[std::size_t(index)].channels));
+    film.read(index, v.data(), v.size());
+    return v;
+  }
+  /// Combined, the Shadow Catcher pass, or a path-class pass that sees the world,
+  /// composed as Cycles' film composes them (film/shadow_catcher.h).
+  void read_composed(int index, float* dst, std::size_t float_count) const {
+    const std::size_t pixels = std::size_t(film_desc.width) * film_desc.height;
+    const int channels = film.passes()[std::size_t(index)].channels;
+    if (float_count != pixels * std::size_t(channels))
+      throw Error("film: pass '" + film.passes()[std::size_t(index)].name + "' needs " +
+                  std::to_string(pixels * std::size_t(channels)) + " floats, the destination holds " +
+                  std::to_string(float_count));
+    if (!scene->features().has_shadow_catcher) {  // the Shadow Catcher pass without catchers: no shadow
+      std::fill_n(dst, float_count, 1.0f);
+      return;
+    }
+    const std::vector<float> combined = read_all(0), matte = read_all(film_index_of(PassType::CatcherMatte)),
+                             light = read_all(film_index_of(PassType::CatcherLight)),
+                             caught = read_all(film_index_of(PassType::CatcherSamples)),
+                             backdrop = read_all(film_index_of(PassType::CatcherBackdrop));
+    const std::vector<float> own = index == 0 ? std::vector<float>{} : read_all(index);
+    const auto rgb = [](const std::vector<float>& v, std::size_t i, int stride) {
+      return Rgb(v[i * stride], v[i * stride + 1], v[i * stride + 2]);
+    };
+    for (std::size_t i = 0; i < pixels; ++i) {
+      const CatcherPixel p{rgb(combined, i, 4), combined[4 * i + 3], rgb(matte, i, 4), matte[4 * i + 3],
+                           rgb(light, i, 3),    caught[i],           rgb(backdrop, i, 3)};
+      float* out = dst + i * std::size_t(channels);
+      if (index == 0) {
+        const CatcherComposite c = composite_combined(p, catcher_combined);
+        out[0] = c.rgb.x, out[1] = c.rgb.y, out[2] = c.rgb.z, out[3] = c.alpha;
+      } else if (sources[std::size_t(index - 1)].type == PassType::ShadowCatcher) {
+        const Rgb f = shadow_catcher_factor(p);
+        out[0] = f.x, out[1] = f.y, out[2] = f.z;
+      } else {  // a path class with the world seen directly: the world behind the catcher too
+        const Rgb behind = composite_combined(p, catcher_combined).backdrop_added;
+        for (int c = 0; c < 3; ++c) out[c] = own[i * 3 + std::size_t(c)] + behind[c];
+      }
+    }
+  }
 };
 
 namespace {
@@ -475,7 +578,7 @@ namespace {
 /// film alone takes (the likeliest cause at huge resolutions).
 std::string out_of_memory_message(const RenderSettings& settings, const FilmDesc& film) {
   std::size_t floats_per_pixel = 0;
-  for (const PassSpec& p : film_passes(settings)) floats_per_pixel += std::size_t(p.channels);
+  for (const PassSpec& p : film_passes(settings, false)) floats_per_pixel += std::size_t(p.channels);
   const double film_bytes = double(film.width) * film.height * (floats_per_pixel * sizeof(float) + sizeof(std::uint32_t));
   std::ostringstream m;
   m.precision(3);
@@ -589,7 +692,10 @@ int Session::pass_channels(const std::string& name) const {
 void Session::read_pass(const std::string& name, float* dst, std::size_t float_count) const {
   const int i = impl_->film.pass_index(name);
   if (i < 0 || impl_->film.passes()[i].hidden) throw Error("session: no pass named '" + name + "'");
-  impl_->film.read(i, dst, float_count);
+  if (impl_->composed(i))
+    impl_->read_composed(i, dst, float_count);
+  else
+    impl_->film.read(i, dst, float_count);
 }
 
 const FilmDesc& Session::film() const { return impl_->film_desc; }

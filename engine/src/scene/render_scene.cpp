@@ -349,6 +349,8 @@ RenderScene::RenderScene(const SceneDesc& desc, const FilmDesc& film, const Rend
     inst.visibility = id.visibility;
     inst.is_holdout = id.is_holdout;
     features_.has_holdout |= id.is_holdout;
+    inst.is_shadow_catcher = id.is_shadow_catcher;
+    features_.has_shadow_catcher |= id.is_shadow_catcher;
     for (const float offset : {id.shadow_terminator_geometry_offset, id.shadow_terminator_offset})
       if (!(offset >= 0.0f && offset <= 1.0f))
         throw Error(what + ": shadow terminator offsets must be in [0, 1]");
@@ -384,7 +386,7 @@ RenderScene::RenderScene(const SceneDesc& desc, const FilmDesc& film, const Rend
       const float area = float(triangle_area(e1, e2));  // +inf past float's range: not sampled
       if (!(area > 0) || !std::isfinite(area)) continue;
       triangle_emitter_[emitter_offset_.back() + t] = std::uint32_t(emitters.size());  // lamps are added below
-      emitters.push_back({p0, e1, e2, mat.emission, area, inst.visibility});
+      emitters.push_back({p0, e1, e2, mat.emission, area, inst.visibility, inst.is_shadow_catcher});
     }
   }
 
@@ -421,13 +423,14 @@ RenderScene::RenderScene(const SceneDesc& desc, const FilmDesc& film, const Rend
     const RenderMesh& m = meshes_[inst.mesh];
     const bool alone = settings.flatten_meshes && mesh_users[inst.mesh] == 1;
     if (!alone && EmbreeScene::can_instance(inst.to_world, accel_.ray_reach())) {
-      accel_.add_instance(inst.mesh, inst.to_world, inst.visibility);
+      accel_.add_instance(inst.mesh, inst.to_world, object_mask(inst.visibility, inst.is_shadow_catcher));
       continue;
     }
     std::vector<Vec3>& world = flattened_positions_[i];
     world.resize(m.positions.size());  // the padding element stays zero
     for (std::size_t v = 0; v < m.vertex_count(); ++v) world[v] = inst.to_world.point(m.positions[v]);
-    accel_.add_world_mesh({world.data(), m.vertex_count(), m.triangles.data(), m.triangles.size()}, inst.visibility);
+    accel_.add_world_mesh({world.data(), m.vertex_count(), m.triangles.data(), m.triangles.size()},
+                          object_mask(inst.visibility, inst.is_shadow_catcher));
   }
   accel_.commit();
 

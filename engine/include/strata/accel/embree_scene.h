@@ -64,9 +64,9 @@ class EmbreeScene {
   /// (= Hit::instance). An instance traces `mesh` through `to_world` (two-level);
   /// a world mesh is traced as given, in the top-level BVH (its buffers, like those of
   /// add_mesh, stay owned by the caller).
-  /// `visibility`: the kinds of rays (scene/ray_visibility.h) that see the object.
-  void add_instance(std::uint32_t mesh, const Affine& to_world, RayVisibility visibility = kVisibleToAllRays);
-  void add_world_mesh(const EmbreeMeshInput& mesh, RayVisibility visibility = kVisibleToAllRays);
+  /// `mask`: the rays that see the object (scene/ray_visibility.h object_mask).
+  void add_instance(std::uint32_t mesh, const Affine& to_world, unsigned mask = kVisibleToAllRays);
+  void add_world_mesh(const EmbreeMeshInput& mesh, unsigned mask = kVisibleToAllRays);
   void commit();  ///< builds every BVH; throws strata::Error on an Embree error
 
   /// The largest |coordinate| of a ray origin (RenderScene sets it from the extent of
@@ -80,10 +80,10 @@ class EmbreeScene {
   /// transform (an object scaled to zero), whose mesh must be added in world space.
   static bool can_instance(const Affine& to_world, float ray_reach);
 
-  /// The closest hit among the objects a ray of `kind` sees.
-  bool intersect(const Ray& ray, Hit& hit, RayVisibility kind = kRayCamera) const;
-  /// Whether an object that casts shadows lies on the ray.
-  bool occluded(const Ray& ray) const;
+  /// The closest hit among the objects a ray of mask `mask` sees (ray_mask).
+  bool intersect(const Ray& ray, Hit& hit, unsigned mask = kRayCamera) const;
+  /// Whether an object that casts shadows (on a ray of mask `mask`) lies on the ray.
+  bool occluded(const Ray& ray, unsigned mask = kRayShadow) const;
   /// Embree's memory and the triangle clusters.
   std::size_t memory_bytes() const { return std::size_t(std::max<long long>(0, memory_.load())); }
   /// The most Embree held at once, build temporaries included.

@@ -12,6 +12,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <span>
 
 #include "strata/lpe/lpe_automaton.h"
@@ -37,12 +38,32 @@ struct FirstHit {
   Rgb diffuse_color{0.0f}, glossy_color{0.0f}, transmission_color{0.0f};
 };
 
+/// Where a camera path met a shadow catcher first (Cycles splits the path there): the
+/// ray that hit it and the path's state, from which the catcher path goes on.
+struct CatcherSplit {
+  Ray ray;
+  Rgb beta;
+  int transparent_bounces = 0;
+  SampleStream rng;
+};
+
+/// Shadow catcher scenes only (SceneFeatures::has_shadow_catcher): what the film
+/// composites Combined and the Shadow Catcher pass from (film/shadow_catcher.h).
+struct CatcherResult {
+  Rgb matte{0.0f};        ///< the path's light before it met a catcher (all of it if it met none)
+  float matte_alpha = 1;  ///< alpha with the catcher transparent
+  bool caught = false;    ///< it met a catcher first
+  Rgb catcher{0.0f};      ///< the catcher path's light: the catcher as if alone, lit by catcher lamps
+  Rgb backdrop{0.0f};     ///< the world seen along the camera's ray, also behind a catcher
+};
+
 struct PathResult {
   Rgb radiance;
   float alpha = 1;  ///< 0 where a transparent film shows the world
   FirstHit first;
   std::array<Rgb, kCyclesLightCount> light{};  ///< filled only when split_light
   std::uint32_t light_added = 0;  ///< bit k: light[k] was added to (the others are zero)
+  CatcherResult catcher;
 };
 
 class PathTracer {
@@ -55,13 +76,25 @@ class PathTracer {
              unsigned variant);
   /// Traces one camera path. `rays` counts every ray cast. Each contribution is also
   /// added to the `classes` entries whose expression accepts its path (the caller
-  /// zeroes them).
+  /// zeroes them). In a shadow catcher scene a path that meets a catcher first is
+  /// split there, as Cycles splits it: it goes on through the whole scene (its light
+  /// after the split in Combined only), and a catcher path goes on from the same point
+  /// seeing only catcher objects and lamps (PathResult::catcher).
   PathResult trace(Ray ray, SampleStream& rng, std::uint64_t& rays, std::span<Rgb> classes) const;
 
  private:
-  using TraceFunction = PathResult (PathTracer::*)(Ray, SampleStream&, std::uint64_t&, std::span<Rgb>) const;
+  /// Where a path starts: at the camera, or a catcher path where its camera path split.
+  struct PathStart {
+    Rgb beta{1.0f};
+    int transparent_bounces = 0;
+    bool catcher_path = false;
+  };
+  using TraceFunction = PathResult (PathTracer::*)(Ray, SampleStream&, std::uint64_t&, std::span<Rgb>,
+                                                   const PathStart&, std::optional<CatcherSplit>*) const;
+  /// `split`: where the path met a shadow catcher, if it did (not on a catcher path).
   template <unsigned kVariant>
-  PathResult trace_impl(Ray ray, SampleStream& rng, std::uint64_t& rays, std::span<Rgb> classes) const;
+  PathResult trace_impl(Ray ray, SampleStream& rng, std::uint64_t& rays, std::span<Rgb> classes,
+                        const PathStart& start, std::optional<CatcherSplit>* split) const;
   static TraceFunction variant_function(unsigned variant);
   /// Emission of lamps the ray crosses before `t_end`, MIS-weighted against the
   /// BSDF pdf that produced the ray (unweighted after the camera or a delta lobe) and
@@ -70,11 +103,11 @@ class PathTracer {
   /// the camera only those with Multiple Importance on. `travelled`: how far the ray
   /// already went from `from` through transparent surfaces (the pdfs are from `from`).
   Rgb lamps_crossed(const Ray& ray, float t_end, bool unweighted, float bsdf_pdf, const Vec3& from,
-                    const Vec3& from_normal, RayVisibility kinds, float travelled) const;
+                    const Vec3& from_normal, RayVisibility kinds, float travelled, bool catcher_path) const;
   /// What reaches the end of a shadow ray: 1, 0 when an opaque object that casts
   /// shadows is on it, or the product of the transparencies it passes (at most
   /// `transparent_hits` of them; Cycles' transparent shadows).
-  Rgb shadow_transmittance(Ray ray, int transparent_hits) const;
+  Rgb shadow_transmittance(Ray ray, int transparent_hits, bool catcher_path) const;
 
   const RenderScene& scene_;
   RenderSettings settings_;

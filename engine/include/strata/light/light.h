@@ -56,6 +56,7 @@ struct Light {
   bool cast_shadow = true;
   bool use_mis = true;
   int max_bounces = 1024;
+  bool is_shadow_catcher = false;
 
   bool is_delta() const;
   /// Can a BSDF ray hit it (it has a surface or a solid angle)?

@@ -25,6 +25,7 @@ struct EmissiveTriangle {
   Rgb radiance;
   float area;
   RayVisibility visibility = kVisibleToAllRays;  ///< its object's
+  bool is_shadow_catcher = false;                ///< its object's
 };
 
 /// What Cycles lets a user switch off per emitter: the kinds of lobes its light samples
@@ -34,6 +35,7 @@ struct EmitterRules {
   bool cast_shadow = true;
   bool use_mis = true;
   int max_bounces = 1024;
+  bool is_shadow_catcher = false;  ///< lights shadow catcher paths (Cycles' SHADER_EXCLUDE_SHADOW_CATCHER unset)
 };
 
 /// A light sample with the probability of having chosen its light folded into pdf.
@@ -60,9 +62,12 @@ class LightSampler {
   const EmissiveTriangle& triangle_of(std::uint32_t emitter) const { return triangles_[emitter - lights_.size()]; }
   /// A lamp's own settings; an emissive triangle follows its object's visibility.
   EmitterRules rules(std::uint32_t emitter) const {
-    if (emitter >= lights_.size()) return {triangle_of(emitter).visibility};
+    if (emitter >= lights_.size()) {
+      const EmissiveTriangle& t = triangle_of(emitter);
+      return {t.visibility, true, true, 1024, t.is_shadow_catcher};
+    }
     const Light& l = lights_[emitter];
-    return {l.visibility, l.cast_shadow, l.use_mis, l.max_bounces};
+    return {l.visibility, l.cast_shadow, l.use_mis, l.max_bounces, l.is_shadow_catcher};
   }
   /// Lamps a ray can hit (area, point/spot with a radius), and a BVH over them that
   /// every ray traverses.

@@ -32,6 +32,12 @@ enum class PassType {
   MaterialIndex,       ///< IndexMA: the material's pass index
   DenoisingAlbedo,     ///< Denoising Albedo
   DenoisingNormal,     ///< Denoising Normal
+  ShadowCatcher,       ///< Shadow Catcher: what other objects make of a shadow catcher's light (film/shadow_catcher.h)
+  // The film's own accumulators for shadow catchers (no Blender pass):
+  CatcherMatte,        ///< the light before a catcher split, and its alpha
+  CatcherLight,        ///< the catcher paths' light
+  CatcherSamples,      ///< samples that met a catcher first
+  CatcherBackdrop,     ///< the world along the camera rays
 };
 
 struct PassRequest {

@@ -34,6 +34,17 @@ constexpr RayVisibility lamp_ray_kinds(Scatter s, bool transmission) {
   return RayVisibility(scatter | (transmission ? kRayTransmission : 0));
 }
 
+/// The Embree mask of a ray of `kinds`. Cycles' shadow catcher paths see only shadow
+/// catcher objects: their rays carry the kinds shifted into the second byte, which
+/// only the masks of catcher objects repeat.
+constexpr unsigned ray_mask(RayVisibility kinds, bool catcher_path) {
+  return catcher_path ? unsigned(kinds) << 8 : unsigned(kinds);
+}
+/// The Embree mask of an object seen by rays of `visibility` (see ray_mask).
+constexpr unsigned object_mask(RayVisibility visibility, bool is_shadow_catcher) {
+  return unsigned(visibility) | (is_shadow_catcher ? unsigned(visibility) << 8 : 0u);
+}
+
 /// Whether an emitter with `visibility` is seen by a ray of `kinds` (all of them).
 constexpr bool sees(RayVisibility visibility, RayVisibility kinds) { return (kinds & ~visibility) == 0; }
 

@@ -57,6 +57,7 @@ struct RenderInstance {
   float terminator_frequency = 1;  ///< from the Shading Offset; 1: none
   RayVisibility visibility = kVisibleToAllRays;
   bool is_holdout = false;
+  bool is_shadow_catcher = false;
 };
 
 /// BSDF nodes a material with texture-bound inputs may have (built per hit on the stack).
@@ -103,6 +104,7 @@ struct SceneFeatures {
   bool has_background = false;      ///< non-black world
   bool has_transparency = false;    ///< some material lets light pass straight through
   bool has_holdout = false;         ///< a holdout object or Holdout shader
+  bool has_shadow_catcher = false;  ///< an object is a shadow catcher
   /// Per-hit surface work beyond a constant BSDF: textured inputs, normal maps,
   /// anisotropic tangents.
   bool has_surface_detail = false;

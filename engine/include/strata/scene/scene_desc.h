@@ -61,6 +61,9 @@ struct InstanceDesc {
   /// Object > Visibility > Mask > Holdout, or its view layer's collection Holdout: the
   /// camera sees a cut-out where it is (black; alpha 0 with Film > Transparent).
   bool is_holdout = false;
+  /// Object > Visibility > Mask > Shadow Catcher: the camera sees the shadows and
+  /// light other objects add to it, not the object itself (Cycles' compositing).
+  bool is_shadow_catcher = false;
 };
 
 /// One BSDF node of a material, after Mix and Add Shader nodes were folded into its
@@ -175,6 +178,9 @@ struct LightDesc {
   bool cast_shadow = true;      ///< Cycles' Cast Shadow: false, its light samples trace no shadow ray
   bool use_mis = true;          ///< Cycles' Multiple Importance: false, only light samples see it
   int max_bounces = 1024;       ///< Cycles' per-light Max Bounces: no light sample after more bounces
+  /// The lamp object's Shadow Catcher flag: only such lamps light the shadow catcher
+  /// as it would look without the other objects (the Shadow Catcher pass's divisor).
+  bool is_shadow_catcher = false;
 };
 
 enum class Projection { Perspective, Orthographic };

@@ -1,0 +1,109 @@
+"""Shadow catchers as Cycles renders and composites them.
+
+The scene (built here, 40 x 40 px, 128 samples, both engines matched): a white floor
+marked Shadow Catcher, a red cube on it, a sun lamp, a grey world. Each configuration is
+rendered by both engines, and by Cycles again at another seed for its own noise:
+- Combined with the approximate shadow catcher (no Shadow Catcher pass), over a
+  transparent film (the shadow in alpha) and over an opaque one (over the world);
+- Combined and the Shadow Catcher pass, with the lamp not marked (the pass divides by
+  the world's light alone) and marked Shadow Catcher (1 where the floor is lit);
+checked as: each channel's image mean within 2 % (plus 0.002) of Cycles', and every
+8 x 8 block mean within 3 times Cycles against itself (plus 1 % of the block).
+Strata only: the default path-class passes sum to Combined also over an opaque film,
+where Combined holds the world behind the catcher.
+Without shadow catchers (`-- --no-catcher`: the add-on exports no object as one) the
+checks fail.
+
+    blender -b --factory-startup --addons strata --python-exit-code 1 \
+        --python test_shadow_catcher.py [-- --no-catcher]
+"""
+import os
+import sys
+
+import bpy
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import strata_test_utils as U  # noqa: E402
+
+U.require_strata()
+import strata.engine as strata_engine  # noqa: E402
+import strata.export  # noqa: E402
+
+RES = 40
+SAMPLES = 128
+if "--no-catcher" in U.args():
+    strata.export.is_shadow_catcher = lambda ob, parent=None: False
+
+
+def build_scene(lamp_catcher=False, catcher_pass=False, transparent=True):
+    scene = U.empty_scene()
+    U.world(scene, (0.2, 0.2, 0.2))
+    bpy.ops.mesh.primitive_plane_add(size=10.0)
+    floor = bpy.context.object
+    floor.data.materials.append(U.diffuse_material("White", (0.8, 0.8, 0.8)))
+    floor.is_shadow_catcher = True
+    bpy.ops.mesh.primitive_cube_add(size=1.0, location=(0.0, 0.0, 0.5))
+    bpy.context.object.data.materials.append(U.diffuse_material("Red", (0.8, 0.1, 0.1)))
+    bpy.ops.object.light_add(type='SUN', rotation=(0.5, 0.3, 0.0))
+    sun = bpy.context.object
+    sun.data.energy = 3.0
+    sun.is_shadow_catcher = lamp_catcher
+    bpy.ops.object.camera_add(location=(0.0, -6.0, 4.0), rotation=(0.98, 0.0, 0.0))
+    scene.camera = bpy.context.object
+    U.matched_settings.apply(scene, samples=SAMPLES, seed=0, resolution=(RES, RES), threads=2)
+    scene.render.film_transparent = transparent
+    layer = scene.view_layers[0]
+    layer.cycles.use_pass_shadow_catcher = catcher_pass
+    layer.strata.use_pass_path_classes = True
+    return scene
+
+
+def blocks(a, k=8):
+    h, w = a.shape[0] // k, a.shape[1] // k
+    return a[:h * k, :w * k].reshape(h, k, w, k, a.shape[2]).mean(axis=(1, 3))
+
+
+failures = []
+
+
+def check(condition, message):
+    U.log(("ok: " if condition else "FAILED: ") + message)
+    if not condition:
+        failures.append(message)
+
+
+def compare(name, what, strata, cycles, cycles_other):
+    s, c = strata.mean(axis=(0, 1)), cycles.mean(axis=(0, 1))
+    check(bool(np.all(np.abs(s - c) <= 0.02 * np.abs(c) + 0.002)),
+          f"{what}: {name} mean {np.round(s, 4)} in Strata, {np.round(c, 4)} in Cycles")
+    noise = np.abs(blocks(cycles_other) - blocks(cycles))
+    excess = np.abs(blocks(strata) - blocks(cycles)) - (3 * noise.max() + 0.01 * np.abs(blocks(cycles)))
+    check(excess.max() <= 0, f"{what}: {name} 8 x 8 blocks within 3x Cycles' own noise "
+                             f"(worst excess {excess.max():+.4f}, Cycles' noise {noise.max():.4f})")
+
+
+CASES = (
+    ("approximate, transparent film", dict()),
+    ("approximate, opaque film", dict(transparent=False)),
+    ("Shadow Catcher pass", dict(catcher_pass=True)),
+    ("Shadow Catcher pass, lamp marked", dict(catcher_pass=True, lamp_catcher=True)),
+)
+for what, options in CASES:
+    scene = build_scene(**options)
+    cycles, _, _ = U.render_multilayer(scene, 'CYCLES')
+    scene.cycles.seed = 1
+    cycles_other, _, _ = U.render_multilayer(scene, 'CYCLES')
+    scene.cycles.seed = 0
+    strata, _, _ = U.render_multilayer(scene, 'STRATA')
+    for name in ("Combined", "Shadow Catcher"):
+        if name in cycles:
+            compare(name, what, strata[name], cycles[name], cycles_other[name])
+    total = sum(strata[name][..., :3] for name, _expression, _meaning in strata_engine.default_path_passes())
+    gap = float(np.abs(total - strata["Combined"][..., :3]).max())
+    check(gap <= 1e-5 * max(1.0, float(strata["Combined"][..., :3].max())),
+          f"{what}: the path classes sum to Combined (largest difference {gap:.2e})")
+
+if failures:
+    raise SystemExit(f"{len(failures)} shadow catcher check(s) failed: " + "; ".join(failures))
+U.log("shadow catcher: all checks passed")
