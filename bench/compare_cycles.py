@@ -39,6 +39,11 @@ the top rung against the reference floor.
 engines; the outputs are then named compare_cycles_<type>*.md/png and the reference
 is cached separately (the filter is part of its key).
 
+Each scene also gets a table of the matching passes (MATCHED_PASSES: Cycles' light
+passes, which both engines write with one definition) against the reference's own.
+Direct and Indirect passes are measured times their Color pass, as the light they
+carry (LIGHT_PASS_COLOR), not as Cycles stores them, divided by it.
+
 Strata's rows also carry the render's own metadata (strata.<layer>.* fields the
 add-on writes into the EXR header): its reference-free relMSE estimate, shown as
 "estimated / true relMSE" (issue 3 wants it within a factor 2 at every rung; the
@@ -118,6 +123,14 @@ MATCHED_PASSES = {"DiffDir": "use_pass_diffuse_direct", "DiffInd": "use_pass_dif
                   "TransInd": "use_pass_transmission_indirect",
                   "TransCol": "use_pass_transmission_color", "Emit": "use_pass_emit",
                   "Env": "use_pass_environment"}
+# The Color pass each Direct and Indirect pass is divided by. The bench measures
+# their product, the light the pass carries (what a composite multiplies back): the
+# divided pass is a ratio over the pixel's samples of one lobe family, so where the
+# family covers a sliver of the pixel (a silhouette's edge) it rests on one or two
+# samples in the render and in the reference alike, and its relMSE grows with samples
+# as more such pixels get their first sample.
+LIGHT_PASS_COLOR = {"DiffDir": "DiffCol", "DiffInd": "DiffCol", "GlossDir": "GlossCol",
+                    "GlossInd": "GlossCol", "TransDir": "TransCol", "TransInd": "TransCol"}
 
 
 def script_parser(prog):
@@ -241,8 +254,17 @@ def render_result_passes(scene):
     return {name: U.rgb(a) for name, a in layer.items() if name in MATCHED_PASSES}
 
 
+def carried_light(passes):
+    """The matched passes as the bench compares them: each Direct and Indirect pass
+    times its Color pass (LIGHT_PASS_COLOR), the others as they are."""
+    return {name: a * passes[LIGHT_PASS_COLOR[name]] if name in LIGHT_PASS_COLOR else a
+            for name, a in passes.items() if LIGHT_PASS_COLOR.get(name, name) in passes}
+
+
 def pass_errors(passes, ref_passes):
-    """relMSE, RMSE and mean / reference of each matched pass the reference has light in."""
+    """relMSE, RMSE and mean / reference of each matched pass the reference has light
+    in, the Direct and Indirect passes as the light they carry (carried_light)."""
+    passes, ref_passes = carried_light(passes), carried_light(ref_passes)
     out = {}
     for name, ref in ref_passes.items():
         if name not in passes or not ref.mean() > 1e-6:
@@ -449,7 +471,9 @@ def pass_table(rows):
     if not names:
         return []
     lines = ["Matching passes (Cycles' light passes in both engines, against the "
-             "reference's; passes the reference has no light in are left out):", "",
+             "reference's; Direct and Indirect times their Color pass, the light they "
+             "carry, since divided they are a ratio of the few samples a silhouette's "
+             "edge gives a lobe family; passes the reference has no light in are left out):", "",
              "| pass | samples | Strata relMSE | Cycles relMSE | Strata / Cycles relMSE | "
              "Strata mean / ref | Cycles mean / ref |", "|---|---:|---:|---:|---:|---:|---:|"]
     by = {(r["engine"], r["spp"]): r for r in rows}
@@ -458,7 +482,8 @@ def pass_table(rows):
             s, c = by[("STRATA", spp)]["passes"].get(n), by[("CYCLES", spp)]["passes"].get(n)
             if not s or not c:
                 continue
-            lines.append(f"| {n} | {spp} | {s['relmse']:.3e} | {c['relmse']:.3e} | "
+            label = f"{n} x {LIGHT_PASS_COLOR[n]}" if n in LIGHT_PASS_COLOR else n
+            lines.append(f"| {label} | {spp} | {s['relmse']:.3e} | {c['relmse']:.3e} | "
                          f"{fmt(s['relmse'] / c['relmse'] if c['relmse'] > 0 else None, '.2f')} | {s['mean_ratio']:.4f} | "
                          f"{c['mean_ratio']:.4f} |")
     return lines + [""]

@@ -43,7 +43,8 @@ set(strata_blender_tests
   transparency 300
   filter_glossy 120
   glass_mirror_box 120
-  shadow_catcher 300)
+  shadow_catcher 300
+  bench_light_passes 120)
 
 while(strata_blender_tests)
   list(POP_FRONT strata_blender_tests name timeout)
