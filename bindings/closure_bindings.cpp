@@ -61,7 +61,8 @@ std::vector<TextureBinding> to_texture_bindings(py::handle value, const std::str
           b.texture = texture_index(v, what, texture_count);
         } else if (field == "output") {
           b.output = to_enum<TextureOutput>(py::str(v), {"material", material, "textures output"},
-                                            {{"COLOR", TextureOutput::Color}, {"ALPHA", TextureOutput::Alpha}});
+                                            {{"COLOR", TextureOutput::Color}, {"ALPHA", TextureOutput::Alpha},
+                                           {"COLOR_ASSOCIATED", TextureOutput::ColorAssociated}});
         } else {
           throw py::value_error(what + ": unknown field '" + field + "' (texture, output)");
         }
@@ -69,6 +70,40 @@ std::vector<TextureBinding> to_texture_bindings(py::handle value, const std::str
       if (!d.contains("texture")) throw py::value_error(what + ": needs a 'texture' index");
     } else {
       b.texture = texture_index(spec, what, texture_count);
+    }
+    out.push_back(b);
+  }
+  return out;
+}
+
+/// "weight_textures": [{"texture": index, "output": "COLOR" | "ALPHA", "invert": bool}, ...],
+/// factors of the closure's weight (invert: 1 - the texture's value).
+std::vector<TextureBinding> to_weight_bindings(py::handle value, const std::string& material,
+                                               std::size_t texture_count) {
+  const std::string where = "material '" + material + "': closure field 'weight_textures'";
+  if (!py::isinstance<py::list>(value) && !py::isinstance<py::tuple>(value))
+    throw py::type_error(where + " must be a list of {'texture', 'output', 'invert'}");
+  std::vector<TextureBinding> out;
+  for (py::handle spec : value) {
+    if (!py::isinstance<py::dict>(spec)) throw py::type_error(where + ": each entry must be a dict");
+    const auto d = py::reinterpret_borrow<py::dict>(spec);
+    if (!d.contains("texture")) throw py::value_error(where + ": an entry needs a 'texture' index");
+    TextureBinding b;
+    b.input = ClosureInput::Weight;
+    for (auto [k, v] : d) {
+      const std::string field = py::str(k);
+      if (field == "texture") {
+        b.texture = texture_index(v, where, texture_count);
+      } else if (field == "output") {
+        b.output = to_enum<TextureOutput>(py::str(v), {"material", material, "weight_textures output"},
+                                          {{"COLOR", TextureOutput::Color}, {"ALPHA", TextureOutput::Alpha},
+                                           {"COLOR_ASSOCIATED", TextureOutput::ColorAssociated}});
+      } else if (field == "invert") {
+        if (!py::isinstance<py::bool_>(v)) throw py::type_error(where + ": 'invert' must be a bool");
+        if (v.cast<bool>()) b.input = ClosureInput::WeightComplement;
+      } else {
+        throw py::value_error(where + ": unknown field '" + field + "' (texture, output, invert)");
+      }
     }
     out.push_back(b);
   }
@@ -145,7 +180,11 @@ std::vector<ClosureDesc> to_closures(py::handle closures, const std::string& mat
       } else if (key == "subsurface") {
         c.subsurface = number(0, 1);
       } else if (key == "textures") {
-        c.textures = to_texture_bindings(value, material, texture_count);
+        const std::vector<TextureBinding> inputs = to_texture_bindings(value, material, texture_count);
+        c.textures.insert(c.textures.end(), inputs.begin(), inputs.end());
+      } else if (key == "weight_textures") {
+        const std::vector<TextureBinding> factors = to_weight_bindings(value, material, texture_count);
+        c.textures.insert(c.textures.end(), factors.begin(), factors.end());
       } else {
         throw py::value_error(name.str() + ": unknown closure field");
       }

@@ -494,16 +494,25 @@ const char* closure_input_name(ClosureInput i) {
     case ClosureInput::Transmission: return "transmission";
     case ClosureInput::TransmissionRoughness: return "transmission_roughness";
     case ClosureInput::Subsurface: return "subsurface";
+    case ClosureInput::Weight: case ClosureInput::WeightComplement: return "weight";
   }
   return "?";
 }
 
 py::dict closure_info(const ClosureDesc& c) {
   py::dict textures;
-  for (const TextureBinding& b : c.textures)
-    textures[closure_input_name(b.input)] =
-        py::dict("texture"_a = b.texture, "output"_a = b.output == TextureOutput::Alpha ? "ALPHA" : "COLOR");
-  return py::dict("textures"_a = textures, "type"_a = closure_type_name(c.type), "weight"_a = color_tuple(c.weight),
+  py::list weight_textures;
+  for (const TextureBinding& b : c.textures) {
+    const char* output = b.output == TextureOutput::Alpha             ? "ALPHA"
+                         : b.output == TextureOutput::ColorAssociated ? "COLOR_ASSOCIATED"
+                                                                      : "COLOR";
+    if (b.input == ClosureInput::Weight || b.input == ClosureInput::WeightComplement)
+      weight_textures.append(py::dict("texture"_a = b.texture, "output"_a = output,
+                                      "invert"_a = b.input == ClosureInput::WeightComplement));
+    else
+      textures[closure_input_name(b.input)] = py::dict("texture"_a = b.texture, "output"_a = output);
+  }
+  return py::dict("textures"_a = textures, "weight_textures"_a = weight_textures, "type"_a = closure_type_name(c.type), "weight"_a = color_tuple(c.weight),
                   "color"_a = color_tuple(c.color), "roughness"_a = c.roughness,
                   "distribution"_a = distribution_name(c.distribution), "ior"_a = c.ior,
                   "anisotropic"_a = c.anisotropic, "anisotropic_rotation"_a = c.anisotropic_rotation,

@@ -15,8 +15,9 @@ material's normal map. An anisotropic BSDF's Tangent input, unlinked or from a
 Tangent node (radial X/Y/Z, UV map), becomes the material's tangent. Anything else Strata cannot evaluate uses the input's own
 value, with a warning; an unknown shader node gives a warning and grey diffuse.
 A Transparent BSDF, and Principled Alpha below 1 (mixed with one, as Cycles expands
-it), let light pass straight through; an alpha from a texture is not evaluated yet (the
-input's own value, with a warning). Subsurface radius, bump and clearcoat normal are not
+it), let light pass straight through. A Mix Shader's Fac and Principled Alpha may come
+straight from an Image Texture (its Alpha or Color): the closures' weights are then read
+per shading point (a leaf or decal cut-out). Subsurface radius, bump and clearcoat normal are not
 used yet (a warning when they would change the result)."""
 import bpy
 
@@ -131,6 +132,18 @@ class TextureTable:
         return len(self._ids)
 
 
+def texture_output(tex_node, output):
+    """The core's name for an Image Texture output: Cycles gives the colour
+    premultiplied by alpha unless the node's Alpha output is used too, or the image's
+    alpha is not associated with its colour (channel packed, none, or data)."""
+    if output.name == "Alpha":
+        return "ALPHA"
+    image = tex_node.image
+    straight = (tex_node.outputs["Alpha"].is_linked or image is None or
+                image.alpha_mode in {'CHANNEL_PACKED', 'NONE'} or image.colorspace_settings.is_data)
+    return "COLOR" if straight else "COLOR_ASSOCIATED"
+
+
 def _uv_map_of(tex_node, stack, where, warn):
     """The UV map an Image Texture node reads ("" = the active render map)."""
     vector = tex_node.inputs.get("Vector")
@@ -189,6 +202,17 @@ class _Surface:
             c["weight"] = tuple(w * s for w in c["weight"])
             closures.append(c)
         return _Surface(closures, [e * s for e in self.emission])
+
+    def textured(self, factor, emission_scale):
+        """Every closure's weight times a texture factor ({'texture', 'output',
+        'invert'}, read per shading point); the emission, constant in Strata, times
+        `emission_scale`."""
+        closures = []
+        for c in self.closures:
+            c = dict(c)
+            c["weight_textures"] = list(c.get("weight_textures", ())) + [factor]
+            closures.append(c)
+        return _Surface(closures, [e * emission_scale for e in self.emission])
 
 
 def _clamp(x, lo, hi):
@@ -346,11 +370,30 @@ def _surface(socket, stack, material, warn, depth=0, ctx=None):
             if tsrc.output is not None and tsrc.node.bl_idname == 'ShaderNodeTexImage':
                 tex_where = f"material '{material.name}', node '{node_path(tsrc)}'"
                 texture = ctx.textures.id_of(tsrc.node, tex_where)
-                bindings[TEXTURE_INPUTS[name]] = dict(
-                    texture=texture, output="ALPHA" if tsrc.output.name == "Alpha" else "COLOR")
+                bindings[TEXTURE_INPUTS[name]] = dict(texture=texture, output=texture_output(tsrc.node, tsrc.output))
                 ctx.needs.use_uv(_uv_map_of(tsrc.node, tsrc.stack, tex_where, warn), tex_where, warn)
                 return node.inputs[name].default_value
         return input_value(node, name, src.stack, where, warn)
+
+    def texture_factor(name):
+        """A weight factor read from the Image Texture driving input `name` directly,
+        or None."""
+        if ctx is None:
+            return None
+        tsrc = trace(node.inputs[name], src.stack)
+        if tsrc.output is None or tsrc.node.bl_idname != 'ShaderNodeTexImage':
+            return None
+        tex_where = f"material '{material.name}', node '{node_path(tsrc)}'"
+        ctx.needs.use_uv(_uv_map_of(tsrc.node, tsrc.stack, tex_where, warn), tex_where, warn)
+        return dict(texture=ctx.textures.id_of(tsrc.node, tex_where), output=texture_output(tsrc.node, tsrc.output))
+
+    def mixed(a, b, factor, fallback):
+        """a and b mixed by a textured factor; emission (constant) by the fallback."""
+        if not all(e == 0.0 for e in a.emission + b.emission):
+            warn(f"{where}: emission under a textured mix factor uses the factor's own value "
+                 f"({fallback:g}); textured emission is not supported yet")
+        return (a.textured(dict(factor, invert=True), 1.0 - fallback) +
+                b.textured(dict(factor, invert=False), fallback))
 
     if depth > 64:
         warn(f"{where}: shader nesting too deep; using grey diffuse")
@@ -362,9 +405,12 @@ def _surface(socket, stack, material, warn, depth=0, ctx=None):
         return (_surface(node.inputs[0], src.stack, material, warn, depth + 1, ctx) +
                 _surface(node.inputs[1], src.stack, material, warn, depth + 1, ctx))
     if kind == 'ShaderNodeMixShader':
-        fac = _clamp(value("Fac"), 0.0, 1.0)
         a = _surface(node.inputs[1], src.stack, material, warn, depth + 1, ctx)
         b = _surface(node.inputs[2], src.stack, material, warn, depth + 1, ctx)
+        factor = texture_factor("Fac")
+        if factor is not None:
+            return mixed(a, b, factor, _clamp(node.inputs["Fac"].default_value, 0.0, 1.0))
+        fac = _clamp(value("Fac"), 0.0, 1.0)
         return a.scaled(1.0 - fac) + b.scaled(fac)
     closure = _bsdf(node, value, where, warn)
     if closure is not None:
@@ -389,6 +435,11 @@ def _surface(socket, stack, material, warn, depth=0, ctx=None):
         if kind == 'ShaderNodeBsdfPrincipled':
             strength = float(value("Emission Strength"))
             emission = [c * strength for c in rgb(value("Emission"))]
+            transparent = _Surface([_closure("TRANSPARENT", color=(1.0, 1.0, 1.0))])
+            factor = texture_factor("Alpha")
+            if factor is not None:  # as Cycles expands it: a mix with a Transparent BSDF by alpha
+                return mixed(transparent, _Surface([closure], emission), factor,
+                             _clamp(node.inputs["Alpha"].default_value, 0.0, 1.0))
             alpha = _clamp(value("Alpha"), 0.0, 1.0)
             if alpha < 1.0:  # as Cycles expands it: a mix with a Transparent BSDF by alpha
                 return (_Surface([closure], emission).scaled(alpha) +

@@ -167,9 +167,14 @@ Rgb PathTracer::shadow_transmittance(Ray ray, int transparent_hits, bool catcher
     if (!scene_.accel().intersect(ray, hit, mask)) return through;
     const RenderMaterial& m = scene_.material_of(scene_.instance(hit.instance), hit.primitive);
     if (is_black(m.transparency) || hits >= transparent_hits) return Rgb(0.0f);
-    through *= m.transparency;
     // On past the surface: from its far side, the rest of the way.
-    const SurfacePoint sp = make_surface_point<false>(scene_, ray, hit);
+    const SurfacePoint sp = m.textured_weights ? make_surface_point<true>(scene_, ray, hit)
+                                               : make_surface_point<false>(scene_, ray, hit);
+    const Rgb transparency =
+        m.textured_weights ? surface_masks_at(scene_.textures(), m, sp.u, sp.v, UvFootprint{}).transparency
+                           : m.transparency;
+    if (is_black(transparency)) return Rgb(0.0f);
+    through *= transparency;
     const Vec3 origin = offset_ray_origin(sp.p, sp.p_error, dot(ray.direction, sp.ng) > 0 ? sp.ng : -sp.ng);
     ray.tmax = std::isfinite(ray.tmax) ? std::max(0.0f, ray.tmax - length(origin - ray.origin)) : ray.tmax;
     ray.origin = origin;
@@ -291,10 +296,15 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
           &textured.emplace(material_bsdf_at(scene_.textures(), mat, sp.u, sp.v, sp.uv_footprint, blur_alpha));
     else if (blur_alpha > 0)
       material_bsdf = &textured.emplace(build_bsdf(mat.closures, blur_alpha));
+    // What passes through and what is held out, here (a textured Mix Fac or Alpha).
+    const SurfaceMasks masks = kDetail && mat.textured_weights
+                                   ? surface_masks_at(scene_.textures(), mat, sp.u, sp.v, sp.uv_footprint)
+                                   : SurfaceMasks{mat.transparency, mat.holdout};
+    const Rgb& transparency = masks.transparency;
     // Cycles' pass_alpha_threshold (0.5): data passes come from the first surface the
     // camera sees that is at least half opaque.
     const bool first_hit = from_camera && !first_hit_written &&
-                           (mat.transparency.x + mat.transparency.y + mat.transparency.z) / 3.0f <= 0.5f;
+                           (transparency.x + transparency.y + transparency.z) / 3.0f <= 0.5f;
     if (kFirstHit && first_hit) {
       first_hit_written = true;
       FirstHit& f = result.first;
@@ -312,7 +322,7 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     // alpha. A holdout object keeps only its transparency, passed straight through.
     if (features.has_holdout && transparent_background) {
       const bool object_holdout = sp.instance->is_holdout;
-      const Rgb held = object_holdout ? max(Rgb(1.0f) - mat.transparency, Rgb(0.0f)) : min(mat.holdout, Rgb(1.0f));
+      const Rgb held = object_holdout ? max(Rgb(1.0f) - transparency, Rgb(0.0f)) : min(masks.holdout, Rgb(1.0f));
       transparent_sum += (beta.x * held.x + beta.y * held.y + beta.z * held.z) / 3.0f;
       beta *= Rgb(1.0f) - held;
       if (is_black(beta)) break;
@@ -346,12 +356,12 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
     // Transparency: the path goes straight on with probability the mean transparency,
     // weighted so that it carries the transparency, and scatters otherwise; also past
     // the bounce limits (Cycles' terminate-after-transparent), up to its own limit.
-    if (features.has_transparency && !is_black(mat.transparency)) {
-      const float pass = std::min(1.0f, (mat.transparency.x + mat.transparency.y + mat.transparency.z) / 3.0f);
+    if (features.has_transparency && !is_black(transparency)) {
+      const float pass = std::min(1.0f, (transparency.x + transparency.y + transparency.z) / 3.0f);
       if (rng.at(vertex, PathSlot::LobeChoice).y < pass) {
         if (transparent_bounces >= settings_.transparent_max_bounces) break;
         ++transparent_bounces;
-        beta *= mat.transparency / pass;
+        beta *= transparency / pass;
         travelled += hit.t;
         const Vec3 side = dot(ray.direction, sp.ng) > 0 ? sp.ng : -sp.ng;
         ray = Ray{offset_ray_origin(sp.p, sp.p_error, side), ray.direction, 0.0f, ray.tmax - hit.t};

@@ -205,7 +205,10 @@ RenderScene::RenderScene(const SceneDesc& desc, const FilmDesc& film, const Rend
   const auto make_material = [](const std::vector<ClosureDesc>& closures, const Rgb& emission, float pass_index) {
     RenderMaterial m;
     for (std::uint32_t i = 0; i < closures.size(); ++i)
-      for (const TextureBinding& b : closures[i].textures) m.textures.push_back({i, b});
+      for (const TextureBinding& b : closures[i].textures) {
+        m.textures.push_back({i, b});
+        m.textured_weights |= b.input == ClosureInput::Weight || b.input == ClosureInput::WeightComplement;
+      }
     m.bsdf = build_bsdf(closures);
     // Glossy and transmitting materials are rebuilt blurred by Filter Glossy.
     if (m.textured() || m.bsdf.has_reflection_lobes() || m.bsdf.has_transmission_lobes()) {

@@ -5,6 +5,8 @@
 #include <array>
 #include <cmath>
 
+#include "strata/texture/srgb_curve.h"
+
 namespace strata {
 
 namespace {
@@ -22,9 +24,40 @@ float* float_input(ClosureDesc& c, ClosureInput input) {
     case ClosureInput::TransmissionRoughness: return &c.transmission_roughness;
     case ClosureInput::Subsurface: return &c.subsurface;
     case ClosureInput::Color:
-    case ClosureInput::SubsurfaceColor: break;
+    case ClosureInput::SubsurfaceColor:
+    case ClosureInput::Weight:
+    case ClosureInput::WeightComplement: break;
   }
   return nullptr;
+}
+
+bool is_weight(ClosureInput input) { return input == ClosureInput::Weight || input == ClosureInput::WeightComplement; }
+
+/// The colour premultiplied by alpha, as Cycles associates it (TextureSample::srgb_bytes).
+Rgb associated_color(const TextureSample& s) {
+  if (s.alpha >= 1.0f) return s.color;
+  if (!s.srgb_bytes) return s.color * s.alpha;
+  Rgb c;
+  for (int i = 0; i < 3; ++i) c[i] = srgb_to_linear(linear_to_srgb(s.color[i]) * s.alpha);
+  return c;
+}
+
+/// A texture's colour as an output gives it.
+Rgb color_of(const TextureSample& s, TextureOutput output) {
+  return output == TextureOutput::Alpha             ? Rgb(s.alpha)
+         : output == TextureOutput::ColorAssociated ? associated_color(s)
+                                                    : s.color;
+}
+
+/// A texture's value as a float input takes it: its alpha, or its colour's luminance.
+float scalar_of(const TextureSample& s, TextureOutput output) {
+  return output == TextureOutput::Alpha ? s.alpha : luminance(color_of(s, output));
+}
+
+/// The factor a weight binding scales its closure's weight by.
+float weight_factor(const TextureSample& s, const TextureBinding& b) {
+  const float f = std::clamp(scalar_of(s, b.output), 0.0f, 1.0f);
+  return b.input == ClosureInput::WeightComplement ? 1.0f - f : f;
 }
 
 }  // namespace
@@ -38,12 +71,15 @@ Bsdf material_bsdf_at(const TextureSet& textures, const RenderMaterial& material
     if (t.closure >= n) continue;
     ClosureDesc& c = closures[t.closure];
     const TextureSample s = textures.lookup(t.binding.texture, u, v, footprint);
-    if (t.binding.input == ClosureInput::Color || t.binding.input == ClosureInput::SubsurfaceColor) {
-      const Rgb rgb = t.binding.output == TextureOutput::Alpha ? Rgb(s.alpha) : s.color;
+    if (is_weight(t.binding.input)) {
+      const float f = weight_factor(s, t.binding);
+      c.weight = {c.weight.r * f, c.weight.g * f, c.weight.b * f};
+    } else if (t.binding.input == ClosureInput::Color || t.binding.input == ClosureInput::SubsurfaceColor) {
+      const Rgb rgb = color_of(s, t.binding.output);
       Color3& dst = t.binding.input == ClosureInput::Color ? c.color : c.subsurface_color;
       dst = {rgb.x, rgb.y, rgb.z};
     } else if (float* dst = float_input(c, t.binding.input)) {
-      const float value = t.binding.output == TextureOutput::Alpha ? s.alpha : luminance(s.color);
+      const float value = scalar_of(s, t.binding.output);
       // Inputs with a [0, 1] range in Blender are clamped as the node clamps them.
       const bool unit = t.binding.input != ClosureInput::Specular && t.binding.input != ClosureInput::Sheen &&
                         t.binding.input != ClosureInput::Clearcoat;
@@ -51,6 +87,22 @@ Bsdf material_bsdf_at(const TextureSet& textures, const RenderMaterial& material
     }
   }
   return build_bsdf(closures.data(), n, blur_alpha);
+}
+
+SurfaceMasks surface_masks_at(const TextureSet& textures, const RenderMaterial& material, float u, float v,
+                              const UvFootprint& footprint) {
+  SurfaceMasks masks;
+  for (std::uint32_t i = 0; i < material.closures.size(); ++i) {
+    const ClosureDesc& c = material.closures[i];
+    if (c.type != ClosureType::Transparent && c.type != ClosureType::Holdout) continue;
+    float f = 1;
+    for (const MaterialTexture& t : material.textures)
+      if (t.closure == i && is_weight(t.binding.input))
+        f *= weight_factor(textures.lookup(t.binding.texture, u, v, footprint), t.binding);
+    const Rgb part = max(Rgb(c.weight.r * c.color.r, c.weight.g * c.color.g, c.weight.b * c.color.b), Rgb(0.0f)) * f;
+    (c.type == ClosureType::Transparent ? masks.transparency : masks.holdout) += part;
+  }
+  return masks;
 }
 
 Vec3 ensure_valid_reflection(const Vec3& ng, const Vec3& wo, const Vec3& n) {

@@ -1,5 +1,6 @@
 // Image textures through OpenImageIO and OpenColorIO (see texture/image_texture.h).
 #include "strata/texture/image_texture.h"
+#include "strata/texture/srgb_curve.h"
 
 #include <OpenColorIO/OpenColorIO.h>
 #include <OpenImageIO/filesystem.h>
@@ -83,12 +84,6 @@ OCIO::ConstConfigRcPtr config_from_file(const std::string& path) {
   OCIO::ConstConfigRcPtr config = OCIO::Config::CreateFromFile(path.c_str());  // throws on a bad file
   if (!error) (*cache)[path] = {written, config};
   return config;
-}
-
-/// Blender's sRGB transfer function (Cycles' color_srgb_to_linear).
-float srgb_to_linear(float c) {
-  if (c < 0.04045f) return c < 0.0f ? 0.0f : c * (1.0f / 12.92f);
-  return std::pow((c + 0.055f) * (1.0f / 1.055f), 2.4f);
 }
 
 /// The texels of the linear pyramid of an 8-bit sRGB image: each the mean over its
@@ -435,7 +430,7 @@ TextureSample TextureSet::lookup(std::uint32_t texture, float u, float v, const 
   }
   if (linearise)
     for (int c = 0; c < 3; ++c) result[c] = srgb_to_linear(result[c]);
-  return {Rgb(result[0], result[1], result[2]), result[3]};
+  return {Rgb(result[0], result[1], result[2]), result[3], e.srgb_after_lookup};
 }
 
 std::size_t TextureSet::memory_bytes() const {

@@ -79,6 +79,10 @@ struct RenderMaterial {
   Rgb holdout{0.0f};
   float pass_index = 0;
   bool has_dielectric = false;  ///< eta depends on the side a ray arrives from
+  /// Some closure's weight is read from a texture (a Mix Fac, Principled Alpha): its
+  /// transparency and holdout vary over the surface (surface_masks_at); the constant
+  /// ones above are their values with every such factor 1.
+  bool textured_weights = false;
   Rgb diffuse_color, glossy_color, transmission_color;  ///< for the Color passes
   // Only for materials whose BSDF varies over the surface (built per hit):
   std::vector<ClosureDesc> closures;  ///< without their texture bindings; also of glossy ones (Filter Glossy)

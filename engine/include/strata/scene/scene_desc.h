@@ -78,11 +78,16 @@ enum class Distribution { Sharp, Beckmann, GGX, MultiscatterGGX };
 /// ClosureDesc inputs that may be bound to an image texture.
 enum class ClosureInput : std::uint8_t {
   Color, SubsurfaceColor, Roughness, Metallic, Specular, SpecularTint, Sheen, Clearcoat,
-  ClearcoatRoughness, Transmission, TransmissionRoughness, Subsurface
+  ClearcoatRoughness, Transmission, TransmissionRoughness, Subsurface,
+  /// A factor of the closure's weight: a Mix Shader's Fac (Weight for its second
+  /// shader, WeightComplement, 1 - Fac, for its first) or Principled Alpha, clamped to [0, 1].
+  Weight, WeightComplement
 };
 /// Which output of an Image Texture node drives the input: its colour (a float input
-/// takes its luminance, as Blender converts colour to float) or its alpha.
-enum class TextureOutput : std::uint8_t { Color, Alpha };
+/// takes its luminance, as Blender converts colour to float) or its alpha. Cycles gives
+/// an image's colour premultiplied by its alpha unless the node's Alpha output is used
+/// too (ColorAssociated: the add-on decides, as Cycles' ImageTextureNode does).
+enum class TextureOutput : std::uint8_t { Color, Alpha, ColorAssociated };
 
 /// A ClosureDesc input read per shading point from SceneDesc::textures[texture]
 /// (at the mesh's UV map) instead of its constant value.

@@ -13,6 +13,14 @@ namespace strata {
 Bsdf material_bsdf_at(const TextureSet& textures, const RenderMaterial& material, float u, float v,
                       const UvFootprint& footprint, float blur_alpha = 0);
 
+/// What passes through a surface and what is held out, at a point of a material with
+/// textured closure weights (RenderMaterial::textured_weights).
+struct SurfaceMasks {
+  Rgb transparency{0.0f}, holdout{0.0f};
+};
+SurfaceMasks surface_masks_at(const TextureSet& textures, const RenderMaterial& material, float u, float v,
+                              const UvFootprint& footprint);
+
 /// Cycles 3.4's ensure_valid_reflection (kernel/closure/bsdf_util.h): bends the unit
 /// shading normal `n` towards the unit geometric normal `ng` just enough that the
 /// mirror reflection of `wo` (unit, towards the viewer, on ng's side) stays above the

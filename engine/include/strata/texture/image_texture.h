@@ -25,8 +25,11 @@ struct UvFootprint {
 };
 
 struct TextureSample {
-  Rgb color;
+  Rgb color;  ///< scene linear, straight (not premultiplied by alpha)
   float alpha = 1;
+  /// An 8-bit sRGB image, which Cycles premultiplies by alpha in its stored (sRGB)
+  /// values: its associated colour is srgb_to_linear(srgb(color) x alpha).
+  bool srgb_bytes = false;
 };
 
 class TextureSet {
