@@ -139,4 +139,5 @@ def main():
     U.log("OK")
 
 
-main()
+if __name__ == "__main__":  # bench/converged_agreement.py imports the scene
+    main()

@@ -130,23 +130,28 @@ def check(condition, message):
         failures.append(message)
 
 
-scene = build_scene()
-cycles, strata = U.render_against_cycles(scene, 'STRATA')
-scene.cycles.seed = 1
-cycles_other, _ = U.render(scene, 'CYCLES')
-ratio = strata[..., :3].mean() / cycles[..., :3].mean()
-check(abs(ratio - 1) < 0.02, f"image mean Strata / Cycles {ratio:.4f}")
-noise = np.abs(blocks(cycles_other) - blocks(cycles))
-worst = np.max(np.abs(blocks(strata) - blocks(cycles)) - (3 * noise.max() + 0.01 * blocks(cycles)))
-check(worst <= 0, f"8 x 8 blocks within 3x Cycles' own noise (worst excess {worst:+.4f}, "
-                  f"Cycles' noise {noise.max():.4f})")
+def main():
+    scene = build_scene()
+    cycles, strata = U.render_against_cycles(scene, 'STRATA')
+    scene.cycles.seed = 1
+    cycles_other, _ = U.render(scene, 'CYCLES')
+    ratio = strata[..., :3].mean() / cycles[..., :3].mean()
+    check(abs(ratio - 1) < 0.02, f"image mean Strata / Cycles {ratio:.4f}")
+    noise = np.abs(blocks(cycles_other) - blocks(cycles))
+    worst = np.max(np.abs(blocks(strata) - blocks(cycles)) - (3 * noise.max() + 0.01 * blocks(cycles)))
+    check(worst <= 0, f"8 x 8 blocks within 3x Cycles' own noise (worst excess {worst:+.4f}, "
+                      f"Cycles' noise {noise.max():.4f})")
 
-scene = build_scene(with_floor=False)
-scene.render.film_transparent = True
-cycles, strata = U.render_against_cycles(scene, 'STRATA')
-da = float(strata[..., 3].mean() - cycles[..., 3].mean())
-check(abs(da) < 0.003, f"alpha mean {strata[..., 3].mean():.4f} in Strata, {cycles[..., 3].mean():.4f} in Cycles")
+    scene = build_scene(with_floor=False)
+    scene.render.film_transparent = True
+    cycles, strata = U.render_against_cycles(scene, 'STRATA')
+    da = float(strata[..., 3].mean() - cycles[..., 3].mean())
+    check(abs(da) < 0.003, f"alpha mean {strata[..., 3].mean():.4f} in Strata, {cycles[..., 3].mean():.4f} in Cycles")
 
-if failures:
-    raise SystemExit(f"{len(failures)} leaf card check(s) failed: " + "; ".join(failures))
-U.log("leaf cards: all checks passed")
+    if failures:
+        raise SystemExit(f"{len(failures)} leaf card check(s) failed: " + "; ".join(failures))
+    U.log("leaf cards: all checks passed")
+
+
+if __name__ == "__main__":  # bench/converged_agreement.py imports the scene
+    main()

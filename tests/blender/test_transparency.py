@@ -238,5 +238,30 @@ cycles, strata = U.render_against_cycles(scene, 'STRATA')
 ratio = strata[..., :3].mean() / cycles[..., :3].mean()
 check(abs(ratio - 1) < 0.02, f"every object transparent: image mean Strata / Cycles {ratio:.4f}")
 
+# ---- alpha and Mix Fac out of range or NaN: clamped as Cycles' saturate clamps them --
+scene = U.empty_scene()
+U.world(scene, (0.5, 0.5, 0.5))
+for i, (alpha, fac) in enumerate(((float("nan"), None), (2.0, None), (-1.0, None), (None, float("nan")))):
+    def odd(nodes, links, alpha=alpha, fac=fac):
+        node = principled(nodes, links)
+        if alpha is not None:
+            node.inputs["Alpha"].default_value = alpha
+            return node
+        mix = nodes.new("ShaderNodeMixShader")
+        mix.inputs["Fac"].default_value = fac
+        links.new(transparent(nodes, links).outputs[0], mix.inputs[1])
+        links.new(node.outputs[0], mix.inputs[2])
+        return mix
+    plane(f"Odd{i}", node_material(f"Odd{i}", odd), 0.9, (i - 1.5, 0.0, 0.0))
+bpy.ops.object.camera_add(location=(0.0, 0.0, 5.0))
+scene.camera = bpy.context.object
+scene.camera.data.type = 'ORTHO'
+scene.camera.data.ortho_scale = 4.2
+U.matched_settings.apply(scene, samples=16, seed=0, resolution=(40, 10), threads=2)
+scene.render.film_transparent = True
+cycles, strata = U.render_against_cycles(scene, 'STRATA')
+alphas_c, alphas_s = [float(cycles[5, 5 + 10 * i, 3]) for i in range(4)], [float(strata[5, 5 + 10 * i, 3]) for i in range(4)]
+check(alphas_s == alphas_c, f"Alpha NaN, 2, -1 and Mix Fac NaN: alpha {alphas_s} in Strata, {alphas_c} in Cycles")
+
 U.check(not failures, "transparency differs from Cycles:\n" + "\n".join(failures))
 U.log("passed")

@@ -216,7 +216,9 @@ class _Surface:
 
 
 def _clamp(x, lo, hi):
-    return min(max(float(x), lo), hi)
+    """x in [lo, hi]; NaN becomes lo, as Cycles' saturate (fmaxf, fminf) makes it."""
+    x = float(x)
+    return lo if x != x else min(max(x, lo), hi)
 
 
 def _closure(kind, **fields):

@@ -56,7 +56,8 @@ float scalar_of(const TextureSample& s, TextureOutput output) {
 
 /// The factor a weight binding scales its closure's weight by.
 float weight_factor(const TextureSample& s, const TextureBinding& b) {
-  const float f = std::clamp(scalar_of(s, b.output), 0.0f, 1.0f);
+  const float x = scalar_of(s, b.output);
+  const float f = x > 0.0f ? std::min(x, 1.0f) : 0.0f;  // NaN: 0, as Cycles' saturate
   return b.input == ClosureInput::WeightComplement ? 1.0f - f : f;
 }
 
