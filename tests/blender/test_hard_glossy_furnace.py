@@ -14,7 +14,7 @@ on the low-poly spheres Strata loses no more than Cycles 3.4 does on the same sc
 (mean at least Cycles' - CYCLES_MARGIN), with its default normals (bent as Cycles
 bends them) and with consistent normals; with consistent normals Strata loses less on
 8 segments than with its default (the scene shows what the consistent normals save).
-The figures are in README (numerical stability).
+The figures are in docs/accuracy.md (shading normals on low-poly meshes).
 
     blender -b --factory-startup --addons strata --python-exit-code 1 \
         --python test_hard_glossy_furnace.py

@@ -54,7 +54,7 @@ ignored 27.9 % (measured with the lamp off).
     blender -b --factory-startup --addons strata --python-exit-code 1 \\
         --python test_rough_glass.py [-- CYCLES]
 
-(CYCLES: Cycles against itself, a second seed.) Measured figures: README (Accuracy).
+(CYCLES: Cycles against itself, a second seed.) Measured figures: docs/accuracy.md.
 """
 import os
 import sys

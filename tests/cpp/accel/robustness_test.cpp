@@ -9,7 +9,7 @@
 //  - watertightness (Embree's verify): rays from inside a finely tessellated sphere,
 //    far from the origin and at it, aimed exactly at its vertices, at its edge
 //    midpoints or anywhere, must never escape with watertight_intersection.
-// The failure rates are printed for the README (ctest -R Robustness -V).
+// The failure rates are printed for docs/accuracy.md (ctest -R Robustness -V).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -326,7 +326,7 @@ std::array<long, 3> watertight_sphere_escapes(const Vec3d& centre, bool watertig
 
 // With watertight_intersection no ray escapes, not even one aimed exactly at a vertex,
 // where the triangles of a fan meet in a point. Embree 3's own robust triangle test
-// (the default, faster) loses some of those, counted for the README.
+// (the default, faster) loses some of those, counted for docs/accuracy.md.
 void check_watertight_sphere(const Vec3d& centre) {
   for (const bool flatten : {true, false}) {
     long rays = 0;

@@ -330,7 +330,7 @@ TEST(Lobes, MultiscatterGgxWalkWhiteFurnace) {
 // light up to roughness 0.7 (within 2.5 %). At roughness 1 and 17° eval integrates
 // to 0.86 of the walk's albedo: so does Cycles 3.4's own mf_eval_glossy (0.8589;
 // 0.9795 at roughness 0.7, 17°), compiled from its kernel source and integrated the
-// same way, and a Principled metal of roughness 1 renders as Cycles' does (README).
+// same way, and a Principled metal of roughness 1 renders as Cycles' does (docs/accuracy.md).
 TEST(Lobes, MultiscatterGgxWalkEvalMatchesSample) {
   for (float r : {0.3f, 0.7f})
     for (float theta : {0.3f, 1.2f}) {

@@ -169,7 +169,7 @@ TEST(MicrofacetNormalMap, GlossySamplesItsPdf) {
   // Glossy lobes' returning light is integrated over 32 fixed samples of the lobe:
   // close to, not exactly, the model's. Single-scattering GGX loses light at every
   // bounce between the facets. (Multiscatter GGX's random walk has no exact pdf to
-  // check against: the microsurface weights its samples by eval / pdf, see README.)
+  // check against: the microsurface weights its samples by eval / pdf, see docs/settings.md.)
   for (const float tilt : {30.0f, 75.0f}) check({"ggx 0.5", glossy(0.5f, Distribution::GGX), tilt, 0.4, 1.0});
   // A mirror's returning light is exact: all of it leaves.
   check({"mirror", glossy(0.0f, Distribution::GGX), 60.0f, 0.995, 1.0, true});

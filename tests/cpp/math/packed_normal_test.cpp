@@ -1,5 +1,5 @@
 // 32-bit unit vectors: error over 10^7 random directions, special cases, and the
-// lecture's spheremap code side by side (the README's table comes from this test's
+// lecture's spheremap code side by side (docs/accuracy.md's table comes from this test's
 // output: ctest -R PackedNormal -V).
 #include "strata/math/packed_normal.h"
 

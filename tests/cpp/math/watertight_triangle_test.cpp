@@ -100,7 +100,7 @@ void shoot(const std::vector<std::array<Vec3, 3>>& tris, const Vec3& target, con
 
 const Vec3 kFar{148376.0f, 1234.0f, -223423.0f};  // the robustness sphere's centre
 
-/// Prints the counts (for the README), checks that the watertight test missed none
+/// Prints the counts (for docs/accuracy.md), checks that the watertight test missed none
 /// of at least 99 900 rays; returns the control's misses.
 long check_no_misses(const char* what, const Vec3& centre, const Counts& counts) {
   std::printf("%s %g %g %g: %ld rays, missed one by one %ld, by 4-lane clusters %ld, by float "

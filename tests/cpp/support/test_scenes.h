@@ -28,7 +28,7 @@ Matrix4d lamp_pointing(const Vec3d& position, const Vec3d& direction);
 /// [-extent, extent]^2 x [height, 2 height] and powers over three decades.
 std::vector<LightDesc> random_lamps(std::uint64_t seed, int count, double extent, double height);
 /// A direction uniform on the unit sphere; z = z_sign (2u - 1). z_sign only picks the
-/// stream: the robustness tests use -1, the one their figures in the README came from.
+/// stream: the robustness tests use -1, the one their figures in docs/accuracy.md came from.
 Vec3 random_unit_vector(Pcg32& rng, float z_sign = 1.0f);
 
 }  // namespace strata::test
