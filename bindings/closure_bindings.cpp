@@ -41,7 +41,24 @@ std::uint32_t texture_index(py::handle value, const std::string& what, std::size
   return static_cast<std::uint32_t>(index);
 }
 
-/// "textures": {input: texture index | {"texture": index, "output": "COLOR" | "ALPHA"}}.
+/// Reads a binding's "texture" or "output" field into `b`; false for any other field.
+bool read_texture_field(const std::string& field, py::handle v, TextureBinding& b, const std::string& what,
+                        const std::string& material, std::size_t texture_count) {
+  if (field == "texture") {
+    b.texture = texture_index(v, what, texture_count);
+    return true;
+  }
+  if (field == "output") {
+    b.output = to_enum<TextureOutput>(py::str(v), {"material", material, "texture output"},
+                                      {{"COLOR", TextureOutput::Color},
+                                       {"ALPHA", TextureOutput::Alpha},
+                                       {"COLOR_ASSOCIATED", TextureOutput::ColorAssociated}});
+    return true;
+  }
+  return false;
+}
+
+/// "textures": {input: texture index | {"texture": index, "output": "COLOR" | "ALPHA" | "COLOR_ASSOCIATED"}}.
 std::vector<TextureBinding> to_texture_bindings(py::handle value, const std::string& material,
                                                 std::size_t texture_count) {
   const std::string where = "material '" + material + "': closure field 'textures'";
@@ -57,15 +74,8 @@ std::vector<TextureBinding> to_texture_bindings(py::handle value, const std::str
       const auto d = py::reinterpret_borrow<py::dict>(spec);
       for (auto [k, v] : d) {
         const std::string field = py::str(k);
-        if (field == "texture") {
-          b.texture = texture_index(v, what, texture_count);
-        } else if (field == "output") {
-          b.output = to_enum<TextureOutput>(py::str(v), {"material", material, "textures output"},
-                                            {{"COLOR", TextureOutput::Color}, {"ALPHA", TextureOutput::Alpha},
-                                           {"COLOR_ASSOCIATED", TextureOutput::ColorAssociated}});
-        } else {
+        if (!read_texture_field(field, v, b, what, material, texture_count))
           throw py::value_error(what + ": unknown field '" + field + "' (texture, output)");
-        }
       }
       if (!d.contains("texture")) throw py::value_error(what + ": needs a 'texture' index");
     } else {
@@ -92,13 +102,8 @@ std::vector<TextureBinding> to_weight_bindings(py::handle value, const std::stri
     b.input = ClosureInput::Weight;
     for (auto [k, v] : d) {
       const std::string field = py::str(k);
-      if (field == "texture") {
-        b.texture = texture_index(v, where, texture_count);
-      } else if (field == "output") {
-        b.output = to_enum<TextureOutput>(py::str(v), {"material", material, "weight_textures output"},
-                                          {{"COLOR", TextureOutput::Color}, {"ALPHA", TextureOutput::Alpha},
-                                           {"COLOR_ASSOCIATED", TextureOutput::ColorAssociated}});
-      } else if (field == "invert") {
+      if (read_texture_field(field, v, b, where, material, texture_count)) continue;
+      if (field == "invert") {
         if (!py::isinstance<py::bool_>(v)) throw py::type_error(where + ": 'invert' must be a bool");
         if (v.cast<bool>()) b.input = ClosureInput::WeightComplement;
       } else {
