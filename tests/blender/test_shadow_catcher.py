@@ -7,10 +7,12 @@ rendered by both engines, and by Cycles again at another seed for its own noise:
   transparent film (the shadow in alpha) and over an opaque one (over the world);
 - Combined and the Shadow Catcher pass, with the lamp not marked (the pass divides by
   the world's light alone) and marked Shadow Catcher (1 where the floor is lit);
+and Cycles' Env pass (the world behind the catcher only on an opaque film);
 checked as: each channel's image mean within 2 % (plus 0.002) of Cycles', and every
 8 x 8 block mean within 3 times Cycles against itself (plus 1 % of the block).
 Strata only: the default path-class passes sum to Combined also over an opaque film,
-where Combined holds the world behind the catcher.
+where Combined holds the world behind the catcher. (Cycles 3.4 writes the data passes
+twice on a catcher's pixels, Normal (0, 0, 2) on a level floor: Strata once; not checked.)
 Without shadow catchers (`-- --no-catcher`: the add-on exports no object as one) the
 checks fail.
 
@@ -55,6 +57,7 @@ def build_scene(lamp_catcher=False, catcher_pass=False, transparent=True):
     scene.render.film_transparent = transparent
     layer = scene.view_layers[0]
     layer.cycles.use_pass_shadow_catcher = catcher_pass
+    layer.use_pass_environment = True
     layer.strata.use_pass_path_classes = True
     return scene
 
@@ -96,7 +99,7 @@ for what, options in CASES:
     cycles_other, _, _ = U.render_multilayer(scene, 'CYCLES')
     scene.cycles.seed = 0
     strata, _, _ = U.render_multilayer(scene, 'STRATA')
-    for name in ("Combined", "Shadow Catcher"):
+    for name in ("Combined", "Shadow Catcher", "Env"):
         if name in cycles:
             compare(name, what, strata[name], cycles[name], cycles_other[name])
     total = sum(strata[name][..., :3] for name, _expression, _meaning in strata_engine.default_path_passes())

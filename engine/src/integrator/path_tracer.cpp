@@ -271,7 +271,7 @@ PathResult PathTracer::trace_impl(Ray ray, SampleStream& rng, std::uint64_t& ray
       c.matte = L.combined;
       c.matte_alpha = std::clamp(1.0f - transparent_sum - (beta.x + beta.y + beta.z) / 3.0f, 0.0f, 1.0f);
       c.backdrop += beta * scene_.background();
-      if constexpr (kSplit) {  // Cycles' Env pass holds the world behind the catcher
+      if (kSplit && !settings_.film_transparent) {  // Cycles' Env: the world behind the catcher, on an opaque film
         result.light[kEnvironment] += beta * scene_.background();
         result.light_added |= 1u << kEnvironment;
       }
