@@ -24,6 +24,10 @@ def _load_core():
 
 core_module = _load_core()
 
+# blender/test_addon_*.py are unittest modules that run inside `blender -b`
+# (blender/run.py; ctest addon_export and addon_textures), not here.
+collect_ignore = ["blender"]
+
 
 @pytest.fixture(scope="session")
 def core():
