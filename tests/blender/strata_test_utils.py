@@ -4,7 +4,10 @@ Each test_<x>.py puts this folder on sys.path and imports this module. It render
 through `bpy.ops.render.render()` (the path a user's F12 takes), reads the Render
 Result back as float pixels (saved as a 32-bit EXR into a temporary folder and
 loaded with bpy.data.images), builds the analytic test scenes, and runs Blender
-subprocesses for the tests that need a fresh process.
+subprocesses for the tests that need a fresh process. Checks collects a test's
+checks and fails it at the end listing them all; render_with_cycles_noise() and
+compare_within_cycles_noise() compare a render with Cycles' within Cycles' own
+noise (Cycles at another seed).
 
 Pixel arrays are numpy float32 of shape (height, width, 4), rows bottom-up as in
 Blender (row 0 is the bottom of the image), so pixel (x, y) is `a[y, x]` and
@@ -48,6 +51,15 @@ def args():
     """The test's arguments: what follows `--` on Blender's command line."""
     argv = sys.argv
     return argv[argv.index("--") + 1:] if "--" in argv else []
+
+
+def engine_arg():
+    """The engine a test renders with: its first argument (default STRATA), so that
+    `-- CYCLES` runs the test on Cycles against itself. STRATA needs the add-on."""
+    engine = (args() or ["STRATA"])[0]
+    if engine == "STRATA":
+        require_strata()
+    return engine
 
 
 def check(condition, message):
@@ -413,10 +425,11 @@ def channel_means(a):
 
 
 def block_mean(a, k):
-    """Averages k x k blocks (lowers noise, keeps any bias)."""
+    """Averages k x k blocks (lowers noise, keeps any bias) of an (h, w, channels) or
+    (h, w) array."""
     h, w = a.shape[0] // k * k, a.shape[1] // k * k
     a = a[:h, :w]
-    return a.reshape(h // k, k, w // k, k, a.shape[2]).mean(axis=(1, 3))
+    return a.reshape(h // k, k, w // k, k, *a.shape[2:]).mean(axis=(1, 3))
 
 
 def same_within_noise(image, reference, what, mean_tolerance=0.01, block_tolerance=1e-3):
@@ -432,6 +445,73 @@ def same_within_noise(image, reference, what, mean_tolerance=0.01, block_toleran
     if block > block_tolerance:
         failures.append(f"{what}: block relMSE {block:.2e} > {block_tolerance:.0e}")
     return failures
+
+
+class Checks:
+    """A test's checks, collected so that one failure does not hide the others.
+    check() logs each as "ok: ..." or "FAILED: ..."; fail() records failures the test
+    found (and logged) itself; finish() fails the test listing them all."""
+
+    def __init__(self):
+        self.failures = []
+
+    def check(self, condition, message):
+        log(("ok: " if condition else "FAILED: ") + message)
+        if not condition:
+            self.failures.append(message)
+        return condition
+
+    def fail(self, *messages):
+        self.failures.extend(messages)
+
+    def finish(self, heading="", separator="; "):
+        """Fails the test (AssertionError) with `heading` (where "{count}" is the number
+        of failures) followed by the failures joined by `separator`."""
+        heading = heading.replace("{count}", str(len(self.failures)))
+        check(not self.failures, heading + separator.join(self.failures))
+
+
+def render_with_cycles_noise(scene, engine='STRATA', multilayer=False):
+    """Renders `scene` with Cycles (at its seed), with `engine`, and with Cycles again
+    at seed 1 (Cycles' own noise), through render() or, with `multilayer`,
+    render_multilayer(). Returns (cycles, engine's, cycles at seed 1): pixels, or
+    {pass name: array}. The scene's Cycles seed is left as it was."""
+    draw = render_multilayer if multilayer else render
+    cycles, t_cycles = draw(scene, 'CYCLES')[:2]
+    test, t_test = draw(scene, engine)[:2]
+    seed = scene.cycles.seed
+    scene.cycles.seed = 1
+    other = draw(scene, 'CYCLES')[0]
+    scene.cycles.seed = seed
+    log(f"Cycles {t_cycles:.2f} s, {engine} {t_test:.2f} s")
+    return cycles, test, other
+
+
+def block_ratios_with_wrong_variant(scene, engine, blocks, set_case, set_wrong):
+    """Renders `scene` after set_case() with Cycles (seed 0) and `engine`, then after
+    set_wrong() (a variant the test must tell apart) with Cycles at seed 0. Returns
+    the block ratios blocks(engine's) / blocks(Cycles') and blocks(wrong variant's) /
+    blocks(Cycles')."""
+    scene.cycles.seed = 0
+    set_case()
+    cycles, test = render_against_cycles(scene, engine)
+    set_wrong()
+    scene.cycles.seed = 0
+    wrong_cycles, _ = render(scene, 'CYCLES')
+    ref = blocks(cycles)
+    return blocks(test) / ref, blocks(wrong_cycles) / ref
+
+
+def compare_within_cycles_noise(checks, test, cycles, cycles_other, what="", k=8, factor=3, relative=0.01):
+    """Checks that every k x k block mean of `test` is within `factor` x Cycles' own
+    noise (the largest block difference between `cycles` and `cycles_other`, Cycles
+    at another seed) plus `relative` of the block, of Cycles'. All channels of the
+    arrays are compared (pass a[..., :3] for colour alone). Returns the check's result."""
+    ref = block_mean(cycles, k)
+    noise = np.abs(block_mean(cycles_other, k) - ref).max()
+    excess = (np.abs(block_mean(test, k) - ref) - (factor * noise + relative * np.abs(ref))).max()
+    return checks.check(excess <= 0, f"{what}{k} x {k} blocks within {factor}x Cycles' own noise "
+                                     f"(worst excess {excess:+.4f}, Cycles' noise {noise:.4f})")
 
 
 def check_finite_passes(passes, what):
@@ -550,6 +630,71 @@ def ico_sphere(name, radius, subdivisions, material, location=(0.0, 0.0, 0.0)):
     ob.location = location
     bpy.context.scene.collection.objects.link(ob)
     return ob
+
+
+def uv_sphere(name, location, material, radius, u_segments, v_segments):
+    """A smooth-shaded UV sphere object (bmesh's create_uvsphere), linked to the scene."""
+    mesh = bpy.data.meshes.new(name)
+    bm = bmesh.new()
+    bmesh.ops.create_uvsphere(bm, u_segments=u_segments, v_segments=v_segments, radius=radius)
+    bm.to_mesh(mesh)
+    bm.free()
+    for poly in mesh.polygons:
+        poly.use_smooth = True
+    mesh.materials.append(material)
+    ob = bpy.data.objects.new(name, mesh)
+    ob.location = location
+    bpy.context.scene.collection.objects.link(ob)
+    return ob
+
+
+def add_mesh(op, name, material, **kwargs):
+    """Runs the mesh primitive operator `op` with `kwargs` and names its object `name`,
+    with `material` in its first slot."""
+    op(**kwargs)
+    ob = bpy.context.object
+    ob.name = name
+    ob.data.materials.append(material)
+    return ob
+
+
+def node_material(name, build):
+    """A material whose Surface is the node `build(nodes, links)` returns (in a tree
+    that starts empty)."""
+    mat = bpy.data.materials.new(name)
+    mat.use_nodes = True
+    nodes, links = mat.node_tree.nodes, mat.node_tree.links
+    nodes.clear()
+    out = nodes.new("ShaderNodeOutputMaterial")
+    links.new(build(nodes, links).outputs[0], out.inputs["Surface"])
+    return mat
+
+
+def bsdf_material(name, node_type, **inputs):
+    """A material of one BSDF node of type `node_type` (GGX) with the given input values."""
+    def build(nodes, links):
+        node = nodes.new(node_type)
+        node.distribution = 'GGX'
+        for socket, value in inputs.items():
+            node.inputs[socket].default_value = value
+        return node
+    return node_material(name, build)
+
+
+def set_filter_glossy(scene, value):
+    """Filter Glossy (blur_glossy) in Cycles and, where it has it, Strata."""
+    scene.cycles.blur_glossy = value
+    if hasattr(scene.strata, "blur_glossy"):
+        scene.strata.blur_glossy = value
+
+
+def camera_above(scene, height, lens=50.0):
+    """A camera made by camera_add at (0, 0, height), looking straight down: the
+    scene's camera."""
+    bpy.ops.object.camera_add(location=(0.0, 0.0, height))
+    scene.camera = bpy.context.object
+    scene.camera.data.lens = lens
+    return scene.camera
 
 
 def camera(scene, location, rotation, *, type='PERSP', lens=35.0, ortho_scale=2.0,

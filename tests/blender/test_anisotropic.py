@@ -93,30 +93,24 @@ def set_material(sphere, variant):
 
 
 def blocks(pixels):
-    k = RESOLUTION // BLOCKS
-    return U.rgb(pixels)[..., 0].reshape(BLOCKS, k, BLOCKS, k).mean(axis=(1, 3))
+    return U.block_mean(U.rgb(pixels)[..., 0], RESOLUTION // BLOCKS)
 
 
 U.require_strata()
 engine = (U.args() or ["STRATA"])[0]
 scene, sphere = build_scene()
 U.log("settings: " + U.matched_settings.describe(scene))
-failures = []
+checks = U.Checks()
 for name, (case, wrong) in CASES.items():
-    set_material(sphere, case)
-    cycles, test = U.render_against_cycles(scene, engine)
-    set_material(sphere, wrong)
-    scene.cycles.seed = 0
-    wrong_cycles, _ = U.render(scene, 'CYCLES')
-    ref = blocks(cycles)
-    deviation = np.abs(blocks(test) / ref - 1.0).max()
-    wrong_deviation = np.abs(blocks(wrong_cycles) / ref - 1.0).max()
+    ratios, wrong_ratios = U.block_ratios_with_wrong_variant(
+        scene, engine, blocks, lambda: set_material(sphere, case), lambda: set_material(sphere, wrong))
+    deviation = np.abs(ratios - 1.0).max()
+    wrong_deviation = np.abs(wrong_ratios - 1.0).max()
     U.log(f"{name}: largest block deviation {engine}/Cycles {deviation:.4f} (tolerance {BLOCK_TOLERANCE}); "
-          f"the wrong variant's {wrong_deviation:.3f}; block ratios\n{(blocks(test) / ref)[::-1].round(3)}")
+          f"the wrong variant's {wrong_deviation:.3f}; block ratios\n{ratios[::-1].round(3)}")
     U.check(wrong_deviation > MIN_WRONG_DEVIATION,
             f"{name}: the scene cannot tell the wrong variant apart ({wrong_deviation:.3f})")
     if deviation > BLOCK_TOLERANCE:
-        failures.append(f"{name}: {deviation:.4f}")
-    scene.cycles.seed = 0
-U.check(not failures, f"blocks outside {BLOCK_TOLERANCE:.0%} of Cycles': " + "; ".join(failures))
+        checks.fail(f"{name}: {deviation:.4f}")
+checks.finish(f"blocks outside {BLOCK_TOLERANCE:.0%} of Cycles': ", "; ")
 U.log("passed")

@@ -71,14 +71,14 @@ def main():
     U.log(f"DiffDir relMSE {relmse[RUNGS[0]]:.3e} at {RUNGS[0]} samples, {relmse[RUNGS[1]]:.3e} at "
           f"{RUNGS[1]}: {fall:.3f} x; 1.1 x too bright: relMSE {bias['relmse']:.3e}, "
           f"mean / reference {bias['mean_ratio']:.4f}")
-    failures = []
+    checks = U.Checks()
     if not fall <= MAX_FALL:
-        failures.append(f"DiffDir's measured relMSE went from {relmse[RUNGS[0]]:.3e} to {relmse[RUNGS[1]]:.3e} "
-                        f"({fall:.3f} x) with 4 x the samples of a consistent estimator: at most {MAX_FALL} x")
+        checks.fail(f"DiffDir's measured relMSE went from {relmse[RUNGS[0]]:.3e} to {relmse[RUNGS[1]]:.3e} "
+                    f"({fall:.3f} x) with 4 x the samples of a consistent estimator: at most {MAX_FALL} x")
     if not bias["relmse"] >= MIN_BIAS_RELMSE or abs(bias["mean_ratio"] - 1.1) > 1e-3:
-        failures.append(f"a DiffDir 1.1 x too bright measured relMSE {bias['relmse']:.3e} (at least "
-                        f"{MIN_BIAS_RELMSE}), mean / reference {bias['mean_ratio']:.4f} (1.1)")
-    U.check(not failures, "; ".join(failures))
+        checks.fail(f"a DiffDir 1.1 x too bright measured relMSE {bias['relmse']:.3e} (at least "
+                    f"{MIN_BIAS_RELMSE}), mean / reference {bias['mean_ratio']:.4f} (1.1)")
+    checks.finish()
     U.log("OK")
 
 

@@ -26,9 +26,7 @@ import strata_test_utils as U  # noqa: E402
 TOLERANCE_PX = 0.3
 MARKERS = {0: (-1.2, 0.0, 0.6), 1: (0.9, 0.5, -0.4), 2: (0.3, -1.0, 0.9)}  # channel: position
 
-engine = (U.args() or ["STRATA"])[0]
-if engine == "STRATA":
-    U.require_strata()
+engine = U.engine_arg()
 scene = U.empty_scene()
 U.world(scene, (0.0, 0.0, 0.0))
 for channel, position in MARKERS.items():
@@ -49,7 +47,7 @@ CASES = [
      (0.0625, 0.75, 0.125, 0.875), False),
 ]
 
-failures = []
+checks = U.Checks()
 for name, kind, res, shift, ortho_scale, border, crop in CASES:
     cam.data.type = kind
     cam.data.shift_x, cam.data.shift_y = shift
@@ -78,21 +76,21 @@ for name, kind, res, shift, ortho_scale, border, crop in CASES:
         weight = a[..., channel].astype(np.float64)
         total = weight.sum()
         if total <= 0:
-            failures.append(f"{name}: marker {'RGB'[channel]} not in the image")
+            checks.fail(f"{name}: marker {'RGB'[channel]} not in the image")
             continue
         got = np.array([(weight * xs).sum() / total, (weight * ys).sum() / total])
         err = float(np.hypot(*(got - expected)))
         U.log(f"{name}: marker {'RGB'[channel]} at {got.round(3)}, expected "
               f"{expected.round(3)}, error {err:.3f} px")
         if err > TOLERANCE_PX:
-            failures.append(f"{name}: marker {'RGB'[channel]} at {got.round(2)}, "
-                            f"expected {expected.round(2)} ({err:.2f} px off)")
+            checks.fail(f"{name}: marker {'RGB'[channel]} at {got.round(2)}, "
+                        f"expected {expected.round(2)} ({err:.2f} px off)")
     if border and not crop:
         x0, y0 = int(border[0] * res[0]), int(border[2] * res[1])
         x1, y1 = int(border[1] * res[0]), int(border[3] * res[1])
         outside = a.copy()
         outside[y0:y1, x0:x1] = 0
         if outside.any():
-            failures.append(f"{name}: pixels outside the region are not empty")
-U.check(not failures, "; ".join(failures))
+            checks.fail(f"{name}: pixels outside the region are not empty")
+checks.finish()
 U.log("passed")

@@ -156,7 +156,7 @@ U.log(f"caustic centre at pixel ({spot_px[0]:.1f}, {spot_px[1]:.1f}); pixels: sp
 U.check(spot.sum() >= 12 and control.sum() >= 12 and spheres.sum() > 200,
         "regions too small: the scene or camera changed")
 
-failures = []
+checks = U.Checks()
 
 
 def mean(a, mask=None):
@@ -169,13 +169,13 @@ if not opts.cycles_seed_check:
     for pass_name in ("Diffuse Direct", "Diffuse Indirect", "Caustic"):
         worst = float(np.abs(test[pass_name][spheres]).max())
         if worst != 0.0:
-            failures.append(f"1: {pass_name} is {worst:.4g} on a pixel that sees a sphere "
-                            "(first vertex specular): expected exactly 0")
+            checks.fail(f"1: {pass_name} is {worst:.4g} on a pixel that sees a sphere "
+                        "(first vertex specular): expected exactly 0")
     for pass_name in ("Glossy Direct", "Glossy Indirect"):
         worst = float(np.abs(test[pass_name][clear]).max())
         if worst != 0.0:
-            failures.append(f"1: {pass_name} is {worst:.4g} on a pixel that sees a diffuse "
-                            "wall: expected exactly 0")
+            checks.fail(f"1: {pass_name} is {worst:.4g} on a pixel that sees a diffuse "
+                        "wall: expected exactly 0")
 
 # ---- 2. the caustic ----------------------------------------------------------------
     caustic_pass = test[opts.caustic_pass]
@@ -185,11 +185,11 @@ if not opts.cycles_seed_check:
           f"{c_spot / max(c_control, 1e-12):.1f}); Diffuse Direct on the spot {d_spot:.4f} "
           f"(caustic / direct {c_spot / max(d_spot, 1e-12):.1f})")
     if not c_spot > SPOT_OVER_CONTROL * c_control:
-        failures.append(f"2: {opts.caustic_pass} on the spot {c_spot:.4f} is not "
-                        f"{SPOT_OVER_CONTROL:g} x the control region's {c_control:.4f}")
+        checks.fail(f"2: {opts.caustic_pass} on the spot {c_spot:.4f} is not "
+                    f"{SPOT_OVER_CONTROL:g} x the control region's {c_control:.4f}")
     if not c_spot > SPOT_OVER_DIRECT * d_spot:
-        failures.append(f"2: {opts.caustic_pass} on the spot {c_spot:.4f} is not "
-                        f"{SPOT_OVER_DIRECT:g} x Diffuse Direct there ({d_spot:.4f})")
+        checks.fail(f"2: {opts.caustic_pass} on the spot {c_spot:.4f} is not "
+                    f"{SPOT_OVER_DIRECT:g} x Diffuse Direct there ({d_spot:.4f})")
 
 # ---- 3. diffuse light against Cycles -----------------------------------------------------
 cyc_diffuse = (cycles["DiffDir"].astype(np.float64) + cycles["DiffInd"]) * cycles["DiffCol"]
@@ -202,22 +202,22 @@ for what, mask, tol in (("image", None, MEAN_TOL), ("spot", spot, SPOT_MEAN_TOL)
     U.log(f"3: diffuse light, mean over the {what}: Cycles {mc.round(4)}, test {mt.round(4)}, "
           f"ratio {ratio.round(4)} (tolerance {tol:.0%})")
     if (np.abs(ratio - 1.0) > tol).any():
-        failures.append(f"3: diffuse light mean over the {what}: test / Cycles = "
-                        f"{ratio.round(4)}, tolerance {tol:.0%}")
+        checks.fail(f"3: diffuse light mean over the {what}: test / Cycles = "
+                    f"{ratio.round(4)}, tolerance {tol:.0%}")
 block = U.rel_mse(U.block_mean(test_diffuse, BLOCK), U.block_mean(cyc_diffuse, BLOCK))
 U.log(f"3: diffuse light relMSE per pixel {U.rel_mse(test_diffuse, cyc_diffuse):.3e}, on "
       f"{BLOCK}x{BLOCK} blocks {block:.3e} (tolerance {BLOCK_RELMSE_TOL:.0e})")
 if block > BLOCK_RELMSE_TOL:
-    failures.append(f"3: diffuse light relMSE on {BLOCK}x{BLOCK} blocks {block:.3e} > "
-                    f"{BLOCK_RELMSE_TOL:.0e}")
+    checks.fail(f"3: diffuse light relMSE on {BLOCK}x{BLOCK} blocks {block:.3e} > "
+                f"{BLOCK_RELMSE_TOL:.0e}")
 
 if not opts.cycles_seed_check:
     # ---- 4. the diffuse colour ------------------------------------------------------
     ratio = mean(test["DiffCol"]) / mean(cycles["DiffCol"])
     U.log(f"4: DiffCol mean Strata / Cycles {ratio.round(5)}")
     if (np.abs(ratio - 1.0) > COLOR_MEAN_TOL).any():
-        failures.append(f"4: DiffCol mean Strata / Cycles = {ratio.round(5)}, tolerance "
-                        f"{COLOR_MEAN_TOL:.1%}")
+        checks.fail(f"4: DiffCol mean Strata / Cycles = {ratio.round(5)}, tolerance "
+                    f"{COLOR_MEAN_TOL:.1%}")
 
     # ---- 5. Strata's Cycles-compatible passes recombine ----------------------------------
     recombined = (test["DiffDir"].astype(np.float64) + test["DiffInd"]) * test["DiffCol"]
@@ -230,7 +230,7 @@ if not opts.cycles_seed_check:
           f"{int(bad.any(axis=-1).sum())} of {RES * RES} pixels differ")
     if bad.any():
         y, x, c = (int(i) for i in np.argwhere(bad)[0])
-        failures.append(
+        checks.fail(
             f"5: Strata's (DiffDir + DiffInd) x DiffCol differs from its Diffuse Direct + "
             f"Diffuse Indirect + Caustic at {int(bad.any(axis=-1).sum())} of {RES * RES} pixels "
             f"(first x={x} y={y}: {recombined[y, x, c]:.5g} against {exact[y, x, c]:.5g}, "
@@ -247,7 +247,7 @@ if not opts.cycles_seed_check:
           f"{mean(exact).round(4)}, {int(bad.any(axis=-1).sum())} of {RES * RES} pixels differ")
     if bad.any():
         y, x, c = (int(i) for i in np.argwhere(bad)[0])
-        failures.append(
+        checks.fail(
             f"6: Strata's glossy + transmission light passes x their Color differ from its "
             f"Glossy Direct + Glossy Indirect at {int(bad.any(axis=-1).sum())} of {RES * RES} "
             f"pixels (first x={x} y={y}: {recombined[y, x, c]:.5g} against {exact[y, x, c]:.5g}); "
@@ -266,5 +266,5 @@ if not opts.cycles_seed_check:
     U.log(f"   Strata Glossy Direct + Glossy Indirect mean "
           f"{mean(test['Glossy Direct'] + test['Glossy Indirect']).round(4)}")
 
-U.check(not failures, "\n".join(failures))
+checks.finish(separator="\n")
 U.log("passed")

@@ -67,12 +67,12 @@ err = np.abs(composite - expected)
 bad = err > 1e-5 * (np.abs(composite) + np.abs(expected)) + 1e-6
 U.log(f"composite against the relighting formula (caustic x {opts.expect_gain:g}): largest "
       f"difference {err.max():.3g}, {int(bad.sum())} pixel channels out of tolerance")
-failures = []
+checks = U.Checks()
 if bad.any():
     y, x, c = (int(i) for i in np.argwhere(bad)[0])
-    failures.append(f"composite differs from the relighting formula at {int(bad.sum())} pixel "
-                    f"channels, first x={x} y={y}: {composite[y, x, c]:.6g} against "
-                    f"{expected[y, x, c]:.6g}")
+    checks.fail(f"composite differs from the relighting formula at {int(bad.sum())} pixel "
+                f"channels, first x={x} y={y}: {composite[y, x, c]:.6g} against "
+                f"{expected[y, x, c]:.6g}")
 
 # Regions from the geometry (see test_caustic.py).
 import bpy  # noqa: E402
@@ -95,8 +95,8 @@ back_ratio = composite[back].mean(axis=0) / combined[back].mean(axis=0)
 U.log(f"composite / Combined: caustic spot {spot_ratio.round(3)} ({int(spot.sum())} px), back "
       f"wall {back_ratio.round(3)} ({int(back.sum())} px)")
 if not (spot_ratio > 1.5).all():
-    failures.append(f"the caustic spot is not brighter by > 50 % in the composite: {spot_ratio}")
+    checks.fail(f"the caustic spot is not brighter by > 50 % in the composite: {spot_ratio}")
 if not back_ratio[2] < 1.0:
-    failures.append(f"the back wall's blue is not darker in the composite: {back_ratio}")
-U.check(not failures, "\n".join(failures))
+    checks.fail(f"the back wall's blue is not darker in the composite: {back_ratio}")
+checks.finish(separator="\n")
 U.log("passed")

@@ -14,9 +14,7 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import strata_test_utils as U  # noqa: E402
 
-engine = (U.args() or ["STRATA"])[0]
-if engine == "STRATA":
-    U.require_strata()
+engine = U.engine_arg()
 scene = U.open_cornell()
 U.matched_settings.apply(scene, samples=32, seed=0, resolution=(128, 128), threads=2)
 a, seconds = U.render(scene, engine)

@@ -58,7 +58,7 @@ CUSTOM = {
 BROKEN_NAME, BROKEN_EXPRESSION, BROKEN_POSITION = "Broken", ("C D L" if WRONG else "C D (L"), 6
 
 U.require_strata()
-failures = []
+checks = U.Checks()
 
 
 def open_scene():
@@ -85,8 +85,8 @@ def same(a, b, what):
     U.log(f"{what}: largest difference {err.max():.3g}")
     if bad.any():
         y, x, c = (int(i) for i in np.argwhere(bad)[0])
-        failures.append(f"{what}: differ at {int(bad.sum())} pixel channels, first x={x} y={y}: "
-                        f"{a[y, x, c]:.7g} against {b[y, x, c]:.7g}")
+        checks.fail(f"{what}: differ at {int(bad.sum())} pixel channels, first x={x} y={y}: "
+                    f"{a[y, x, c]:.7g} against {b[y, x, c]:.7g}")
 
 
 # ---- custom passes render ------------------------------------------------------------
@@ -104,7 +104,7 @@ sockets = {s.name for s in node.outputs if s.enabled}
 missing = [n for n in CUSTOM if n not in sockets]
 U.log(f"Render Layers sockets: {sorted(sockets)}")
 if missing:
-    failures.append(f"no compositor socket for {missing} (sockets: {sorted(sockets)})")
+    checks.fail(f"no compositor socket for {missing} (sockets: {sorted(sockets)})")
 
 passes, seconds, exr = U.render_multilayer(scene, 'STRATA')
 U.log(f"rendered in {seconds:.1f} s: {sorted(passes)}")
@@ -135,16 +135,16 @@ excess = float((spec - glossy - REL_TOLERANCE * glossy - ABS_TOLERANCE).max())
 U.log(f"'Specular Reflection': max on walls {worst_wall:.3g}, mean on the mirror sphere "
       f"{mirror_mean:.4f}, largest excess over Glossy Direct + Indirect {excess:.3g}")
 if worst_wall != 0.0:
-    failures.append(f"'Specular Reflection' is {worst_wall:.4g} on a diffuse wall pixel")
+    checks.fail(f"'Specular Reflection' is {worst_wall:.4g} on a diffuse wall pixel")
 if not mirror_mean > 0.05:
-    failures.append(f"'Specular Reflection' mean on the mirror sphere {mirror_mean:.4f} <= 0.05")
+    checks.fail(f"'Specular Reflection' mean on the mirror sphere {mirror_mean:.4f} <= 0.05")
 if excess > 0.0:
-    failures.append("'Specular Reflection' exceeds Glossy Direct + Glossy Indirect")
+    checks.fail("'Specular Reflection' exceeds Glossy Direct + Glossy Indirect")
 through = passes["Through Glass"]
 tg, ts = float(through[on_glass].mean()), float(through[spot].mean())
 U.log(f"'Through Glass': mean on the glass sphere {tg:.4f}, on the caustic spot {ts:.4f}")
 if not (tg > 0.0 and ts > 0.0):
-    failures.append(f"'Through Glass' is empty on the glass sphere ({tg}) or the spot ({ts})")
+    checks.fail(f"'Through Glass' is empty on the glass sphere ({tg}) or the spot ({ts})")
 
 # ---- a malformed expression fails the render -------------------------------------------
 scene, layer = open_scene()
@@ -161,10 +161,10 @@ status, output = U.blender_subprocess(["--factory-startup", "--addons", "strata"
 line = next((l for l in output.splitlines() if l.startswith("OPERATOR:")), "OPERATOR: (nothing)")
 U.log(f"render operator: {line}")
 if "RuntimeError" not in line:
-    failures.append(f"the render operator with pass {BROKEN_NAME!r} = {BROKEN_EXPRESSION!r} "
-                    f"did not raise: {line}")
+    checks.fail(f"the render operator with pass {BROKEN_NAME!r} = {BROKEN_EXPRESSION!r} "
+                f"did not raise: {line}")
 elif not expected.search(line):
-    failures.append(f"the render failed without naming the pass and position: {line}")
+    checks.fail(f"the render failed without naming the pass and position: {line}")
 
 out = U.tmp_path("broken_out_")
 status, output = U.blender_subprocess(
@@ -173,12 +173,12 @@ line = next((l for l in output.splitlines() if BROKEN_NAME in l and "position" i
 U.log(f"blender -b -f 1: exit status {status}; message: {line}")
 written = [f for f in os.listdir(os.path.dirname(out)) if f.startswith("broken_out_")]
 if status == 0:
-    failures.append(f"`blender -b broken.blend -f 1` exited 0 with pass {BROKEN_NAME!r} = "
-                    f"{BROKEN_EXPRESSION!r}")
+    checks.fail(f"`blender -b broken.blend -f 1` exited 0 with pass {BROKEN_NAME!r} = "
+                f"{BROKEN_EXPRESSION!r}")
 if line is None or not expected.search(line):
-    failures.append("`blender -b -f 1` did not print the pass name and position")
+    checks.fail("`blender -b -f 1` did not print the pass name and position")
 if written:
-    failures.append(f"`blender -b -f 1` wrote {written} despite the error")
+    checks.fail(f"`blender -b -f 1` wrote {written} despite the error")
 
-U.check(not failures, "\n".join(failures))
+checks.finish(separator="\n")
 U.log("passed")

@@ -36,9 +36,7 @@ import strata_test_utils as U  # noqa: E402
 MEAN_TOLERANCE = 0.03
 BLOCK_RELMSE_TOLERANCE = 5e-4
 
-engine = (U.args() or ["STRATA"])[0]
-if engine == "STRATA":
-    U.require_strata()
+engine = U.engine_arg()
 scene = U.open_cornell()
 U.matched_settings.apply(scene, samples=512, seed=0, resolution=(128, 128), threads=2)
 U.log("settings: " + U.matched_settings.describe(scene))
@@ -46,7 +44,7 @@ cycles, test = U.render_against_cycles(scene, engine)
 
 lamp = cycles[..., :3].max(axis=2) > 5.0   # the lamp seen directly (radiance ~90)
 U.log(f"{int(lamp.sum())} lamp pixels")
-failures = []
+checks = U.Checks()
 for what, mask in (("whole image", np.ones_like(lamp)), ("without the lamp", ~lamp)):
     mc = U.rgb(cycles)[mask].mean(axis=0)
     mt = U.rgb(test)[mask].mean(axis=0)
@@ -54,13 +52,13 @@ for what, mask in (("whole image", np.ones_like(lamp)), ("without the lamp", ~la
     U.log(f"mean RGB {what}: Cycles {mc.round(4)}, {engine} {mt.round(4)}, "
           f"ratio {ratio.round(4)}")
     if (np.abs(ratio - 1.0) > MEAN_TOLERANCE).any():
-        failures.append(f"mean brightness {what}: {engine}/Cycles = {ratio.round(4)} "
-                        f"(tolerance {MEAN_TOLERANCE:.0%})")
+        checks.fail(f"mean brightness {what}: {engine}/Cycles = {ratio.round(4)} "
+                    f"(tolerance {MEAN_TOLERANCE:.0%})")
 
 block = U.rel_mse(U.block_mean(test, 4), U.block_mean(cycles, 4))
 U.log(f"relMSE per pixel {U.rel_mse(test, cycles):.3e}, on 4x4 blocks {block:.3e} "
       f"(tolerance {BLOCK_RELMSE_TOLERANCE:.1e})")
 if block > BLOCK_RELMSE_TOLERANCE:
-    failures.append(f"relMSE on 4x4 blocks {block:.3e} > {BLOCK_RELMSE_TOLERANCE:.1e}")
-U.check(not failures, "; ".join(failures))
+    checks.fail(f"relMSE on 4x4 blocks {block:.3e} > {BLOCK_RELMSE_TOLERANCE:.1e}")
+checks.finish()
 U.log("passed")

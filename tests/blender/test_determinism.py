@@ -28,9 +28,7 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import strata_test_utils as U  # noqa: E402
 
-engine = (U.args() or ["STRATA"])[0]
-if engine == "STRATA":
-    U.require_strata()
+engine = U.engine_arg()
 scene = U.open_cornell()
 
 
@@ -53,18 +51,18 @@ one = render(1, 0)
 other_seed = render(2, 1)
 
 n = two.shape[0] * two.shape[1]
-failures = []
+checks = U.Checks()
 d = differing(two, two_again)
 if d:
-    failures.append(f"the same render twice differs in {d} of {n} pixels")
+    checks.fail(f"the same render twice differs in {d} of {n} pixels")
 d = differing(two, one)
 if d:
-    failures.append(f"2 threads and 1 thread differ in {d} of {n} pixels "
-                    f"(max abs difference {np.abs(two - one).max():.3e})")
+    checks.fail(f"2 threads and 1 thread differ in {d} of {n} pixels "
+                f"(max abs difference {np.abs(two - one).max():.3e})")
 d = differing(two, other_seed)
 U.log(f"seed 0 and seed 1 differ in {d} of {n} pixels")
 if d <= n // 2:
-    failures.append(f"seeds 0 and 1 differ in only {d} of {n} pixels")
+    checks.fail(f"seeds 0 and 1 differ in only {d} of {n} pixels")
 
 caustic_loads = []
 for threads in (2, 1, 2, 1):
@@ -76,6 +74,6 @@ for threads in (2, 1, 2, 1):
 for k, a in enumerate(caustic_loads[1:], start=2):
     d = differing(caustic_loads[0], a)
     if d:
-        failures.append(f"caustic.blend's load {k} renders {d} of {n} pixels unlike its first load")
-U.check(not failures, "; ".join(failures))
+        checks.fail(f"caustic.blend's load {k} renders {d} of {n} pixels unlike its first load")
+checks.finish()
 U.log("passed")

@@ -28,7 +28,6 @@ import math
 import os
 import sys
 
-import bmesh
 import bpy
 import numpy as np
 
@@ -46,32 +45,11 @@ U.require_strata()
 
 
 def uv_sphere(name, location, material):
-    mesh = bpy.data.meshes.new(name)
-    bm = bmesh.new()
-    bmesh.ops.create_uvsphere(bm, u_segments=10, v_segments=6, radius=1.0)
-    bm.to_mesh(mesh)
-    bm.free()
-    for poly in mesh.polygons:
-        poly.use_smooth = True
-    mesh.materials.append(material)
-    ob = bpy.data.objects.new(name, mesh)
-    ob.location = location
-    bpy.context.scene.collection.objects.link(ob)
-    return ob
+    return U.uv_sphere(name, location, material, radius=1.0, u_segments=10, v_segments=6)
 
 
 def mirror_material():
-    mat = bpy.data.materials.new("Mirror")
-    mat.use_nodes = True
-    nodes = mat.node_tree.nodes
-    nodes.clear()
-    glossy = nodes.new("ShaderNodeBsdfGlossy")
-    glossy.distribution = 'GGX'
-    glossy.inputs["Color"].default_value = (1.0, 1.0, 1.0, 1.0)
-    glossy.inputs["Roughness"].default_value = 0.0
-    out = nodes.new("ShaderNodeOutputMaterial")
-    mat.node_tree.links.new(glossy.outputs["BSDF"], out.inputs["Surface"])
-    return mat
+    return U.bsdf_material("Mirror", "ShaderNodeBsdfGlossy", Color=(1.0, 1.0, 1.0, 1.0), Roughness=0.0)
 
 
 def build_scene():
@@ -96,9 +74,7 @@ def build_scene():
 
 def render(scene, engine, seed):
     U.matched_settings.apply(scene, samples=SAMPLES, seed=seed, resolution=(RESOLUTION, RESOLUTION), threads=2)
-    scene.cycles.blur_glossy = BLENDER_DEFAULT_FILTER_GLOSSY
-    if hasattr(scene.strata, "blur_glossy"):
-        scene.strata.blur_glossy = BLENDER_DEFAULT_FILTER_GLOSSY
+    U.set_filter_glossy(scene, BLENDER_DEFAULT_FILTER_GLOSSY)
     image, seconds = U.render(scene, engine)
     U.log(f"{engine} seed {seed}: {seconds:.2f} s")
     return U.rgb(image).mean(axis=-1)
@@ -120,15 +96,15 @@ def main():
     U.log(f"diffuse sphere ({region.sum()} pixels): brightest Cycles {peak_cycles:.3f}, "
           f"Strata {peak_strata:.3f}; mean Strata / Cycles {mean_ratio:.4f}, Cycles seed 1 / seed 0 "
           f"{1 + noise:.4f}; image mean Strata / Cycles {image_ratio:.4f}")
-    failures = []
+    checks = U.Checks()
     if peak_strata > MAX_PEAK_RATIO * peak_cycles:
-        failures.append(f"a diffuse-sphere pixel of {peak_strata:.2f} where Cycles' brightest is "
-                        f"{peak_cycles:.2f}: the mirror was not blurred after the diffuse bounce")
+        checks.fail(f"a diffuse-sphere pixel of {peak_strata:.2f} where Cycles' brightest is "
+                    f"{peak_cycles:.2f}: the mirror was not blurred after the diffuse bounce")
     if abs(mean_ratio - 1) > 3 * noise + 0.005:
-        failures.append(f"diffuse sphere mean ratio {mean_ratio:.4f} (Cycles against itself {1 + noise:.4f})")
+        checks.fail(f"diffuse sphere mean ratio {mean_ratio:.4f} (Cycles against itself {1 + noise:.4f})")
     if abs(image_ratio - 1) > IMAGE_MEAN_TOLERANCE:
-        failures.append(f"image mean ratio {image_ratio:.4f}")
-    U.check(not failures, "; ".join(failures))
+        checks.fail(f"image mean ratio {image_ratio:.4f}")
+    checks.finish()
     U.log("OK")
 
 

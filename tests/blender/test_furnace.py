@@ -29,11 +29,9 @@ import strata_test_utils as U  # noqa: E402
 MEAN_TOLERANCE = 0.01
 BLOCK_TOLERANCE = 0.05
 
-engine = (U.args() or ["STRATA"])[0]
-if engine == "STRATA":
-    U.require_strata()
+engine = U.engine_arg()
 
-failures = []
+checks = U.Checks()
 
 
 def measure(name, scene, expected, samples, bounces):
@@ -49,9 +47,9 @@ def measure(name, scene, expected, samples, bounces):
           f"(error {mean / expected - 1:+.3%}), worst 8x8 block {worst:.2%}, "
           f"{samples} spp, {seconds:.2f} s")
     if abs(mean / expected - 1.0) > MEAN_TOLERANCE:
-        failures.append(f"{name}: mean {mean:.5f} != {expected:.5f} within {MEAN_TOLERANCE:.0%}")
+        checks.fail(f"{name}: mean {mean:.5f} != {expected:.5f} within {MEAN_TOLERANCE:.0%}")
     if worst > BLOCK_TOLERANCE:
-        failures.append(f"{name}: an 8x8 block is off by {worst:.2%} (> {BLOCK_TOLERANCE:.0%})")
+        checks.fail(f"{name}: an 8x8 block is off by {worst:.2%} (> {BLOCK_TOLERANCE:.0%})")
 
 
 for n, samples in ((2, 64), (64, 128)):
@@ -64,5 +62,5 @@ scene = U.build_white_furnace()
 measure("white furnace", scene, 1.0, 64,
         dict(max_bounces=12, diffuse_bounces=4, glossy_bounces=4, transmission_bounces=12))
 
-U.check(not failures, "; ".join(failures))
+checks.finish()
 U.log("passed")

@@ -26,7 +26,6 @@ import math
 import os
 import sys
 
-import bmesh
 import bpy
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -42,32 +41,8 @@ LIGHT = (("DiffInd", "DiffCol"), ("GlossInd", "GlossCol"), ("TransInd", "TransCo
 U.require_strata()
 
 
-def bsdf_material(name, node_type, **inputs):
-    mat = bpy.data.materials.new(name)
-    mat.use_nodes = True
-    nodes = mat.node_tree.nodes
-    nodes.clear()
-    node = nodes.new(node_type)
-    node.distribution = 'GGX'
-    for socket, value in inputs.items():
-        node.inputs[socket].default_value = value
-    out = nodes.new("ShaderNodeOutputMaterial")
-    mat.node_tree.links.new(node.outputs["BSDF"], out.inputs["Surface"])
-    return mat
-
-
 def sphere(name, location, material):
-    mesh = bpy.data.meshes.new(name)
-    bm = bmesh.new()
-    bmesh.ops.create_uvsphere(bm, u_segments=32, v_segments=16, radius=0.8)
-    bm.to_mesh(mesh)
-    bm.free()
-    for poly in mesh.polygons:
-        poly.use_smooth = True
-    mesh.materials.append(material)
-    ob = bpy.data.objects.new(name, mesh)
-    ob.location = location
-    bpy.context.scene.collection.objects.link(ob)
+    U.uv_sphere(name, location, material, radius=0.8, u_segments=32, v_segments=16)
 
 
 def wall(name, location, rotation, material, half=2.0):
@@ -96,9 +71,9 @@ def build_scene():
     lamp_ob.location = (0, 0, 3.99)
     scene.collection.objects.link(lamp_ob)
     sphere("Glass", (-0.9, 0.2, 0.8),
-           bsdf_material("Glass", "ShaderNodeBsdfGlass", Roughness=0.0, IOR=1.5))
+           U.bsdf_material("Glass", "ShaderNodeBsdfGlass", Roughness=0.0, IOR=1.5))
     sphere("Mirror", (0.9, 0.8, 0.8),
-           bsdf_material("Mirror", "ShaderNodeBsdfGlossy", Roughness=0.0, Color=(1.0, 1.0, 1.0, 1.0)))
+           U.bsdf_material("Mirror", "ShaderNodeBsdfGlossy", Roughness=0.0, Color=(1.0, 1.0, 1.0, 1.0)))
     # Looking slightly down: the lamp itself is out of view.
     aimed_camera(scene, (0, -7.0, 2.0), (0, 0, 1.2), 50)
     return scene
@@ -107,9 +82,7 @@ def build_scene():
 def render(scene, engine, seed):
     U.matched_settings.apply(scene, samples=SAMPLES, seed=seed, resolution=(RESOLUTION, RESOLUTION), threads=2,
                              bounces=U.matched_settings.DEFAULT_BOUNCES)
-    scene.cycles.blur_glossy = BLENDER_DEFAULT_FILTER_GLOSSY
-    if hasattr(scene.strata, "blur_glossy"):
-        scene.strata.blur_glossy = BLENDER_DEFAULT_FILTER_GLOSSY
+    U.set_filter_glossy(scene, BLENDER_DEFAULT_FILTER_GLOSSY)
     scene.render.use_compositing = False
     layer = bpy.context.view_layer
     for name in ("diffuse", "glossy", "transmission"):
@@ -127,15 +100,15 @@ def main():
     cycles = render(scene, 'CYCLES', 0)
     cycles_1 = render(scene, 'CYCLES', 1)
     strata = render(scene, 'STRATA', 0)
-    failures = []
+    checks = U.Checks()
     for key in cycles:
         ratio = strata[key] / cycles[key]
         noise = cycles_1[key] / cycles[key]
         U.log(f"{key}: Strata {strata[key]:.5f}, Cycles {cycles[key]:.5f}: ratio {ratio:.4f} "
               f"(Cycles against itself {noise:.4f})")
         if abs(ratio - 1) > TOLERANCE + 3 * abs(noise - 1):
-            failures.append(f"{key} Strata / Cycles {ratio:.4f} (Cycles against itself {noise:.4f})")
-    U.check(not failures, "; ".join(failures))
+            checks.fail(f"{key} Strata / Cycles {ratio:.4f} (Cycles against itself {noise:.4f})")
+    checks.finish()
     U.log("OK")
 
 

@@ -32,12 +32,12 @@ def differing(a, b):
 
 
 two = render(2)
-failures = []
+checks = U.Checks()
 for name, other in (("the same render twice", render(2)), ("2 threads and 1 thread", render(1))):
     d = differing(two, other)
     U.log(f"{name}: {d} differing pixels")
     if d:
-        failures.append(f"{name} differ in {d} of {two.shape[0] * two.shape[1]} pixels")
+        checks.fail(f"{name} differ in {d} of {two.shape[0] * two.shape[1]} pixels")
 
 # Pixels inside the red/green overlap (x in [-0.1, 0.1] on the plane z = 0).
 origin, dirs = U.camera_rays(scene, 64, 64)
@@ -47,5 +47,5 @@ r, g = U.rgb(two)[overlap][:, :2].mean(axis=0)
 U.log(f"overlap: {int(overlap.sum())} pixels, mean red {r:.4f}, mean green {g:.4f}")
 U.check(min(r, g) > 0.25 * max(r, g), f"the overlap is not a tie: red {r:.4f}, green {g:.4f}")
 U.check(overlap.sum() > 20, "the overlap is not in view")
-U.check(not failures, "; ".join(failures))
+checks.finish()
 U.log("passed")

@@ -52,12 +52,12 @@ def dropped_triangles(name):
 scene, passes, warnings = render(broken=True)
 U.log("warnings:\n  " + "\n  ".join(warnings))
 U.check_finite_passes(passes, "degenerate scene")
-failures = []
+checks = U.Checks()
 
 
 def expect_warning(text, why):
     if not any(text in w for w in warnings):
-        failures.append(f"no warning containing {text!r} ({why})")
+        checks.fail(f"no warning containing {text!r} ({why})")
 
 
 for name in ("NaNVertexGrid", "SmoothNaNGrid", "ZeroAreaFaces"):
@@ -65,18 +65,18 @@ for name in ("NaNVertexGrid", "SmoothNaNGrid", "ZeroAreaFaces"):
     U.check(dropped > 0, f"{name}: the scene has no bad triangles to drop")
     expect_warning(f"object '{name}': dropped {dropped} of {total} triangles", "mesh defects")
 if not any("'SmoothNaNGrid'" in w and "corner normals" in w for w in warnings):
-    failures.append("no warning about SmoothNaNGrid's corner normals")
+    checks.fail("no warning about SmoothNaNGrid's corner normals")
 for lamp in ("ZeroAreaLamp", "ZeroStrengthLamp"):
     expect_warning(f"light '{lamp}'", "a lamp that emits nothing")
 # The core drops a non-finite sample with a warning: none may have been needed.
-failures += [f"samples were dropped: {w}" for w in warnings if "non-finite" in w]
+checks.fail(*[f"samples were dropped: {w}" for w in warnings if "non-finite" in w])
 for lamp in ("ZeroRadiusLamp", "ZeroRadiusSpot"):
     if any(f"'{lamp}'" in w for w in warnings):
-        failures.append(f"{lamp} is a valid point light but was warned about")
+        checks.fail(f"{lamp} is a valid point light but was warned about")
 
 _, control, control_warnings = render(broken=False)
 U.check(not control_warnings, f"the control scene has warnings: {control_warnings}")
-failures += U.same_within_noise(passes["Combined"], control["Combined"], "against the control",
-                                MEAN_TOLERANCE, BLOCK_RELMSE_TOLERANCE)
-U.check(not failures, "; ".join(failures))
+checks.fail(*U.same_within_noise(passes["Combined"], control["Combined"], "against the control",
+                                  MEAN_TOLERANCE, BLOCK_RELMSE_TOLERANCE))
+checks.finish()
 U.log("passed")

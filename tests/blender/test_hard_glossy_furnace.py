@@ -58,25 +58,25 @@ def mean_inside(engine, segments, roughness, mode="VALID_REFLECTION"):
 
 
 if __name__ == "__main__":
-    failures = []
+    checks = U.Checks()
     for roughness in ROUGHNESS:
         reference = mean_inside("STRATA", 96, roughness)
         if abs(reference - 1) > REFERENCE_TOLERANCE:
-            failures.append(f"96 segments, roughness {roughness}: mean {reference:.4f} not within "
-                            f"{REFERENCE_TOLERANCE} of 1")
+            checks.fail(f"96 segments, roughness {roughness}: mean {reference:.4f} not within "
+                        f"{REFERENCE_TOLERANCE} of 1")
         for segments in (8, 12):
             cycles = mean_inside("CYCLES", segments, roughness)
             for mode in ("VALID_REFLECTION", "CONSISTENT"):
                 strata = mean_inside("STRATA", segments, roughness, mode)
                 if strata < cycles - CYCLES_MARGIN:
-                    failures.append(f"{segments} segments, roughness {roughness}, {mode}: Strata {strata:.4f} "
-                                    f"loses more than Cycles ({cycles:.4f})")
+                    checks.fail(f"{segments} segments, roughness {roughness}, {mode}: Strata {strata:.4f} "
+                                f"loses more than Cycles ({cycles:.4f})")
                 if (segments, roughness, mode) == (8, 0.6, "VALID_REFLECTION"):
                     bent = strata
                 if (segments, roughness, mode) == (8, 0.6, "CONSISTENT"):
                     consistent = strata
     if not bent < consistent - 0.002:
-        failures.append(f"8 segments, roughness 0.6: bent normals {bent:.4f} against consistent "
-                        f"{consistent:.4f}: the scene no longer shows the light the consistent normals keep")
-    U.check(not failures, "; ".join(failures))
+        checks.fail(f"8 segments, roughness 0.6: bent normals {bent:.4f} against consistent "
+                    f"{consistent:.4f}: the scene no longer shows the light the consistent normals keep")
+    checks.finish()
     U.log("passed")

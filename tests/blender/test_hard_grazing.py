@@ -26,7 +26,7 @@ TOLERANCE = 1e-3
 WIDTH, HEIGHT = 96, 64
 
 U.require_strata()
-failures = []
+checks = U.Checks()
 cases = [(kind, telephoto, watertight) for watertight in (False, True)
          for kind, telephoto in (("plane", False), ("mirror", False), ("plane", True), ("mirror", True))]
 for kind, telephoto, watertight in cases:
@@ -71,6 +71,6 @@ for kind, telephoto, watertight in cases:
     for what, value in (("pixel", pixel_dev), ("sky", sky_dev), ("row mean", row_dev),
                         ("column mean", col_dev), ("periodic amplitude", periodic)):
         if value > TOLERANCE:
-            failures.append(f"{kind}, {view}: {what} deviation {value:.2e} > {TOLERANCE:.0e}")
-U.check(not failures, "; ".join(failures))
+            checks.fail(f"{kind}, {view}: {what} deviation {value:.2e} > {TOLERANCE:.0e}")
+checks.finish()
 U.log("passed")

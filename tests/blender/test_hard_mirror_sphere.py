@@ -80,7 +80,7 @@ def measure(name, segments, mode="VALID_REFLECTION"):
 
 
 if __name__ == "__main__":  # test_hard_glossy_furnace.py imports force_shading_normals
-    failures = []
+    checks = U.Checks()
     reference = measure("96-segment sphere (reference)", 96)
     bent = measure("12-segment sphere, normals bent as Cycles bends them", 12)
     consistent = measure("12-segment sphere, consistent normals", 12, "CONSISTENT")
@@ -90,11 +90,11 @@ if __name__ == "__main__":  # test_hard_glossy_furnace.py imports force_shading_
                                         ("12 segments, consistent", consistent)):
         for kind, value in (("near-black", black), ("dimmed", dimmed)):
             if value > MAX_NEAR_BLACK_FRACTION:
-                failures.append(f"{what}: {kind} fraction {value:.4%} > {MAX_NEAR_BLACK_FRACTION:.1%}")
+                checks.fail(f"{what}: {kind} fraction {value:.4%} > {MAX_NEAR_BLACK_FRACTION:.1%}")
         if abs(mean - 1) > MEAN_TOLERANCE:
-            failures.append(f"{what}: mean inside {mean:.4f} not within {MEAN_TOLERANCE:.0%} of 1")
+            checks.fail(f"{what}: mean inside {mean:.4f} not within {MEAN_TOLERANCE:.0%} of 1")
     if dimmed_off < MIN_RIM_WITHOUT_FIX:
-        failures.append(f"with the interpolated normals unbent the dimmed fraction is only {dimmed_off:.4%}: "
-                        "the scene no longer shows the artefact it tests")
-    U.check(not failures, "; ".join(failures))
+        checks.fail(f"with the interpolated normals unbent the dimmed fraction is only {dimmed_off:.4%}: "
+                    "the scene no longer shows the artefact it tests")
+    checks.finish()
     U.log("passed")

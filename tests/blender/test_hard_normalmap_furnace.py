@@ -75,33 +75,33 @@ def measure(engine, tilt, mode='CYCLES', samples=64):
     return mean, dark, low
 
 
-failures = []
+checks = U.Checks()
 for engine in ("STRATA", "CYCLES"):
     flat_mean, _, _ = measure(engine, 0)
     if abs(flat_mean - 1) > FLAT_TOLERANCE:
-        failures.append(f"{engine}, flat map: mean {flat_mean:.4f} not within {FLAT_TOLERANCE:.0%} of 1")
+        checks.fail(f"{engine}, flat map: mean {flat_mean:.4f} not within {FLAT_TOLERANCE:.0%} of 1")
 mean, dark, _ = measure("STRATA", 80)
 cycles_mean, _, _ = measure("CYCLES", 80)
 if dark > 0:
-    failures.append(f"80-degree map: {dark:.4%} of the pixels below {DARK}")
+    checks.fail(f"80-degree map: {dark:.4%} of the pixels below {DARK}")
 if abs(mean / cycles_mean - 1) > CYCLES_TOLERANCE:
-    failures.append(f"80-degree map: mean {mean:.4f} against Cycles' {cycles_mean:.4f} "
-                    f"(more than {CYCLES_TOLERANCE:.0%} apart)")
+    checks.fail(f"80-degree map: mean {mean:.4f} against Cycles' {cycles_mean:.4f} "
+                f"(more than {CYCLES_TOLERANCE:.0%} apart)")
 
 # Microfacet normal mapping (scene.strata.normal_map_mode = 'MICROFACET') conserves
 # energy: close to 1 everywhere.
 mf_mean, _, mf_low = measure("STRATA", 80, 'MICROFACET', MICROFACET_SAMPLES)
 if mf_mean < MICROFACET_MEAN:
-    failures.append(f"microfacet, 80-degree map: mean {mf_mean:.4f} below {MICROFACET_MEAN}")
+    checks.fail(f"microfacet, 80-degree map: mean {mf_mean:.4f} below {MICROFACET_MEAN}")
 if mf_low < MICROFACET_MIN:
-    failures.append(f"microfacet, 80-degree map: a pixel at {mf_low:.3f}, below {MICROFACET_MIN}")
+    checks.fail(f"microfacet, 80-degree map: a pixel at {mf_low:.3f}, below {MICROFACET_MIN}")
 # At strength 0 the microsurface is the plain surface: the same image as without the map.
 zero, _ = U.render(prepare(80, 'MICROFACET', strength=0.0), "STRATA")
 plain, _ = U.render(prepare(80, 'MICROFACET', mapped=False), "STRATA")
 difference = float(np.abs(U.rgb(zero) - U.rgb(plain)).max())
 U.log(f"microfacet, strength 0 against no map: largest difference {difference:.2e}")
 if difference > 1e-6:
-    failures.append(f"microfacet, strength 0: differs from the render without the map by {difference:.2e}")
+    checks.fail(f"microfacet, strength 0: differs from the render without the map by {difference:.2e}")
 # Under a sun the white Lambertian microsurface is a white Lambertian around the
 # unmapped normal (bsdf/microfacet_normal_map.h): the same image as the flat plane,
 # through next-event estimation and MIS as well as BSDF sampling.
@@ -119,12 +119,11 @@ def add_sun(scene):
 lit, _ = U.render(add_sun(prepare(80, 'MICROFACET', samples=MICROFACET_SAMPLES)), "STRATA")
 lit_plain, _ = U.render(add_sun(prepare(80, 'MICROFACET', mapped=False, samples=MICROFACET_SAMPLES)), "STRATA")
 lit_ratio = float(luminance(lit).mean() / luminance(lit_plain).mean())
-blocks = lambda img: luminance(img).reshape(24, 4, 24, 4).mean(axis=(1, 3))
-block_error = float(np.abs(blocks(lit) / blocks(lit_plain) - 1).max())
+block_error = float(np.abs(U.block_mean(luminance(lit), 4) / U.block_mean(luminance(lit_plain), 4) - 1).max())
 U.log(f"microfacet, 80-degree map under a sun: mean {luminance(lit).mean():.4f} against the plain plane's "
       f"{luminance(lit_plain).mean():.4f} (ratio {lit_ratio:.4f}), largest 4 x 4-block deviation {block_error:.2%}")
 if abs(lit_ratio - 1) > LIT_TOLERANCE or block_error > LIT_BLOCK_TOLERANCE:
-    failures.append(f"microfacet under a sun: ratio {lit_ratio:.4f}, block deviation {block_error:.2%} "
-                    f"(tolerances {LIT_TOLERANCE:.0%}, {LIT_BLOCK_TOLERANCE:.0%})")
-U.check(not failures, "; ".join(failures))
+    checks.fail(f"microfacet under a sun: ratio {lit_ratio:.4f}, block deviation {block_error:.2%} "
+                f"(tolerances {LIT_TOLERANCE:.0%}, {LIT_BLOCK_TOLERANCE:.0%})")
+checks.finish()
 U.log("passed")

@@ -73,7 +73,7 @@ if __name__ == "__main__":
     cycles, _ = U.render(scene, 'CYCLES')
     rim, inside = bands(cycles[..., 3])
     reference = sums(cycles, rim, inside)
-    failures = []
+    checks = U.Checks()
     for mode in ("VALID_REFLECTION", "CONSISTENT"):
         force_shading_normals(mode)
         image, seconds = U.render(scene, 'STRATA')
@@ -84,10 +84,10 @@ if __name__ == "__main__":
         if mode == "VALID_REFLECTION":
             for what, ratio in zip(("rim", "inside"), ratios):
                 if abs(ratio - 1) > RIM_TOLERANCE:
-                    failures.append(f"{what}: {ratio:.4f} of Cycles' (tolerance {RIM_TOLERANCE:.0%})")
+                    checks.fail(f"{what}: {ratio:.4f} of Cycles' (tolerance {RIM_TOLERANCE:.0%})")
         elif not ratios[0] < 1 - RIM_TOLERANCE:
-            failures.append(f"consistent normals' rim {ratios[0]:.4f} of Cycles': the scene no longer shows "
-                            "how the normal's bending changes the rim")
+            checks.fail(f"consistent normals' rim {ratios[0]:.4f} of Cycles': the scene no longer shows "
+                        "how the normal's bending changes the rim")
     force_shading_normals("VALID_REFLECTION")
-    U.check(not failures, "; ".join(failures))
+    checks.finish()
     U.log("passed")

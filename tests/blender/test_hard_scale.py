@@ -33,10 +33,10 @@ def render(scale=1.0, offset=(0.0, 0.0, 0.0), seed=0):
 reference = render()
 noise = U.rel_mse(U.block_mean(render(seed=1), 4), U.block_mean(reference, 4))
 U.log(f"two seeds at the origin: block relMSE {noise:.2e}")
-failures = []
+checks = U.Checks()
 for name, scale, offset in (("moved to 1e5", 1.0, (1e5, -1e5, 1e5)), ("scale 1e-4", 1e-4, (0, 0, 0)),
                             ("scale 1e4", 1e4, (0, 0, 0)), ("scale 1e-4 at 1e3", 1e-4, (1e3, 0, 0))):
-    failures += U.same_within_noise(render(scale, offset), reference, name, MEAN_TOLERANCE,
-                                    BLOCK_RELMSE_TOLERANCE)
-U.check(not failures, "; ".join(failures))
+    checks.fail(*U.same_within_noise(render(scale, offset), reference, name, MEAN_TOLERANCE,
+                                      BLOCK_RELMSE_TOLERANCE))
+checks.finish()
 U.log("passed")

@@ -137,15 +137,15 @@ def measure(label, geometry_offset):
 if __name__ == "__main__":  # test_hard_terminator_shading.py and test_hard_normalmap_terminator.py import from here
     off = measure("off", 0.0)
     on = measure("on", 0.1)
-    failures = []
+    checks = U.Checks()
     if off[0] < MIN_DARK_STEPS_WITHOUT:
-        failures.append(f"without the offset only {off[0]:.2%} dark steps: the scene no longer shows the artefact")
+        checks.fail(f"without the offset only {off[0]:.2%} dark steps: the scene no longer shows the artefact")
     if on[0] > MAX_DARK_STEPS:
-        failures.append(f"with the offset {on[0]:.2%} dark steps > {MAX_DARK_STEPS:.0%}")
+        checks.fail(f"with the offset {on[0]:.2%} dark steps > {MAX_DARK_STEPS:.0%}")
     if on[1] > MAX_SPREAD:
-        failures.append(f"with the offset the spread is {on[1]:.3f} > {MAX_SPREAD}")
+        checks.fail(f"with the offset the spread is {on[1]:.3f} > {MAX_SPREAD}")
     for label, result in (("off", off), ("on", on)):
         if abs(result[2] - 1) > LIT_TOLERANCE:
-            failures.append(f"{label}: lit side at {result[2]:.4f} of its expected value")
-    U.check(not failures, "; ".join(failures))
+            checks.fail(f"{label}: lit side at {result[2]:.4f} of its expected value")
+    checks.finish()
     U.log("passed")

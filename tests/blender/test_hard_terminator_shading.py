@@ -61,7 +61,7 @@ def binned_means(engine, shading_offset):
     return means, counts
 
 
-failures = []
+checks = U.Checks()
 base = {engine: binned_means(engine, 0.0) for engine in ("STRATA", "CYCLES")}
 counts = base["CYCLES"][1]
 used = counts >= MIN_PIXELS
@@ -81,12 +81,12 @@ for offset in OFFSETS:
           + f"; largest ratio difference {ratio_error.max():.4f}, largest mean difference "
           f"{mean_error.max():.2%}; bins the offset changes (Cycles): {changed}")
     if ratio_error.max() > RATIO_TOLERANCE:
-        failures.append(f"offset {offset}: Strata's change differs from Cycles' by {ratio_error.max():.4f} "
-                        f"> {RATIO_TOLERANCE}")
+        checks.fail(f"offset {offset}: Strata's change differs from Cycles' by {ratio_error.max():.4f} "
+                    f"> {RATIO_TOLERANCE}")
     if mean_error.max() > MEAN_TOLERANCE:
-        failures.append(f"offset {offset}: a bin mean {mean_error.max():.2%} from Cycles'")
+        checks.fail(f"offset {offset}: a bin mean {mean_error.max():.2%} from Cycles'")
     if changed < MIN_CHANGED_BINS:
-        failures.append(f"offset {offset}: Cycles' image changes in only {changed} bins: the test could not "
-                        "tell an ignored offset")
-U.check(not failures, "; ".join(failures))
+        checks.fail(f"offset {offset}: Cycles' image changes in only {changed} bins: the test could not "
+                    "tell an ignored offset")
+checks.finish()
 U.log("passed")

@@ -51,16 +51,6 @@ def leaf_image():
     return image
 
 
-def node_material(name, build):
-    mat = bpy.data.materials.new(name)
-    mat.use_nodes = True
-    nodes, links = mat.node_tree.nodes, mat.node_tree.links
-    nodes.clear()
-    out = nodes.new("ShaderNodeOutputMaterial")
-    links.new(build(nodes, links).outputs[0], out.inputs["Surface"])
-    return mat
-
-
 def texture(nodes, image):
     node = nodes.new("ShaderNodeTexImage")
     node.image = image
@@ -90,10 +80,8 @@ def principled_card(image):
 
 
 def card(name, mat, location):
-    bpy.ops.mesh.primitive_plane_add(size=1.2, location=location, rotation=(0.0, 0.0, math.radians(20)))
-    ob = bpy.context.object
-    ob.name = name
-    ob.data.materials.append(mat)
+    U.add_mesh(bpy.ops.mesh.primitive_plane_add, name, mat, size=1.2, location=location,
+               rotation=(0.0, 0.0, math.radians(20)))
 
 
 def build_scene(with_floor=True):
@@ -103,53 +91,33 @@ def build_scene(with_floor=True):
     if with_floor:
         bpy.ops.mesh.primitive_plane_add(size=8.0)
         bpy.context.object.data.materials.append(U.diffuse_material("White", (0.8, 0.8, 0.8)))
-    card("MixAlpha", node_material("MixAlpha", mix_card(image, "Alpha")), (-1.0, -0.7, 1.0))
-    card("Principled", node_material("PrincipledAlpha", principled_card(image)), (1.0, -0.7, 1.0))
-    card("MixColor", node_material("MixColor", mix_card(image, "Color")), (0.0, 1.0, 1.0))
+    card("MixAlpha", U.node_material("MixAlpha", mix_card(image, "Alpha")), (-1.0, -0.7, 1.0))
+    card("Principled", U.node_material("PrincipledAlpha", principled_card(image)), (1.0, -0.7, 1.0))
+    card("MixColor", U.node_material("MixColor", mix_card(image, "Color")), (0.0, 1.0, 1.0))
     bpy.ops.object.light_add(type='AREA', location=(0.3, 0.2, 3.0))
     bpy.context.object.data.energy = 300.0
-    bpy.ops.object.camera_add(location=(0.0, 0.0, 6.0))
-    scene.camera = bpy.context.object
-    scene.camera.data.lens = 24.0
+    U.camera_above(scene, 6.0, lens=24.0)
     U.matched_settings.apply(scene, samples=SAMPLES, seed=0, resolution=(RES, RES), threads=2,
                              transparent_bounces=8)
     return scene
 
 
-def blocks(a, k=8):
-    h, w = a.shape[0] // k, a.shape[1] // k
-    return a[:h * k, :w * k, :3].reshape(h, k, w, k, 3).mean(axis=(1, 3))
-
-
-failures = []
-
-
-def check(condition, message):
-    U.log(("ok: " if condition else "FAILED: ") + message)
-    if not condition:
-        failures.append(message)
-
-
 def main():
+    checks = U.Checks()
     scene = build_scene()
-    cycles, strata = U.render_against_cycles(scene, 'STRATA')
-    scene.cycles.seed = 1
-    cycles_other, _ = U.render(scene, 'CYCLES')
+    cycles, strata, cycles_other = U.render_with_cycles_noise(scene)
     ratio = strata[..., :3].mean() / cycles[..., :3].mean()
-    check(abs(ratio - 1) < 0.02, f"image mean Strata / Cycles {ratio:.4f}")
-    noise = np.abs(blocks(cycles_other) - blocks(cycles))
-    worst = np.max(np.abs(blocks(strata) - blocks(cycles)) - (3 * noise.max() + 0.01 * blocks(cycles)))
-    check(worst <= 0, f"8 x 8 blocks within 3x Cycles' own noise (worst excess {worst:+.4f}, "
-                      f"Cycles' noise {noise.max():.4f})")
+    checks.check(abs(ratio - 1) < 0.02, f"image mean Strata / Cycles {ratio:.4f}")
+    U.compare_within_cycles_noise(checks, strata[..., :3], cycles[..., :3], cycles_other[..., :3])
 
     scene = build_scene(with_floor=False)
     scene.render.film_transparent = True
     cycles, strata = U.render_against_cycles(scene, 'STRATA')
     da = float(strata[..., 3].mean() - cycles[..., 3].mean())
-    check(abs(da) < 0.003, f"alpha mean {strata[..., 3].mean():.4f} in Strata, {cycles[..., 3].mean():.4f} in Cycles")
+    checks.check(abs(da) < 0.003,
+                 f"alpha mean {strata[..., 3].mean():.4f} in Strata, {cycles[..., 3].mean():.4f} in Cycles")
 
-    if failures:
-        raise SystemExit(f"{len(failures)} leaf card check(s) failed: " + "; ".join(failures))
+    checks.finish("{count} leaf card check(s) failed: ")
     U.log("leaf cards: all checks passed")
 
 

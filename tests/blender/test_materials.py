@@ -60,9 +60,7 @@ MEAN_TOLERANCE = 0.02
 PER_SPHERE_TOLERANCE = {"plastic smooth": 0.05, "metal 0.7 multiscatter": 0.015, "glass": 0.025,
                    "clearcoat": 0.015}
 
-engine = (U.args() or ["STRATA"])[0]
-if engine == "STRATA":
-    U.require_strata()
+engine = U.engine_arg()
 bpy.ops.wm.open_mainfile(filepath=MATERIALS)
 scene = bpy.context.scene
 U.matched_settings.apply(scene, samples=SAMPLES, seed=0, resolution=RESOLUTION, threads=2)
@@ -72,7 +70,7 @@ U.check(len(regions) == 10, f"{MATERIALS}: {len(regions)} marked spheres, expect
 cycles, test = U.render_against_cycles(scene, engine)
 
 rows = np.arange(RESOLUTION[1])[:, None] * np.ones((1, RESOLUTION[0]), bool)
-failures, worst = [], 0.0
+checks, worst = U.Checks(), 0.0
 for label, mask in regions.items():
     tolerance = PER_SPHERE_TOLERANCE.get(label, MEAN_TOLERANCE)
     centre_row = np.median(np.nonzero(mask)[0])
@@ -84,7 +82,7 @@ for label, mask in regions.items():
         U.log(f"{label:24s} {half:6s} ({int(part.sum())} px): Cycles {mc.round(4)}, "
               f"{engine} {mt.round(4)}, ratio {ratio.round(4)}")
         if (np.abs(ratio - 1.0) > tolerance).any():
-            failures.append(f"{label} ({half}): {engine}/Cycles = {ratio.round(4)}, tolerance {tolerance}")
+            checks.fail(f"{label} ({half}): {engine}/Cycles = {ratio.round(4)}, tolerance {tolerance}")
 U.log(f"largest deviation {worst:.2f} x its tolerance")
-U.check(not failures, "mean outside its tolerance of Cycles': " + "; ".join(failures))
+checks.finish("mean outside its tolerance of Cycles': ", "; ")
 U.log("passed")

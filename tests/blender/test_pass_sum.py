@@ -59,7 +59,7 @@ if opts.scenes:
     scenes = [s for s in scenes if os.path.basename(s)[:-6] in opts.scenes.split(",")]
 U.check(len(scenes) >= 2, f"expected cornell.blend, caustic.blend ... in {U.SCENES}: {scenes}")
 
-failures = []
+checks = U.Checks()
 for path in scenes:
     name = os.path.basename(path)[:-6]
     bpy.ops.wm.open_mainfile(filepath=path)
@@ -78,13 +78,13 @@ for path in scenes:
     missing = [n for n in DEFAULT_PASSES + ["Combined", "DiffDir", "Depth", "Denoising Albedo"]
                if n not in passes]
     if missing:
-        failures.append(f"{name}: passes missing from {exr}: {missing}")
+        checks.fail(f"{name}: passes missing from {exr}: {missing}")
         continue
     for pass_name, a in sorted(passes.items()):
         bad = ~np.isfinite(a)
         if bad.any():
-            failures.append(f"{name}: pass '{pass_name}' has {int(bad.sum())} NaN/Inf values "
-                            f"(first at row, column, channel {tuple(np.argwhere(bad)[0])})")
+            checks.fail(f"{name}: pass '{pass_name}' has {int(bad.sum())} NaN/Inf values "
+                        f"(first at row, column, channel {tuple(np.argwhere(bad)[0])})")
 
     combined = passes["Combined"][..., :3].astype(np.float64)
     parts = [passes[n].astype(np.float64) for n in DEFAULT_PASSES if n != opts.drop]
@@ -99,12 +99,12 @@ for path in scenes:
           + f"; largest |sum - Combined| / magnitude {worst:.2e}")
     if (err > allowed).any():
         y, x, c = (int(i) for i in np.argwhere(err > allowed)[0])
-        failures.append(
+        checks.fail(
             f"{name}: the default passes{' without ' + opts.drop if opts.drop else ''} do not "
             f"sum to Combined at {int((err > allowed).sum())} pixel channels; first at x={x} "
             f"y={y} channel {'RGB'[c]}: sum {total[y, x, c]:.7g}, Combined {combined[y, x, c]:.7g}")
     if combined.mean() <= 0.0:
-        failures.append(f"{name}: Combined is black")
+        checks.fail(f"{name}: Combined is black")
 
-U.check(not failures, "\n".join(failures))
+checks.finish(separator="\n")
 U.log("passed")

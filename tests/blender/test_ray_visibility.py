@@ -107,9 +107,7 @@ def build_scene():
     up.name = "UpLamp"
     up.data.energy = 2.0
     up.data.size = 0.5
-    bpy.ops.object.camera_add(location=(0.0, 0.0, 6.0))
-    scene.camera = bpy.context.object
-    scene.camera.data.lens = 22.0
+    U.camera_above(scene, 6.0, lens=22.0)
     U.matched_settings.apply(scene, samples=SAMPLES, seed=0, resolution=(RES, RES), threads=2)
     return scene
 
@@ -168,7 +166,7 @@ CASES = [  # (name, the region it changes, what to set)
     ("green cube hidden from transmission", "Pane", lambda: setattr(ob("GreenCube"), "visible_transmission", False)),
 ]
 
-failures = []
+checks = U.Checks()
 base = {}  # engine -> pixels of the scene as built
 for name, area, change in CASES:
     scene = build_scene()
@@ -180,7 +178,7 @@ for name, area, change in CASES:
         s_box, c_box = mean(rendered['STRATA'], box), mean(rendered['CYCLES'], box)
         U.log(f"{name}: {area} region {s_box:.4f} in Strata, {c_box:.4f} in Cycles")
         if abs(s_box - c_box) > TOLERANCE * c_box:
-            failures.append(f"{name}: the {area} region is {s_box:.4f} in Strata, {c_box:.4f} in Cycles")
+            checks.fail(f"{name}: the {area} region is {s_box:.4f} in Strata, {c_box:.4f} in Cycles")
         continue
     # The setting's effect on its region in each engine must be Cycles' to within
     # EFFECT_TOLERANCE of it, plus NOISE of the region's value. (Effects, not values:
@@ -192,8 +190,8 @@ for name, area, change in CASES:
           f"(allowed difference {allowed:.4f}; base {mean(base['STRATA'], box):.4f} / "
           f"{mean(base['CYCLES'], box):.4f}); image Strata/Cycles {mean(rendered['STRATA']) / mean(rendered['CYCLES']):.3f}")
     if abs(effect['STRATA'] - effect['CYCLES']) > allowed:
-        failures.append(f"{name}: the {area} region changes by {effect['STRATA']:+.4f} in Strata, "
-                        f"{effect['CYCLES']:+.4f} in Cycles")
+        checks.fail(f"{name}: the {area} region changes by {effect['STRATA']:+.4f} in Strata, "
+                    f"{effect['CYCLES']:+.4f} in Cycles")
 
-U.check(not failures, "ray visibility differs from Cycles:\n" + "\n".join(failures))
+checks.finish("ray visibility differs from Cycles:\n", "\n")
 U.log("passed")

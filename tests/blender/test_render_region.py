@@ -26,9 +26,7 @@ W, H = 80, 60
 BORDER = dict(min_x=0.25, max_x=0.625, min_y=0.5, max_y=0.9)
 X0, X1, Y0, Y1 = 20, 50, 30, 54   # BORDER times the resolution
 
-engine = (U.args() or ["STRATA"])[0]
-if engine == "STRATA":
-    U.require_strata()
+engine = U.engine_arg()
 scene = U.open_cornell()
 U.matched_settings.apply(scene, samples=16, seed=0, resolution=(W, H), threads=2)
 r = scene.render
@@ -55,29 +53,29 @@ def compare(what, region):
     return []
 
 
-failures = []
+checks = U.Checks()
 r.use_crop_to_border = True
 crop, _ = U.render(scene, engine)
 U.log(f"cropped result {crop.shape[1]}x{crop.shape[0]}")
 if crop.shape != expected.shape:
-    failures.append(f"cropped result is {crop.shape[1]}x{crop.shape[0]}, "
-                    f"expected {X1 - X0}x{Y1 - Y0}")
+    checks.fail(f"cropped result is {crop.shape[1]}x{crop.shape[0]}, "
+                f"expected {X1 - X0}x{Y1 - Y0}")
 else:
-    failures += compare("crop", crop)
+    checks.fail(*compare("crop", crop))
 
 r.use_crop_to_border = False
 pasted, _ = U.render(scene, engine)
 U.log(f"uncropped result {pasted.shape[1]}x{pasted.shape[0]}")
 if pasted.shape != full.shape:
-    failures.append(f"uncropped result is {pasted.shape[1]}x{pasted.shape[0]}, expected {W}x{H}")
+    checks.fail(f"uncropped result is {pasted.shape[1]}x{pasted.shape[0]}, expected {W}x{H}")
 else:
-    failures += compare("no crop", pasted[Y0:Y1, X0:X1])
+    checks.fail(*compare("no crop", pasted[Y0:Y1, X0:X1]))
     outside = pasted.copy()
     outside[Y0:Y1, X0:X1] = 0.0
     n = int(np.count_nonzero(outside.any(axis=2)))
     if n:
-        failures.append(f"no crop: {n} pixels outside the region are not empty")
+        checks.fail(f"no crop: {n} pixels outside the region are not empty")
     if not pasted[Y0:Y1, X0:X1, :3].any():
-        failures.append("no crop: the region is empty")
-U.check(not failures, "; ".join(failures))
+        checks.fail("no crop: the region is empty")
+checks.finish()
 U.log("passed")

@@ -127,34 +127,28 @@ def set_material(sphere, material):
 
 
 def blocks(pixels):
-    k = RESOLUTION // BLOCKS
-    return U.rgb(pixels).mean(axis=2).reshape(BLOCKS, k, BLOCKS, k).mean(axis=(1, 3))
+    return U.block_mean(U.rgb(pixels).mean(axis=2), RESOLUTION // BLOCKS)
 
 
 U.require_strata()
 engine = (U.args() or ["STRATA"])[0]
 scene, sphere = build_scene()
 U.log("settings: " + U.matched_settings.describe(scene))
-failures = []
+checks = U.Checks()
 for name, (case, wrong) in CASES.items():
-    set_material(sphere, case)
-    scene.cycles.seed = 0
-    cycles, test = U.render_against_cycles(scene, engine)
-    set_material(sphere, wrong)
-    scene.cycles.seed = 0
-    wrong_cycles, _ = U.render(scene, 'CYCLES')
-    ref = blocks(cycles)
-    deviation = np.abs(blocks(test) / ref - 1.0).max()
-    wrong_deviation = np.abs(blocks(wrong_cycles) / ref - 1.0).max()
+    ratios, wrong_ratios = U.block_ratios_with_wrong_variant(
+        scene, engine, blocks, lambda: set_material(sphere, case), lambda: set_material(sphere, wrong))
+    deviation = np.abs(ratios - 1.0).max()
+    wrong_deviation = np.abs(wrong_ratios - 1.0).max()
     U.log(f"{name}: largest block deviation {engine}/Cycles {deviation:.4f}; "
-          f"the wrong variant's {wrong_deviation:.3f}; block ratios\n{(blocks(test) / ref)[::-1].round(3)}\n"
-          f"wrong variant's\n{(blocks(wrong_cycles) / ref)[::-1].round(3)}")
+          f"the wrong variant's {wrong_deviation:.3f}; block ratios\n{ratios[::-1].round(3)}\n"
+          f"wrong variant's\n{wrong_ratios[::-1].round(3)}")
     walk = case[1] == 'MULTI_GGX'
     tolerance = BLOCK_TOLERANCE if walk else BLOCK_TOLERANCE_GGX
     U.check(wrong_deviation > (MIN_WRONG_DEVIATION if walk else MIN_WRONG_DEVIATION_GGX),
             f"{name}: the scene cannot tell the wrong variant apart ({wrong_deviation:.3f})")
     if deviation > tolerance:
-        failures.append(f"{name}: {deviation:.4f}")
+        checks.fail(f"{name}: {deviation:.4f}")
 
 # The lamp's light alone at the camera vertex (sky black, every bounce limit 0): the
 # sphere shows the lamp's highlight through next-event estimation only, and the
@@ -170,6 +164,6 @@ upper_sphere = (np.hypot(ys - RESOLUTION / 2, xs - RESOLUTION / 2) < 0.34 * RESO
 ratio = U.rgb(test)[upper_sphere].sum() / U.rgb(cycles)[upper_sphere].sum()
 U.log(f"the lamp's highlight alone (bounces 0, sky black), upper half of the sphere: {engine}/Cycles {ratio:.4f}")
 if abs(ratio - 1) > HIGHLIGHT_TOLERANCE:
-    failures.append(f"the lamp's highlight alone: {ratio:.4f}")
-U.check(not failures, "outside their tolerance of Cycles': " + "; ".join(failures))
+    checks.fail(f"the lamp's highlight alone: {ratio:.4f}")
+checks.finish("outside their tolerance of Cycles': ", "; ")
 U.log("passed")

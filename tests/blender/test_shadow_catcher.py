@@ -59,28 +59,14 @@ def build_scene(lamp_catcher=False, catcher_pass=False, transparent=True):
     return scene
 
 
-def blocks(a, k=8):
-    h, w = a.shape[0] // k, a.shape[1] // k
-    return a[:h * k, :w * k].reshape(h, k, w, k, a.shape[2]).mean(axis=(1, 3))
-
-
-failures = []
-
-
-def check(condition, message):
-    U.log(("ok: " if condition else "FAILED: ") + message)
-    if not condition:
-        failures.append(message)
+checks = U.Checks()
 
 
 def compare(name, what, strata, cycles, cycles_other):
     s, c = strata.mean(axis=(0, 1)), cycles.mean(axis=(0, 1))
-    check(bool(np.all(np.abs(s - c) <= 0.02 * np.abs(c) + 0.002)),
-          f"{what}: {name} mean {np.round(s, 4)} in Strata, {np.round(c, 4)} in Cycles")
-    noise = np.abs(blocks(cycles_other) - blocks(cycles))
-    excess = np.abs(blocks(strata) - blocks(cycles)) - (3 * noise.max() + 0.01 * np.abs(blocks(cycles)))
-    check(excess.max() <= 0, f"{what}: {name} 8 x 8 blocks within 3x Cycles' own noise "
-                             f"(worst excess {excess.max():+.4f}, Cycles' noise {noise.max():.4f})")
+    checks.check(bool(np.all(np.abs(s - c) <= 0.02 * np.abs(c) + 0.002)),
+                 f"{what}: {name} mean {np.round(s, 4)} in Strata, {np.round(c, 4)} in Cycles")
+    U.compare_within_cycles_noise(checks, strata, cycles, cycles_other, f"{what}: {name} ")
 
 
 CASES = (
@@ -91,19 +77,14 @@ CASES = (
 )
 for what, options in CASES:
     scene = build_scene(**options)
-    cycles, _, _ = U.render_multilayer(scene, 'CYCLES')
-    scene.cycles.seed = 1
-    cycles_other, _, _ = U.render_multilayer(scene, 'CYCLES')
-    scene.cycles.seed = 0
-    strata, _, _ = U.render_multilayer(scene, 'STRATA')
+    cycles, strata, cycles_other = U.render_with_cycles_noise(scene, multilayer=True)
     for name in ("Combined", "Shadow Catcher"):
         if name in cycles:
             compare(name, what, strata[name], cycles[name], cycles_other[name])
     total = sum(strata[name][..., :3] for name, _expression, _meaning in strata_engine.default_path_passes())
     gap = float(np.abs(total - strata["Combined"][..., :3]).max())
-    check(gap <= 1e-5 * max(1.0, float(strata["Combined"][..., :3].max())),
-          f"{what}: the path classes sum to Combined (largest difference {gap:.2e})")
+    checks.check(gap <= 1e-5 * max(1.0, float(strata["Combined"][..., :3].max())),
+                 f"{what}: the path classes sum to Combined (largest difference {gap:.2e})")
 
-if failures:
-    raise SystemExit(f"{len(failures)} shadow catcher check(s) failed: " + "; ".join(failures))
+checks.finish("{count} shadow catcher check(s) failed: ")
 U.log("shadow catcher: all checks passed")

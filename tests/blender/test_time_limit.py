@@ -24,9 +24,7 @@ import strata_test_utils as U  # noqa: E402
 RETURN_BOUND_S = 60.0
 MEAN_TOLERANCE = 0.05
 
-engine = (U.args() or ["STRATA"])[0]
-if engine == "STRATA":
-    U.require_strata()
+engine = U.engine_arg()
 scene = U.open_cornell()
 
 U.matched_settings.apply(scene, samples=16, seed=0, resolution=(64, 64), threads=2)

@@ -30,7 +30,6 @@ import os
 import sys
 
 import bpy
-import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import strata_test_utils as U  # noqa: E402
@@ -49,16 +48,6 @@ if OPAQUE:
         if node.bl_idname in {'ShaderNodeBsdfTransparent', 'ShaderNodeHoldout'}
         else original_bsdf(node, value, where, warn))
     strata.export.holdout_and_indirect_only = lambda ob, view_layer: (False, False)
-
-
-def node_material(name, build):
-    mat = bpy.data.materials.new(name)
-    mat.use_nodes = True
-    nodes, links = mat.node_tree.nodes, mat.node_tree.links
-    nodes.clear()
-    out = nodes.new("ShaderNodeOutputMaterial")
-    links.new(build(nodes, links).outputs[0], out.inputs["Surface"])
-    return mat
 
 
 def transparent(nodes, links, color=(1.0, 1.0, 1.0)):
@@ -89,60 +78,40 @@ def principled(nodes, links):
 
 
 def plane(name, mat, size, location, rotation=(0.0, 0.0, 0.0)):
-    bpy.ops.mesh.primitive_plane_add(size=size, location=location, rotation=rotation)
-    ob = bpy.context.object
-    ob.name = name
-    ob.data.materials.append(mat)
-    return ob
+    return U.add_mesh(bpy.ops.mesh.primitive_plane_add, name, mat, size=size, location=location,
+                      rotation=rotation)
 
 
 def build_scene():
     scene = U.empty_scene()
     U.world(scene, (0.05, 0.05, 0.06))
-    plane("Floor", node_material("White", lambda n, l: diffuse(n, l, (0.8, 0.8, 0.8))), 8.0, (0.0, 0.0, 0.0))
-    plane("RedPane", node_material("Red", lambda n, l: transparent(n, l, (1.0, 0.15, 0.15))), 1.0,
+    plane("Floor", U.node_material("White", lambda n, l: diffuse(n, l, (0.8, 0.8, 0.8))), 8.0, (0.0, 0.0, 0.0))
+    plane("RedPane", U.node_material("Red", lambda n, l: transparent(n, l, (1.0, 0.15, 0.15))), 1.0,
           (-1.0, -0.8, 1.0))
-    plane("Leaf", node_material("Leaf", leaf), 1.0, (1.0, -0.8, 1.0))
-    plane("Card", node_material("Card", principled), 1.0, (1.0, 1.0, 1.0))
-    clear = node_material("Clear", lambda n, l: transparent(n, l, (0.9, 0.9, 0.9)))
+    plane("Leaf", U.node_material("Leaf", leaf), 1.0, (1.0, -0.8, 1.0))
+    plane("Card", U.node_material("Card", principled), 1.0, (1.0, 1.0, 1.0))
+    clear = U.node_material("Clear", lambda n, l: transparent(n, l, (0.9, 0.9, 0.9)))
     for k in range(5):
         plane(f"Stack{k}", clear, 1.0, (-1.0, 1.0, 0.6 + 0.15 * k))
     bpy.ops.object.light_add(type='AREA', location=(0.0, 0.0, 3.0))
     lamp = bpy.context.object
     lamp.data.energy = 300.0
     lamp.data.size = 1.0
-    bpy.ops.object.camera_add(location=(0.0, 0.0, 6.0))
-    scene.camera = bpy.context.object
-    scene.camera.data.lens = 24.0
+    U.camera_above(scene, 6.0, lens=24.0)
     U.matched_settings.apply(scene, samples=SAMPLES, seed=0, resolution=(RES, RES), threads=2,
                              transparent_bounces=8)
     return scene
 
 
-def blocks(a, k=8):
-    h, w = a.shape[0] // k, a.shape[1] // k
-    return a[:h * k, :w * k, :3].reshape(h, k, w, k, 3).mean(axis=(1, 3))
-
-
-failures = []
-
-
-def check(condition, message):
-    U.log(("ok: " if condition else "FAILED: ") + message)
-    if not condition:
-        failures.append(message)
+checks = U.Checks()
 
 
 # ---- the scene against Cycles, and Cycles against itself ---------------------------
 scene = build_scene()
-cycles, strata = U.render_against_cycles(scene, 'STRATA')
-scene.cycles.seed = 1
-cycles_other, _ = U.render(scene, 'CYCLES')
+cycles, strata, cycles_other = U.render_with_cycles_noise(scene)
 ratio = strata[..., :3].mean() / cycles[..., :3].mean()
-check(abs(ratio - 1) < 0.02, f"image mean Strata / Cycles {ratio:.4f}")
-noise = np.abs(blocks(cycles_other) - blocks(cycles))
-worst = np.max(np.abs(blocks(strata) - blocks(cycles)) - (3 * noise.max() + 0.01 * blocks(cycles)))
-check(worst <= 0, f"8 x 8 blocks within 3x Cycles' own noise (worst excess {worst:+.4f}, Cycles' noise {noise.max():.4f})")
+checks.check(abs(ratio - 1) < 0.02, f"image mean Strata / Cycles {ratio:.4f}")
+U.compare_within_cycles_noise(checks, strata[..., :3], cycles[..., :3], cycles_other[..., :3])
 
 # The red shadow: the floor beside the red pane's shadow, lit through it (rows and
 # columns of the lower-left quadrant, away from the panes themselves).
@@ -152,7 +121,7 @@ p = world_to_camera_view(scene, scene.camera, Vector((-1.3, -1.1, 0.0)))
 y, x = int(p.y * RES), int(p.x * RES)
 patch_s, patch_c = strata[y - 2:y + 2, x - 2:x + 2, :3].mean(axis=(0, 1)), cycles[y - 2:y + 2, x - 2:x + 2, :3].mean(axis=(0, 1))
 rs, rc = patch_s[0] / max(patch_s[1], 1e-6), patch_c[0] / max(patch_c[1], 1e-6)
-check(abs(rs / rc - 1) < 0.10, f"the floor under the red pane: red/green {rs:.3f} in Strata, {rc:.3f} in Cycles")
+checks.check(abs(rs / rc - 1) < 0.10, f"the floor under the red pane: red/green {rs:.3f} in Strata, {rc:.3f} in Cycles")
 
 # ---- alpha behind transparent surfaces ---------------------------------------------
 scene = build_scene()
@@ -160,7 +129,7 @@ bpy.data.objects.remove(bpy.data.objects["Floor"])  # the panes against the worl
 scene.render.film_transparent = True
 cycles, strata = U.render_against_cycles(scene, 'STRATA')
 da = float(strata[..., 3].mean() - cycles[..., 3].mean())
-check(abs(da) < 0.02, f"alpha mean {strata[..., 3].mean():.4f} in Strata, {cycles[..., 3].mean():.4f} in Cycles")
+checks.check(abs(da) < 0.02, f"alpha mean {strata[..., 3].mean():.4f} in Strata, {cycles[..., 3].mean():.4f} in Cycles")
 
 # ---- Film > Transparent Glass: a smooth and a rough glass pane against the world ----
 def glass(roughness):
@@ -176,8 +145,8 @@ def glass(roughness):
 for use_glass in (True, False):
     scene = build_scene()
     bpy.data.objects.remove(bpy.data.objects["Floor"])
-    plane("SmoothGlass", node_material("Smooth", glass(0.0)), 1.2, (0.0, -1.4, 0.5))
-    plane("RoughGlass", node_material("Rough", glass(0.6)), 1.2, (0.0, 1.4, 0.5))
+    plane("SmoothGlass", U.node_material("Smooth", glass(0.0)), 1.2, (0.0, -1.4, 0.5))
+    plane("RoughGlass", U.node_material("Rough", glass(0.6)), 1.2, (0.0, 1.4, 0.5))
     scene.render.film_transparent = True
     scene.cycles.film_transparent_glass = use_glass
     scene.cycles.film_transparent_roughness = 0.1
@@ -185,8 +154,8 @@ for use_glass in (True, False):
     scene.strata.film_transparent_roughness = 0.1
     cycles, strata = U.render_against_cycles(scene, 'STRATA')
     da = float(strata[..., 3].mean() - cycles[..., 3].mean())
-    check(abs(da) < 0.01, f"Transparent Glass {use_glass}: alpha mean {strata[..., 3].mean():.4f} in Strata, "
-                          f"{cycles[..., 3].mean():.4f} in Cycles")
+    checks.check(abs(da) < 0.01, f"Transparent Glass {use_glass}: alpha mean {strata[..., 3].mean():.4f} in Strata, "
+                                 f"{cycles[..., 3].mean():.4f} in Cycles")
 
 # ---- Transparent Max Bounces: the floor seen through the five-pane stack -----------
 def stack_region(scene):
@@ -203,16 +172,16 @@ for limit in (8, 2):
     y0, y1, x0, x1 = stack_region(scene)
     region_means[limit] = (strata[y0:y1, x0:x1, :3].mean(), cycles[y0:y1, x0:x1, :3].mean())
 (s8, c8), (s2, c2) = region_means[8], region_means[2]
-check(abs(s2 / c2 - 1) < 0.05 and abs(s8 / c8 - 1) < 0.05,
-      f"through five panes, Transparent Max Bounces 8: {s8:.4f} in Strata, {c8:.4f} in Cycles; "
-      f"2: {s2:.4f} / {c2:.4f}")
+checks.check(abs(s2 / c2 - 1) < 0.05 and abs(s8 / c8 - 1) < 0.05,
+             f"through five panes, Transparent Max Bounces 8: {s8:.4f} in Strata, {c8:.4f} in Cycles; "
+             f"2: {s2:.4f} / {c2:.4f}")
 
 # ---- holdouts: an object's mask, a collection's, the Holdout shader ------------------
 for film_transparent in (True, False):
     scene = build_scene()
     scene.render.film_transparent = film_transparent
     bpy.data.objects["Leaf"].is_holdout = True
-    plane("HeldOut", node_material("Holdout", lambda n, l: n.new("ShaderNodeHoldout")), 0.8, (0.0, -1.6, 0.5))
+    plane("HeldOut", U.node_material("Holdout", lambda n, l: n.new("ShaderNodeHoldout")), 0.8, (0.0, -1.6, 0.5))
     held = bpy.data.collections.new("HeldOutCollection")
     scene.collection.children.link(held)
     card = bpy.data.objects["Card"]
@@ -222,21 +191,21 @@ for film_transparent in (True, False):
     bpy.context.view_layer.layer_collection.children["HeldOutCollection"].holdout = True
     cycles, strata = U.render_against_cycles(scene, 'STRATA')
     ratio = strata[..., :3].mean() / cycles[..., :3].mean()
-    check(abs(ratio - 1) < 0.02, f"holdouts, Film Transparent {film_transparent}: image mean Strata / Cycles "
-                                 f"{ratio:.4f}")
+    checks.check(abs(ratio - 1) < 0.02, f"holdouts, Film Transparent {film_transparent}: image mean Strata / Cycles "
+                                        f"{ratio:.4f}")
     da = float(strata[..., 3].mean() - cycles[..., 3].mean())
-    check(abs(da) < 0.01, f"holdouts, Film Transparent {film_transparent}: alpha mean "
-                          f"{strata[..., 3].mean():.4f} in Strata, {cycles[..., 3].mean():.4f} in Cycles")
+    checks.check(abs(da) < 0.01, f"holdouts, Film Transparent {film_transparent}: alpha mean "
+                                 f"{strata[..., 3].mean():.4f} in Strata, {cycles[..., 3].mean():.4f} in Cycles")
 
 # ---- everything transparent --------------------------------------------------------
 scene = build_scene()
-glass = node_material("AllClear", lambda n, l: transparent(n, l))
+glass = U.node_material("AllClear", lambda n, l: transparent(n, l))
 for ob in bpy.data.objects:
     if ob.type == 'MESH':
         ob.data.materials[0] = glass
 cycles, strata = U.render_against_cycles(scene, 'STRATA')
 ratio = strata[..., :3].mean() / cycles[..., :3].mean()
-check(abs(ratio - 1) < 0.02, f"every object transparent: image mean Strata / Cycles {ratio:.4f}")
+checks.check(abs(ratio - 1) < 0.02, f"every object transparent: image mean Strata / Cycles {ratio:.4f}")
 
 # ---- alpha and Mix Fac out of range or NaN: clamped as Cycles' saturate clamps them --
 scene = U.empty_scene()
@@ -252,16 +221,14 @@ for i, (alpha, fac) in enumerate(((float("nan"), None), (2.0, None), (-1.0, None
         links.new(transparent(nodes, links).outputs[0], mix.inputs[1])
         links.new(node.outputs[0], mix.inputs[2])
         return mix
-    plane(f"Odd{i}", node_material(f"Odd{i}", odd), 0.9, (i - 1.5, 0.0, 0.0))
-bpy.ops.object.camera_add(location=(0.0, 0.0, 5.0))
-scene.camera = bpy.context.object
-scene.camera.data.type = 'ORTHO'
+    plane(f"Odd{i}", U.node_material(f"Odd{i}", odd), 0.9, (i - 1.5, 0.0, 0.0))
+U.camera_above(scene, 5.0).data.type = 'ORTHO'
 scene.camera.data.ortho_scale = 4.2
 U.matched_settings.apply(scene, samples=16, seed=0, resolution=(40, 10), threads=2)
 scene.render.film_transparent = True
 cycles, strata = U.render_against_cycles(scene, 'STRATA')
 alphas_c, alphas_s = [float(cycles[5, 5 + 10 * i, 3]) for i in range(4)], [float(strata[5, 5 + 10 * i, 3]) for i in range(4)]
-check(alphas_s == alphas_c, f"Alpha NaN, 2, -1 and Mix Fac NaN: alpha {alphas_s} in Strata, {alphas_c} in Cycles")
+checks.check(alphas_s == alphas_c, f"Alpha NaN, 2, -1 and Mix Fac NaN: alpha {alphas_s} in Strata, {alphas_c} in Cycles")
 
-U.check(not failures, "transparency differs from Cycles:\n" + "\n".join(failures))
+checks.finish("transparency differs from Cycles:\n", "\n")
 U.log("passed")
