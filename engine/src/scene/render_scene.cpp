@@ -10,6 +10,7 @@
 #include "strata/core/error.h"
 #include "strata/math/packed_normal.h"
 #include "strata/math/triangle.h"
+#include "strata/scene/closure_builder.h"
 #include "strata/scene/mesh_repair.h"
 #include "strata/scene/shadow_terminator.h"
 

@@ -17,6 +17,7 @@
 #include "strata/bsdf/bsdf.h"
 #include "strata/math/rng.h"
 #include "strata/math/frame.h"
+#include "strata/scene/closure_builder.h"
 #include "support/chi2.h"
 
 namespace strata {

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "strata/math/rng.h"
+#include "strata/scene/closure_builder.h"
 #include "support/chi2.h"
 
 namespace strata {

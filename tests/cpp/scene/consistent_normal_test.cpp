@@ -12,6 +12,7 @@
 #include "strata/bsdf/bsdf.h"
 #include "strata/math/frame.h"
 #include "strata/math/rng.h"
+#include "strata/scene/closure_builder.h"
 #include "strata/scene/consistent_normal.h"
 #include "strata/scene/render_scene.h"
 #include "strata/scene/surface_point.h"

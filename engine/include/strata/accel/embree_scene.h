@@ -20,7 +20,7 @@
 
 #include "strata/math/ray.h"
 #include "strata/math/transform.h"
-#include "strata/scene/ray_visibility.h"
+#include "strata/core/ray_visibility.h"
 
 struct RTCDeviceTy;
 struct RTCSceneTy;
@@ -64,7 +64,7 @@ class EmbreeScene {
   /// (= Hit::instance). An instance traces `mesh` through `to_world` (two-level);
   /// a world mesh is traced as given, in the top-level BVH (its buffers, like those of
   /// add_mesh, stay owned by the caller).
-  /// `mask`: the rays that see the object (scene/ray_visibility.h object_mask).
+  /// `mask`: the rays that see the object (core/ray_visibility.h object_mask).
   void add_instance(std::uint32_t mesh, const Affine& to_world, unsigned mask = kVisibleToAllRays);
   void add_world_mesh(const EmbreeMeshInput& mesh, unsigned mask = kVisibleToAllRays);
   void commit();  ///< builds every BVH; throws strata::Error on an Embree error

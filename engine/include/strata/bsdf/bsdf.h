@@ -15,7 +15,7 @@
 
 #include "strata/bsdf/lobes.h"
 #include "strata/math/frame.h"
-#include "strata/scene/scene_desc.h"
+#include "strata/core/ray_visibility.h"
 
 namespace strata {
 
@@ -177,14 +177,5 @@ class BsdfView {
   std::array<float, Bsdf::kMaxClosures> w_;
   float total_ = 0;
 };
-
-/// Builds the lobes of a material's closures as Cycles 3.4 builds them (Principled v1
-/// included). Multiscatter GGX reflection and glass are Cycles' random walks
-/// (bsdf/microfacet_walk.h). `blur_alpha` > 0: Cycles' Filter Glossy, every microfacet
-/// closure (smooth ones as GGX) of at least that alpha.
-Bsdf build_bsdf(const ClosureDesc* closures, std::size_t count, float blur_alpha = 0);
-inline Bsdf build_bsdf(const std::vector<ClosureDesc>& closures, float blur_alpha = 0) {
-  return build_bsdf(closures.data(), closures.size(), blur_alpha);
-}
 
 }  // namespace strata

@@ -15,7 +15,7 @@
 #include <utility>
 #include <vector>
 
-#include "strata/scene/ray_visibility.h"
+#include "strata/core/ray_visibility.h"
 
 namespace strata {
 

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "strata/bsdf/bsdf.h"
+#include "strata/scene/closure_builder.h"
 #include "strata/scene/render_scene.h"
 
 namespace strata {

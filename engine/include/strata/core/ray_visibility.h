@@ -1,6 +1,8 @@
 // Ray visibility as Cycles defines it (Object Properties > Visibility > Ray Visibility):
 // an object or lamp may be hidden from the camera, from rays leaving a diffuse,
-// glossy or transmitting scatter, from shadow rays and from volume scattering.
+// glossy or transmitting scatter, from shadow rays and from volume scattering. In
+// core/: the scene description, the BVH's masks, the BSDF's lobe families and the
+// integrator all speak it, and none of them should depend on another for it.
 #pragma once
 
 #include <cstdint>
