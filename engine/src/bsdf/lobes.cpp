@@ -346,74 +346,101 @@ std::optional<LobeSample> MicrofacetDielectricLobe::sample(const Vec3& wo, float
 
 namespace {
 
+/// How each random-walk lobe meets its walk: the frame the walk runs in, the pairs
+/// of directions it scatters between, and the walk's functions.
+template <typename Lobe>
+struct WalkOf;
+
+template <>
+struct WalkOf<MultiscatterGgxLobe> {
+  using L = MultiscatterGgxLobe;
+  /// Reflection only. Where the stand-in pdf is 0 no walk runs, so it draws none of
+  /// the path's numbers there.
+  static bool misses(const Vec3& wo, const Vec3& wi) { return wo.z <= 0 || wi.z <= 0; }
+  static constexpr bool kWalksOnlyWithPdf = true;
+  static Vec3 to_walk(const L& l, const Vec3& v) { return l.rotation.to_rotated(v); }
+  static Vec3 from_walk(const L& l, const Vec3& v) { return l.rotation.from_rotated(v); }
+  static float pdf(const L& l, const Vec3& wo, const Vec3& wi) {
+    return walk_conductor_pdf(wo, wi, l.alpha_x, l.alpha_y);
+  }
+  static Rgb eval(const L& l, const Vec3& wo, const Vec3& wi, WalkRandom& walk) {
+    return walk_conductor_eval(wo, wi, l.alpha_x, l.alpha_y, l.eta, l.colours, walk);
+  }
+  static bool sample(const L& l, const Vec3& wo, WalkRandom& walk, WalkSample& s) {
+    return walk_conductor_sample(wo, l.alpha_x, l.alpha_y, l.eta, l.colours, walk, s);
+  }
+};
+
+template <>
+struct WalkOf<MultiscatterGgxGlassLobe> {
+  using L = MultiscatterGgxGlassLobe;
+  /// Either side of the interface, in the lobe's own frame.
+  static bool misses(const Vec3& wo, const Vec3& wi) { return wo.z <= 0 || wi.z == 0; }
+  static constexpr bool kWalksOnlyWithPdf = false;
+  static Vec3 to_walk(const L&, const Vec3& v) { return v; }
+  static Vec3 from_walk(const L&, const Vec3& v) { return v; }
+  static float pdf(const L& l, const Vec3& wo, const Vec3& wi) { return walk_dielectric_pdf(wo, wi, l.alpha, l.eta); }
+  static Rgb eval(const L& l, const Vec3& wo, const Vec3& wi, WalkRandom& walk) {
+    return walk_dielectric_eval(wo, wi, l.alpha, l.eta, l.colours, walk);
+  }
+  static bool sample(const L& l, const Vec3& wo, WalkRandom& walk, WalkSample& s) {
+    return walk_dielectric_sample(wo, l.alpha, l.eta, l.colours, walk, s);
+  }
+};
+
 std::uint32_t sample_seed(float u1, float u2, float uc) {
   return walk_seed(std::bit_cast<std::uint32_t>(u1), std::bit_cast<std::uint32_t>(u2), std::bit_cast<std::uint32_t>(uc));
 }
 
 }  // namespace
 
-void MultiscatterGgxLobe::set_rotation(float radians) {
-  rotation = {std::cos(radians), std::sin(radians)};
-}
-
-Rgb MultiscatterGgxLobe::eval(const Vec3& wo, const Vec3& wi) const {
+template <typename Lobe>
+Rgb RandomWalkLobe<Lobe>::eval(const Vec3& wo, const Vec3& wi) const {
   WalkRandom walk = WalkRandom::seeded(walk_seed(wo, wi));
   return eval(wo, wi, walk);
 }
 
-Rgb MultiscatterGgxLobe::eval(const Vec3& wo, const Vec3& wi, WalkRandom& walk) const {
-  if (wo.z <= 0 || wi.z <= 0) return Rgb(0.0f);
-  if (!(pdf(wo, wi) > 0)) return Rgb(0.0f);
-  return walk_conductor_eval(rotation.to_rotated(wo), rotation.to_rotated(wi), alpha_x, alpha_y, eta, colours, walk);
+template <typename Lobe>
+Rgb RandomWalkLobe<Lobe>::eval(const Vec3& wo, const Vec3& wi, WalkRandom& walk) const {
+  using W = WalkOf<Lobe>;
+  const Lobe& lobe = static_cast<const Lobe&>(*this);
+  if (W::misses(wo, wi)) return Rgb(0.0f);
+  if (W::kWalksOnlyWithPdf && !(pdf(wo, wi) > 0)) return Rgb(0.0f);
+  return W::eval(lobe, W::to_walk(lobe, wo), W::to_walk(lobe, wi), walk);
 }
 
-float MultiscatterGgxLobe::pdf(const Vec3& wo, const Vec3& wi) const {
-  if (wo.z <= 0 || wi.z <= 0) return 0.0f;
-  return std::max(0.0f, walk_conductor_pdf(rotation.to_rotated(wo), rotation.to_rotated(wi), alpha_x, alpha_y));
+template <typename Lobe>
+float RandomWalkLobe<Lobe>::pdf(const Vec3& wo, const Vec3& wi) const {
+  using W = WalkOf<Lobe>;
+  const Lobe& lobe = static_cast<const Lobe&>(*this);
+  if (W::misses(wo, wi)) return 0.0f;
+  return std::max(0.0f, W::pdf(lobe, W::to_walk(lobe, wo), W::to_walk(lobe, wi)));
 }
 
-std::optional<LobeSample> MultiscatterGgxLobe::sample(const Vec3& wo, float u1, float u2, float uc) const {
+template <typename Lobe>
+std::optional<LobeSample> RandomWalkLobe<Lobe>::sample(const Vec3& wo, float u1, float u2, float uc) const {
   WalkRandom walk = WalkRandom::seeded(sample_seed(u1, u2, uc));
   return sample(wo, walk);
 }
 
-std::optional<LobeSample> MultiscatterGgxLobe::sample(const Vec3& wo, WalkRandom& walk) const {
+template <typename Lobe>
+std::optional<LobeSample> RandomWalkLobe<Lobe>::sample(const Vec3& wo, WalkRandom& walk) const {
+  using W = WalkOf<Lobe>;
+  const Lobe& lobe = static_cast<const Lobe&>(*this);
   if (wo.z <= 0) return std::nullopt;
   WalkSample s;
-  if (!walk_conductor_sample(rotation.to_rotated(wo), alpha_x, alpha_y, eta, colours, walk, s)) return std::nullopt;
-  const Vec3 wi = rotation.from_rotated(s.wi);
+  if (!W::sample(lobe, W::to_walk(lobe, wo), walk, s)) return std::nullopt;
+  const Vec3 wi = W::from_walk(lobe, s.wi);
   const float p = pdf(wo, wi);
-  if (!(wi.z > 0) || !(p > 0) || is_black(s.weight)) return std::nullopt;
+  if (W::misses(wo, wi) || !(p > 0) || is_black(s.weight)) return std::nullopt;
   return LobeSample{wi, s.weight, p, Scatter::Glossy, false};
 }
 
-Rgb MultiscatterGgxGlassLobe::eval(const Vec3& wo, const Vec3& wi) const {
-  WalkRandom walk = WalkRandom::seeded(walk_seed(wo, wi));
-  return eval(wo, wi, walk);
-}
+template struct RandomWalkLobe<MultiscatterGgxLobe>;
+template struct RandomWalkLobe<MultiscatterGgxGlassLobe>;
 
-Rgb MultiscatterGgxGlassLobe::eval(const Vec3& wo, const Vec3& wi, WalkRandom& walk) const {
-  if (wo.z <= 0 || wi.z == 0) return Rgb(0.0f);
-  return walk_dielectric_eval(wo, wi, alpha, eta, colours, walk);
-}
-
-float MultiscatterGgxGlassLobe::pdf(const Vec3& wo, const Vec3& wi) const {
-  if (wo.z <= 0 || wi.z == 0) return 0.0f;
-  return std::max(0.0f, walk_dielectric_pdf(wo, wi, alpha, eta));
-}
-
-std::optional<LobeSample> MultiscatterGgxGlassLobe::sample(const Vec3& wo, float u1, float u2, float uc) const {
-  WalkRandom walk = WalkRandom::seeded(sample_seed(u1, u2, uc));
-  return sample(wo, walk);
-}
-
-std::optional<LobeSample> MultiscatterGgxGlassLobe::sample(const Vec3& wo, WalkRandom& walk) const {
-  if (wo.z <= 0) return std::nullopt;
-  WalkSample s;
-  if (!walk_dielectric_sample(wo, alpha, eta, colours, walk, s)) return std::nullopt;
-  const float p = pdf(wo, s.wi);
-  if (s.wi.z == 0 || !(p > 0) || is_black(s.weight)) return std::nullopt;
-  return LobeSample{s.wi, s.weight, p, Scatter::Glossy, false};
+void MultiscatterGgxLobe::set_rotation(float radians) {
+  rotation = {std::cos(radians), std::sin(radians)};
 }
 
 // --- Delta lobes -------------------------------------------------------------------

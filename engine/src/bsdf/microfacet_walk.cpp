@@ -200,6 +200,140 @@ std::uint32_t walk_seed(const Vec3& wo, const Vec3& wi) {
                    bit_cast<std::uint32_t>(wi.x), bit_cast<std::uint32_t>(wi.y), bit_cast<std::uint32_t>(wi.z));
 }
 
+// --- The walk over the microsurface ------------------------------------------------
+
+namespace {
+
+/// Where a walk's ray is: its direction into the microsurface, Smith lambda, height,
+/// the height's CDF and masking, which side of a dielectric it travels on, and the
+/// light it still carries.
+struct WalkRay {
+  Vec3 w;
+  float lambda = 0.0f;
+  float height = 1.0f, cdf = 1.0f, g1 = 0.0f;
+  bool outside = true;
+  Rgb throughput{1.0f};
+};
+
+/// What eval() sends light towards: the other direction, its lambda and its side.
+struct EvalTarget {
+  Vec3 wo;
+  float lambda_o;
+  bool outside_o = true;
+};
+
+/// The microsurface the walks of one lobe run on. Conductors and dielectrics differ
+/// only in how a facet turns the ray and how much of the ray's light it sends
+/// towards a direction; the walks below are one loop for both.
+struct Facets {
+  float ax, ay;
+  float eta;  ///< of the Principled Fresnel (conductor), of the interface (dielectric)
+  float f0;   ///< that Fresnel at normal incidence
+  const WalkColours& col;
+  Rgb fresnel_colour(const Vec3& w_in, const Vec3& m) const {
+    return principled_fresnel(dot(w_in, m), eta, f0, col.cspec0);
+  }
+};
+
+struct ConductorFacets : Facets {
+  /// Every facet reflects.
+  bool turn(WalkRay& r, const Vec3& m, WalkRandom&) const {
+    r.w = reflect(-r.w, m);
+    return true;
+  }
+  /// Light of a later bounce towards t.wo; Cycles weights it by the throughput twice.
+  Rgb light_towards(const WalkRay& r, int order, const Rgb& eval, const EvalTarget& t) const {
+    if (order == 0) return eval;  // the single scattering is in closed form
+    const Rgb phase = r.throughput * conductor_phase(r.w, r.lambda, t.wo, ax, ay);
+    return eval + r.throughput * phase * masking(t.wo, c1(r.height), t.lambda_o);
+  }
+};
+
+struct DielectricFacets : Facets {
+  /// A facet reflects or refracts by its Fresnel; crossing the interface turns the
+  /// walk's frame over (C1 is kept, as Cycles keeps it).
+  bool turn(WalkRay& r, const Vec3& m, WalkRandom& rng) const {
+    bool reflected;
+    r.w = dielectric_bounce(-r.w, r.outside ? eta : 1.0f / eta, m, rng.uniform(), reflected);
+    if (!reflected) {
+      r.outside = !r.outside;
+      r.w = -r.w;
+      r.height = -r.height;
+    }
+    return reflected;
+  }
+  /// With the Fresnel colour Cycles replaces even the closed-form single scattering
+  /// by the walk's first bounce.
+  Rgb light_towards(const WalkRay& r, int order, const Rgb& eval, const EvalTarget& t) const {
+    if (order == 0 && !col.fresnel) return eval;
+    const float phase = r.outside ? dielectric_phase(r.w, r.lambda, t.wo, t.outside_o, ax, eta)
+                                  : dielectric_phase(r.w, r.lambda, -t.wo, !t.outside_o, ax, 1.0f / eta);
+    const Rgb term = r.throughput * (phase * masking(t.outside_o ? t.wo : -t.wo,
+                                                     c1(r.outside == t.outside_o ? r.height : -r.height), t.lambda_o));
+    return order == 0 ? term : eval + term;
+  }
+};
+
+/// eval()'s walk: from ray r (the closed-form part already in `eval`), every bounce
+/// adds the light it sends towards the target (next-event estimation on the
+/// microsurface).
+template <typename F>
+Rgb add_bounces_towards(const F& facets, WalkRay r, Rgb eval, const EvalTarget& target, WalkRandom& rng) {
+  const WalkColours& col = facets.col;
+  for (int order = 0; order < kMaxOrder; ++order) {
+    if (!next_height(r.w, r.height, r.cdf, r.g1, r.lambda, rng.uniform())) break;
+    const float uy = rng.uniform(), ux = rng.uniform();
+    const Vec3 m = visible_normal(-r.w, facets.ax, facets.ay, ux, uy);
+    eval = facets.light_towards(r, order, eval, target);
+    if (order + 1 == kMaxOrder) break;
+    const Vec3 w_in = -r.w;
+    const bool reflected = facets.turn(r, m, rng);
+    if (col.fresnel && !reflected)
+      r.throughput *= col.color;
+    else if (col.fresnel && order > 0)
+      r.throughput *= facets.fresnel_colour(w_in, m);
+    r.lambda = lambda(r.w, facets.ax, facets.ay);
+    if (!col.fresnel) r.throughput *= col.color;
+    r.cdf = c1(r.height);
+    r.g1 = masking(r.w, r.cdf, r.lambda);
+  }
+  return eval;
+}
+
+/// sample()'s walk: from the viewer until the ray escapes (false: not within
+/// kMaxOrder bounces); the first bounce's colour is in the closure's weight.
+template <typename F>
+bool walk_out(const F& facets, const Vec3& wo_view, WalkRandom& rng, WalkSample& out) {
+  const WalkColours& col = facets.col;
+  WalkRay r;
+  r.w = -wo_view;
+  r.lambda = lambda(r.w, facets.ax, facets.ay);
+  for (int order = 0; order < kMaxOrder; ++order) {
+    if (!next_height(r.w, r.height, r.cdf, r.g1, r.lambda, rng.uniform())) {
+      out = {r.outside ? r.w : -r.w, r.throughput};
+      return true;
+    }
+    const float uy = rng.uniform(), ux = rng.uniform();
+    const Vec3 m = visible_normal(-r.w, facets.ax, facets.ay, ux, uy);
+    if (!col.fresnel && order > 0) r.throughput *= col.color;
+    const Vec3 w_in = -r.w;
+    const bool reflected = facets.turn(r, m, rng);
+    if (col.fresnel) {
+      if (!reflected) {
+        r.throughput *= col.color;
+      } else {
+        const Rgb f = facets.fresnel_colour(w_in, m);
+        r.throughput = order == 0 ? f : r.throughput * f;
+      }
+    }
+    r.lambda = lambda(r.w, facets.ax, facets.ay);
+    r.g1 = masking(r.w, r.cdf, r.lambda);
+  }
+  return false;
+}
+
+}  // namespace
+
 // --- Conductor --------------------------------------------------------------------
 
 Rgb walk_conductor_eval(const Vec3& wo_view, const Vec3& wi_light, float ax, float ay, float eta,
@@ -210,65 +344,26 @@ Rgb walk_conductor_eval(const Vec3& wo_view, const Vec3& wi_light, float ax, flo
   if (swapped) std::swap(wi, wo);
   if (wi.z < 1e-5f || wo.z < 1e-5f) return Rgb(0.0f);
 
-  float lambda_r = lambda(-wi, ax, ay);
+  WalkRay r;
+  r.w = -wi;
+  r.lambda = lambda(-wi, ax, ay);
   const float lambda_o = lambda(wo, ax, ay);
   const Vec3 wh = normalize(wi + wo);
   // Single scattering in closed form, height-correlated masking.
-  Rgb eval(1.0f / (1.0f - (lambda_r + 1.0f) + lambda_o) * 0.25f / wi.z * ggx_d(wh, ax, ay));
-  const float f0 = fresnel(1.0f, eta);
-  Rgb throughput(1.0f);
+  Rgb eval(1.0f / (1.0f - (r.lambda + 1.0f) + lambda_o) * 0.25f / wi.z * ggx_d(wh, ax, ay));
+  const ConductorFacets facets{{ax, ay, eta, fresnel(1.0f, eta), col}};
   if (col.fresnel) {
-    throughput = principled_fresnel(dot(wi, wh), eta, f0, col.cspec0);
-    eval *= throughput;
+    r.throughput = facets.fresnel_colour(wi, wh);
+    eval *= r.throughput;
   }
-
-  Vec3 wr = -wi;
-  float hr = 1.0f, c1_r = 1.0f, g1_r = 0.0f;
-  for (int order = 0; order < kMaxOrder; ++order) {
-    if (!next_height(wr, hr, c1_r, g1_r, lambda_r, rng.uniform())) break;
-    const float uy = rng.uniform(), ux = rng.uniform();
-    const Vec3 wm = visible_normal(-wr, ax, ay, ux, uy);
-    if (order > 0) {
-      // Cycles weights this bounce's light by the throughput twice.
-      const Rgb phase = throughput * conductor_phase(wr, lambda_r, wo, ax, ay);
-      eval += throughput * phase * masking(wo, c1(hr), lambda_o);
-    }
-    if (order + 1 < kMaxOrder) {
-      if (col.fresnel && order > 0) throughput *= principled_fresnel(dot(-wr, wm), eta, f0, col.cspec0);
-      wr = reflect(-wr, wm);
-      lambda_r = lambda(wr, ax, ay);
-      if (!col.fresnel) throughput *= col.color;
-      c1_r = c1(hr);
-      g1_r = masking(wr, c1_r, lambda_r);
-    }
-  }
+  eval = add_bounces_towards(facets, r, eval, {wo, lambda_o}, rng);
   if (swapped) eval *= std::abs(wi.z / wo.z);
   return eval;
 }
 
 bool walk_conductor_sample(const Vec3& wo_view, float ax, float ay, float eta, const WalkColours& col,
                            WalkRandom& rng, WalkSample& out) {
-  const float f0 = fresnel(1.0f, eta);
-  Rgb throughput(1.0f);
-  Vec3 wr = -wo_view;
-  float lambda_r = lambda(wr, ax, ay), hr = 1.0f, c1_r = 1.0f, g1_r = 0.0f;
-  for (int order = 0; order < kMaxOrder; ++order) {
-    if (!next_height(wr, hr, c1_r, g1_r, lambda_r, rng.uniform())) {
-      out = {wr, throughput};
-      return true;
-    }
-    const float uy = rng.uniform(), ux = rng.uniform();
-    const Vec3 wm = visible_normal(-wr, ax, ay, ux, uy);
-    if (!col.fresnel && order > 0) throughput *= col.color;  // the first bounce's is in the weight
-    if (col.fresnel) {
-      const Rgb f = principled_fresnel(dot(-wr, wm), eta, f0, col.cspec0);
-      throughput = order == 0 ? f : throughput * f;
-    }
-    wr = reflect(-wr, wm);
-    lambda_r = lambda(wr, ax, ay);
-    g1_r = masking(wr, c1_r, lambda_r);
-  }
-  return false;
+  return walk_out(ConductorFacets{{ax, ay, eta, fresnel(1.0f, eta), col}}, wo_view, rng, out);
 }
 
 float walk_conductor_pdf(const Vec3& wo, const Vec3& wi, float ax, float ay) {
@@ -301,92 +396,26 @@ Rgb walk_dielectric_eval(const Vec3& wo_view, const Vec3& wi_light, float alpha,
   }
   if (wi.z < 1e-5f || (wo.z < 1e-5f && outside_o) || (wo.z > -1e-5f && !outside_o)) return Rgb(0.0f);
 
-  float lambda_r = lambda(-wi, alpha, alpha);
+  WalkRay r;
+  r.w = -wi;
+  r.lambda = lambda(-wi, alpha, alpha);
   const float lambda_o = lambda(outside_o ? wo : -wo, alpha, alpha);
-  float single = dielectric_phase(-wi, lambda_r, wo, outside_o, alpha, eta);
-  single *= outside_o ? -lambda_r / (lambda_o - lambda_r) : -lambda_r * beta_function(-lambda_r, lambda_o + 1.0f);
+  float single = dielectric_phase(-wi, r.lambda, wo, outside_o, alpha, eta);
+  single *= outside_o ? -r.lambda / (lambda_o - r.lambda) : -r.lambda * beta_function(-r.lambda, lambda_o + 1.0f);
   Rgb eval(single);
-  const float f0 = fresnel(1.0f, eta);
-  Rgb throughput(1.0f);
+  const DielectricFacets facets{{alpha, alpha, eta, fresnel(1.0f, eta), col}};
   if (col.fresnel) {
-    throughput = principled_fresnel(dot(wi, normalize(wi + wo)), eta, f0, col.cspec0);
-    eval *= throughput;
+    r.throughput = facets.fresnel_colour(wi, normalize(wi + wo));
+    eval *= r.throughput;
   }
-
-  Vec3 wr = -wi;
-  float hr = 1.0f, c1_r = 1.0f, g1_r = 0.0f;
-  bool outside = true;
-  for (int order = 0; order < kMaxOrder; ++order) {
-    if (!next_height(wr, hr, c1_r, g1_r, lambda_r, rng.uniform())) break;
-    const float uy = rng.uniform(), ux = rng.uniform();
-    const Vec3 wm = visible_normal(-wr, alpha, alpha, ux, uy);
-    if (order > 0 || col.fresnel) {
-      // With the Fresnel colour Cycles replaces even the closed-form single
-      // scattering by the walk's first bounce.
-      const float phase = outside ? dielectric_phase(wr, lambda_r, wo, outside_o, alpha, eta)
-                                  : dielectric_phase(wr, lambda_r, -wo, !outside_o, alpha, 1.0f / eta);
-      const Rgb term = throughput * (phase * masking(outside_o ? wo : -wo, c1(outside == outside_o ? hr : -hr),
-                                                     lambda_o));
-      eval = order == 0 ? term : eval + term;
-    }
-    if (order + 1 < kMaxOrder) {
-      const Vec3 w_prev = -wr;
-      bool reflected;
-      wr = dielectric_bounce(-wr, outside ? eta : 1.0f / eta, wm, rng.uniform(), reflected);
-      if (!reflected) {
-        outside = !outside;
-        wr = -wr;
-        hr = -hr;
-      }
-      if (col.fresnel && !reflected)
-        throughput *= col.color;
-      else if (col.fresnel && order > 0)
-        throughput *= principled_fresnel(dot(w_prev, wm), eta, f0, col.cspec0);
-      lambda_r = lambda(wr, alpha, alpha);
-      if (!col.fresnel) throughput *= col.color;
-      c1_r = c1(hr);
-      g1_r = masking(wr, c1_r, lambda_r);
-    }
-  }
+  eval = add_bounces_towards(facets, r, eval, {wo, lambda_o, outside_o}, rng);
   if (swapped) eval *= std::abs(wi.z / wo.z);
   return eval;
 }
 
 bool walk_dielectric_sample(const Vec3& wo_view, float alpha, float eta, const WalkColours& col, WalkRandom& rng,
                             WalkSample& out) {
-  const float f0 = fresnel(1.0f, eta);
-  Rgb throughput(1.0f);
-  Vec3 wr = -wo_view;
-  float lambda_r = lambda(wr, alpha, alpha), hr = 1.0f, c1_r = 1.0f, g1_r = 0.0f;
-  bool outside = true;
-  for (int order = 0; order < kMaxOrder; ++order) {
-    if (!next_height(wr, hr, c1_r, g1_r, lambda_r, rng.uniform())) {
-      out = {outside ? wr : -wr, throughput};
-      return true;
-    }
-    const float uy = rng.uniform(), ux = rng.uniform();
-    const Vec3 wm = visible_normal(-wr, alpha, alpha, ux, uy);
-    if (!col.fresnel && order > 0) throughput *= col.color;
-    const Vec3 w_prev = -wr;
-    bool reflected;
-    wr = dielectric_bounce(-wr, outside ? eta : 1.0f / eta, wm, rng.uniform(), reflected);
-    if (!reflected) {  // crossing the interface; C1 is kept as Cycles keeps it
-      hr = -hr;
-      wr = -wr;
-      outside = !outside;
-    }
-    if (col.fresnel) {
-      if (!reflected) {
-        throughput *= col.color;
-      } else {
-        const Rgb f = principled_fresnel(dot(w_prev, wm), eta, f0, col.cspec0);
-        throughput = order == 0 ? f : throughput * f;
-      }
-    }
-    lambda_r = lambda(wr, alpha, alpha);
-    g1_r = masking(wr, c1_r, lambda_r);
-  }
-  return false;
+  return walk_out(DielectricFacets{{alpha, alpha, eta, fresnel(1.0f, eta), col}}, wo_view, rng, out);
 }
 
 float walk_dielectric_pdf(const Vec3& wo, const Vec3& wi, float alpha, float eta) {

@@ -129,19 +129,15 @@ struct MicrofacetDielectricLobe final {
   void split_probabilities(float cos_h, float& pr, float& pt) const;
 };
 
-/// Multiscatter GGX reflection as Cycles 3.4 renders it: the random walk of
-/// bsdf/microfacet_walk.h, so eval() is an estimate (without a path's WalkRandom
-/// seeded by the two directions: the same pair gives the same value) and sample() returns the walk's throughput,
-/// not eval / pdf; pdf() is the walk's stand-in for MIS. Bsdf::sample() takes the
-/// picked lobe's value from its sample (kStochastic), as Cycles does. Rotation as
-/// MicrofacetReflectionLobe's.
-struct MultiscatterGgxLobe final {
+/// What the Multiscatter GGX lobes share, one implementation for both (bsdf/lobes.cpp):
+/// they run a random walk of bsdf/microfacet_walk.h, so eval() is an estimate (without
+/// a path's WalkRandom seeded by the two directions: the same pair gives the same
+/// value) and sample() returns the walk's throughput, not eval / pdf; pdf() is the
+/// walk's stand-in for MIS. Bsdf::sample() takes the picked lobe's value from its
+/// sample (kStochastic), as Cycles does.
+template <typename Lobe>
+struct RandomWalkLobe {
   static constexpr bool kStochastic = true;
-  float alpha_x = 0.5f, alpha_y = 0.5f;
-  float eta = 1.0f;  ///< the Principled Fresnel's index (colours.fresnel)
-  WalkColours colours;
-  TangentRotation rotation;
-  void set_rotation(float radians);
   /// The walk seeded by its inputs (seeded), or drawing from a path vertex's `walk`.
   Rgb eval(const Vec3& wo, const Vec3& wi) const;
   Rgb eval(const Vec3& wo, const Vec3& wi, WalkRandom& walk) const;
@@ -151,24 +147,25 @@ struct MultiscatterGgxLobe final {
   Scatter scatter() const { return Scatter::Glossy; }
 };
 
+/// Multiscatter GGX reflection as Cycles 3.4 renders it: the conductor walk.
+/// Rotation as MicrofacetReflectionLobe's.
+struct MultiscatterGgxLobe final : RandomWalkLobe<MultiscatterGgxLobe> {
+  float alpha_x = 0.5f, alpha_y = 0.5f;
+  float eta = 1.0f;  ///< the Principled Fresnel's index (colours.fresnel)
+  WalkColours colours;
+  TangentRotation rotation;
+  void set_rotation(float radians);
+};
+
 /// Multiscatter GGX glass (Glass BSDF, Principled transmission) as Cycles 3.4 renders
-/// it: the dielectric random walk of bsdf/microfacet_walk.h, reflection and refraction
-/// through an interface of relative index `eta` seen from wo's side; stochastic as
-/// MultiscatterGgxLobe. As in Cycles, the transmitted light its eval() sends carries
-/// radiance's 1 / eta^2 and its samples' throughput does not (Bsdf::sample reports
-/// eta 1 for them: Russian roulette has nothing to undo).
-struct MultiscatterGgxGlassLobe final {
-  static constexpr bool kStochastic = true;
+/// it: the dielectric walk, reflection and refraction through an interface of
+/// relative index `eta` seen from wo's side. As in Cycles, the transmitted light its
+/// eval() sends carries radiance's 1 / eta^2 and its samples' throughput does not
+/// (Bsdf::sample reports eta 1 for them: Russian roulette has nothing to undo).
+struct MultiscatterGgxGlassLobe final : RandomWalkLobe<MultiscatterGgxGlassLobe> {
   float alpha = 0.5f;
   float eta = 1.5f;
   WalkColours colours;
-  /// As MultiscatterGgxLobe's.
-  Rgb eval(const Vec3& wo, const Vec3& wi) const;
-  Rgb eval(const Vec3& wo, const Vec3& wi, WalkRandom& walk) const;
-  float pdf(const Vec3& wo, const Vec3& wi) const;
-  std::optional<LobeSample> sample(const Vec3& wo, float u1, float u2, float uc) const;
-  std::optional<LobeSample> sample(const Vec3& wo, WalkRandom& walk) const;
-  Scatter scatter() const { return Scatter::Glossy; }
 };
 
 /// Whether a lobe's eval() is an estimate and its sample() weight not eval / pdf.

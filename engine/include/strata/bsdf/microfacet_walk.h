@@ -21,7 +21,8 @@
 //    not), and with the Principled Fresnel it replaces the closed-form single
 //    scattering by the walk's first bounce; sample() keeps the height's cumulative
 //    C1 when it crosses the interface (eval recomputes it). So for glass, eval and
-//    sample estimate different functions, as in Cycles (lobes_test.cpp measures them).
+//    sample estimate different functions, as in Cycles (microfacet_walk_test.cpp
+//    measures them).
 // Random numbers come from WalkRandom, Cycles' generator: see there why its seeding
 // at path vertices matters.
 #pragma once
@@ -54,8 +55,7 @@ struct WalkSample {
 /// draws the point's walks from it in order: next-event eval, then the sample. The
 /// streams of consecutive vertices are thus seeded 16 apart, and an LCG's outputs
 /// from nearby seeds differ by fixed offsets, so the walks along a path are
-/// correlated. That moves the expected value: a rough glass sphere (roughness 0.6)
-/// showed the floor through itself ~10 % darker than with independent walks
+/// correlated. That moves the expected value of what is seen through rough glass
 /// (README, Accuracy). Strata seeds as Cycles does (at_vertex), so renders converge
 /// to Cycles'; lobes evaluated outside a path seed from their inputs (seeded).
 class WalkRandom {
