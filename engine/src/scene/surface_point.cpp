@@ -64,102 +64,125 @@ UvFootprint uv_footprint(const Vec3& e1, const Vec3& e2, const float* uv, const 
   return out;
 }
 
-}  // namespace
+/// The hit triangle of an instance, and the hit's barycentrics (w of vertex 0).
+struct HitTriangle {
+  const RenderInstance& inst;
+  const RenderMesh& mesh;
+  const std::array<std::uint32_t, 3>& tri;
+  std::uint32_t primitive;
+  float w, u, v;
+  template <typename T>
+  T interpolate(const T& a, const T& b, const T& c) const { return a * w + b * u + c * v; }
+};
 
-template <bool kSurfaceDetail>
-SurfacePoint make_surface_point(const RenderScene& scene, const Ray& ray, const Hit& hit) {
-  const RenderInstance& inst = scene.instance(hit.instance);
-  const RenderMesh& mesh = scene.mesh(inst.mesh);
-  const auto& tri = mesh.triangles[hit.primitive];
-  // A flattened object's world vertices are stored (the very ones traced): neither a
-  // transform nor its object-space vertices (another cache line) are needed.
+/// The hit triangle in world space: its first vertex, edges and face normal.
+struct WorldTriangle {
+  Vec3 p0, e1, e2, n_face;
+};
+
+/// The position (with its error bound) and the geometric normal. A flattened object's
+/// world vertices are stored (the very ones traced): neither a transform nor its
+/// object-space vertices (another cache line) are needed.
+WorldTriangle place_hit(const RenderScene& scene, const Ray& ray, const Hit& hit, const HitTriangle& h,
+                        SurfacePoint& sp) {
   const std::vector<Vec3>& world = scene.flattened_positions(hit.instance);
   const auto world_vertex = [&](std::uint32_t v) {
-    return world.empty() ? inst.to_world.point(mesh.positions[v]) : world[v];
+    return world.empty() ? h.inst.to_world.point(h.mesh.positions[v]) : world[v];
   };
-  const Vec3 p0 = world_vertex(tri[0]);
-  const Vec3 e1 = world_vertex(tri[1]) - p0;
-  const Vec3 e2 = world_vertex(tri[2]) - p0;
-
-  SurfacePoint sp;
-  sp.p = p0 + e1 * hit.u + e2 * hit.v;
-  sp.p_error = world.empty() ? triangle_point_error(inst.to_world, mesh.positions[tri[0]], mesh.positions[tri[1]],
-                                                     mesh.positions[tri[2]])
-                             : traced_triangle_point_error(p0, world[tri[1]], world[tri[2]]);
+  WorldTriangle t;
+  t.p0 = world_vertex(h.tri[0]);
+  t.e1 = world_vertex(h.tri[1]) - t.p0;
+  t.e2 = world_vertex(h.tri[2]) - t.p0;
+  sp.p = t.p0 + t.e1 * hit.u + t.e2 * hit.v;
+  sp.p_error = world.empty() ? triangle_point_error(h.inst.to_world, h.mesh.positions[h.tri[0]],
+                                                     h.mesh.positions[h.tri[1]], h.mesh.positions[h.tri[2]])
+                             : traced_triangle_point_error(t.p0, world[h.tri[1]], world[h.tri[2]]);
   // Huge triangles (edges above ~1e19) overflow a float cross product: see math/triangle.h.
-  const Vec3 n_face = triangle_normal(e1, e2);
-  sp.ng = n_face != Vec3(0.0f) ? n_face : -ray.direction;
-  if (inst.negative_scale) sp.ng = -sp.ng;  // a mirrored object reverses the winding
+  t.n_face = triangle_normal(t.e1, t.e2);
+  sp.ng = t.n_face != Vec3(0.0f) ? t.n_face : -ray.direction;
+  if (h.inst.negative_scale) sp.ng = -sp.ng;  // a mirrored object reverses the winding
+  return t;
+}
 
+/// The smooth shading normal (ng on a flat mesh); returns the interpolated normal in
+/// object space, unnormalized, which tangent-space normal maps build on.
+Vec3 interpolate_normal(const HitTriangle& h, SurfacePoint& sp) {
   sp.ns = sp.ng;
-  const float w = 1.0f - hit.u - hit.v;
-  Vec3 n_object(0.0f);  // unnormalized interpolated normal, object space (normal maps)
-  if (!mesh.corner_normals.empty()) {
-    const std::uint32_t* n = &mesh.corner_normals[3 * std::size_t(hit.primitive)];
-    n_object = unpack_unit_vector(n[0]) * w + unpack_unit_vector(n[1]) * hit.u + unpack_unit_vector(n[2]) * hit.v;
-    const Vec3 interpolated = inst.normal_to_world.vector(n_object);
-    const float len = length(interpolated);
-    if (len > 0 && std::isfinite(len)) sp.ns = interpolated / len;
-  }
-  if (!mesh.corner_uvs.empty()) {
-    const float* uv = &mesh.corner_uvs[6 * std::size_t(hit.primitive)];
-    sp.u = uv[0] * w + uv[2] * hit.u + uv[4] * hit.v;
-    sp.v = uv[1] * w + uv[3] * hit.u + uv[5] * hit.v;
-  }
-  sp.material = &scene.material_of(inst, hit.primitive);
-  if (kSurfaceDetail && !mesh.corner_uvs.empty() && n_face != Vec3(0.0f) && sp.material->textured()) {
-    PixelFootprint f = scene.camera().pixel_footprint(sp.p, n_face);
-    f.dp_dx = f.dp_dx * scene.texture_footprint_scale();
-    f.dp_dy = f.dp_dy * scene.texture_footprint_scale();
-    sp.uv_footprint = uv_footprint(e1, e2, &mesh.corner_uvs[6 * std::size_t(hit.primitive)], f);
-  }
+  if (h.mesh.corner_normals.empty()) return Vec3(0.0f);
+  const std::uint32_t* n = &h.mesh.corner_normals[3 * std::size_t(h.primitive)];
+  const Vec3 n_object = h.interpolate(unpack_unit_vector(n[0]), unpack_unit_vector(n[1]), unpack_unit_vector(n[2]));
+  const Vec3 interpolated = h.inst.normal_to_world.vector(n_object);
+  const float len = length(interpolated);
+  if (len > 0 && std::isfinite(len)) sp.ns = interpolated / len;
+  return n_object;
+}
 
-  // Normal map (the map's normal replaces the smooth one, before facing the ray).
+void interpolate_uv(const HitTriangle& h, SurfacePoint& sp) {
+  const float* uv = &h.mesh.corner_uvs[6 * std::size_t(h.primitive)];
+  sp.u = uv[0] * h.w + uv[2] * h.u + uv[4] * h.v;
+  sp.v = uv[1] * h.w + uv[3] * h.u + uv[5] * h.v;
+}
+
+UvFootprint uv_footprint_at(const RenderScene& scene, const HitTriangle& h, const WorldTriangle& t,
+                            const SurfacePoint& sp) {
+  PixelFootprint f = scene.camera().pixel_footprint(sp.p, t.n_face);
+  f.dp_dx = f.dp_dx * scene.texture_footprint_scale();
+  f.dp_dy = f.dp_dy * scene.texture_footprint_scale();
+  return uv_footprint(t.e1, t.e2, &h.mesh.corner_uvs[6 * std::size_t(h.primitive)], f);
+}
+
+/// A tangent-space map's normal in world space (zero where the mesh has no tangents).
+/// `n_object`: the interpolated normal, or on a flat mesh zero (the face normal is used).
+Vec3 tangent_mapped_normal(const HitTriangle& h, Vec3 n_object, const Rgb& c, float strength) {
+  const RenderMesh& mesh = h.mesh;
+  if (mesh.corner_tangents.empty()) return Vec3(0.0f);
+  if (mesh.corner_normals.empty()) {  // flat: the face normal, in object space
+    const Vec3 q0 = mesh.positions[h.tri[0]];
+    n_object = triangle_normal(mesh.positions[h.tri[1]] - q0, mesh.positions[h.tri[2]] - q0);
+  }
+  const std::uint32_t* t = &mesh.corner_tangents[3 * std::size_t(h.primitive)];
+  const Vec3 t_object = h.interpolate(unpack_unit_vector(t[0]), unpack_unit_vector(t[1]), unpack_unit_vector(t[2]));
+  const std::uint8_t signs = mesh.tangent_signs[h.primitive];
+  // The sign is constant over a face in practice; take the dominant corner's.
+  const int k = h.w >= h.u && h.w >= h.v ? 0 : h.u >= h.v ? 1 : 2;
+  const float sign = (signs >> k) & 1u ? -1.0f : 1.0f;
+  return h.inst.normal_to_world.vector(tangent_space_normal(n_object, t_object, sign, c, strength));
+}
+
+/// An object- or world-space map's normal, blended with the smooth one by strength
+/// (zero where the map's colour is no direction).
+Vec3 space_mapped_normal(const HitTriangle& h, const Rgb& c, const NormalMapDesc& nm, const Vec3& ns) {
+  Vec3 mapped(2.0f * c.x - 1.0f, 2.0f * c.y - 1.0f, 2.0f * c.z - 1.0f);
+  if (nm.space == NormalMapSpace::Object) mapped = h.inst.normal_to_world.vector(mapped);
+  const float len = length(mapped);
+  if (!(len > 0 && std::isfinite(len))) return Vec3(0.0f);
+  return ns + (mapped / len - ns) * nm.strength;
+}
+
+/// The map's normal replaces the smooth one (before facing the ray); false where the
+/// map gives none. Read at the finest level, as Cycles reads it: a normal map averaged
+/// over the pixel's footprint is a flatter map, not the mean of the shading.
+bool apply_normal_map(const RenderScene& scene, const HitTriangle& h, const Vec3& n_object, SurfacePoint& sp) {
   const NormalMapDesc& nm = sp.material->normal_map;
-  bool mapped = false;
-  Vec3 n_unmapped = sp.ns;
-  if (kSurfaceDetail && nm.texture >= 0 && !mesh.corner_uvs.empty()) {
-    // At the finest level, as Cycles reads it: a normal map averaged over the pixel's
-    // footprint is a flatter map, not the mean of the shading (normalmap.blend at 64^2
-    // came out 5.7 % brighter than Cycles with filtered normal maps).
-    const Rgb c = scene.textures().lookup(std::uint32_t(nm.texture), sp.u, sp.v).color;
-    Vec3 n_world(0.0f);
-    if (nm.space == NormalMapSpace::Tangent) {
-      if (!mesh.corner_tangents.empty()) {
-        if (mesh.corner_normals.empty()) {  // flat: the face normal, in object space
-          const Vec3 q0 = mesh.positions[tri[0]];
-          n_object = triangle_normal(mesh.positions[tri[1]] - q0, mesh.positions[tri[2]] - q0);
-        }
-        const std::uint32_t* t = &mesh.corner_tangents[3 * std::size_t(hit.primitive)];
-        const Vec3 t_object =
-            unpack_unit_vector(t[0]) * w + unpack_unit_vector(t[1]) * hit.u + unpack_unit_vector(t[2]) * hit.v;
-        const std::uint8_t signs = mesh.tangent_signs[hit.primitive];
-        // The sign is constant over a face in practice; take the dominant corner's.
-        const int k = w >= hit.u && w >= hit.v ? 0 : hit.u >= hit.v ? 1 : 2;
-        const float sign = (signs >> k) & 1u ? -1.0f : 1.0f;
-        n_world = inst.normal_to_world.vector(tangent_space_normal(n_object, t_object, sign, c, nm.strength));
-      }
-    } else {
-      Vec3 mapped_n(2.0f * c.x - 1.0f, 2.0f * c.y - 1.0f, 2.0f * c.z - 1.0f);
-      if (nm.space == NormalMapSpace::Object) mapped_n = inst.normal_to_world.vector(mapped_n);
-      const float len = length(mapped_n);
-      if (len > 0 && std::isfinite(len)) n_world = sp.ns + (mapped_n / len - sp.ns) * nm.strength;
-    }
-    const float len = length(n_world);
-    if (len > 0 && std::isfinite(len)) {
-      sp.ns = n_world / len;
-      mapped = true;
-      sp.normal_mapped = true;
-    }
-  }
+  const Rgb c = scene.textures().lookup(std::uint32_t(nm.texture), sp.u, sp.v).color;
+  const Vec3 n_world = nm.space == NormalMapSpace::Tangent ? tangent_mapped_normal(h, n_object, c, nm.strength)
+                                                           : space_mapped_normal(h, c, nm, sp.ns);
+  const float len = length(n_world);
+  if (!(len > 0 && std::isfinite(len))) return false;
+  sp.ns = n_world / len;
+  sp.normal_mapped = true;
+  return true;
+}
 
-  // Both sides of a surface are shaded: face the normals towards the ray.
+/// Both sides of a surface are shaded: the normals face the ray. A mapped or, by
+/// default, smooth normal is then bent so reflections stay above the surface.
+void face_the_ray(const Ray& ray, const RenderMesh& mesh, bool mapped, Vec3& n_unmapped, SurfacePoint& sp) {
   sp.front_face = dot(sp.ng, ray.direction) <= 0;
   if (!sp.front_face) {
     sp.ng = -sp.ng;
     sp.ns = -sp.ns;
   }
-  if (mapped) {  // a perturbed normal must not send reflections below the surface
+  if (mapped) {
     if (!sp.front_face) n_unmapped = -n_unmapped;
     sp.n_unmapped = dot(n_unmapped, sp.ng) > 0 ? n_unmapped : sp.ng;
     sp.n_mapped = sp.ns;
@@ -169,18 +192,43 @@ SurfacePoint make_surface_point(const RenderScene& scene, const Ray& ray, const 
   } else if (mesh.valid_reflection) {
     sp.ns = ensure_valid_reflection(sp.ng, -ray.direction, sp.ns);
   }
-  sp.n_view = sp.ns;
-  if (!mapped && !mesh.normal_alphas.empty()) {
-    const auto& alphas = mesh.normal_alphas;
-    const std::size_t base = 3 * std::size_t(hit.primitive);
-    const auto alpha_at = [&](int k) {
-      return decode_consistent_alpha(alphas.alphas[alphas.per_corner ? base + k : tri[k]]);
-    };
-    const float alpha = alpha_at(0) * w + alpha_at(1) * hit.u + alpha_at(2) * hit.v;
-    sp.n_view = consistent_normal(sp.ns, -ray.direction, sp.ng, alpha);
-  }
+}
+
+/// The normal glossy lobes see from this view: the consistent normal on smooth
+/// meshes that keep its alphas (ShadingNormals::Consistent), else ns.
+Vec3 view_normal(const HitTriangle& h, const Ray& ray, bool mapped, const SurfacePoint& sp) {
+  const ConsistentNormalAlphas& alphas = h.mesh.normal_alphas;
+  if (mapped || alphas.empty()) return sp.ns;
+  const std::size_t base = 3 * std::size_t(h.primitive);
+  const auto alpha_at = [&](int k) {
+    return decode_consistent_alpha(alphas.alphas[alphas.per_corner ? base + k : h.tri[k]]);
+  };
+  const float alpha = alpha_at(0) * h.w + alpha_at(1) * h.u + alpha_at(2) * h.v;
+  return consistent_normal(sp.ns, -ray.direction, sp.ng, alpha);
+}
+
+}  // namespace
+
+template <bool kSurfaceDetail>
+SurfacePoint make_surface_point(const RenderScene& scene, const Ray& ray, const Hit& hit) {
+  const RenderInstance& inst = scene.instance(hit.instance);
+  const RenderMesh& mesh = scene.mesh(inst.mesh);
+  const HitTriangle h{inst, mesh, mesh.triangles[hit.primitive], hit.primitive, 1.0f - hit.u - hit.v, hit.u, hit.v};
+  SurfacePoint sp;
+  const WorldTriangle t = place_hit(scene, ray, hit, h, sp);
+  const Vec3 n_object = interpolate_normal(h, sp);
+  const bool has_uvs = !mesh.corner_uvs.empty();
+  if (has_uvs) interpolate_uv(h, sp);
+  sp.material = &scene.material_of(inst, hit.primitive);
+  if (kSurfaceDetail && has_uvs && t.n_face != Vec3(0.0f) && sp.material->textured())
+    sp.uv_footprint = uv_footprint_at(scene, h, t, sp);
+  Vec3 n_unmapped = sp.ns;
+  const bool mapped = kSurfaceDetail && sp.material->normal_map.texture >= 0 && has_uvs &&
+                      apply_normal_map(scene, h, n_object, sp);
+  face_the_ray(ray, mesh, mapped, n_unmapped, sp);
+  sp.n_view = view_normal(h, ray, mapped, sp);
   if (kSurfaceDetail && sp.material->tangent != TangentSource::None)  // its sign does not depend on n's
-    sp.tangent = material_tangent(sp.material->tangent, mesh, inst, tri, hit.primitive, w, hit.u, hit.v, n_unmapped);
+    sp.tangent = material_tangent(sp.material->tangent, mesh, inst, h.tri, hit.primitive, h.w, hit.u, hit.v, n_unmapped);
   sp.instance = &inst;
   return sp;
 }

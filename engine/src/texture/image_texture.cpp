@@ -67,7 +67,7 @@ OIIO::TextureSystem* process_texture_system() {
 }
 
 /// The OCIO config at `path`, parsed once per process and again only when the file
-/// changes (parsing Blender's took 1.6 ms of every textured render's set-up). Never
+/// changes (parsing Blender's is a noticeable part of a textured render's set-up). Never
 /// destroyed, like the texture system: no config outlives OCIO's own state at exit.
 OCIO::ConstConfigRcPtr config_from_file(const std::string& path) {
   struct Parsed {
@@ -161,9 +161,9 @@ struct TextureSet::Impl {
     /// finest-level lookup, as Cycles does, so it interpolates as Cycles does too.
     /// Lookups whose footprint spans a texel or more read `linear_handle`, a MIP map
     /// of linear values (linearise_as_cycles_samples): interpolating stored values
-    /// across the wider texels of coarse levels darkened every edge between two
-    /// colours (the materials.blend checker 7-11 % in R and B), and linearised texels
-    /// alone lack Cycles' darker edges (3.6-5 % too bright).
+    /// across the wider texels of coarse levels darkens every edge between two
+    /// colours, and linearised texels alone lack the darker edges Cycles' many
+    /// finest-level samples give.
     bool srgb_after_lookup = false;
     OIIO::TextureSystem::TextureHandle* linear_handle = nullptr;
     /// The finest level in memory, for lookups without a footprint (finest_level_reads).
@@ -192,6 +192,19 @@ struct TextureSet::Impl {
     if (!mkdtemp(templ.data())) throw std::runtime_error("cannot create a temporary directory for textures");
     temp_dir = templ;
   }
+
+  /// How the set reads texture i, from the finest level only, filtered, or both
+  /// (TextureSet's constructor).
+  struct Reads {
+    bool finest = false, filtered = true;
+  };
+  /// Loads texture i into entries[i]; a problem leaves it missing, with a warning.
+  void load(std::size_t i, const std::vector<TextureDesc>& textures, const OCIO::ConstConfigRcPtr& config,
+            const Reads& reads, std::vector<std::string>& warnings);
+  /// A MIP-mapped file of `image` in the set's temp directory, opened by the texture
+  /// system; null (with a warning) when either fails.
+  OIIO::TextureSystem::TextureHandle* make_mip_file(const OIIO::ImageBuf& image, const std::string& name,
+                                                   const std::string& what, std::vector<std::string>& warnings);
 };
 
 namespace {
@@ -204,22 +217,9 @@ bool fits_in_memory(const OIIO::ImageSpec& header) {
   return w <= kMaxSide && h <= kMaxSide && depth <= kMaxSide && w * h * depth <= kMaxPixels;
 }
 
-}  // namespace
-
-TextureSet::TextureSet() = default;
-TextureSet::~TextureSet() = default;
-TextureSet::TextureSet(TextureSet&&) noexcept = default;
-TextureSet& TextureSet::operator=(TextureSet&&) noexcept = default;
-
-TextureSet::TextureSet(const std::vector<TextureDesc>& textures, const std::string& color_config,
-                       std::vector<std::string>& warnings, const std::vector<bool>& finest_level_reads,
-                       const std::vector<bool>& filtered_reads)
-    : impl_(std::make_unique<Impl>()) {
-  if (textures.empty()) return;
-  Impl& impl = *impl_;
-  impl.make_temp_dir();
-  impl.system = process_texture_system();
-
+/// The OCIO config textures are converted with: the given file, else $OCIO's; none
+/// (with a warning) leaves every texture as stored.
+OCIO::ConstConfigRcPtr load_colour_config(const std::string& color_config, std::vector<std::string>& warnings) {
   OCIO::ConstConfigRcPtr config;
   std::string config_problem;
   const char* env = std::getenv("OCIO");
@@ -236,150 +236,217 @@ TextureSet::TextureSet(const std::vector<TextureDesc>& textures, const std::stri
   if (!config)
     warnings.push_back("colour management: cannot load the OCIO config " + quoted(color_config) + " (" +
                        config_problem + "); textures are used as stored");
+  return config;
+}
 
-  impl.entries.resize(textures.size());
+OIIO::TextureOpt lookup_options(const TextureDesc& d) {
+  OIIO::TextureOpt options;
+  options.swrap = options.twrap = wrap_of(d.extension);
+  options.interpmode = interp_of(d.interpolation);
+  // Anisotropic: the MIP level from the footprint's short axis, up to 32 probes
+  // along its long one, so a floor seen at grazing keeps its detail across the view.
+  options.mipmode = OIIO::TextureOpt::MipModeAniso;
+  return options;
+}
+
+/// A UDIM image is its tiles, each a plain image texture of the set: (tile number,
+/// texture), sorted by number.
+std::vector<std::pair<std::uint32_t, std::uint32_t>> udim_tiles_of(const TextureDesc& d,
+                                                                   const std::vector<TextureDesc>& textures,
+                                                                   const std::string& what) {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> tiles;
+  for (const auto& [number, texture] : d.udim_tiles) {
+    if (number < 1001 || texture >= textures.size() || !textures[texture].udim_tiles.empty())
+      throw Error(what + ": UDIM tile " + std::to_string(number) + " must be a number from 1001 and name a " +
+                  "plain image texture");
+    tiles.push_back({number, texture});
+  }
+  std::sort(tiles.begin(), tiles.end());
+  return tiles;
+}
+
+OIIO::ImageSpec straight_alpha_config() {
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);  // Blender's straight alpha
+  return config;
+}
+
+/// The name OIIO picks a reader by (its extension): packed bytes are named by their
+/// content (a packed file's path may have none, or a wrong one).
+std::string source_name(const TextureDesc& d) {
+  const std::string_view packed_extension = d.data.empty() ? std::string_view() : image_extension_of(d.data);
+  return !packed_extension.empty() ? "packed" + std::string(packed_extension) : d.path.empty() ? d.name : d.path;
+}
+
+/// An image being decoded from its file, or from its packed bytes in memory (an
+/// IOProxy): the config and the bytes' reader outlive the buffer that reads them.
+struct SourceImage {
+  OIIO::ImageSpec config = straight_alpha_config();
+  std::unique_ptr<OIIO::Filesystem::IOMemReader> proxy;
+  OIIO::ImageBuf buf;
+  explicit SourceImage(const TextureDesc& d)
+      : proxy(d.data.empty() ? nullptr : std::make_unique<OIIO::Filesystem::IOMemReader>(d.data.data(), d.data.size())),
+        buf(source_name(d), 0, 0, nullptr, &config, proxy.get()) {}
+};
+
+/// Reads the pixels as float; false (with a warning) for a header too large to hold
+/// or an unreadable image.
+bool read_pixels(SourceImage& image, const TextureDesc& d, const std::string& what,
+                 std::vector<std::string>& warnings) {
+  OIIO::ImageBuf& buf = image.buf;
+  if (const OIIO::ImageSpec& header = buf.spec(); !fits_in_memory(header)) {
+    warnings.push_back(what + ": its header claims " + std::to_string(header.width) + " x " +
+                       std::to_string(header.height) + " pixels, more than an image texture may hold; rendering it pink");
+    return false;
+  }
+  if (!buf.read(0, 0, true, OIIO::TypeDesc::FLOAT) || buf.spec().width <= 0 || buf.spec().height <= 0) {
+    std::string err = buf.geterror();
+    if (err.empty()) err = "unreadable";
+    warnings.push_back(what + ": cannot read " + (d.data.empty() ? quoted(d.path) : "its packed data") + " (" + err +
+                       "); rendering it pink");
+    return false;
+  }
+  return true;
+}
+
+/// Four float channels R, G, B, A, straight alpha, in one local buffer (OCIO writes 4
+/// floats per pixel in place); false (with a warning) when that cannot be made.
+bool to_float_rgba(const OIIO::ImageBuf& buf, OIIO::ImageBuf& rgba, const std::string& what,
+                   std::vector<std::string>& warnings) {
+  const int nch = buf.spec().nchannels;
+  const int gray_alpha[] = {0, 0, 0, 1}, gray[] = {0, 0, 0, -1}, rgb[] = {0, 1, 2, -1}, full[] = {0, 1, 2, 3};
+  const float fill[] = {0, 0, 0, 1};
+  const int* order = nch == 1 ? gray : nch == 2 ? gray_alpha : nch == 3 ? rgb : full;
+  // Named R, G, B, A: with the source's names (a grey file's Y, repeated) the texture
+  // lookups read a grey image's green as 1 and its alpha as the grey.
+  const std::string names[] = {"R", "G", "B", "A"};
+  OIIO::ImageBufAlgo::channels(rgba, buf, 4, OIIO::cspan<int>(order, 4), OIIO::cspan<float>(fill, 4),
+                               OIIO::cspan<std::string>(names, 4));
+  if (rgba.spec().format != OIIO::TypeDesc::FLOAT || !rgba.localpixels()) rgba = rgba.copy(OIIO::TypeDesc::FLOAT);
+  if (rgba.spec().format != OIIO::TypeDesc::FLOAT || !rgba.localpixels() || rgba.spec().nchannels != 4) {
+    warnings.push_back(what + ": cannot convert its pixels to float RGBA; rendering it pink");
+    return false;
+  }
+  return true;
+}
+
+/// Stored values -> scene linear, baked once per image, except for an 8-bit image in
+/// an sRGB-curve space, which keeps its bytes' values (returns true: linearised after
+/// lookup, as Cycles does). Problems leave the image as stored, with a warning.
+bool to_scene_linear(const OCIO::ConstConfigRcPtr& config, const TextureDesc& d, OIIO::TypeDesc stored_format,
+                     OIIO::ImageBuf& rgba, const std::string& what, std::vector<std::string>& warnings) {
+  try {
+    OCIO::ConstColorSpaceRcPtr space = config->getColorSpace(d.colorspace.c_str());
+    if (!space) {
+      warnings.push_back(what + ": unknown colour space " + quoted(d.colorspace) + "; using it as stored");
+      return false;
+    }
+    if (space->isData()) return false;
+    OCIO::ConstColorSpaceRcPtr linear = config->getColorSpace(OCIO::ROLE_SCENE_LINEAR);
+    if (linear && std::string(linear->getName()) == space->getName()) return false;
+    auto processor = config->getProcessor(space->getName(), OCIO::ROLE_SCENE_LINEAR);
+    auto cpu = processor->getDefaultCPUProcessor();
+    if (stored_format == OIIO::TypeDesc::UINT8 && is_srgb_curve(cpu)) return true;
+    const OIIO::ROI roi = rgba.roi();
+    OCIO::PackedImageDesc image(rgba.localpixels(), roi.width(), roi.height(), 4);
+    cpu->apply(image);
+  } catch (const OCIO::Exception& ex) {
+    warnings.push_back(what + ": colour conversion from " + quoted(d.colorspace) + " failed (" + ex.what() +
+                       "); using it as stored");
+  }
+  return false;
+}
+
+}  // namespace
+
+OIIO::TextureSystem::TextureHandle* TextureSet::Impl::make_mip_file(const OIIO::ImageBuf& image,
+                                                                    const std::string& name, const std::string& what,
+                                                                    std::vector<std::string>& warnings) {
+  const std::string path = (temp_dir / name).string();
+  OIIO::ImageSpec tx_config;
+  tx_config.format = OIIO::TypeDesc::FLOAT;
+  tx_config.attribute("maketx:highlightcomp", 0);
+  tx_config.attribute("maketx:filtername", "box");
+  tx_config.attribute("compression", "zip");
+  std::stringstream log;
+  if (!OIIO::ImageBufAlgo::make_texture(OIIO::ImageBufAlgo::MakeTxTexture, image, path, tx_config, &log)) {
+    warnings.push_back(what + ": cannot build its MIP map (" + OIIO::geterror() + "); rendering it pink");
+    return nullptr;
+  }
+  files.push_back(path);
+  OIIO::TextureSystem::TextureHandle* handle = system->get_texture_handle(OIIO::ustring(path));
+  if (!handle) warnings.push_back(what + ": the texture system cannot open it; rendering it pink");
+  return handle;
+}
+
+void TextureSet::Impl::load(std::size_t i, const std::vector<TextureDesc>& textures,
+                            const OCIO::ConstConfigRcPtr& config, const Reads& reads,
+                            std::vector<std::string>& warnings) {
+  const TextureDesc& d = textures[i];
+  Entry& e = entries[i];
+  e.options = lookup_options(d);
+  const std::string what = "image " + quoted(d.name);
+  if (!d.udim_tiles.empty()) {
+    e.udim_tiles = udim_tiles_of(d, textures, what);
+    e.missing = false;  // each tile reports its own file
+    return;
+  }
+  // A missing file never reaches OIIO, which would probe every format plugin for it.
+  std::error_code exists_error;
+  if (d.data.empty() && !std::filesystem::is_regular_file(d.path, exists_error)) {
+    warnings.push_back(what + ": file " + quoted(d.path) + " not found; rendering it pink");
+    return;
+  }
+  SourceImage source(d);
+  OIIO::ImageBuf rgba;
+  if (!read_pixels(source, d, what, warnings) || !to_float_rgba(source.buf, rgba, what, warnings)) return;
+  if (config) e.srgb_after_lookup = to_scene_linear(config, d, source.buf.nativespec().format, rgba, what, warnings);
+
+  e.width = rgba.spec().width;
+  e.height = rgba.spec().height;
+  e.bytes = 0;
+  const bool finest = reads.finest && e.options.interpmode == OIIO::TextureOpt::InterpBilinear;
+  if (finest) {
+    // Level 0 of the MIP file is these texels unchanged (before the linear pyramid).
+    e.finest = std::make_unique<FinestLevelImage>(e.width, e.height, static_cast<const float*>(rgba.localpixels()),
+                                                  d.extension);
+    e.bytes += e.finest->memory_bytes();
+  }
+  const bool mip = !finest || reads.filtered;
+  if (mip) {
+    e.handle = make_mip_file(rgba, "texture" + std::to_string(i) + ".exr", what, warnings);
+    if (!e.handle) return;
+    e.bytes += std::size_t(e.width) * e.height * 4 * sizeof(float) * 4 / 3;
+  }
+  if (mip && e.srgb_after_lookup) {
+    // Minified lookups average light: a second pyramid, of linear values.
+    linearise_as_cycles_samples(rgba, d.extension == TextureExtension::Repeat);
+    e.linear_handle = make_mip_file(rgba, "texture" + std::to_string(i) + "-linear.exr", what, warnings);
+    if (!e.linear_handle) return;
+    e.bytes *= 2;
+  }
+  e.missing = false;
+}
+
+TextureSet::TextureSet() = default;
+TextureSet::~TextureSet() = default;
+TextureSet::TextureSet(TextureSet&&) noexcept = default;
+TextureSet& TextureSet::operator=(TextureSet&&) noexcept = default;
+
+TextureSet::TextureSet(const std::vector<TextureDesc>& textures, const std::string& color_config,
+                       std::vector<std::string>& warnings, const std::vector<bool>& finest_level_reads,
+                       const std::vector<bool>& filtered_reads)
+    : impl_(std::make_unique<Impl>()) {
+  if (textures.empty()) return;
+  impl_->make_temp_dir();
+  impl_->system = process_texture_system();
+  const OCIO::ConstConfigRcPtr config = load_colour_config(color_config, warnings);
+  impl_->entries.resize(textures.size());
   for (std::size_t i = 0; i < textures.size(); ++i) {
-    const TextureDesc& d = textures[i];
-    Impl::Entry& e = impl.entries[i];
-    e.options.swrap = e.options.twrap = wrap_of(d.extension);
-    e.options.interpmode = interp_of(d.interpolation);
-    // Anisotropic: the MIP level from the footprint's short axis, up to 32 probes
-    // along its long one, so a floor seen at grazing keeps its detail across the view.
-    e.options.mipmode = OIIO::TextureOpt::MipModeAniso;
-    const std::string what = "image " + quoted(d.name);
-    if (!d.udim_tiles.empty()) {
-      for (const auto& [number, texture] : d.udim_tiles) {
-        if (number < 1001 || texture >= textures.size() || !textures[texture].udim_tiles.empty())
-          throw Error(what + ": UDIM tile " + std::to_string(number) + " must be a number from 1001 and name a " +
-                      "plain image texture");
-        e.udim_tiles.push_back({number, texture});
-      }
-      std::sort(e.udim_tiles.begin(), e.udim_tiles.end());
-      e.missing = false;  // each tile reports its own file
-      continue;
-    }
-
-    // A missing file never reaches OIIO, which would probe every format plugin for it.
-    std::error_code exists_error;
-    if (d.data.empty() && !std::filesystem::is_regular_file(d.path, exists_error)) {
-      warnings.push_back(what + ": file " + quoted(d.path) + " not found; rendering it pink");
-      continue;
-    }
-
-    // ---- decode: from the file, or from the packed bytes in memory (IOProxy)
-    OIIO::ImageSpec read_config;
-    read_config.attribute("oiio:UnassociatedAlpha", 1);  // Blender's straight alpha
-    std::unique_ptr<OIIO::Filesystem::IOMemReader> proxy;
-    if (!d.data.empty()) proxy = std::make_unique<OIIO::Filesystem::IOMemReader>(d.data.data(), d.data.size());
-    // OIIO picks the reader by the name's extension: packed bytes are named by their
-    // content (a packed file's path may have none, or a wrong one).
-    const std::string_view packed_extension = d.data.empty() ? std::string_view() : image_extension_of(d.data);
-    const std::string source = !packed_extension.empty() ? "packed" + std::string(packed_extension)
-                               : d.path.empty()          ? d.name
-                                                         : d.path;
-    OIIO::ImageBuf buf(source, 0, 0, nullptr, &read_config, proxy.get());
-    if (const OIIO::ImageSpec& header = buf.spec(); !fits_in_memory(header)) {
-      warnings.push_back(what + ": its header claims " + std::to_string(header.width) + " x " +
-                         std::to_string(header.height) + " pixels, more than an image texture may hold; rendering it pink");
-      continue;
-    }
-    if (!buf.read(0, 0, true, OIIO::TypeDesc::FLOAT) || buf.spec().width <= 0 || buf.spec().height <= 0) {
-      std::string err = buf.geterror();
-      if (err.empty()) err = "unreadable";
-      warnings.push_back(what + ": cannot read " + (d.data.empty() ? quoted(d.path) : "its packed data") + " (" +
-                         err + "); rendering it pink");
-      continue;
-    }
-
-    // ---- four channels, straight alpha
-    const int nch = buf.spec().nchannels;
-    OIIO::ImageBuf rgba;
-    {
-      const int gray_alpha[] = {0, 0, 0, 1}, gray[] = {0, 0, 0, -1}, rgb[] = {0, 1, 2, -1}, full[] = {0, 1, 2, 3};
-      const float fill[] = {0, 0, 0, 1};
-      const int* order = nch == 1 ? gray : nch == 2 ? gray_alpha : nch == 3 ? rgb : full;
-      // Named R, G, B, A: with the source's names (a grey file's Y, repeated) the texture
-      // lookups read a grey image's green as 1 and its alpha as the grey.
-      const std::string names[] = {"R", "G", "B", "A"};
-      OIIO::ImageBufAlgo::channels(rgba, buf, 4, OIIO::cspan<int>(order, 4), OIIO::cspan<float>(fill, 4),
-                                   OIIO::cspan<std::string>(names, 4));
-    }
-    // OCIO below writes 4 floats per pixel in place: the buffer must hold exactly that.
-    if (rgba.spec().format != OIIO::TypeDesc::FLOAT || !rgba.localpixels()) rgba = rgba.copy(OIIO::TypeDesc::FLOAT);
-    if (rgba.spec().format != OIIO::TypeDesc::FLOAT || !rgba.localpixels() || rgba.spec().nchannels != 4) {
-      warnings.push_back(what + ": cannot convert its pixels to float RGBA; rendering it pink");
-      continue;
-    }
-
-    // ---- colour space: stored values -> scene linear, baked once per image
-    if (config) {
-      try {
-        OCIO::ConstColorSpaceRcPtr space = config->getColorSpace(d.colorspace.c_str());
-        if (!space) {
-          warnings.push_back(what + ": unknown colour space " + quoted(d.colorspace) + "; using it as stored");
-        } else if (!space->isData()) {
-          OCIO::ConstColorSpaceRcPtr linear = config->getColorSpace(OCIO::ROLE_SCENE_LINEAR);
-          if (!linear || std::string(linear->getName()) != space->getName()) {
-            auto processor = config->getProcessor(space->getName(), OCIO::ROLE_SCENE_LINEAR);
-            auto cpu = processor->getDefaultCPUProcessor();
-            if (buf.nativespec().format == OIIO::TypeDesc::UINT8 && is_srgb_curve(cpu)) {
-              e.srgb_after_lookup = true;
-            } else {
-              const OIIO::ROI roi = rgba.roi();
-              OCIO::PackedImageDesc image(rgba.localpixels(), roi.width(), roi.height(), 4);
-              cpu->apply(image);
-            }
-          }
-        }
-      } catch (const OCIO::Exception& ex) {
-        warnings.push_back(what + ": colour conversion from " + quoted(d.colorspace) + " failed (" + ex.what() +
-                           "); using it as stored");
-      }
-    }
-
-    // ---- MIP map into the set's own temp file, opened by the texture system
-    const std::string file = (impl.temp_dir / ("texture" + std::to_string(i) + ".exr")).string();
-    OIIO::ImageSpec tx_config;
-    tx_config.format = OIIO::TypeDesc::FLOAT;
-    tx_config.attribute("maketx:highlightcomp", 0);
-    tx_config.attribute("maketx:filtername", "box");
-    tx_config.attribute("compression", "zip");
-    std::stringstream log;
-    const auto make_mip_file = [&](const OIIO::ImageBuf& image, const std::string& path) {
-      if (!OIIO::ImageBufAlgo::make_texture(OIIO::ImageBufAlgo::MakeTxTexture, image, path, tx_config, &log)) {
-        warnings.push_back(what + ": cannot build its MIP map (" + OIIO::geterror() + "); rendering it pink");
-        return (OIIO::TextureSystem::TextureHandle*)nullptr;
-      }
-      impl.files.push_back(path);
-      OIIO::TextureSystem::TextureHandle* handle = impl.system->get_texture_handle(OIIO::ustring(path));
-      if (!handle) warnings.push_back(what + ": the texture system cannot open it; rendering it pink");
-      return handle;
-    };
-    e.width = rgba.spec().width;
-    e.height = rgba.spec().height;
-    e.bytes = 0;
-    const bool finest = i < finest_level_reads.size() && finest_level_reads[i] &&
-                        e.options.interpmode == OIIO::TextureOpt::InterpBilinear;
-    if (finest) {
-      // Level 0 of the MIP file is these texels unchanged (before the linear pyramid).
-      e.finest = std::make_unique<FinestLevelImage>(e.width, e.height, static_cast<const float*>(rgba.localpixels()),
-                                                    d.extension);
-      e.bytes += e.finest->memory_bytes();
-    }
-    const bool mip = !finest || filtered_reads.empty() || (i < filtered_reads.size() && filtered_reads[i]);
-    if (mip) {
-      e.handle = make_mip_file(rgba, file);
-      if (!e.handle) continue;
-      e.bytes += std::size_t(e.width) * e.height * 4 * sizeof(float) * 4 / 3;
-    }
-    if (mip && e.srgb_after_lookup) {
-      // Minified lookups average light: a second pyramid, of linear values.
-      linearise_as_cycles_samples(rgba, d.extension == TextureExtension::Repeat);
-      e.linear_handle = make_mip_file(rgba, (impl.temp_dir / ("texture" + std::to_string(i) + "-linear.exr")).string());
-      if (!e.linear_handle) continue;
-      e.bytes *= 2;
-    }
-    e.missing = false;
+    Impl::Reads reads;
+    reads.finest = i < finest_level_reads.size() && finest_level_reads[i];
+    reads.filtered = filtered_reads.empty() || (i < filtered_reads.size() && filtered_reads[i]);
+    impl_->load(i, textures, config, reads, warnings);
   }
 }
 

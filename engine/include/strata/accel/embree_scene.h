@@ -46,7 +46,7 @@ struct ClusteredMesh;
 
 /// Which ray/triangle test the queries use: Strata's watertight one (no ray slips
 /// between triangles; Embree user geometry) or Embree's own robust one (faster: it
-/// lives in Embree's SIMD leaves and spatial-split BVH, but loses ~0.5-1 % of the rays
+/// lives in Embree's SIMD leaves and spatial-split BVH, but loses some of the rays
 /// aimed exactly at a vertex).
 enum class TriangleTest { Watertight, Embree };
 

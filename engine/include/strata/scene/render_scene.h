@@ -10,39 +10,17 @@
 #include <vector>
 
 #include "strata/accel/embree_scene.h"
-#include "strata/bsdf/bsdf.h"
 #include "strata/camera/camera.h"
 #include "strata/light/light_sampler.h"
 #include "strata/math/transform.h"
 #include "strata/render/settings.h"
-#include "strata/scene/consistent_normal.h"
 #include "strata/scene/mesh_repair.h"
+#include "strata/scene/render_material.h"
+#include "strata/scene/render_mesh.h"
 #include "strata/scene/scene_desc.h"
 #include "strata/texture/image_texture.h"
 
 namespace strata {
-
-struct RenderMesh {
-  std::string name;
-  std::vector<Vec3> positions;  ///< object space minus `centre`, one padding element at the end (Embree)
-  Vec3d centre;                 ///< of the mesh's bounding box, folded into its instances' transforms
-  std::vector<std::array<std::uint32_t, 3>> triangles;
-  std::vector<std::uint32_t> corner_normals; ///< 3 per triangle, packed (math/packed_normal.h); empty: flat
-  std::vector<float> corner_uvs;             ///< 6 per triangle; kept only when a pass or a texture reads them
-  ConsistentNormalAlphas normal_alphas;      ///< only with corner_normals (scene/consistent_normal.h)
-  /// Smooth, its normals bent as Cycles bends them (RenderSettings::shading_normals).
-  bool valid_reflection = false;
-  /// 3 per triangle, packed unit tangents (object space), with `tangent_signs` (bit k
-  /// set: corner k's bitangent sign is -1); only for meshes with a tangent-space normal map.
-  std::vector<std::uint32_t> corner_tangents;
-  std::vector<std::uint8_t> tangent_signs;
-  std::vector<std::uint32_t> material_slots; ///< 1 per triangle; empty: slot 0
-  /// Generated coordinates minus 0.5 at a stored position p: (p + generated_offset) x
-  /// generated_scale; only for meshes with radial tangents (has_generated).
-  bool has_generated = false;
-  Vec3 generated_offset{0.0f}, generated_scale{0.0f};
-  std::size_t vertex_count() const { return positions.empty() ? 0 : positions.size() - 1; }
-};
 
 struct RenderInstance {
   std::string name;
@@ -58,45 +36,6 @@ struct RenderInstance {
   RayVisibility visibility = kVisibleToAllRays;
   bool is_holdout = false;
   bool is_shadow_catcher = false;
-};
-
-/// BSDF nodes a material with texture-bound inputs may have (built per hit on the stack).
-inline constexpr std::size_t kMaxTexturedClosures = 8;
-
-/// A closure input bound to a texture, for the per-hit BSDF build.
-struct MaterialTexture {
-  std::uint32_t closure = 0;  ///< index into RenderMaterial::closures
-  TextureBinding binding;
-};
-
-struct RenderMaterial {
-  Bsdf bsdf;  ///< prebuilt from the constant inputs (textured inputs at their defaults)
-  Rgb emission;
-  /// What passes straight through (Transparent BSDF nodes, Principled Alpha): the
-  /// integrator continues a path through the surface with probability of its mean.
-  Rgb transparency{0.0f};
-  /// Holdout shader nodes: how much of the surface is cut out of the camera's view.
-  Rgb holdout{0.0f};
-  float pass_index = 0;
-  bool has_dielectric = false;  ///< eta depends on the side a ray arrives from
-  /// Some closure's weight is read from a texture (a Mix Fac, Principled Alpha): its
-  /// transparency and holdout vary over the surface (surface_masks_at); the constant
-  /// ones above are their values with every such factor 1.
-  bool textured_weights = false;
-  Rgb diffuse_color, glossy_color, transmission_color;  ///< for the Color passes
-  // Only for materials whose BSDF varies over the surface (built per hit):
-  std::vector<ClosureDesc> closures;  ///< without their texture bindings; also of glossy ones (Filter Glossy)
-  std::vector<MaterialTexture> textures;
-  NormalMapDesc normal_map;
-  TangentSource tangent = TangentSource::None;  ///< only when a closure is anisotropic
-  bool textured() const { return !textures.empty(); }
-  bool needs_uvs() const { return !textures.empty() || normal_map.texture >= 0 || tangent == TangentSource::UVMap; }
-  bool needs_tangents() const {
-    return (normal_map.texture >= 0 && normal_map.space == NormalMapSpace::Tangent) || tangent == TangentSource::UVMap;
-  }
-  bool needs_generated() const {
-    return tangent == TangentSource::RadialX || tangent == TangentSource::RadialY || tangent == TangentSource::RadialZ;
-  }
 };
 
 /// Feature bits derived once at commit, so the kernel pays only for what a scene uses.
@@ -155,6 +94,21 @@ class RenderScene {
   const std::vector<MeshDefects>& mesh_defects() const { return mesh_defects_; }
 
  private:
+  // The constructor's steps, in order (each may throw strata::Error or add warnings).
+  void add_materials(const SceneDesc& desc, std::vector<std::string>& warnings);
+  /// Meshes and, where a material reads them, the textures.
+  void add_meshes_and_textures(const SceneDesc& desc, const RenderSettings& settings,
+                               std::vector<std::string>& warnings);
+  /// Returns the emissive triangles of every instance, in world space.
+  std::vector<EmissiveTriangle> add_instances(const SceneDesc& desc);
+  RenderInstance make_instance(const InstanceDesc& id, std::size_t scene_materials);
+  void add_emissive_triangles(std::uint32_t instance, std::vector<EmissiveTriangle>& emitters);
+  void build_bvh(const RenderSettings& settings);
+  void add_flattened(std::uint32_t instance);
+  void build_light_sampler(std::vector<Light> lamps, std::vector<EmissiveTriangle> emitters,
+                           const RenderSettings& settings);
+  void derive_features();
+
   Vec3d world_offset_;
   Camera camera_;
   std::vector<RenderMesh> meshes_;
