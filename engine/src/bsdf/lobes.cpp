@@ -24,6 +24,15 @@ std::optional<Vec3> cosine_reflection(const Vec3& wo, float u1, float u2) {
   return wi;
 }
 
+/// The microfacet reflection lobes' sampled direction: wo mirrored about a sampled
+/// facet normal h, where h faces wo and the mirror direction stays above the surface.
+std::optional<Vec3> reflect_on_facet(const Vec3& wo, const Vec3& h) {
+  if (dot(wo, h) <= 0) return std::nullopt;
+  const Vec3 wi = reflect(wo, h);
+  if (wi.z <= 0) return std::nullopt;
+  return wi;
+}
+
 float cosine_reflection_pdf(const Vec3& wo, const Vec3& wi) {
   return (wo.z > 0 && wi.z > 0) ? wi.z * kInvPi : 0.0f;
 }
@@ -174,13 +183,11 @@ float MicrofacetReflectionLobe::pdf_rotated(const Vec3& wo, const Vec3& wi) cons
 std::optional<LobeSample> MicrofacetReflectionLobe::sample(const Vec3& wo_frame, float u1, float u2, float) const {
   const Vec3 wo = rotation.to_rotated(wo_frame);
   if (wo.z <= 0) return std::nullopt;
-  const Vec3 h = dist.sample_normal(wo, u1, u2);
-  if (dot(wo, h) <= 0) return std::nullopt;
-  const Vec3 wi = reflect(wo, h);
-  if (wi.z <= 0) return std::nullopt;
-  const float p = pdf_rotated(wo, wi);
+  const std::optional<Vec3> wi = reflect_on_facet(wo, dist.sample_normal(wo, u1, u2));
+  if (!wi) return std::nullopt;
+  const float p = pdf_rotated(wo, *wi);
   if (!(p > 0)) return std::nullopt;
-  return LobeSample{rotation.from_rotated(wi), eval_rotated(wo, wi) / p, p, Scatter::Glossy, false};
+  return LobeSample{rotation.from_rotated(*wi), eval_rotated(wo, *wi) / p, p, Scatter::Glossy, false};
 }
 
 // --- Clearcoat ----------------------------------------------------------------------
@@ -229,13 +236,11 @@ std::optional<LobeSample> ClearcoatLobe::sample(const Vec3& wo, float u1, float 
   // sampling and BSDF sampling meet, is brighter than the GTR1 lobe's integral).
   MicrofacetDistribution ggx;
   ggx.alpha_x = ggx.alpha_y = alpha;
-  const Vec3 h = ggx.sample_normal(wo, u1, u2);
-  if (dot(wo, h) <= 0) return std::nullopt;
-  const Vec3 wi = reflect(wo, h);
-  if (wi.z <= 0) return std::nullopt;
-  const float p = pdf(wo, wi);
+  const std::optional<Vec3> wi = reflect_on_facet(wo, ggx.sample_normal(wo, u1, u2));
+  if (!wi) return std::nullopt;
+  const float p = pdf(wo, *wi);
   if (!(p > 0)) return std::nullopt;
-  return LobeSample{wi, eval(wo, wi) / p, p, Scatter::Glossy, false};
+  return LobeSample{*wi, eval(wo, *wi) / p, p, Scatter::Glossy, false};
 }
 
 // --- Microfacet dielectric (after pbrt-v4's DielectricBxDF, wo always on +z) ------
