@@ -20,7 +20,7 @@
 
 #include "strata/math/ray.h"
 #include "strata/math/transform.h"
-#include "strata/scene/ray_visibility.h"
+#include "strata/core/ray_visibility.h"
 
 struct RTCDeviceTy;
 struct RTCSceneTy;
@@ -46,7 +46,7 @@ struct ClusteredMesh;
 
 /// Which ray/triangle test the queries use: Strata's watertight one (no ray slips
 /// between triangles; Embree user geometry) or Embree's own robust one (faster: it
-/// lives in Embree's SIMD leaves and spatial-split BVH, but loses ~0.5-1 % of the rays
+/// lives in Embree's SIMD leaves and spatial-split BVH, but loses some of the rays
 /// aimed exactly at a vertex).
 enum class TriangleTest { Watertight, Embree };
 
@@ -64,7 +64,7 @@ class EmbreeScene {
   /// (= Hit::instance). An instance traces `mesh` through `to_world` (two-level);
   /// a world mesh is traced as given, in the top-level BVH (its buffers, like those of
   /// add_mesh, stay owned by the caller).
-  /// `mask`: the rays that see the object (scene/ray_visibility.h object_mask).
+  /// `mask`: the rays that see the object (core/ray_visibility.h object_mask).
   void add_instance(std::uint32_t mesh, const Affine& to_world, unsigned mask = kVisibleToAllRays);
   void add_world_mesh(const EmbreeMeshInput& mesh, unsigned mask = kVisibleToAllRays);
   void commit();  ///< builds every BVH; throws strata::Error on an Embree error
