@@ -56,7 +56,7 @@ struct WalkSample {
 /// streams of consecutive vertices are thus seeded 16 apart, and an LCG's outputs
 /// from nearby seeds differ by fixed offsets, so the walks along a path are
 /// correlated. That moves the expected value of what is seen through rough glass
-/// (README, Accuracy). Strata seeds as Cycles does (at_vertex), so renders converge
+/// (docs/accuracy.md). Strata seeds as Cycles does (at_vertex), so renders converge
 /// to Cycles'; lobes evaluated outside a path seed from their inputs (seeded).
 class WalkRandom {
  public:
