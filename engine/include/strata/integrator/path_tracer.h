@@ -66,6 +66,9 @@ struct PathResult {
   CatcherResult catcher;
 };
 
+template <unsigned kVariant>
+class PathKernel;
+
 class PathTracer {
  public:
   /// `variant` (integrator/kernel_variant.h) says what to compute: with
@@ -91,7 +94,9 @@ class PathTracer {
   };
   using TraceFunction = PathResult (PathTracer::*)(Ray, SampleStream&, std::uint64_t&, std::span<Rgb>,
                                                    const PathStart&, std::optional<CatcherSplit>*) const;
-  /// `split`: where the path met a shadow catcher, if it did (not on a catcher path).
+  /// One path of kernel variant `kVariant` (integrator/kernel_variant.h), phase by phase
+  /// in PathKernel. `split`: where the path met a shadow catcher, if it did (not on a
+  /// catcher path).
   template <unsigned kVariant>
   PathResult trace_impl(Ray ray, SampleStream& rng, std::uint64_t& rays, std::span<Rgb> classes,
                         const PathStart& start, std::optional<CatcherSplit>* split) const;
@@ -109,13 +114,15 @@ class PathTracer {
   /// `transparent_hits` of them; Cycles' transparent shadows).
   Rgb shadow_transmittance(Ray ray, int transparent_hits, bool catcher_path) const;
 
+  // The phases of one path (integrator/path_kernel.h, private to the engine) read the
+  // scene, the settings and the queries above.
+  template <unsigned kVariant>
+  friend class PathKernel;
+
   const RenderScene& scene_;
   RenderSettings settings_;
   const LpeAutomaton* classifier_;
   TraceFunction trace_function_;
-  /// Paths carrying less (max throughput) face Russian roulette after every bounce;
-  /// measured best of 1/8-1 on the bench scenes.
-  static constexpr float kRouletteThroughput = 0.25f;
 };
 
 }  // namespace strata
