@@ -8,8 +8,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "strata/film/filter_type.h"
 #include "strata/math/sampling.h"
-#include "strata/render/settings.h"
 
 namespace strata {
 

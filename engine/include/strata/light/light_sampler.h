@@ -13,9 +13,9 @@
 
 #include "strata/light/lamp_bvh.h"
 #include "strata/light/light.h"
+#include "strata/light/light_sampling.h"
 #include "strata/light/light_tree.h"
 #include "strata/math/sampling.h"
-#include "strata/render/settings.h"
 
 namespace strata {
 

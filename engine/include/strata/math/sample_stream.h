@@ -4,15 +4,15 @@
 //
 // A pixel's samples are one Sobol sequence (sample i is point i). Two independently
 // scrambled half sequences would make the film's half images independent, but each
-// half is a coarser net and their mean had 7-13 % more relMSE on the Cornell box,
-// the materials and the normal-map scenes at equal samples (0-2 % on the caustic);
-// the film estimates the error from the sequence's prefixes instead (film/film.h).
+// half is a coarser net, and their mean has more error at equal samples than the one
+// sequence; the film estimates the error from the sequence's prefixes instead
+// (film/film.h).
 #pragma once
 
 #include "strata/math/path_dimensions.h"
 #include "strata/math/rng.h"
+#include "strata/math/sampler_type.h"
 #include "strata/math/sobol.h"
-#include "strata/render/settings.h"
 
 namespace strata {
 

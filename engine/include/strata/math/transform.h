@@ -1,12 +1,12 @@
 // Affine transforms (3x4, row-major) in double for placement and in float for the
-// kernel, built from the scene description's 4x4 matrices.
+// kernel, built from the scene description's 4x4 matrices (math/matrix4.h).
 #pragma once
 
 #include <array>
 #include <cmath>
 
+#include "strata/math/matrix4.h"
 #include "strata/math/vec.h"
-#include "strata/scene/scene_desc.h"
 
 namespace strata {
 

@@ -6,16 +6,13 @@
 #include <string>
 #include <vector>
 
+#include "strata/film/filter_type.h"
+#include "strata/light/light_sampling.h"
+#include "strata/math/sampler_type.h"
 #include "strata/render/passes.h"
 
 namespace strata {
 
-enum class FilterType { Box, Gaussian, BlackmanHarris };
-/// Where a sample's random numbers come from (math/sample_stream.h).
-enum class SamplerType { Sobol, Independent };
-/// How next-event estimation picks an emitter (light/light_sampler.h): by a light tree
-/// that weighs distance and orientation from the shading point, or by power alone.
-enum class LightSampling { Tree, Power };
 /// How diffuse and glossy lobes shade a normal-mapped point: as Cycles 3.4 does (the
 /// lobes around the mapped normal, bent to keep reflections above the surface, and
 /// the bump shadowing term on diffuse lobes), or as a two-facet microsurface that
@@ -77,8 +74,7 @@ struct RenderSettings {
   float blur_glossy = 0.0f;
   /// Ray queries with Strata's watertight triangle test (accel/embree_scene.h): no ray
   /// slips between triangles, not even through a shared vertex; off: Embree's own
-  /// triangles, faster (up to ~15 % of the render on small scenes) but lose ~0.5-1 % of
-  /// the rays aimed exactly at a vertex.
+  /// triangles, faster but they lose some of the rays aimed exactly at a vertex.
   bool watertight_intersection = false;
   /// A mesh that only one object uses is traced in world space in the top-level BVH
   /// (one-level traversal, as Cycles does); meshes several objects share stay Embree

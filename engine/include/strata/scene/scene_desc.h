@@ -15,15 +15,10 @@
 #include <utility>
 #include <vector>
 
+#include "strata/math/matrix4.h"
 #include "strata/scene/ray_visibility.h"
 
 namespace strata {
-
-using Matrix4d = std::array<double, 16>;  ///< row-major, m[4*row + col]
-
-inline constexpr Matrix4d identity_matrix() {
-  return {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
-}
 
 struct Color3 {
   float r = 0, g = 0, b = 0;
