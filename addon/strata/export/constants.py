@@ -129,33 +129,37 @@ def fold(src, depth=0):
             r = 0.0
         return min(max(r, 0.0), 1.0) if node.use_clamp else r
     if kind == 'ShaderNodeMixRGB':
-        fac, a, b = (_input(node, k, stack, depth) for k in ("Fac", "Color1", "Color2"))
-        if fac is None or a is None or b is None:
-            return None
-        r = _blend(node.blend_type, min(max(as_float(fac), 0.0), 1.0), as_color(a), as_color(b))
-        if r is None:
-            return None
-        return tuple(min(max(x, 0.0), 1.0) for x in r) if node.use_clamp else r
+        values = _folded_inputs(node, ("Fac", "Color1", "Color2"), stack, depth)
+        return None if values is None else _mix_colors(node.blend_type, _factor(values[0], True), values[1],
+                                                         values[2], node.use_clamp)
     if kind == 'ShaderNodeMix':
         data = node.data_type
+        if data not in {'FLOAT', 'RGBA'}:
+            return None
+        keys = ("Factor_Float", "A_Float", "B_Float") if data == 'FLOAT' else ("Factor_Float", "A_Color", "B_Color")
+        values = _folded_inputs(node, keys, stack, depth)
+        if values is None:
+            return None
+        f = _factor(values[0], node.clamp_factor)
         if data == 'FLOAT':
-            fac, a, b = (_input(node, k, stack, depth) for k in ("Factor_Float", "A_Float", "B_Float"))
-            if fac is None or a is None or b is None:
-                return None
-            f = as_float(fac)
-            if node.clamp_factor:
-                f = min(max(f, 0.0), 1.0)
-            return as_float(a) * (1 - f) + as_float(b) * f
-        if data == 'RGBA':
-            fac, a, b = (_input(node, k, stack, depth) for k in ("Factor_Float", "A_Color", "B_Color"))
-            if fac is None or a is None or b is None:
-                return None
-            f = as_float(fac)
-            if node.clamp_factor:
-                f = min(max(f, 0.0), 1.0)
-            r = _blend(node.blend_type, f, as_color(a), as_color(b))
-            if r is None:
-                return None
-            return tuple(min(max(x, 0.0), 1.0) for x in r) if node.clamp_result else r
-        return None
+            return as_float(values[1]) * (1 - f) + as_float(values[2]) * f
+        return _mix_colors(node.blend_type, f, values[1], values[2], node.clamp_result)
     return None
+
+
+def _folded_inputs(node, keys, stack, depth):
+    """The folded values of inputs `keys` of `node`, or None if one is not constant."""
+    values = [_input(node, k, stack, depth) for k in keys]
+    return None if any(v is None for v in values) else values
+
+
+def _factor(fac, clamp):
+    f = as_float(fac)
+    return min(max(f, 0.0), 1.0) if clamp else f
+
+
+def _mix_colors(blend_type, f, a, b, clamp):
+    r = _blend(blend_type, f, as_color(a), as_color(b))
+    if r is None:
+        return None
+    return tuple(min(max(x, 0.0), 1.0) for x in r) if clamp else r
