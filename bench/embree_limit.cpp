@@ -30,7 +30,7 @@
 
 #include "strata/accel/embree_scene.h"
 #include "strata/math/rng.h"
-#include "strata/render/settings.h"
+#include "strata/settings/render_settings.h"
 
 using namespace strata;
 

@@ -8,7 +8,7 @@
 #include "bindings.h"
 #include "strata/lpe/default_passes.h"
 #include "strata/lpe/lpe_automaton.h"
-#include "strata/render/passes.h"
+#include "strata/settings/passes.h"
 
 namespace strata::bindings {
 

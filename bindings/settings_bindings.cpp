@@ -10,7 +10,7 @@
 
 #include "bindings.h"
 #include "buffer_views.h"
-#include "strata/render/settings.h"
+#include "strata/settings/render_settings.h"
 
 namespace strata::bindings {
 

@@ -10,8 +10,8 @@
 
 #include "strata/film/film.h"
 #include "strata/lpe/lpe_automaton.h"
-#include "strata/render/passes.h"
-#include "strata/render/settings.h"
+#include "strata/settings/passes.h"
+#include "strata/settings/render_settings.h"
 
 namespace strata {
 

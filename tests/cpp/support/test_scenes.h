@@ -6,7 +6,7 @@
 
 #include "strata/math/rng.h"
 #include "strata/math/vec.h"
-#include "strata/render/settings.h"
+#include "strata/settings/render_settings.h"
 #include "strata/scene/scene_desc.h"
 
 namespace strata::test {

@@ -3,10 +3,10 @@
 // lens with a round or polygonal aperture.
 #pragma once
 
+#include "strata/camera/camera_desc.h"
+#include "strata/film/film_desc.h"
 #include "strata/math/ray.h"
 #include "strata/math/transform.h"
-#include "strata/render/settings.h"
-#include "strata/scene/scene_desc.h"
 
 namespace strata {
 

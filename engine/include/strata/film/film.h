@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "strata/render/settings.h"
+#include "strata/film/film_desc.h"
 
 namespace strata {
 

@@ -7,7 +7,7 @@
 
 #include <string>
 
-#include "strata/render/settings.h"
+#include "strata/settings/render_settings.h"
 #include "strata/scene/render_scene.h"
 
 namespace strata {

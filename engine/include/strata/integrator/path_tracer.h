@@ -17,7 +17,7 @@
 
 #include "strata/lpe/lpe_automaton.h"
 #include "strata/math/sample_stream.h"
-#include "strata/render/settings.h"
+#include "strata/settings/render_settings.h"
 #include "strata/scene/render_scene.h"
 
 namespace strata {

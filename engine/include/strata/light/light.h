@@ -9,7 +9,7 @@
 #include "strata/math/ray.h"
 #include "strata/math/spherical_rectangle.h"
 #include "strata/math/vec.h"
-#include "strata/scene/scene_desc.h"
+#include "strata/light/light_desc.h"
 
 namespace strata {
 
@@ -51,7 +51,7 @@ struct Light {
   float one_minus_cos_max = 0;  ///< sun: 1 - cos(half angle), 0 for a delta sun
   Rgb emission;       ///< radiance of the surface, or intensity (W/sr) / irradiance for delta
   std::string name;
-  // Cycles' per-lamp settings (scene/scene_desc.h LightDesc).
+  // Cycles' per-lamp settings (light/light_desc.h LightDesc).
   RayVisibility visibility = kVisibleToAllRays & ~kRayCamera;
   bool cast_shadow = true;
   bool use_mis = true;

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "strata/render/settings.h"
+#include "strata/settings/render_settings.h"
 #include "strata/scene/mesh_repair.h"
 #include "strata/scene/scene_desc.h"
 

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "strata/math/vec.h"
-#include "strata/render/settings.h"
+#include "strata/settings/render_settings.h"
 #include "strata/scene/consistent_normal.h"
 #include "strata/scene/scene_desc.h"
 

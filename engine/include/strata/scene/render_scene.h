@@ -13,7 +13,7 @@
 #include "strata/camera/camera.h"
 #include "strata/light/light_sampler.h"
 #include "strata/math/transform.h"
-#include "strata/render/settings.h"
+#include "strata/settings/render_settings.h"
 #include "strata/scene/mesh_repair.h"
 #include "strata/scene/render_material.h"
 #include "strata/scene/render_mesh.h"

@@ -6,6 +6,10 @@
 // local space to world space (Blender's `matrix_world`); colours are linear RGB in
 // the scene-linear space; light power as Blender shows it (W, or W/m^2 for a sun),
 // already multiplied by the light's colour.
+//
+// The records a subsystem reads live with it (camera/camera_desc.h, light/light_desc.h,
+// texture/texture_desc.h, core/color3.h); this header adds the mesh, material, instance
+// and world records and aggregates them all into SceneDesc.
 #pragma once
 
 #include <array>
@@ -15,14 +19,14 @@
 #include <utility>
 #include <vector>
 
+#include "strata/camera/camera_desc.h"
+#include "strata/core/color3.h"
 #include "strata/core/ray_visibility.h"
+#include "strata/light/light_desc.h"
 #include "strata/math/matrix4.h"
+#include "strata/texture/texture_desc.h"
 
 namespace strata {
-
-struct Color3 {
-  float r = 0, g = 0, b = 0;
-};
 
 /// One mesh in object space, shared by every instance that uses it.
 struct MeshDesc {
@@ -112,24 +116,6 @@ struct ClosureDesc {
   std::vector<TextureBinding> textures;  ///< inputs read from image textures
 };
 
-enum class TextureExtension { Repeat, Extend, Clip };
-enum class TextureInterpolation { Linear, Closest, Cubic };
-
-/// An Image Texture node's image and sampling. Pixels come from `path`, or from
-/// `data` (the bytes of a packed file, decoded in memory) when it is not empty.
-struct TextureDesc {
-  std::string name;          ///< Blender image name, for messages
-  std::string path;          ///< absolute file path
-  std::vector<std::uint8_t> data;  ///< packed file bytes; empty: read `path`
-  std::string colorspace = "sRGB"; ///< OCIO colour space of the stored values ("Non-Color": none)
-  TextureExtension extension = TextureExtension::Repeat;
-  TextureInterpolation interpolation = TextureInterpolation::Linear;
-  /// A UDIM image (Blender's Tiled source): (tile number, index of the plain texture in
-  /// SceneDesc::textures that holds the tile), tile 1001 + u + 10 v covering
-  /// [u, u + 1) x [v, v + 1). Non-empty: `path` and `data` are unused.
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> udim_tiles;
-};
-
 enum class NormalMapSpace { Tangent, Object, World };
 
 /// A Normal Map node feeding the material's BSDFs (all closures share it).
@@ -155,58 +141,6 @@ struct MaterialDesc {
   int pass_index = 0;                   ///< Blender's material pass index (IndexMA)
   NormalMapDesc normal_map;
   TangentSource tangent = TangentSource::None;  ///< for its anisotropic closures
-};
-
-enum class LightType { Point, Spot, Sun, Area };
-enum class AreaShape { Square, Rectangle, Disk, Ellipse };
-
-/// A Blender lamp. It emits along -Z of `light_to_world`; area lights lie in its XY plane.
-struct LightDesc {
-  std::string name;
-  LightType type = LightType::Point;
-  Matrix4d light_to_world = identity_matrix();
-  Color3 power{10, 10, 10};   ///< colour x energy: W (point, spot, area) or W/m^2 (sun)
-  float radius = 0;           ///< point and spot: shadow_soft_size (m)
-  float spot_size = 0.785398f;///< spot: full cone angle (rad)
-  float spot_blend = 0.15f;   ///< spot: softness of the cone edge, 0..1
-  float angle = 0;            ///< sun: angular diameter (rad)
-  AreaShape shape = AreaShape::Square;
-  float size_x = 1, size_y = 1;  ///< area: extent in light space (before object scale)
-  /// The rays that see the lamp (Blender makes new lamps invisible to the camera); a
-  /// light sample is taken only for the kinds of lobe it is visible to.
-  RayVisibility visibility = kVisibleToAllRays & ~kRayCamera;
-  bool cast_shadow = true;      ///< Cycles' Cast Shadow: false, its light samples trace no shadow ray
-  bool use_mis = true;          ///< Cycles' Multiple Importance: false, only light samples see it
-  int max_bounces = 1024;       ///< Cycles' per-light Max Bounces: no light sample after more bounces
-  /// The lamp object's Shadow Catcher flag: only such lamps light the shadow catcher
-  /// as it would look without the other objects (the Shadow Catcher pass's divisor).
-  bool is_shadow_catcher = false;
-};
-
-enum class Projection { Perspective, Orthographic };
-
-/// The largest frame extent, shift, aperture radius and focus distance a camera may
-/// have (a billion frame units or metres): beyond it a ray's squared length overflows
-/// float, and Blender's own cameras stay far below it.
-inline constexpr double kMaxCameraExtent = 1e9;
-/// The aperture ratio's range (Blender's soft range is 0.01..2).
-inline constexpr double kMinApertureRatio = 1e-3, kMaxApertureRatio = 1e3;
-
-/// The camera as Blender defines it: looks along -Z of `camera_to_world`, +Y up.
-struct CameraDesc {
-  Projection projection = Projection::Perspective;
-  Matrix4d camera_to_world = identity_matrix();
-  /// Half extent of the full frame: for perspective at unit distance (tan of half
-  /// the field of view), for orthographic in metres. Sensor fit already applied.
-  double half_width = 0.5, half_height = 0.5;
-  /// Shift of the frame centre, in the same units as the half extents.
-  double shift_x = 0, shift_y = 0;
-  double clip_start = 0.1, clip_end = 100;
-  double aperture_radius = 0;   ///< 0: pinhole
-  double focus_distance = 10;   ///< along the view axis (m)
-  int aperture_blades = 0;      ///< 0 or < 3: round aperture
-  double aperture_rotation = 0; ///< rad
-  double aperture_ratio = 1;    ///< anamorphic squeeze of the aperture (x / y)
 };
 
 struct WorldDesc {

@@ -12,7 +12,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "strata/scene/scene_desc.h"
+#include "strata/texture/texture_desc.h"
 
 namespace strata {
 

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "strata/math/vec.h"
-#include "strata/scene/scene_desc.h"
+#include "strata/texture/texture_desc.h"
 
 namespace strata {
 

@@ -1,5 +1,5 @@
-// Pass names and channel counts (see render/passes.h).
-#include "strata/render/passes.h"
+// Pass names and channel counts (see settings/passes.h).
+#include "strata/settings/passes.h"
 
 #include <array>
 #include <utility>

@@ -1,15 +1,17 @@
 // What to render and how: image size and region, sample count, light-path limits,
-// pixel filter, threads. Named and defaulted as Cycles names them.
+// pixel filter, threads. Named and defaulted as Cycles names them. Below scene/ and
+// integrator/, which read it; includes only film/, light/ and math/ enums and records.
 #pragma once
 
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "strata/film/film_desc.h"
 #include "strata/film/filter_type.h"
 #include "strata/light/light_sampling.h"
 #include "strata/math/sampler_type.h"
-#include "strata/render/passes.h"
+#include "strata/settings/passes.h"
 
 namespace strata {
 
@@ -19,14 +21,6 @@ namespace strata {
 /// conserves energy (bsdf/microfacet_normal_map.h; materials with transmission lobes
 /// keep Cycles' shading).
 enum class NormalMapMode { Cycles, Microfacet };
-
-/// The image: the full frame (after resolution percentage) and the rendered region
-/// inside it, in pixels from the lower-left corner (Blender's rows go bottom-up).
-struct FilmDesc {
-  int full_width = 64, full_height = 64;
-  int x0 = 0, y0 = 0;           ///< region origin in the full frame
-  int width = 64, height = 64;  ///< region size
-};
 
 /// How smooth meshes keep their reflections above the surface (scene/surface_point.cpp).
 enum class ShadingNormals {
@@ -89,7 +83,7 @@ struct RenderSettings {
   /// Run the path tracer compiled for every scene feature instead of the one specialised
   /// for this scene (integrator/kernel_variant.h); the same image, for benches and tests.
   bool general_kernel = false;
-  /// Passes to accumulate besides Combined (render/passes.h); none costs nothing.
+  /// Passes to accumulate besides Combined (settings/passes.h); none costs nothing.
   std::vector<PassRequest> passes;
 };
 
