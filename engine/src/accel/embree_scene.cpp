@@ -55,8 +55,8 @@ const WatertightRay& prepared_ray(RTCIntersectContext* context, const RTCRay& r)
 /// selects the robust one for its own triangles, not here). Its slab distances err by
 /// a few ulps of (|box coordinate| + |ray origin|) / |direction|, so a ray through a
 /// vertex, which lies on the corner of its clusters' boxes, could skip all of them
-/// (0.5-0.7 % of the rays aimed at vertices in Robustness.WatertightSphere*). Each box
-/// grows by 16 ulps of those magnitudes (2 were enough there) for every origin up to
+/// (Robustness.WatertightSphere* aims rays at vertices). Each box grows by 16 ulps of
+/// those magnitudes, with a margin over what that test needs, for every origin up to
 /// `reach`: the camera (the world origin, coordinates being camera-relative) and the
 /// whole scene's box. Boxes of small meshes in big scenes grow the most.
 constexpr float kBoxPadding = 16 * 0.5f * std::numeric_limits<float>::epsilon();

@@ -191,13 +191,11 @@ double Film::estimate_relmse() const {
   // but not independent: together they form a finer net than either, so their
   // difference overstates the error of their mean where the sequence converges
   // faster than independent samples (E[(A - B)^2 / 4] = (2^b - 1) Var(mean) for a
-  // variance falling as M^-b). Over prefixes the overstatement stays small: on the
-  // bench scenes' converged renders 1.0-1.5x from 16 to 1024 samples (the interleaved
-  // classes adaptive sampling compares overstate the Cornell box's error 3.3x at 1024
-  // samples). A correction by the rate measured on the quarters brought the smooth
-  // scenes to 0.85-1.15x but took the normal-map scene from 0.70-0.97x to 0.49-0.93x
-  // (the quarters of a few bright pixels decide it), so there is none. The samples
-  // past the prefix count as independent ones: Var(n samples) = Var(prefix) M / n.
+  // variance falling as M^-b). Over prefixes the overstatement stays small (far smaller
+  // than between the interleaved classes adaptive sampling compares), and a correction
+  // by the rate measured on the quarters, which a few bright pixels decide, made some
+  // scenes worse, so there is none. The samples past the prefix count as independent
+  // ones: Var(n samples) = Var(prefix) M / n.
   double sum = 0;
   std::size_t n = 0;
   for (int y = 0; y < height_; y += stride)

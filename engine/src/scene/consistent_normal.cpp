@@ -89,7 +89,7 @@ Vec3 consistent_normal(const Vec3& n, const Vec3& v, const Vec3& ng, float alpha
   // A viewer above the surface sees n at b = v.n >= -s; its reflection is above the
   // surface when R.n = g >= s. Reshetov et al. map every b linearly, g_lin = 1 + q (b - 1)
   // with q = (1 - s) / (1 + s), which bends every reflection, at normal incidence too (a
-  // lamp's image on the 64 x 32 spheres of materials.blend grew 3.7 % against Cycles').
+  // lamp's image on smooth spheres grew against Cycles').
   // Here g = g_lin up to b = s, then blends smoothly (smoothstep) into g = b, reached at
   // b1 = 4 s: from there on n' = n, as in Cycles. g >= s holds for every b.
   const float b = std::max(dot(v, n), -s);

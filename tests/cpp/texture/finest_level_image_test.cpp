@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>  // getpid
+
 #include "strata/math/rng.h"
 #include "strata/texture/finest_level_image.h"
 #include "strata/texture/image_texture.h"
@@ -21,10 +23,12 @@ namespace {
 
 const char* kBlenderOcio = "/usr/share/blender/datafiles/colormanagement/config.ocio";
 
-/// A width x height image of random texels: float RGBA EXR, or 8-bit RGB PNG.
+/// A width x height image of random texels: float RGBA EXR, or 8-bit RGB PNG. Named by
+/// its seed and the process, so tests run side by side (ctest -j) never share a file.
 std::string write_image(int width, int height, bool bytes, std::uint64_t seed) {
   const auto path = std::filesystem::temp_directory_path() /
-                    ("strata_finest_" + std::to_string(width) + "x" + std::to_string(height) + (bytes ? ".png" : ".exr"));
+                    ("strata_finest_" + std::to_string(width) + "x" + std::to_string(height) + "_" +
+                     std::to_string(seed) + "_" + std::to_string(::getpid()) + (bytes ? ".png" : ".exr"));
   Pcg32 rng(seed, 3);
   const int channels = bytes ? 3 : 4;
   std::vector<float> texels(std::size_t(width) * height * channels);

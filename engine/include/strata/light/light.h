@@ -33,8 +33,8 @@ struct LightHit {
 struct Light {
   /// A rectangular lamp is sampled by solid angle up to this many diagonals from its
   /// centre and by area beyond. Far away both pdfs are nearly alike across the lamp,
-  /// and area sampling costs no roots: on the Cornell box, 0.93x the time for 1.02x
-  /// the relMSE at equal samples (from 2.8 diagonals: 0.97x / 1.01x; 1.4: 0.92x / 1.07x).
+  /// and area sampling costs no roots (the distance was chosen on the Cornell box's
+  /// time for equal error).
   static constexpr float kSolidAngleSamplingDiagonals = 2.0f;
 
   LightType type = LightType::Point;

@@ -1,10 +1,8 @@
 // atan2 and sincos as inline polynomials, for the per-sample trigonometry of the
 // spherical rectangle (math/spherical_rectangle.h) and the concentric disk
-// (math/sampling.h): libm's calls were ~8 % and 1.5 % of a Cornell box render
-// (sincosf, atan2f through two wrappers into atanf). Accuracy is libm's class,
-// measured in tests/cpp/math/fast_trig_test.cpp against double precision: atan2 within
-// 2 units in the last place (libm's atan2f within 1), sin and cos within 2e-7 for
-// |a| <= 64 pi. Finite inputs only.
+// (math/sampling.h), where libm's calls (through wrappers) showed in profiles.
+// Accuracy is libm's class (tests/cpp/math/fast_trig_test.cpp checks it against double
+// precision). Finite inputs only.
 #pragma once
 
 #include <cmath>

@@ -4,8 +4,7 @@
 // vertex that skips a draw (no light sample on a mirror, no facet choice without a
 // microfacet normal map) leaves its pair unused instead of shifting every later
 // draw: with sequential draws, paths through glass or mirrors used a different pair
-// for each purpose from sample to sample, which lost the stratification (the glass
-// and mirror scene had 1.3x Cycles' error per sample).
+// for each purpose from sample to sample, which lost the stratification.
 #pragma once
 
 #include <cstdint>
