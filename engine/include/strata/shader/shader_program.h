@@ -1,0 +1,82 @@
+// A compiled shading program (shader/shader_compiler.h): a flat list of instructions
+// over a register file of float3 values (a float in x), in the manner of Cycles' SVM.
+// Running one allocates nothing and calls nothing virtual (shader/shader_vm.h). Its
+// outputs are the closures with their weights and inputs, and the emission.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "strata/math/vec.h"
+#include "strata/scene/scene_desc.h"
+
+namespace strata {
+
+using ShaderReg = std::uint16_t;
+inline constexpr ShaderReg kNoReg = 0xffff;
+
+/// What an instruction computes; `mode` and `mode2` carry its node's settings.
+enum class ShaderOp : std::uint16_t {
+  // Plumbing: Blender's implicit socket conversions, closure weights, Bump's offsets.
+  ColorToFloat, VectorToFloat, FloatToVector, ScaleColor, MultiplyColor, AddColor, OneMinusClamped, Clamp01,
+  BumpEnter, BumpLeave,
+  // Input
+  TexCoord, Geometry, ObjectInfo, LayerWeight, Fresnel, LightPath, CameraData, UVMap, Tangent, Attribute,
+  VertexColor, Wireframe,
+  // Converter, colour and vector
+  Math, VectorMath, MapRange, Clamp, Mix, Invert, Gamma, BrightContrast, HueSaturation, RgbToBw, ColorRamp,
+  RgbCurves, VectorCurves, FloatCurve, SeparateColor, CombineColor, SeparateXyz, CombineXyz, Blackbody, Wavelength,
+  Mapping, VectorRotate, VectorTransform, Normal, NormalMap, Bump,
+  // Texture
+  TexImage, TexNoise, TexVoronoi, TexMusgrave, TexWave, TexMagic, TexBrick, TexChecker, TexGradient, TexWhiteNoise,
+};
+
+inline constexpr int kMaxInstructionInputs = 10;
+inline constexpr int kMaxInstructionOutputs = 5;
+
+struct ShaderInstruction {
+  ShaderOp op = ShaderOp::Clamp01;
+  std::uint8_t mode = 0, mode2 = 0;
+  std::array<ShaderReg, kMaxInstructionInputs> in;
+  std::array<ShaderReg, kMaxInstructionOutputs> out;
+  std::uint32_t data = 0;  ///< offset into ShaderProgram::data (ramps, curves, extra settings)
+  ShaderInstruction() { in.fill(kNoReg); out.fill(kNoReg); }
+};
+
+/// The closure inputs a program sets per point (ClosureDesc's fields).
+enum class ClosureParam : std::uint8_t {
+  Color, Roughness, Ior, Anisotropic, AnisotropicRotation, Metallic, Specular, SpecularTint, Sheen, SheenTint,
+  Clearcoat, ClearcoatRoughness, Transmission, TransmissionRoughness, Subsurface, SubsurfaceColor, Count
+};
+inline constexpr int kClosureParamCount = int(ClosureParam::Count);
+
+/// One BSDF node reached from the output: its kind and settings, and the registers
+/// its weight, inputs and normal are read from at a point.
+struct ProgramClosure {
+  ClosureDesc base;  ///< type, distribution; the inputs' values where no register sets them
+  ShaderReg weight = kNoReg;  ///< colour; kNoReg: base.weight
+  std::array<ShaderReg, kClosureParamCount> params;
+  ShaderReg normal = kNoReg;  ///< kNoReg: the surface's own normal
+  ProgramClosure() { params.fill(kNoReg); }
+};
+
+/// What a program reads of the point, so the kernel computes only that.
+struct ShaderNeeds {
+  bool uv = false, generated = false, tangent = false, derivatives = false, object_info = false;
+  bool path_state = false, camera = false, textures = false;
+};
+
+struct ShaderProgram {
+  std::vector<ShaderInstruction> code;
+  std::vector<Vec3> registers;  ///< the register file's initial values (constants; the rest 0)
+  std::vector<float> data;
+  std::vector<ProgramClosure> closures;
+  ShaderReg emission = kNoReg;  ///< emitted radiance; kNoReg: none
+  ShaderNeeds needs;
+  /// Everything folded: the closures' bases and `constant_emission` are the material.
+  bool is_constant() const { return code.empty(); }
+  Rgb constant_emission{0.0f};
+};
+
+}  // namespace strata
