@@ -11,6 +11,7 @@ pybind11_add_module(_core NO_EXTRAS
   settings_bindings.cpp
   session_bindings.cpp
   closure_bindings.cpp
+  shader_graph_bindings.cpp
   pass_bindings.cpp
   render_pass_write.cpp)
 target_link_libraries(_core PRIVATE strata_engine)

@@ -22,4 +22,5 @@ PYBIND11_MODULE(_core, m) {
   sb::bind_settings(m);
   sb::bind_session(m);
   sb::bind_passes(m);
+  sb::bind_shader(m);
 }

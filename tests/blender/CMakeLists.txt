@@ -45,7 +45,8 @@ set(strata_blender_tests
   glass_mirror_box 120
   shadow_catcher 300
   bench_light_passes 120
-  leaf_cards 300)
+  leaf_cards 300
+  shader_math 300)
 
 while(strata_blender_tests)
   list(POP_FRONT strata_blender_tests name timeout)

@@ -52,8 +52,7 @@ std::size_t closures_at(const ShaderProgram& program, const Vec3* r, ClosureDesc
 }
 
 Rgb emission_at(const ShaderProgram& program, const Vec3* r) {
-  if (program.emission == kNoReg) return program.constant_emission;
-  const Vec3& e = r[program.emission];
+  const Vec3& e = program.emission == kNoReg ? program.constant_emission : r[program.emission];
   return {clamped(e.x, 0, 1e30f), clamped(e.y, 0, 1e30f), clamped(e.z, 0, 1e30f)};
 }
 

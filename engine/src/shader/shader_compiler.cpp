@@ -76,7 +76,7 @@ ShaderProgram compile_material_graph(const ShaderGraphDesc& graph, const std::st
   p.closures = std::move(surface.closures);
   p.emission = surface.emission;
   if (p.emission != kNoReg && gc.is_constant(p.emission)) {
-    p.constant_emission = max(gc.value_of(p.emission), Rgb(0.0f));
+    p.constant_emission = gc.value_of(p.emission);
     p.emission = kNoReg;
   }
   gc.remove_dead_code(roots_of(p));

@@ -49,6 +49,17 @@ struct AffineT {
            m[1] * m[6] - m[2] * m[5],  m[2] * m[4] - m[0] * m[6],  m[0] * m[5] - m[1] * m[4], 0};
     return r;
   }
+  /// The inverse affine map (zero where the 3x3 part is singular).
+  AffineT inverse() const {
+    const AffineT n = normal_matrix();  // (R^-1)^T
+    AffineT r;
+    r.m = {n.m[0], n.m[4], n.m[8], 0, n.m[1], n.m[5], n.m[9], 0, n.m[2], n.m[6], n.m[10], 0};
+    const Vec3T<T> t = r.vector(translation());
+    r.m[3] = -t.x;
+    r.m[7] = -t.y;
+    r.m[11] = -t.z;
+    return r;
+  }
   /// Transpose of the inverse of the 3x3 part (maps normals); the 4th column is 0.
   AffineT normal_matrix() const {
     const T det = determinant3();

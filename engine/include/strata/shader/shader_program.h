@@ -76,7 +76,9 @@ struct ShaderProgram {
   ShaderNeeds needs;
   /// Everything folded: the closures' bases and `constant_emission` are the material.
   bool is_constant() const { return code.empty(); }
-  Rgb constant_emission{0.0f};
+  Rgb constant_emission{0.0f};  ///< when `emission` is kNoReg (as computed: may be negative)
+  /// The emission register's value as computed (tests compare it with Cycles' bake).
+  Rgb raw_emission(const Vec3* r) const { return emission == kNoReg ? constant_emission : r[emission]; }
 };
 
 }  // namespace strata

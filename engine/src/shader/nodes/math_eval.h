@@ -107,6 +107,14 @@ inline void run_math_op(const ShaderInstruction& ins, const float* data, ShaderG
       set(r, ins.out[0], x);
       break;
     }
+    case ShaderOp::SeparateXyz: {
+      const Vec3& a = v(r, in[0]);
+      set(r, ins.out[0], a.x);
+      set(r, ins.out[1], a.y);
+      set(r, ins.out[2], a.z);
+      break;
+    }
+    case ShaderOp::CombineXyz: set(r, ins.out[0], Vec3(f(r, in[0]), f(r, in[1]), f(r, in[2]))); break;
     default: break;
   }
 }

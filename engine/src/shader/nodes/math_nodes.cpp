@@ -26,12 +26,39 @@ void compile_math(NodeCompiler& c) {
   c.out("Value", c.emit(ins, 1)[0]);
 }
 
+void compile_separate_xyz(NodeCompiler& c) {
+  ShaderInstruction ins;
+  ins.op = ShaderOp::SeparateXyz;
+  ins.in[0] = c.in_vector("Vector");
+  const auto out = c.emit(ins, 3);
+  c.out("X", out[0]);
+  c.out("Y", out[1]);
+  c.out("Z", out[2]);
+}
+
+void compile_combine_xyz(NodeCompiler& c) {
+  ShaderInstruction ins;
+  ins.op = ShaderOp::CombineXyz;
+  ins.in[0] = c.in_float("X");
+  ins.in[1] = c.in_float("Y");
+  ins.in[2] = c.in_float("Z");
+  c.out("Vector", c.emit(ins, 1)[0]);
+}
+
 }  // namespace
 
 bool compile_math_node(NodeCompiler& c) {
   const std::string& type = c.node().type;
   if (type == "ShaderNodeMath") {
     compile_math(c);
+    return true;
+  }
+  if (type == "ShaderNodeSeparateXYZ") {
+    compile_separate_xyz(c);
+    return true;
+  }
+  if (type == "ShaderNodeCombineXYZ") {
+    compile_combine_xyz(c);
     return true;
   }
   return false;

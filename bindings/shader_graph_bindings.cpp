@@ -1,0 +1,225 @@
+// Node graph dicts -> ShaderGraphDesc (see shader_graph_bindings.h), and
+// evaluate_shader, which runs a material's program at given points for the per-node
+// tests against Cycles.
+#include "shader_graph_bindings.h"
+
+#include <pybind11/numpy.h>
+
+#include <cmath>
+
+#include "bindings.h"
+#include "buffer_views.h"
+#include "strata/shader/shader_compiler.h"
+#include "strata/shader/shader_vm.h"
+
+namespace strata::bindings {
+
+namespace {
+
+std::string where(const std::string& material, const std::string& node) {
+  return "material '" + material + "'" + (node.empty() ? "" : ", node '" + node + "'");
+}
+
+py::dict as_dict(py::handle h, const std::string& what) {
+  if (!py::isinstance<py::dict>(h)) throw py::type_error(what + " must be a dict");
+  return py::reinterpret_borrow<py::dict>(h);
+}
+
+py::sequence as_sequence(py::handle h, const std::string& what) {
+  if (!py::isinstance<py::sequence>(h) || py::isinstance<py::str>(h))
+    throw py::type_error(what + " must be a sequence");
+  return py::reinterpret_borrow<py::sequence>(h);
+}
+
+float as_float(py::handle h, const std::string& what) {
+  if (!py::isinstance<py::float_>(h) && !py::isinstance<py::int_>(h))
+    throw py::type_error(what + " must be a number");
+  const double x = h.cast<double>();
+  // Blender's sockets hold any float, infinities included; NaN is kept for the
+  // programs' NaN handling (safe maths) to meet.
+  return static_cast<float>(x);
+}
+
+SocketType socket_type(const std::string& s, const std::string& what) {
+  if (s == "VALUE") return SocketType::Float;
+  if (s == "INT") return SocketType::Int;
+  if (s == "BOOLEAN") return SocketType::Bool;
+  if (s == "VECTOR") return SocketType::Vector;
+  if (s == "RGBA") return SocketType::Color;
+  if (s == "SHADER") return SocketType::Shader;
+  // Blender's other socket types (strings, objects, images) carry no value here.
+  (void)what;
+  return SocketType::Float;
+}
+
+ShaderSocketDesc to_socket(py::handle h, const std::string& what, std::size_t node_count) {
+  const py::dict d = as_dict(h, what);
+  ShaderSocketDesc s;
+  if (!d.contains("id")) throw py::value_error(what + " needs an 'id'");
+  s.id = py::str(d["id"]);
+  if (d.contains("type")) s.type = socket_type(py::str(d["type"]), what);
+  if (d.contains("value")) {
+    py::handle v = d["value"];
+    if (py::isinstance<py::sequence>(v) && !py::isinstance<py::str>(v)) {
+      const py::sequence seq = py::reinterpret_borrow<py::sequence>(v);
+      if (seq.size() > 4) throw py::value_error(what + ": 'value' has more than 4 components");
+      for (std::size_t i = 0; i < seq.size(); ++i) s.value[i] = as_float(seq[i], what + " value");
+    } else {
+      s.value[0] = as_float(v, what + " value");
+    }
+  }
+  if (d.contains("from_node")) {
+    const Integer index = d["from_node"].cast<Integer>();
+    s.from_node = std::int32_t(to_int(index, {"material", what, "from_node"}, 0, std::int64_t(node_count) - 1));
+    if (!d.contains("from_output")) throw py::value_error(what + ": a link needs 'from_output'");
+    s.from_output = py::str(d["from_output"]);
+  }
+  return s;
+}
+
+ShaderNodeDesc to_node(py::handle h, const std::string& material, std::size_t node_count) {
+  const py::dict d = as_dict(h, where(material, "") + ": a node");
+  ShaderNodeDesc n;
+  n.type = d.contains("type") ? std::string(py::str(d["type"])) : std::string();
+  n.name = d.contains("name") ? std::string(py::str(d["name"])) : n.type;
+  const std::string what = where(material, n.name);
+  if (d.contains("strings"))
+    for (auto [k, v] : as_dict(d["strings"], what + ": strings")) n.strings[py::str(k)] = py::str(v);
+  if (d.contains("numbers"))
+    for (auto [k, v] : as_dict(d["numbers"], what + ": numbers")) n.numbers[py::str(k)] = as_float(v, what);
+  if (d.contains("arrays"))
+    for (auto [k, v] : as_dict(d["arrays"], what + ": arrays")) {
+      std::vector<float>& a = n.arrays[py::str(k)];
+      for (py::handle x : as_sequence(v, what + ": an array")) a.push_back(as_float(x, what + ": an array"));
+    }
+  for (const char* side : {"inputs", "outputs"}) {
+    if (!d.contains(side)) continue;
+    auto& sockets = std::string(side) == "inputs" ? n.inputs : n.outputs;
+    for (py::handle s : as_sequence(d[side], what + ": " + side))
+      sockets.push_back(to_socket(s, what + ": a socket", node_count));
+  }
+  return n;
+}
+
+/// One point's globals from row i of the arrays given (the others keep their defaults).
+struct PointArrays {
+  std::vector<std::pair<Vec3*, std::vector<float>>> vectors;
+  std::vector<std::pair<float*, std::vector<float>>> scalars;
+};
+
+py::array_t<float> evaluate_shader(py::handle graph, py::dict points, const std::string& material,
+                                   py::handle object_matrix, py::handle camera_matrix) {
+  const ShaderGraphDesc g = to_shader_graph(graph, material);
+  std::vector<std::string> warnings;
+  const ShaderProgram program = compile_material_graph(g, material, 0, warnings);
+  ShaderGlobals base;
+  if (!object_matrix.is_none()) {
+    base.object_to_world = Affine::from_matrix(to_matrix(object_matrix, {"evaluate_shader", "", "object_matrix"}));
+    base.world_to_object = base.object_to_world.inverse();
+  }
+  if (!camera_matrix.is_none()) {
+    base.camera_to_world = Affine::from_matrix(to_matrix(camera_matrix, {"evaluate_shader", "", "camera_matrix"}));
+    base.world_to_camera = base.camera_to_world.inverse();
+  }
+  struct Field {
+    const char* key;
+    Vec3 ShaderGlobals::*vec;
+    float ShaderGlobals::*scalar;
+  };
+  const Field fields[] = {{"P", &ShaderGlobals::P, nullptr},
+                          {"N", &ShaderGlobals::N, nullptr},
+                          {"Ng", &ShaderGlobals::Ng, nullptr},
+                          {"I", &ShaderGlobals::I, nullptr},
+                          {"uv", &ShaderGlobals::uv, nullptr},
+                          {"duv_dx", &ShaderGlobals::duv_dx, nullptr},
+                          {"duv_dy", &ShaderGlobals::duv_dy, nullptr},
+                          {"generated", &ShaderGlobals::generated, nullptr},
+                          {"object_position", &ShaderGlobals::object_position, nullptr},
+                          {"uv_tangent", &ShaderGlobals::uv_tangent, nullptr},
+                          {"interpolated_normal", &ShaderGlobals::interpolated_normal, nullptr},
+                          {"object_location", &ShaderGlobals::object_location, nullptr},
+                          {"object_color", &ShaderGlobals::object_color, nullptr},
+                          {"dP", nullptr, &ShaderGlobals::dP},
+                          {"tangent_sign", nullptr, &ShaderGlobals::tangent_sign},
+                          {"bary_u", nullptr, &ShaderGlobals::bary_u},
+                          {"bary_v", nullptr, &ShaderGlobals::bary_v},
+                          {"object_random", nullptr, &ShaderGlobals::object_random},
+                          {"object_index", nullptr, &ShaderGlobals::object_index},
+                          {"material_index", nullptr, &ShaderGlobals::material_index},
+                          {"ray_length", nullptr, &ShaderGlobals::ray_length}};
+  std::vector<std::pair<const Field*, std::vector<float>>> given;
+  py::ssize_t count = -1;
+  for (auto [k, v] : points) {
+    const std::string key = py::str(k);
+    const Field* field = nullptr;
+    for (const Field& f : fields)
+      if (key == f.key) field = &f;
+    if (field == nullptr) throw py::value_error("evaluate_shader: unknown point field '" + key + "'");
+    std::vector<float> values;
+    const std::size_t n = field->vec != nullptr ? copy_float_buffer(v, {"points", key, ""}, {3}, -1, values)
+                                                : copy_float_buffer(v, {"points", key, ""}, {1}, -1, values);
+    if (count >= 0 && py::ssize_t(n) != count) throw py::value_error("evaluate_shader: point arrays differ in length");
+    count = py::ssize_t(n);
+    given.emplace_back(field, std::move(values));
+  }
+  if (count < 0) count = 1;
+  py::array_t<float> out({count, py::ssize_t(3)});
+  float* dst = out.mutable_data();
+  {
+    py::gil_scoped_release release;
+    std::vector<Vec3> r(program.registers.size());
+    for (py::ssize_t i = 0; i < count; ++i) {
+      ShaderGlobals sg = base;
+      for (const auto& [field, values] : given) {
+        if (field->vec != nullptr)
+          sg.*(field->vec) = Vec3(values[3 * i], values[3 * i + 1], values[3 * i + 2]);
+        else
+          sg.*(field->scalar) = values[i];
+      }
+      run_shader(program, sg, r.data());
+      const Rgb e = program.raw_emission(r.data());
+      dst[3 * i] = e.x;
+      dst[3 * i + 1] = e.y;
+      dst[3 * i + 2] = e.z;
+    }
+  }
+  return out;
+}
+
+py::list compile_warnings(py::handle graph, const std::string& material) {
+  const ShaderGraphDesc g = to_shader_graph(graph, material);
+  std::vector<std::string> warnings;
+  const ShaderProgram program = compile_material_graph(g, material, 0, warnings);
+  py::list out;
+  for (const std::string& w : warnings) out.append(w);
+  return out;
+}
+
+}  // namespace
+
+ShaderGraphDesc to_shader_graph(py::handle graph, const std::string& material) {
+  const py::dict d = as_dict(graph, where(material, "") + ": its node graph");
+  ShaderGraphDesc g;
+  if (!d.contains("nodes") || !d.contains("output"))
+    throw py::value_error(where(material, "") + ": a node graph needs 'nodes' and 'output'");
+  const py::sequence nodes = as_sequence(d["nodes"], where(material, "") + ": nodes");
+  for (py::handle n : nodes) g.nodes.push_back(to_node(n, material, nodes.size()));
+  g.output = std::int32_t(to_int(d["output"].cast<Integer>(), {"material", material, "output"}, 0,
+                                 std::int64_t(g.nodes.size()) - 1));
+  return g;
+}
+
+void bind_shader(py::module_& m) {
+  m.def("evaluate_shader", &evaluate_shader, py::arg("graph"), py::arg("points"), py::arg("material") = "test",
+        py::arg("object_matrix") = py::none(), py::arg("camera_matrix") = py::none(),
+        "Compiles a material's node graph and runs it at each point, returning the emission\n"
+        "as computed, negative values kept (float32 (N, 3)). points: float32 arrays of equal length, named as ShaderGlobals'\n"
+        "fields: P, N, Ng, I, uv, duv_dx, duv_dy, generated, object_position, uv_tangent,\n"
+        "interpolated_normal, object_location, object_color ((N, 3)); dP, tangent_sign,\n"
+        "bary_u, bary_v, object_random, object_index, material_index, ray_length ((N,)).\n"
+        "object_matrix, camera_matrix: 4x4 object-to-world and camera-to-world matrices.");
+  m.def("shader_warnings", &compile_warnings, py::arg("graph"), py::arg("material") = "test",
+        "The warnings compiling a material's node graph gives.");
+}
+
+}  // namespace strata::bindings

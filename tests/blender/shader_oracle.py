@@ -1,0 +1,251 @@
+"""Cycles as the oracle of per-node values: a node's output wired into an Emission
+shader on a plane, baked by Cycles' Emit bake at the texel centres of an image, and the
+same material serialised by the add-on (export/node_graph.py) and run by Strata's core
+at the same points (strata._core.evaluate_shader).
+
+The plane is Blender's default one (2 x 2, UVs over [0, 1]^2) under any transform; a
+texel (i, j) of an n x n bake is near the point of UV ((i + 0.5) / n, (j + 0.5) / n),
+but Blender's bake rasteriser finds it to within ~1e-5, so the UV and position Cycles
+shades at are baked too and handed to Strata unchanged. A test
+builds the node graph with `build(nodes, links)`, returning the output socket whose
+value becomes the emission; the test feeds the node under test from UV, Position or
+other inputs through its own nodes, so the points cover the node's domain.
+
+    import shader_oracle as so
+    def build(nodes, links):
+        n = nodes.new('ShaderNodeMath'); n.operation = 'SINE'
+        links.new(so.uv_x(nodes), n.inputs[0])
+        return n.outputs[0]
+    cycles, strata = so.compare_node(build)   # (n*n, 3) each
+    so.check_close(cycles, strata, rel=1e-5, what="Math SINE")
+"""
+import math
+import os
+import sys
+
+import bpy
+import numpy as np
+from mathutils import Matrix
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+
+from strata.export import node_graph  # noqa: E402  (the add-on of this build)
+from strata import _core  # noqa: E402
+
+RESOLUTION = 100  # 10 000 points
+
+
+def _scene():
+    scene = bpy.context.scene
+    scene.render.engine = 'CYCLES'
+    scene.cycles.device = 'CPU'
+    scene.cycles.samples = 1
+    scene.cycles.use_denoising = False
+    scene.render.bake.margin = 0
+    scene.render.bake.use_clear = True
+    return scene
+
+
+def make_plane(name="OraclePlane", matrix=None):
+    """Blender's default plane (2 x 2, UVs over [0, 1]^2), placed by `matrix`."""
+    for o in list(bpy.data.objects):
+        if o.name.startswith(name):
+            bpy.data.objects.remove(o, do_unlink=True)
+    bpy.ops.mesh.primitive_plane_add(size=2.0, location=(0, 0, 0))
+    obj = bpy.context.active_object
+    obj.name = name
+    if matrix is not None:
+        obj.matrix_world = matrix
+    bpy.context.view_layer.update()
+    return obj
+
+
+def material_from(build, name="OracleMaterial"):
+    """A material whose emission (strength 1) is the socket `build(nodes, links)` returns."""
+    old = bpy.data.materials.get(name)
+    if old is not None:
+        bpy.data.materials.remove(old)
+    mat = bpy.data.materials.new(name)
+    mat.use_nodes = True
+    nodes, links = mat.node_tree.nodes, mat.node_tree.links
+    for n in list(nodes):
+        nodes.remove(n)
+    out = nodes.new('ShaderNodeOutputMaterial')
+    emission = nodes.new('ShaderNodeEmission')
+    emission.inputs["Strength"].default_value = 1.0
+    links.new(emission.outputs[0], out.inputs["Surface"])
+    socket = build(nodes, links)
+    links.new(socket, emission.inputs["Color"])
+    return mat
+
+
+def bake(obj, mat, resolution=RESOLUTION, view_from_camera=False):
+    """Cycles' Emit bake of `mat` on `obj`: (resolution^2, 3) float values, row j of the
+    image (v = (j + 0.5) / resolution) after row j - 1."""
+    scene = _scene()
+    obj.data.materials.clear()
+    obj.data.materials.append(mat)
+    image = bpy.data.images.new("OracleBake", resolution, resolution, float_buffer=True, alpha=False)
+    image.colorspace_settings.name = 'Non-Color'
+    tex = mat.node_tree.nodes.new('ShaderNodeTexImage')
+    tex.image = image
+    mat.node_tree.nodes.active = tex
+    scene.render.bake.view_from = 'ACTIVE_CAMERA' if view_from_camera else 'ABOVE_SURFACE'
+    for o in bpy.context.view_layer.objects:
+        o.select_set(o == obj)
+    bpy.context.view_layer.objects.active = obj
+    bpy.ops.object.bake(type='EMIT')
+    pixels = np.array(image.pixels[:], dtype=np.float32).reshape(resolution * resolution, 4)[:, :3]
+    mat.node_tree.nodes.remove(tex)
+    bpy.data.images.remove(image)
+    return pixels
+
+
+def _make_orthonormals(n):
+    """Cycles' make_orthonormals (util/math_float3.h)."""
+    if n[0] != n[1] or n[0] != n[2]:
+        a = np.array([n[2] - n[1], n[0] - n[2], n[1] - n[0]])
+    else:
+        a = np.array([n[2] - n[1], n[0] + n[2], -n[1] - n[0]])
+    a = a / np.linalg.norm(a)
+    return a, np.cross(n, a)
+
+
+def _coordinate_material(output):
+    def build(nodes, links):
+        if output == "UV":
+            return nodes.new('ShaderNodeTexCoord').outputs["UV"]
+        return nodes.new('ShaderNodeNewGeometry').outputs["Position"]
+    return material_from(build, name="OracleCoordinates")
+
+
+def points(obj, resolution=RESOLUTION, view_from_camera=False):
+    """The shading points of the bake's texels as evaluate_shader takes them."""
+    m = np.array(obj.matrix_world, dtype=np.float64)
+    n = resolution
+    uv_baked = bake(obj, _coordinate_material("UV"), resolution).astype(np.float64)
+    world = bake(obj, _coordinate_material("Position"), resolution).astype(np.float64)
+    u, v = uv_baked[:, 0], uv_baked[:, 1]
+    local = (world - m[:3, 3]) @ np.linalg.inv(m[:3, :3]).T
+    normal_matrix = np.linalg.inv(m[:3, :3]).T
+    nrm = normal_matrix @ np.array([0.0, 0.0, 1.0])
+    nrm /= np.linalg.norm(nrm)
+    count = len(u)
+    N = np.tile(nrm, (count, 1))
+    if view_from_camera:
+        cam = np.array(bpy.context.scene.camera.matrix_world.translation)
+        D = cam - world
+        D /= np.linalg.norm(D, axis=1)[:, None]
+        dn = D @ nrm
+        low = dn <= 0.2
+        D[low] -= np.outer(dn[low] - 0.2, nrm)
+        D /= np.linalg.norm(D, axis=1)[:, None]
+        I = D
+    else:
+        I = N.copy()
+    # Cycles' bake differentials: a texel step in u and v on the surface, compacted.
+    dpdu = m[:3, :3] @ np.array([2.0 / n, 0, 0])
+    dpdv = m[:3, :3] @ np.array([0, 2.0 / n, 0])
+    dP = 0.5 * (np.linalg.norm(dpdu) + np.linalg.norm(dpdv))
+    a, b = _make_orthonormals(nrm)
+    inv = np.linalg.inv(m[:3, :3])
+    duv_dx = (inv @ (a * dP))[:2] / 2.0
+    duv_dy = (inv @ (b * dP))[:2] / 2.0
+    mesh = obj.data
+    loc = np.array(mesh.texspace_location)
+    size = np.array(mesh.texspace_size)
+    size = np.where(size == 0.0, 1.0, size)
+    generated = (local - loc) / (2.0 * size) + 0.5
+    f = np.float32
+    return {
+        "P": world.astype(f), "N": N.astype(f), "Ng": N.astype(f), "I": I.astype(f),
+        "uv": uv_baked.astype(f),
+        "duv_dx": np.tile([duv_dx[0], duv_dx[1], 0.0], (count, 1)).astype(f),
+        "duv_dy": np.tile([duv_dy[0], duv_dy[1], 0.0], (count, 1)).astype(f),
+        "generated": generated.astype(f), "object_position": local.astype(f),
+        "interpolated_normal": N.astype(f),
+        "object_location": np.tile(m[:3, 3], (count, 1)).astype(f),
+        "dP": np.full(count, dP, dtype=f), "ray_length": np.full(count, 1.0, dtype=f),
+    }
+
+
+def _rows(matrix):
+    return [list(row) for row in matrix]
+
+
+def evaluate_strata(mat, pts, obj, warnings=None):
+    """Strata's emission of `mat` at the points: the add-on's serialisation, run by the core."""
+    output = mat.node_tree.get_output_node('CYCLES')
+    graph = node_graph.serialize(output)
+    if warnings is not None:
+        warnings.extend(_core.shader_warnings(graph, mat.name))
+    camera = bpy.context.scene.camera
+    return np.asarray(_core.evaluate_shader(graph, pts, mat.name, object_matrix=_rows(obj.matrix_world),
+                                            camera_matrix=_rows(camera.matrix_world) if camera else None))
+
+
+def compare_node(build, matrix=None, resolution=RESOLUTION, view_from_camera=False):
+    """(cycles, strata, warnings): the value of `build`'s socket at resolution^2 points."""
+    obj = make_plane(matrix=matrix)
+    mat = material_from(build)
+    cycles = bake(obj, mat, resolution, view_from_camera)
+    warnings = []
+    strata = evaluate_strata(mat, points(obj, resolution, view_from_camera), obj, warnings)
+    return cycles, strata, warnings
+
+
+class Failures:
+    """Collects mismatches; raises listing them all at the end."""
+
+    def __init__(self):
+        self.messages = []
+        self.checked = 0
+
+    def close(self, cycles, strata, what, rel=1e-5, abs_tol=1e-6, warnings=(), min_fraction=0.99):
+        """At least `min_fraction` of the points within abs_tol + rel |Cycles| (the rest
+        are where the node is discontinuous or ill-conditioned: floor, modulo, a divide
+        near 0, where Cycles' fused multiply-adds and a last-bit difference in an input
+        move a value across a step), and NaN exactly where Cycles has NaN."""
+        self.checked += 1
+        if warnings:
+            self.messages.append(f"{what}: warnings {list(warnings)}")
+        err = np.abs(cycles - strata)
+        tol = abs_tol + rel * np.abs(cycles)
+        both_nan = np.isnan(cycles) & np.isnan(strata)
+        bad = ~((err <= tol) | both_nan)
+        nan_mismatch = np.isnan(cycles) != np.isnan(strata)
+        bad_points = bad.any(axis=1)
+        fraction = 1.0 - float(bad_points.mean())
+        if fraction < min_fraction or nan_mismatch.any():
+            k = int(np.argmax(np.where(bad, err - tol, -np.inf).max(axis=1)))
+            self.messages.append(f"{what}: {int(bad_points.sum())} of {len(cycles)} points differ "
+                                 f"({int(nan_mismatch.any(axis=1).sum())} in NaN); worst at {k}: "
+                                 f"Cycles {cycles[k].tolist()} Strata {strata[k].tolist()}")
+        print(f"{what}: {100 * fraction:.2f} % of points agree, max |diff| {float(np.nanmax(err)):.3g}, "
+              f"Cycles range [{float(np.nanmin(cycles)):.3g}, {float(np.nanmax(cycles)):.3g}]", flush=True)
+
+    def finish(self):
+        if self.messages:
+            raise AssertionError(f"{len(self.messages)} of {self.checked} node checks failed:\n" +
+                                 "\n".join(self.messages))
+        print(f"all {self.checked} node checks agree with Cycles", flush=True)
+
+
+# Inputs that spread the points over a domain, built from the plane's UV.
+
+def uv(nodes):
+    return nodes.new('ShaderNodeTexCoord').outputs["UV"]
+
+
+def uv_component(nodes, links, index, lo, hi):
+    """lo + (hi - lo) x (the UV's component `index`): a float over [lo, hi]."""
+    sep = nodes.new('ShaderNodeSeparateXYZ')
+    nodes_links_uv = uv(nodes)
+    links.new(nodes_links_uv, sep.inputs[0])
+    scale = nodes.new('ShaderNodeMath')
+    scale.operation = 'MULTIPLY_ADD'
+    links.new(sep.outputs[index], scale.inputs[0])
+    scale.inputs[1].default_value = hi - lo
+    scale.inputs[2].default_value = lo
+    return scale.outputs[0]
