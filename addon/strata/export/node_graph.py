@@ -89,6 +89,20 @@ def _image(key, image, node, image_index, out):
     out["strings"][key + ".colorspace"] = image.colorspace_settings.name
 
 
+def _tex_mapping(key, m, record):
+    """A texture node's own (hidden) mapping, which Cycles applies before the texture."""
+    record["arrays"][key + ".translation"] = list(m.translation)
+    record["arrays"][key + ".rotation"] = list(m.rotation)
+    record["arrays"][key + ".scale"] = list(m.scale)
+    record["arrays"][key + ".min"] = list(m.min)
+    record["arrays"][key + ".max"] = list(m.max)
+    record["numbers"][key + ".use_min"] = bool(m.use_min)
+    record["numbers"][key + ".use_max"] = bool(m.use_max)
+    record["strings"][key + ".vector_type"] = m.vector_type
+    for axis in ("mapping_x", "mapping_y", "mapping_z"):
+        record["strings"][key + "." + axis] = getattr(m, axis)
+
+
 def _properties(node, image_index, out):
     base = _base_properties()
     for p in node.bl_rna.properties:
@@ -117,6 +131,8 @@ def _properties(node, image_index, out):
                 _image(key, value, node, image_index, out)
             elif isinstance(value, bpy.types.Object):
                 out["arrays"][key + ".matrix_world"] = [x for row in value.matrix_world for x in row]
+            elif isinstance(value, bpy.types.TexMapping):
+                _tex_mapping(key, value, record=out)
             elif isinstance(value, bpy.types.ImageUser):
                 out["numbers"][key + ".frame_current"] = float(value.frame_current)
         elif p.type == 'POINTER' and key == "image":
