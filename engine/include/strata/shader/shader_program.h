@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "strata/math/vec.h"
-#include "strata/scene/scene_desc.h"
+#include "strata/shader/closure_desc.h"
 
 namespace strata {
 
