@@ -13,7 +13,9 @@
 #include "bindings.h"
 #include "buffer_views.h"
 #include "closure_bindings.h"
+#include "shader_graph_bindings.h"
 #include "strata/scene/scene_desc.h"
+#include "strata/shader/shader_program.h"
 #include "strata/scene/vertex_normals.h"
 
 namespace strata::bindings {
@@ -178,7 +180,7 @@ std::size_t add_instance(SceneDesc& scene, const std::string& name, const Intege
                          double shadow_terminator_geometry_offset, double shadow_terminator_offset,
                          bool visible_camera, bool visible_diffuse, bool visible_glossy, bool visible_transmission,
                          bool visible_volume_scatter, bool visible_shadow, bool is_holdout,
-                         bool is_shadow_catcher) {
+                         bool is_shadow_catcher, py::handle color, double alpha, const Integer& random_id) {
   check_name(name, "object");
   const std::int64_t mesh = mesh_arg.fits ? mesh_arg.value : -1;
   if (mesh < 0 || static_cast<std::size_t>(mesh) >= scene.meshes.size()) {
@@ -207,6 +209,9 @@ std::size_t add_instance(SceneDesc& scene, const std::string& name, const Intege
                         .bits();
   inst.is_holdout = is_holdout;
   inst.is_shadow_catcher = is_shadow_catcher;
+  const Color3 rgb = to_color(color, {"object", name, "color"}, true);
+  inst.color = {rgb.r, rgb.g, rgb.b, float(to_finite(py::float_(alpha), {"object", name, "alpha"}, -1e15, 1e15))};
+  inst.random_id = std::uint32_t(to_int(random_id, {"object", name, "random_id"}, 0, 0xFFFFFFFFll));
   scene.instances.push_back(std::move(inst));
   return scene.instances.size() - 1;
 }
@@ -533,6 +538,7 @@ py::dict material_info(const SceneDesc& s, std::size_t i) {
   return py::dict("name"_a = m.name, "base_color"_a = color_tuple(m.base_color),
                   "emission"_a = color_tuple(m.emission), "closures"_a = closures,
                   "pass_index"_a = m.pass_index,
+                  "program_instructions"_a = m.program ? m.program->code.size() : std::size_t(0),
                   "tangent"_a = m.tangent == TangentSource::None      ? py::object(py::none())
                                 : m.tangent == TangentSource::RadialX ? py::object(py::str("RADIAL_X"))
                                 : m.tangent == TangentSource::RadialY ? py::object(py::str("RADIAL_Y"))
@@ -616,13 +622,15 @@ void bind_scene_desc(py::module_& m) {
            "visible_camera"_a = true, "visible_diffuse"_a = true, "visible_glossy"_a = true,
            "visible_transmission"_a = true, "visible_volume_scatter"_a = true, "visible_shadow"_a = true,
            "is_holdout"_a = false, "is_shadow_catcher"_a = false,
+           "color"_a = py::make_tuple(1.0, 1.0, 1.0), "alpha"_a = 1.0, "random_id"_a = 0,
            "Places mesh `mesh` with the row-major 4x4 object-to-world `matrix`;\n"
            "materials[slot] are material indices (empty: the default material);\n"
            "shadow_terminator_*: Cycles' per-object Shadow Terminator Geometry and Shading\n"
            "Offset, in [0, 1]; visible_*: Blender's Object > Visibility > Ray Visibility (an\n"
            "emissive object lights only the kinds of rays and lobes it is visible to); is_holdout:\n"
            "a cut-out of the camera's view (Object > Visibility > Mask > Holdout);\n"
-           "is_shadow_catcher: Object > Visibility > Mask > Shadow Catcher (Cycles' compositing).")
+           "is_shadow_catcher: Object > Visibility > Mask > Shadow Catcher (Cycles' compositing);\n"
+           "color (RGB), alpha and random_id (uint32): Object Info's Color, Alpha and Random.")
       .def("add_material", &add_material, "name"_a,
            "base_color"_a = py::make_tuple(0.8, 0.8, 0.8),
            "emission"_a = py::make_tuple(0.0, 0.0, 0.0), "closures"_a = py::none(), "pass_index"_a = 0,
@@ -632,6 +640,10 @@ void bind_scene_desc(py::module_& m) {
            "{'texture': index, 'space': 'TANGENT'|'OBJECT'|'WORLD', 'strength': f}, and the tangent its\n"
            "anisotropic closures follow: 'RADIAL_X'|'RADIAL_Y'|'RADIAL_Z'|'UV_MAP' (none: RADIAL_Z,\n"
            "Cycles' default); returns its index.")
+      .def("add_material_graph", &add_material_graph, "name"_a, "graph"_a, "pass_index"_a = 0,
+           "Adds a material from its node graph (see shader_graph_bindings.h), compiled now;\n"
+           "returns (index, warnings, needs): the warnings name material and node, needs says\n"
+           "what its meshes must provide {'uv', 'tangents', 'generated'}.")
       .def("add_texture", &add_texture, "name"_a, "path"_a = "", "data"_a = py::none(),
            "colorspace"_a = "sRGB", "extension"_a = "REPEAT", "interpolation"_a = "Linear",
            "udim_tiles"_a = py::none(),

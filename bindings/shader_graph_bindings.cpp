@@ -9,10 +9,13 @@
 
 #include "bindings.h"
 #include "buffer_views.h"
+#include "strata/bsdf/bsdf.h"
 #include "strata/shader/shader_compiler.h"
 #include "strata/shader/shader_vm.h"
 
 namespace strata::bindings {
+
+using namespace pybind11::literals;
 
 namespace {
 
@@ -207,6 +210,34 @@ ShaderGraphDesc to_shader_graph(py::handle graph, const std::string& material) {
   g.output = std::int32_t(to_int(d["output"].cast<Integer>(), {"material", material, "output"}, 0,
                                  std::int64_t(g.nodes.size()) - 1));
   return g;
+}
+
+py::tuple add_material_graph(SceneDesc& scene, const std::string& name, py::handle graph, int pass_index) {
+  if (name.empty()) throw py::value_error("a material needs a name");
+  const ShaderGraphDesc g = to_shader_graph(graph, name);
+  std::vector<std::string> warnings;
+  auto program = std::make_shared<ShaderProgram>(compile_material_graph(g, name, scene.textures.size(), warnings));
+  if (program->closures.size() > std::size_t(Bsdf::kMaxClosures))
+    throw py::value_error("material '" + name + "': at most " + std::to_string(Bsdf::kMaxClosures) +
+                          " BSDF nodes are supported; it has " + std::to_string(program->closures.size()));
+  MaterialDesc mat;
+  mat.name = name;
+  mat.pass_index = pass_index;
+  mat.base_color = {0, 0, 0};  // no BSDF: black, as in Cycles
+  for (const ProgramClosure& c : program->closures) {
+    mat.closures.push_back(c.base);
+    if (c.params[std::size_t(ClosureParam::Anisotropic)] != kNoReg) mat.tangent = TangentSource::RadialZ;
+  }
+  const Rgb e = program->constant_emission;
+  mat.emission = program->emission == kNoReg ? Color3{std::max(e.x, 0.0f), std::max(e.y, 0.0f), std::max(e.z, 0.0f)}
+                                             : Color3{0, 0, 0};
+  const ShaderNeeds needs = program->needs;
+  if (program->varies()) mat.program = std::move(program);
+  scene.materials.push_back(std::move(mat));
+  py::list w;
+  for (const std::string& x : warnings) w.append(x);
+  py::dict n("uv"_a = needs.uv, "tangents"_a = needs.tangent, "generated"_a = needs.generated);
+  return py::make_tuple(scene.materials.size() - 1, w, n);
 }
 
 void bind_shader(py::module_& m) {

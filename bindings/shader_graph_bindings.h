@@ -6,6 +6,7 @@
 
 #include <string>
 
+#include "strata/scene/scene_desc.h"
 #include "strata/shader/shader_graph.h"
 
 namespace strata::bindings {
@@ -19,5 +20,10 @@ namespace py = pybind11;
 /// "value": float or up to 4 floats, "from_node": index, "from_output": identifier}
 /// (the last two only for a linked input).
 ShaderGraphDesc to_shader_graph(py::handle graph, const std::string& material);
+
+/// SceneDesc.add_material_graph: compiles the graph now (its warnings and what the
+/// meshes must provide go back to the add-on), adds the material and returns
+/// (index, warnings, needs {"uv", "tangents", "generated"}).
+py::tuple add_material_graph(SceneDesc& scene, const std::string& name, py::handle graph, int pass_index);
 
 }  // namespace strata::bindings

@@ -115,11 +115,15 @@ class _SceneExport:
         if not instance.show_self:
             return
         matrix = instance.matrix_world.copy()
+        # Object Info's Color, Alpha and Random, for shading programs.
+        settings = dict(visibility, is_holdout=holdout, is_shadow_catcher=catcher,
+                        color=tuple(float(c) for c in ob.color[:3]), alpha=float(ob.color[3]),
+                        random_id=int(instance.random_id) & 0xFFFFFFFF)
         if kind != 'MESH':
-            self.deferred.append((ob, name, matrix, dict(visibility, is_holdout=holdout, is_shadow_catcher=catcher)))
+            self.deferred.append((ob, name, matrix, settings))
             return
         self.mesh_originals.add(ob.original.as_pointer())
-        self._place(ob, name, matrix, is_instance, dict(visibility, is_holdout=holdout, is_shadow_catcher=catcher))
+        self._place(ob, name, matrix, is_instance, settings)
 
     def finish(self):
         """Curve-like objects whose evaluated mesh did not appear as an entry."""

@@ -21,6 +21,7 @@ per shading point (a leaf or decal cut-out). Subsurface radius, bump and clearco
 used yet (a warning when they would change the result)."""
 import bpy
 
+from . import node_graph
 from .common import rgb
 from .constants import fold
 from .nodes import active_output, node_path, trace
@@ -538,7 +539,16 @@ class MaterialTable:
         key = material.as_pointer()
         index = self._ids.get(key)
         if index is None:
-            t = translate(material, self._warn, self.textures)
+            # A graph the closure translation cannot express (its warnings say what) is
+            # compiled by the core into a shading program instead.
+            warnings = []
+            t = translate(material, warnings.append, self.textures)
+            index = self._graph_material(material) if warnings else None
+            if index is not None:
+                self._ids[key] = index
+                return index
+            for w in warnings:
+                self._warn(w)
             try:
                 index = self._scene.add_material(material.name, base_color=t.base_color,
                                                  emission=t.emission, closures=t.closures,
@@ -549,6 +559,37 @@ class MaterialTable:
                 self._warn(f"{exc}; using the default material")
                 index = self.default_id()
             self._ids[key] = index
+        return index
+
+    def _graph_material(self, material):
+        """The material compiled from its node graph by the core; None when it has no
+        node tree or output to compile."""
+        if not material.use_nodes or material.node_tree is None:
+            return None
+        output = active_output(material.node_tree, 'ShaderNodeOutputMaterial')
+        if output is None:
+            return None
+
+        def image_index(node):
+            if node.bl_idname != 'ShaderNodeTexImage':
+                return -1
+            return self.textures.id_of(node, f"material '{material.name}', node '{node.name}'")
+
+        try:
+            graph = node_graph.serialize(output, image_index)
+            index, warnings, needs = self._scene.add_material_graph(material.name, graph,
+                                                                    pass_index=int(material.pass_index))
+        except (TypeError, ValueError, RuntimeError) as exc:
+            self._warn(f"{exc}; using the default material")
+            return self.default_id()
+        for w in warnings:
+            self._warn(w)
+        mesh = _Needs()
+        if needs["uv"]:
+            mesh.uv_map = ""
+        mesh.tangents = bool(needs["tangents"])
+        mesh.texture_space = bool(needs["generated"])
+        self.needs[index] = mesh
         return index
 
     def mesh_needs(self, material_ids, where):

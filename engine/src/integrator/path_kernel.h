@@ -67,7 +67,7 @@ class PathKernel {
         add_world(ray);
         break;
       }
-      const SurfacePoint sp = make_surface_point<kDetail>(scene_, ray, hit);
+      SurfacePoint sp = make_surface_point<kDetail>(scene_, ray, hit);
       if (features_.has_shadow_catcher && meets_shadow_catcher(sp)) split_at_shadow_catcher(ray);
       const Next next = shade_surface(ray, hit, sp);
       if (next == Next::End) break;
@@ -166,23 +166,26 @@ class PathKernel {
   // --- The surface hit ------------------------------------------------------------
 
   /// Everything at a surface the ray hit, up to the ray that leaves it.
-  Next shade_surface(Ray& ray, const Hit& hit, const SurfacePoint& sp) {
+  Next shade_surface(Ray& ray, const Hit& hit, SurfacePoint& sp) {
     const RenderMaterial& mat = *sp.material;
     // The vertex's random numbers: a surface passed straight through has its own.
     const auto vertex = std::uint32_t(path_.bounces.total + path_.transparent_bounces);
     const Vec3 wo = -ray.direction;
     VertexStorage storage;  // default-initialised: nothing is zeroed (shading_point.h)
-    const Bsdf* material_bsdf = material_bsdf_here(sp, storage.textured);
+    const ProgramShading* shaded = kDetail && mat.program ? &run_program(ray, hit, sp, storage.program) : nullptr;
+    const Bsdf* material_bsdf = material_bsdf_here(sp, shaded, storage.textured);
     // What passes through and what is held out, here (a textured Mix Fac or Alpha).
-    const SurfaceMasks masks = kDetail && mat.textured_weights
+    const SurfaceMasks masks = shaded ? shaded->masks
+                               : kDetail && mat.textured_weights
                                    ? surface_masks_at(scene_.textures(), mat, sp.u, sp.v, sp.uv_footprint)
                                    : SurfaceMasks{mat.transparency, mat.holdout};
+    const Rgb& emission = shaded ? shaded->emission : mat.emission;
     const bool first_hit = is_first_hit(masks.transparency);
     if (kFirstHit && first_hit) write_first_hit(sp);
     if (features_.has_holdout && path_.transparent_background) {
       if (const Next next = hold_out(ray, hit, sp, masks); next != Next::Shade) return next;
     }
-    if (!is_black(mat.emission)) add_surface_emission(hit, sp, wo);
+    if (!is_black(emission)) add_surface_emission(hit, sp, wo, emission);
     if (features_.has_transparency && !is_black(masks.transparency)) {
       if (const Next next = pass_through_transparency(ray, hit, sp, masks.transparency, vertex); next != Next::Shade)
         return next;
@@ -198,9 +201,42 @@ class PathKernel {
     return scatter(ray, hit, sp, shading, vertex) ? Next::FollowRay : Next::End;
   }
 
-  /// The material's BSDF at this point: textured and blurred materials build theirs
-  /// into `textured`; the others share the prebuilt one.
-  const Bsdf* material_bsdf_here(const SurfacePoint& sp, Deferred<Bsdf>& textured) const {
+  /// A material's shading program at this hit; its normal becomes the shading normal.
+  const ProgramShading& run_program(const Ray& ray, const Hit& hit, SurfacePoint& sp,
+                                    Deferred<ProgramShading>& storage) const {
+    ShaderGlobals g = shader_globals_at(scene_, ray, hit, sp);
+    add_path_state(g);
+    ProgramShading& shaded = storage.emplace();
+    run_material_program(*sp.material->program, g, shaded);
+    if (shaded.has_normal) apply_program_normal(ray, shaded.normal, sp);
+    return shaded;
+  }
+
+  /// Cycles' Light Path flags and depths of the ray that reached the hit.
+  void add_path_state(ShaderGlobals& g) const {
+    const BounceCounts& b = path_.bounces;
+    g.ray_depth = float(b.total);
+    g.diffuse_depth = float(b.diffuse);
+    g.glossy_depth = float(b.glossy);
+    g.transmission_depth = float(b.transmission);
+    g.transparent_depth = float(path_.transparent_bounces);
+    if (path_.from_camera) {
+      g.path_flags = kPathCamera;
+      return;
+    }
+    const bool singular = path_.mis.skip_mis;
+    switch (path_.object_kind) {
+      case kRayDiffuse: g.path_flags = kPathDiffuse | kPathReflect; break;
+      case kRayGlossy: g.path_flags = (singular ? kPathSingular : kPathGlossy) | kPathReflect; break;
+      case kRayTransmission: g.path_flags = (singular ? kPathSingular : kPathGlossy) | kPathTransmit; break;
+      default: g.path_flags = 0; break;
+    }
+  }
+
+  /// The material's BSDF at this point: programmed, textured and blurred materials
+  /// build theirs into `textured`; the others share the prebuilt one.
+  const Bsdf* material_bsdf_here(const SurfacePoint& sp, const ProgramShading* shaded,
+                                 Deferred<Bsdf>& textured) const {
     const RenderMaterial& mat = *sp.material;
     // Cycles' Filter Glossy: after a blurry bounce (a BSDF pdf below blur_glossy), the
     // glossy closures are rougher, for the light sample and the BSDF sample alike.
@@ -209,6 +245,7 @@ class PathKernel {
                                      (mat.bsdf.has_reflection_lobes() || mat.bsdf.has_transmission_lobes())
                                  ? 0.5f * std::sqrt(1.0f - min_ray_pdf / settings_.blur_glossy)
                                  : 0.0f;
+    if (shaded) return &textured.emplace(build_bsdf(shaded->closures.data(), shaded->count, blur_alpha));
     if (kDetail && mat.textured())
       return &textured.emplace(material_bsdf_at(scene_.textures(), mat, sp.u, sp.v, sp.uv_footprint, blur_alpha));
     if (blur_alpha > 0) return &textured.emplace(build_bsdf(mat.closures, blur_alpha));
@@ -235,7 +272,7 @@ class PathKernel {
   }
 
   /// Emission of the surface hit, weighted against next-event estimation.
-  void add_surface_emission(const Hit& hit, const SurfacePoint& sp, const Vec3& wo) {
+  void add_surface_emission(const Hit& hit, const SurfacePoint& sp, const Vec3& wo, const Rgb& emission) {
     const MisState& m = path_.mis;
     float w = 1.0f;
     if (!m.skip_mis) {
@@ -250,7 +287,7 @@ class PathKernel {
                                   : 0.0f;
       w = power_heuristic(m.bsdf_pdf, light_pdf);
     }
-    add(path_.beta * sp.material->emission * w, path_.lpe_state, kSymbolObjectEmission);
+    add(path_.beta * emission * w, path_.lpe_state, kSymbolObjectEmission);
   }
 
   /// Transparency: the path goes straight on with probability the mean transparency,

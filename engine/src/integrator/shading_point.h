@@ -11,6 +11,7 @@
 #include "strata/bsdf/microfacet_walk.h"
 #include "strata/core/deferred.h"
 #include "strata/math/vec.h"
+#include "strata/scene/program_shading.h"
 
 namespace strata {
 
@@ -19,7 +20,8 @@ namespace strata {
 /// showed in profiles. Declare it default-initialised (`VertexStorage storage;`): a
 /// value-initialised one (`{}`) would zero its storage after all.
 struct VertexStorage {
-  Deferred<Bsdf> textured;   ///< a textured or blurred material's BSDF at this point
+  Deferred<ProgramShading> program;  ///< a shading program's closures at this point
+  Deferred<Bsdf> textured;   ///< a textured, programmed or blurred material's BSDF at this point
   Deferred<Bsdf> exiting;    ///< the BSDF with eta inverted, leaving a dielectric
   Deferred<Bsdf> defensive;  ///< the facets see their BSDF from many viewers: a copy keeps the flag
   Deferred<MicrofacetNormalMap> facets;

@@ -108,6 +108,15 @@ bool is_anisotropic(const MaterialDesc& md) {
   });
 }
 
+/// A material whose graph varies: its BSDF is built per hit from the program's
+/// closures; whether it refracts is known only there, so the exiting case is prepared.
+void use_program(const std::shared_ptr<const ShaderProgram>& program, RenderMaterial& m) {
+  m.program = program;
+  for (const ProgramClosure& c : program->closures)
+    m.has_dielectric |= c.base.type == ClosureType::Glass || c.base.type == ClosureType::Refraction ||
+                        c.base.type == ClosureType::Principled;
+}
+
 }  // namespace
 
 RenderMaterial default_material() { return make_material(lambert({0.8f, 0.8f, 0.8f}), Rgb(0.0f), 0.0f); }
@@ -127,6 +136,7 @@ RenderMaterial convert_material(const MaterialDesc& md, std::size_t texture_coun
   m.normal_map.strength = std::max(md.normal_map.strength, 0.0f);
   if (is_anisotropic(md)) m.tangent = md.tangent == TangentSource::None ? TangentSource::RadialZ : md.tangent;
   if (md.normal_map.texture >= 0 && !m.textured()) m.closures = closures;
+  if (md.program) use_program(md.program, m);
   return m;
 }
 

@@ -98,7 +98,8 @@ SceneReads scene_reads(const SceneDesc& desc, const std::vector<RenderMaterial>&
   return reads;
 }
 
-/// The scene's textures, each prepared for how the materials read it: normal maps at
+/// The scene's textures, each prepared for how the materials read it (programs: see
+/// image_reads): normal maps at
 /// the finest level, unfiltered (scene/surface_point.cpp), colour inputs over the
 /// pixel's footprint (scene/shading.cpp); a UDIM image's tiles as the image.
 TextureSet load_textures(const SceneDesc& desc, const std::vector<RenderMaterial>& materials,
@@ -111,6 +112,10 @@ TextureSet load_textures(const SceneDesc& desc, const std::vector<RenderMaterial
   for (const RenderMaterial& m : materials)
     for (const MaterialTexture& t : m.textures)
       if (t.binding.texture < count) filtered_reads[t.binding.texture] = true;
+  for (const RenderMaterial& m : materials)
+    if (m.program)
+      for (const ShaderImageRead& read : image_reads(*m.program))
+        if (read.texture < count) (read.filtered ? filtered_reads : finest_level_reads)[read.texture] = true;
   for (std::size_t t = 0; t < count; ++t)
     for (const auto& tile : desc.textures[t].udim_tiles)
       if (tile.second < count) {
@@ -161,6 +166,8 @@ RenderScene::RenderScene(const SceneDesc& desc, const FilmDesc& film, const Rend
              settings.watertight_intersection ? TriangleTest::Watertight : TriangleTest::Embree) {
   if (!is_finite(background_) || background_.x < 0 || background_.y < 0 || background_.z < 0)
     throw Error("world: the background colour must be finite and not negative");
+  camera_to_world_ = Affine::from(Affined::from_matrix(desc.camera.camera_to_world));
+  world_to_camera_ = Affine::from(Affined::from_matrix(desc.camera.camera_to_world).inverse());
   add_materials(desc, warnings);
   add_meshes_and_textures(desc, settings, warnings);
   std::vector<EmissiveTriangle> emitters = add_instances(desc);
@@ -225,6 +232,12 @@ RenderInstance RenderScene::make_instance(const InstanceDesc& id, std::size_t sc
   inst.visibility = id.visibility;
   inst.is_holdout = id.is_holdout;
   inst.is_shadow_catcher = id.is_shadow_catcher;
+  inst.object_to_world = Affine::from(Affined::from_matrix(id.object_to_world));
+  inst.world_to_object = Affine::from(Affined::from_matrix(id.object_to_world).inverse());
+  inst.color = Vec3(id.color[0], id.color[1], id.color[2]);
+  inst.alpha = id.color[3];
+  // Cycles' object random number: the instance's random id over the 32-bit range.
+  inst.random = float(id.random_id) * (1.0f / float(0xFFFFFFFFu));
   for (const float offset : {id.shadow_terminator_geometry_offset, id.shadow_terminator_offset})
     if (!(offset >= 0.0f && offset <= 1.0f)) throw Error(what + ": shadow terminator offsets must be in [0, 1]");
   if (!meshes_[id.mesh].corner_normals.empty()) {  // flat meshes have no terminator to hide
@@ -323,7 +336,8 @@ void RenderScene::derive_features() {
   for (const RenderMaterial& m : materials_) {
     features_.has_transparency |= !is_black(m.transparency);
     features_.has_holdout |= !is_black(m.holdout);
-    features_.has_surface_detail |= m.textured() || m.normal_map.texture >= 0 || m.tangent != TangentSource::None;
+    features_.has_surface_detail |=
+        m.textured() || m.normal_map.texture >= 0 || m.tangent != TangentSource::None || m.program != nullptr;
     features_.has_dielectrics |= m.has_dielectric;
   }
 }

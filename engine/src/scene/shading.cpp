@@ -5,7 +5,6 @@
 #include <array>
 #include <cmath>
 
-#include "strata/texture/srgb_curve.h"
 
 namespace strata {
 
@@ -33,19 +32,10 @@ float* float_input(ClosureDesc& c, ClosureInput input) {
 
 bool is_weight(ClosureInput input) { return input == ClosureInput::Weight || input == ClosureInput::WeightComplement; }
 
-/// The colour premultiplied by alpha, as Cycles associates it (TextureSample::srgb_bytes).
-Rgb associated_color(const TextureSample& s) {
-  if (s.alpha >= 1.0f) return s.color;
-  if (!s.srgb_bytes) return s.color * s.alpha;
-  Rgb c;
-  for (int i = 0; i < 3; ++i) c[i] = srgb_to_linear(linear_to_srgb(s.color[i]) * s.alpha);
-  return c;
-}
-
 /// A texture's colour as an output gives it.
 Rgb color_of(const TextureSample& s, TextureOutput output) {
   return output == TextureOutput::Alpha             ? Rgb(s.alpha)
-         : output == TextureOutput::ColorAssociated ? associated_color(s)
+         : output == TextureOutput::ColorAssociated ? s.associated()
                                                     : s.color;
 }
 

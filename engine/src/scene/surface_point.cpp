@@ -233,6 +233,93 @@ SurfacePoint make_surface_point(const RenderScene& scene, const Ray& ray, const 
   return sp;
 }
 
+namespace {
+
+/// Cycles' make_orthonormals: the directions its compact differentials (dP) stand for.
+void cycles_orthonormals(const Vec3& n, Vec3& a, Vec3& b) {
+  a = n.x != n.y || n.x != n.z ? Vec3(n.z - n.y, n.x - n.z, n.y - n.x) : Vec3(n.z - n.y, n.x + n.z, -n.y - n.x);
+  a = normalize(a);
+  b = cross(n, a);
+}
+
+/// The smooth normal before it faces the viewer (ng's own side on a flat mesh).
+Vec3 unfaced_smooth_normal(const HitTriangle& h, const SurfacePoint& sp) {
+  SurfacePoint tmp = sp;
+  tmp.ng = sp.front_face ? sp.ng : -sp.ng;
+  interpolate_normal(h, tmp);
+  return tmp.ns;
+}
+
+void add_differentials(const RenderScene& scene, const HitTriangle& h, const WorldTriangle& t, ShaderGlobals& g) {
+  const PixelFootprint f = scene.camera().pixel_footprint(t.p0 + t.e1 * h.u + t.e2 * h.v, t.n_face);
+  const float dp = 0.5f * (length(f.dp_dx) + length(f.dp_dy));
+  g.dP = std::isfinite(dp) ? dp : 0.0f;
+  if (h.mesh.corner_uvs.empty()) return;
+  Vec3 a, b;
+  cycles_orthonormals(g.Ng, a, b);
+  const UvFootprint uv = uv_footprint(t.e1, t.e2, &h.mesh.corner_uvs[6 * std::size_t(h.primitive)],
+                                      PixelFootprint{a * g.dP, b * g.dP});
+  g.duv_dx = Vec3(uv.du_dx, uv.dv_dx, 0.0f);
+  g.duv_dy = Vec3(uv.du_dy, uv.dv_dy, 0.0f);
+}
+
+void add_object_info(const RenderInstance& inst, const SurfacePoint& sp, ShaderGlobals& g) {
+  g.object_to_world = inst.object_to_world;
+  g.world_to_object = inst.world_to_object;
+  g.object_location = inst.object_to_world.translation();
+  g.object_color = inst.color;
+  g.object_alpha = inst.alpha;
+  g.object_random = inst.random;
+  g.object_index = inst.pass_index;
+  g.material_index = sp.material->pass_index;
+}
+
+}  // namespace
+
+ShaderGlobals shader_globals_at(const RenderScene& scene, const Ray& ray, const Hit& hit, const SurfacePoint& sp) {
+  const RenderInstance& inst = *sp.instance;
+  const RenderMesh& mesh = scene.mesh(inst.mesh);
+  const HitTriangle h{inst, mesh, mesh.triangles[hit.primitive], hit.primitive, 1.0f - hit.u - hit.v, hit.u, hit.v};
+  SurfacePoint placed;
+  const WorldTriangle t = place_hit(scene, ray, hit, h, placed);
+  ShaderGlobals g;
+  g.P = Vec3(Vec3d(sp.p) + scene.world_offset());
+  g.I = -ray.direction;
+  g.Ng = sp.ng;
+  g.interpolated_normal = unfaced_smooth_normal(h, sp);
+  g.N = sp.front_face ? g.interpolated_normal : -g.interpolated_normal;
+  g.uv = Vec3(sp.u, sp.v, 0.0f);
+  g.bary_u = hit.u;
+  g.bary_v = hit.v;
+  g.backfacing = !sp.front_face;
+  g.ray_length = hit.t;
+  add_differentials(scene, h, t, g);
+  add_object_info(inst, sp, g);
+  g.world_to_camera = scene.world_to_camera();
+  g.camera_to_world = scene.camera_to_world();
+  g.object_position = inst.world_to_object.point(g.P);
+  if (mesh.has_generated) {
+    const Vec3 p = h.interpolate(mesh.positions[h.tri[0]], mesh.positions[h.tri[1]], mesh.positions[h.tri[2]]);
+    g.generated = (p + mesh.generated_offset) * mesh.generated_scale + Vec3(0.5f);
+  } else {
+    g.generated = g.object_position;  // Cycles' fallback without the attribute
+  }
+  g.textures = &scene.textures();
+  if (!mesh.corner_uvs.empty() && t.n_face != Vec3(0.0f)) g.uv_footprint = uv_footprint_at(scene, h, t, sp);
+  return g;
+}
+
+void apply_program_normal(const Ray& ray, const Vec3& n, SurfacePoint& sp) {
+  const float len = length(n);
+  if (!(len > 0) || !std::isfinite(len)) return;
+  const Vec3 mapped = n / len;
+  sp.n_unmapped = dot(sp.ns, sp.ng) > 0 ? sp.ns : sp.ng;
+  sp.n_mapped = mapped;
+  sp.ns = ensure_valid_reflection(sp.ng, -ray.direction, mapped);
+  sp.n_view = sp.ns;
+  sp.normal_mapped = true;
+}
+
 template SurfacePoint make_surface_point<true>(const RenderScene&, const Ray&, const Hit&);
 template SurfacePoint make_surface_point<false>(const RenderScene&, const Ray&, const Hit&);
 

@@ -87,6 +87,7 @@ class NodeCompiler {
  public:
   NodeCompiler(GraphCompiler& c, int node) : c_(c), node_(node) {}
   const ShaderNodeDesc& node() const { return c_.graph().nodes[std::size_t(node_)]; }
+  int index() const { return node_; }
   GraphCompiler& compiler() { return c_; }
   ShaderReg in(const std::string& id, SocketType type, Vec3 fallback = Vec3(0.0f)) {
     return c_.input(node_, id, type, fallback);

@@ -51,6 +51,14 @@ std::size_t closures_at(const ShaderProgram& program, const Vec3* r, ClosureDesc
   return n;
 }
 
+std::vector<ShaderImageRead> image_reads(const ShaderProgram& program) {
+  std::vector<ShaderImageRead> reads;
+  for (const ShaderInstruction& ins : program.code)
+    if (ins.op == ShaderOp::TexImage)
+      reads.push_back({std::uint32_t(program.data[ins.data]), program.data[ins.data + 1] != 0.0f});
+  return reads;
+}
+
 Rgb emission_at(const ShaderProgram& program, const Vec3* r) {
   const Vec3& e = program.emission == kNoReg ? program.constant_emission : r[program.emission];
   return {clamped(e.x, 0, 1e30f), clamped(e.y, 0, 1e30f), clamped(e.z, 0, 1e30f)};

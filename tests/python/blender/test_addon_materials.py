@@ -101,13 +101,15 @@ class MaterialTest(AddonTestCase):
         cases.append((mat, [dict(type="DIFFUSE", color=(1.0, 0.0, 0.0), weight=(0.75, 0.75, 0.75))],
                       (0.5, 0.5, 0.5), (0.75, 0.0, 0.0), None))
 
+        # A colour that varies over the surface: the core compiles the graph into a
+        # shading program (its closures' constant parts are the base).
         mat, tree, out = make_material("Textured")
         node = tree.nodes.new("ShaderNodeBsdfDiffuse")
         node.inputs["Color"].default_value = (0.1, 0.2, 0.3, 1)
-        tex = tree.nodes.new("ShaderNodeTexChecker")
-        tree.links.new(tex.outputs[0], node.inputs["Color"])
+        tex = tree.nodes.new("ShaderNodeTexCoord")
+        tree.links.new(tex.outputs["UV"], node.inputs["Color"])
         tree.links.new(node.outputs[0], out.inputs["Surface"])
-        cases.append((mat, [dict(type="DIFFUSE", color=(0.1, 0.2, 0.3))], (0, 0, 0), None, "Checker Texture"))
+        cases.append((mat, [dict(type="DIFFUSE")], (0, 0, 0), None, None))
 
         mat, tree, out = make_material("Cartoon")
         node = tree.nodes.new("ShaderNodeBsdfToon")
@@ -153,6 +155,8 @@ class MaterialTest(AddonTestCase):
                 check(any(warning in w and mat.name in w for w in warnings),
                       f"material {mat.name}: expected a warning naming '{warning}': {warnings}")
         check(mats["Diffuse"]["pass_index"] == 7, "material pass index")
+        check(mats["Textured"]["program_instructions"] > 0 and mats["Diffuse"]["program_instructions"] == 0,
+              "a varying graph is a shading program, a constant one is not")
         default = mats.get("Strata Default")
         check(default is not None and np.allclose(default["base_color"], 0.8), "default grey material")
         for i in range(desc.instance_count):

@@ -5,11 +5,13 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "strata/bsdf/bsdf.h"
 #include "strata/scene/scene_desc.h"
+#include "strata/shader/shader_program.h"
 
 namespace strata {
 
@@ -42,13 +44,20 @@ struct RenderMaterial {
   std::vector<MaterialTexture> textures;
   NormalMapDesc normal_map;
   TangentSource tangent = TangentSource::None;  ///< only when a closure is anisotropic
+  /// A node graph that varies: run at every hit (its closures replace `bsdf`).
+  std::shared_ptr<const ShaderProgram> program;
   bool textured() const { return !textures.empty(); }
-  bool needs_uvs() const { return !textures.empty() || normal_map.texture >= 0 || tangent == TangentSource::UVMap; }
+  bool needs_uvs() const {
+    return !textures.empty() || normal_map.texture >= 0 || tangent == TangentSource::UVMap ||
+           (program && program->needs.uv);
+  }
   bool needs_tangents() const {
-    return (normal_map.texture >= 0 && normal_map.space == NormalMapSpace::Tangent) || tangent == TangentSource::UVMap;
+    return (normal_map.texture >= 0 && normal_map.space == NormalMapSpace::Tangent) ||
+           tangent == TangentSource::UVMap || (program && program->needs.tangent);
   }
   bool needs_generated() const {
-    return tangent == TangentSource::RadialX || tangent == TangentSource::RadialY || tangent == TangentSource::RadialZ;
+    return tangent == TangentSource::RadialX || tangent == TangentSource::RadialY ||
+           tangent == TangentSource::RadialZ || (program && program->needs.generated);
   }
 };
 

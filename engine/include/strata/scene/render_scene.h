@@ -36,6 +36,11 @@ struct RenderInstance {
   RayVisibility visibility = kVisibleToAllRays;
   bool is_holdout = false;
   bool is_shadow_catcher = false;
+  /// What shading programs read (scene/surface_point.h shader_globals_at): the object's
+  /// own transforms in absolute world space, its colour and random number.
+  Affine object_to_world, world_to_object;
+  Vec3 color{1.0f};
+  float alpha = 1, random = 0;
 };
 
 /// Feature bits derived once at commit, so the kernel pays only for what a scene uses.
@@ -61,6 +66,12 @@ class RenderScene {
               std::vector<std::string>& warnings);
 
   const Camera& camera() const { return camera_; }
+  /// Camera-relative world positions are absolute ones minus this.
+  const Vec3d& world_offset() const { return world_offset_; }
+  /// The camera object's transforms in absolute world space, as Blender's matrix is
+  /// (looking down its -Z): what shading programs' Camera coordinates start from.
+  const Affine& world_to_camera() const { return world_to_camera_; }
+  const Affine& camera_to_world() const { return camera_to_world_; }
   /// What texture lookups scale the camera's pixel footprint by: pbrt-v4's
   /// max(1/8, 1/sqrt(samples)). Many samples per pixel already average the texture over
   /// the pixel filter; a full-pixel footprint on top blurs it twice, away from Cycles'
@@ -111,6 +122,7 @@ class RenderScene {
 
   Vec3d world_offset_;
   Camera camera_;
+  Affine camera_to_world_, world_to_camera_;
   std::vector<RenderMesh> meshes_;
   std::vector<RenderInstance> instances_;
   std::vector<std::vector<Vec3>> flattened_positions_;  ///< per instance (RenderSettings::flatten_meshes)

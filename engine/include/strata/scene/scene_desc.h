@@ -15,6 +15,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -28,6 +29,8 @@
 #include "strata/texture/texture_desc.h"
 
 namespace strata {
+
+struct ShaderProgram;  // shader/shader_program.h
 
 /// One mesh in object space, shared by every instance that uses it.
 struct MeshDesc {
@@ -64,6 +67,10 @@ struct InstanceDesc {
   /// Object > Visibility > Mask > Shadow Catcher: the camera sees the shadows and
   /// light other objects add to it, not the object itself (Cycles' compositing).
   bool is_shadow_catcher = false;
+  /// Object Info: the object's Color property (RGBA) and Blender's per-instance random id
+  /// (DEG ObjectInstance.random_id), read by shading programs only.
+  std::array<float, 4> color{1, 1, 1, 1};
+  std::uint32_t random_id = 0;
 };
 
 enum class NormalMapSpace { Tangent, Object, World };
@@ -91,6 +98,9 @@ struct MaterialDesc {
   int pass_index = 0;                   ///< Blender's material pass index (IndexMA)
   NormalMapDesc normal_map;
   TangentSource tangent = TangentSource::None;  ///< for its anisotropic closures
+  /// Its node graph compiled (shader/shader_compiler.h), where it varies over the surface
+  /// or along paths: run at every hit. Null: `closures` and `emission` are the material.
+  std::shared_ptr<const ShaderProgram> program;
 };
 
 struct WorldDesc {

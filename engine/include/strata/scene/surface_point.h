@@ -5,6 +5,7 @@
 #pragma once
 
 #include "strata/scene/render_scene.h"
+#include "strata/shader/shader_globals.h"
 
 namespace strata {
 
@@ -41,5 +42,14 @@ struct SurfacePoint {
 /// tangents (SceneFeatures::has_surface_detail), which then skip testing for them.
 template <bool kSurfaceDetail = true>
 SurfacePoint make_surface_point(const RenderScene& scene, const Ray& ray, const Hit& hit);
+
+/// What a shading program reads of the hit `sp` was made from: the geometry in absolute
+/// world space (as Cycles' shaders see it), its coordinates and differentials, the
+/// object's transforms and info. The path state is the integrator's to add.
+ShaderGlobals shader_globals_at(const RenderScene& scene, const Ray& ray, const Hit& hit, const SurfacePoint& sp);
+
+/// A program's normal (unit, world space) replaces the shading normal, as a normal map's
+/// does: on the viewer's side, bent so that reflections stay above the surface.
+void apply_program_normal(const Ray& ray, const Vec3& n, SurfacePoint& sp);
 
 }  // namespace strata

@@ -76,9 +76,24 @@ struct ShaderProgram {
   ShaderNeeds needs;
   /// Everything folded: the closures' bases and `constant_emission` are the material.
   bool is_constant() const { return code.empty(); }
+  /// Something must run per hit: instructions, or a closure's own normal.
+  bool varies() const {
+    if (!code.empty()) return true;
+    for (const ProgramClosure& c : closures)
+      if (c.normal != kNoReg) return true;
+    return false;
+  }
   Rgb constant_emission{0.0f};  ///< when `emission` is kNoReg (as computed: may be negative)
   /// The emission register's value as computed (tests compare it with Cycles' bake).
   Rgb raw_emission(const Vec3* r) const { return emission == kNoReg ? constant_emission : r[emission]; }
 };
+
+/// An image a program looks up: over the pixel's footprint at the mesh's UVs, or at
+/// its finest level at other coordinates.
+struct ShaderImageRead {
+  std::uint32_t texture = 0;
+  bool filtered = false;
+};
+std::vector<ShaderImageRead> image_reads(const ShaderProgram& program);
 
 }  // namespace strata

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "strata/math/vec.h"
+#include "strata/texture/srgb_curve.h"
 #include "strata/texture/texture_desc.h"
 
 namespace strata {
@@ -30,6 +31,15 @@ struct TextureSample {
   /// An 8-bit sRGB image, which Cycles premultiplies by alpha in its stored (sRGB)
   /// values: its associated colour is srgb_to_linear(srgb(color) x alpha).
   bool srgb_bytes = false;
+
+  /// The colour premultiplied by alpha, as Cycles associates it.
+  Rgb associated() const {
+    if (alpha >= 1.0f) return color;
+    if (!srgb_bytes) return color * alpha;
+    Rgb c;
+    for (int i = 0; i < 3; ++i) c[i] = srgb_to_linear(linear_to_srgb(color[i]) * alpha);
+    return c;
+  }
 };
 
 class TextureSet {

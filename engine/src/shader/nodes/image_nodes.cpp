@@ -1,11 +1,77 @@
-// The Image Texture node: their instructions, from the nodes' settings and inputs.
+// The Image Texture node: its instruction, from the node's image, projection and
+// coordinates, with the alpha association Cycles' ImageTextureNode decides.
 #include "../graph_compiler.h"
+#include "image_eval.h"
+#include "input_eval.h"
 
 namespace strata::shader {
 
-bool compile_image_node(NodeCompiler& c) {
-  (void)c;
+namespace {
+
+/// Whether any node of the graph reads output `id` of node `node`.
+bool output_read(const ShaderGraphDesc& g, int node, const std::string& id) {
+  for (const ShaderNodeDesc& n : g.nodes)
+    for (const ShaderSocketDesc& s : n.inputs)
+      if (s.from_node == node && s.from_output == id) return true;
   return false;
+}
+
+/// Cycles gives an image's colour premultiplied by its alpha unless the node's Alpha
+/// output is read too, or the image's alpha is not associated with its colour.
+bool associated_alpha(NodeCompiler& c, int node) {
+  const std::string mode = c.setting("image.alpha_mode", "STRAIGHT");
+  return !output_read(c.compiler().graph(), node, "Alpha") && mode != "CHANNEL_PACKED" && mode != "NONE" &&
+         c.number("image.is_data") == 0;
+}
+
+ImageProjection projection_of(NodeCompiler& c) {
+  const std::string p = c.setting("projection", "FLAT");
+  if (p == "SPHERE") return ImageProjection::Sphere;
+  if (p == "TUBE") return ImageProjection::Tube;
+  if (p == "BOX") c.warn("Box projection is not supported yet; using Flat");
+  return ImageProjection::Flat;
+}
+
+/// The texture's coordinates: the Vector input, or the UV map when it is unlinked.
+ShaderReg coordinates(NodeCompiler& c, bool& at_uv) {
+  at_uv = !c.linked("Vector");
+  if (!at_uv) return c.in_vector("Vector");
+  ShaderInstruction uv;
+  uv.op = ShaderOp::TexCoord;
+  uv.mode = std::uint8_t(TexCoordOutput::UV);
+  c.needs().uv = true;
+  return c.emit(uv, 1, true)[0];
+}
+
+void compile_image(NodeCompiler& c, int node) {
+  const double index = c.number("image", -1);
+  if (!(index >= 0 && index < double(c.compiler().texture_count()))) {
+    // Cycles shows an Image Texture without a usable image in pink.
+    c.out("Color", c.compiler().constant(Vec3(1.0f, 0.0f, 1.0f)));
+    c.out("Alpha", c.compiler().constant(1.0f));
+    return;
+  }
+  bool at_uv = false;
+  ShaderInstruction ins;
+  ins.op = ShaderOp::TexImage;
+  ins.in[0] = coordinates(c, at_uv);
+  ins.mode = std::uint8_t(projection_of(c));
+  ins.mode2 = associated_alpha(c, node) ? 1 : 0;
+  // Filtered over the pixel's footprint only where the footprint is the lookup's own.
+  const bool filtered = at_uv && ins.mode == std::uint8_t(ImageProjection::Flat);
+  ins.data = c.compiler().add_data({float(index), filtered ? 1.0f : 0.0f});
+  c.needs().textures = true;
+  const auto out = c.emit(ins, 2, true);
+  c.out("Color", out[0]);
+  c.out("Alpha", out[1]);
+}
+
+}  // namespace
+
+bool compile_image_node(NodeCompiler& c) {
+  if (c.node().type != "ShaderNodeTexImage") return false;
+  compile_image(c, c.index());
+  return true;
 }
 
 }  // namespace strata::shader
