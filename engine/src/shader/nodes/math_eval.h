@@ -1,6 +1,6 @@
 // Math, Vector Math, Map Range, Clamp, Separate/Combine XYZ: what their instructions
 // compute, with Cycles' safe operations (kernel/svm/math_util.h) so that no input
-// makes a NaN where Cycles' does not.
+// makes a NaN where Cycles' does not, and NaN where Cycles' does.
 #pragma once
 
 #include <cfloat>
@@ -96,6 +96,177 @@ inline float math_operation(MathOperation op, float a, float b, float c) {
   return 0.0f;
 }
 
+/// Cycles' min, max and clamp: comparisons, so a NaN gives the other operand (as its
+/// SSE min/max do), unlike fmin/fmax.
+inline float min_cmp(float a, float b) { return a < b ? a : b; }
+inline float max_cmp(float a, float b) { return a > b ? a : b; }
+inline float clamp_cmp(float a, float lo, float hi) { return min_cmp(max_cmp(a, lo), hi); }
+inline Vec3 min_cmp(const Vec3& a, const Vec3& b) {
+  return {min_cmp(a.x, b.x), min_cmp(a.y, b.y), min_cmp(a.z, b.z)};
+}
+inline Vec3 max_cmp(const Vec3& a, const Vec3& b) {
+  return {max_cmp(a.x, b.x), max_cmp(a.y, b.y), max_cmp(a.z, b.z)};
+}
+
+/// Blender's Vector Math operations, in the order of VectorMathOperation's names (math_nodes.cpp).
+enum class VectorMathOperation : std::uint8_t {
+  Add, Subtract, Multiply, Divide, MultiplyAdd, CrossProduct, Project, Reflect, Refract, Faceforward,
+  DotProduct, Distance, Length, Scale, Normalize, Absolute, Minimum, Maximum, Floor, Ceil, Fraction, Modulo,
+  Wrap, Snap, Sine, Cosine, Tangent
+};
+
+/// A Vector Math result: the operations give a value or a vector, the other output is 0.
+struct VectorMathResult {
+  float value = 0.0f;
+  Vec3 vector{0.0f};
+};
+
+inline Vec3 per_component(const Vec3& a, float (*op)(float)) { return {op(a.x), op(a.y), op(a.z)}; }
+inline Vec3 safe_divide(const Vec3& a, const Vec3& b) {
+  return {safe_divide(a.x, b.x), safe_divide(a.y, b.y), safe_divide(a.z, b.z)};
+}
+/// Cycles' normalize: no guard, a zero vector gives NaN.
+inline Vec3 unguarded_normalize(const Vec3& a) { return a / std::sqrt(dot(a, a)); }
+inline Vec3 safe_normalize(const Vec3& a) {
+  const float t = std::sqrt(dot(a, a));
+  return t != 0.0f ? a * (1.0f / t) : a;
+}
+inline Vec3 project(const Vec3& v, const Vec3& onto) {
+  const float len_squared = dot(onto, onto);
+  return len_squared != 0.0f ? onto * (dot(v, onto) / len_squared) : Vec3(0.0f);
+}
+inline Vec3 reflect(const Vec3& incident, const Vec3& normal) {
+  const Vec3 n = unguarded_normalize(normal);
+  return incident - n * (2.0f * dot(incident, n));
+}
+inline Vec3 refract(const Vec3& incident, const Vec3& normal, float eta) {
+  const float d = dot(normal, incident);
+  const float k = 1.0f - eta * eta * (1.0f - d * d);
+  if (k < 0.0f) return Vec3(0.0f);
+  return incident * eta - normal * (eta * d + std::sqrt(k));
+}
+
+inline VectorMathResult vector_math_operation(VectorMathOperation op, const Vec3& a, const Vec3& b, const Vec3& c,
+                                              float scale) {
+  using Op = VectorMathOperation;
+  VectorMathResult r;
+  Vec3& v = r.vector;
+  switch (op) {
+    case Op::Add: v = a + b; break;
+    case Op::Subtract: v = a - b; break;
+    case Op::Multiply: v = a * b; break;
+    case Op::Divide: v = safe_divide(a, b); break;
+    case Op::MultiplyAdd: v = a * b + c; break;
+    case Op::CrossProduct: v = cross(a, b); break;
+    case Op::Project: v = project(a, b); break;
+    case Op::Reflect: v = reflect(a, b); break;
+    case Op::Refract: v = refract(a, unguarded_normalize(b), scale); break;
+    case Op::Faceforward: v = dot(c, b) < 0.0f ? a : -a; break;
+    case Op::DotProduct: r.value = dot(a, b); break;
+    case Op::Distance: r.value = std::sqrt(dot(a - b, a - b)); break;
+    case Op::Length: r.value = std::sqrt(dot(a, a)); break;
+    case Op::Scale: v = a * scale; break;
+    case Op::Normalize: v = safe_normalize(a); break;
+    case Op::Absolute: v = per_component(a, std::fabs); break;
+    case Op::Minimum: v = min_cmp(a, b); break;
+    case Op::Maximum: v = max_cmp(a, b); break;
+    case Op::Floor: v = per_component(a, std::floor); break;
+    case Op::Ceil: v = per_component(a, std::ceil); break;
+    case Op::Fraction: v = a - per_component(a, std::floor); break;
+    case Op::Modulo: v = {safe_modulo(a.x, b.x), safe_modulo(a.y, b.y), safe_modulo(a.z, b.z)}; break;
+    case Op::Wrap: v = {wrapf(a.x, b.x, c.x), wrapf(a.y, b.y, c.y), wrapf(a.z, b.z, c.z)}; break;
+    case Op::Snap: v = per_component(safe_divide(a, b), std::floor) * b; break;
+    case Op::Sine: v = per_component(a, std::sin); break;
+    case Op::Cosine: v = per_component(a, std::cos); break;
+    case Op::Tangent: v = per_component(a, std::tan); break;
+  }
+  return r;
+}
+
+/// Map Range's interpolation types, in the order of Blender's names.
+enum class MapRangeType : std::uint8_t { Linear, Stepped, SmoothStep, SmootherStep };
+
+inline float smoothstep(float edge0, float edge1, float x) {
+  if (x < edge0) return 0.0f;
+  if (x >= edge1) return 1.0f;
+  const float t = (x - edge0) / (edge1 - edge0);
+  return (3.0f - 2.0f * t) * (t * t);
+}
+inline float smootherstep(float edge0, float edge1, float x) {
+  x = clamp_cmp(safe_divide(x - edge0, edge1 - edge0), 0.0f, 1.0f);
+  return x * x * x * (x * (x * 6.0f - 15.0f) + 10.0f);
+}
+inline float stepped(float factor, float steps) {
+  return steps > 0.0f ? std::floor(factor * (steps + 1.0f)) / steps : 0.0f;
+}
+/// The result clamped to the target range, either way round (Cycles' Clamp node in Range mode).
+inline float clamp_range(float x, float a, float b) { return a > b ? clamp_cmp(x, b, a) : clamp_cmp(x, a, b); }
+
+/// Map Range of a float, as Cycles' kernel: an empty source range gives 0; the smooth
+/// types of a reversed source range run backwards.
+inline float map_range_float(MapRangeType type, float value, float from_min, float from_max, float to_min,
+                             float to_max, float steps, bool clamp) {
+  if (from_max == from_min) return clamp ? clamp_range(0.0f, to_min, to_max) : 0.0f;
+  float factor = value;
+  switch (type) {
+    case MapRangeType::Linear: factor = (value - from_min) / (from_max - from_min); break;
+    case MapRangeType::Stepped: factor = stepped((value - from_min) / (from_max - from_min), steps); break;
+    case MapRangeType::SmoothStep:
+      factor = from_min > from_max ? 1.0f - smoothstep(from_max, from_min, value) : smoothstep(from_min, from_max, value);
+      break;
+    case MapRangeType::SmootherStep:
+      factor = from_min > from_max ? 1.0f - smootherstep(from_max, from_min, value)
+                                   : smootherstep(from_min, from_max, value);
+      break;
+  }
+  const float result = to_min + factor * (to_max - to_min);
+  return clamp ? clamp_range(result, to_min, to_max) : result;
+}
+
+/// One component of Map Range of a vector: the factor divides safely and the smooth
+/// types clamp it (Cycles' vector kernel, which never clamps the smooth types' result).
+inline float map_range_component(MapRangeType type, float value, float from_min, float from_max, float to_min,
+                                 float to_max, float steps, bool clamp) {
+  float factor = safe_divide(value - from_min, from_max - from_min);
+  switch (type) {
+    case MapRangeType::Linear: break;
+    case MapRangeType::Stepped: factor = stepped(factor, steps); break;
+    case MapRangeType::SmoothStep:
+      factor = clamp_cmp(factor, 0.0f, 1.0f);
+      factor = (3.0f - 2.0f * factor) * (factor * factor);
+      break;
+    case MapRangeType::SmootherStep:
+      factor = clamp_cmp(factor, 0.0f, 1.0f);
+      factor = factor * factor * factor * (factor * (factor * 6.0f - 15.0f) + 10.0f);
+      break;
+  }
+  const float result = to_min + factor * (to_max - to_min);
+  const bool clamps = clamp && (type == MapRangeType::Linear || type == MapRangeType::Stepped);
+  return clamps ? clamp_range(result, to_min, to_max) : result;
+}
+
+/// Map Range's settings in an instruction: mode is the type, mode2 these bits.
+inline constexpr std::uint8_t kMapRangeClamp = 1, kMapRangeVector = 2;
+
+/// Clamp's types, in the order of Blender's names.
+enum class ClampType : std::uint8_t { MinMax, Range };
+
+inline void run_map_range(const ShaderInstruction& ins, Vec3* r) {
+  const auto& in = ins.in;
+  const auto type = MapRangeType(ins.mode);
+  const bool clamp = (ins.mode2 & kMapRangeClamp) != 0;
+  if ((ins.mode2 & kMapRangeVector) == 0) {
+    set(r, ins.out[0], map_range_float(type, f(r, in[0]), f(r, in[1]), f(r, in[2]), f(r, in[3]), f(r, in[4]),
+                                       f(r, in[5]), clamp));
+    return;
+  }
+  Vec3 result;
+  for (int i = 0; i < 3; ++i)
+    result[i] = map_range_component(type, v(r, in[0])[i], v(r, in[1])[i], v(r, in[2])[i], v(r, in[3])[i],
+                                    v(r, in[4])[i], v(r, in[5])[i], clamp);
+  set(r, ins.out[0], result);
+}
+
 inline void run_math_op(const ShaderInstruction& ins, const float* data, ShaderGlobals& g, Vec3* r) {
   (void)data;
   (void)g;
@@ -105,6 +276,19 @@ inline void run_math_op(const ShaderInstruction& ins, const float* data, ShaderG
       float x = math_operation(MathOperation(ins.mode), f(r, in[0]), f(r, in[1]), f(r, in[2]));
       if (ins.mode2 != 0) x = x > 0.0f ? std::min(x, 1.0f) : 0.0f;  // Clamp: saturate, NaN to 0
       set(r, ins.out[0], x);
+      break;
+    }
+    case ShaderOp::VectorMath: {
+      const VectorMathResult x =
+          vector_math_operation(VectorMathOperation(ins.mode), v(r, in[0]), v(r, in[1]), v(r, in[2]), f(r, in[3]));
+      set(r, ins.out[0], x.value);
+      set(r, ins.out[1], x.vector);
+      break;
+    }
+    case ShaderOp::MapRange: run_map_range(ins, r); break;
+    case ShaderOp::Clamp: {
+      const float x = f(r, in[0]), lo = f(r, in[1]), hi = f(r, in[2]);
+      set(r, ins.out[0], ClampType(ins.mode) == ClampType::Range ? clamp_range(x, lo, hi) : clamp_cmp(x, lo, hi));
       break;
     }
     case ShaderOp::SeparateXyz: {
