@@ -9,6 +9,8 @@ booleans as they are; a Color Ramp and a curve mapping as the tables Blender's o
 evaluation gives (256 entries, as Cycles samples them); an image as the index the
 `image_index` callback returns, with the image properties the core needs; an object
 as its world matrix."""
+import struct
+
 import bpy
 
 from .nodes import node_path, trace
@@ -52,20 +54,27 @@ def _ramp(ramp, out):
     out["arrays"]["color_ramp.elements"] = stops
 
 
+def _f32(x):
+    """x rounded to a 32-bit float, as Cycles' sync computes the curves' sample points."""
+    return struct.unpack("f", struct.pack("f", x))[0]
+
+
 def _curve_mapping(key, mapping, out):
-    """The curves sampled as Cycles' sync samples them: over the widest x range of all
-    curves, each colour curve through the combined curve (the 4th) when there is one."""
+    """The curves sampled as Cycles' sync samples them: over the x range of all the
+    curves' points, each colour curve through the combined curve (the 4th) when there
+    is one. Cycles looks a colour up at (x - min_x) / (max_x - min_x) in the table, and
+    extrapolates beyond it along the table's end slopes."""
     mapping.initialize()
     mapping.update()
     curves = list(mapping.curves)
-    min_x, max_x = 0.0, 1.0
-    for c in curves:
-        if len(c.points):
-            min_x = min(min_x, c.points[0].location[0])
-            max_x = max(max_x, c.points[len(c.points) - 1].location[0])
+    ends = [(c.points[0].location[0], c.points[len(c.points) - 1].location[0]) for c in curves if len(c.points)]
+    min_x = min((e[0] for e in ends), default=0.0)
+    max_x = max((e[1] for e in ends), default=1.0)
     table = []
+    range_x = _f32(max_x - min_x)
     for i in range(TABLE_SIZE):
-        t = min_x + i / (TABLE_SIZE - 1) * (max_x - min_x)
+        # In 32-bit floats: the extrapolation beyond the table magnifies its last bits.
+        t = _f32(min_x + _f32(_f32(i / (TABLE_SIZE - 1)) * range_x))
         if len(curves) == 4:
             ti = mapping.evaluate(curves[3], t)
             table.extend(mapping.evaluate(c, ti) for c in curves[:3])
@@ -76,6 +85,7 @@ def _curve_mapping(key, mapping, out):
     out["numbers"][key + ".max_x"] = max_x
     out["numbers"][key + ".curves"] = len(curves)
     out["numbers"][key + ".use_clip"] = bool(mapping.use_clip)
+    out["strings"][key + ".extend"] = mapping.extend
     out["arrays"][key + ".black_level"] = list(mapping.black_level)
     out["arrays"][key + ".white_level"] = list(mapping.white_level)
 
