@@ -10,6 +10,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import numpy as np  # noqa: E402
 import shader_oracle as so  # noqa: E402
 
 BLEND_TYPES = ["MIX", "DARKEN", "MULTIPLY", "BURN", "LIGHTEN", "SCREEN", "DODGE", "ADD", "OVERLAY", "SOFT_LIGHT",
@@ -62,9 +63,31 @@ def check(failures, build, what, rel=1e-5, abs_tol=1e-5):
     failures.close(cycles, strata, what, rel=rel, abs_tol=abs_tol, warnings=warnings)
 
 
+def check_nan(failures, build, what):
+    """A node whose value Cycles' kernel makes NaN (or infinite) at some points:
+    Cycles' film writes a non-finite component as 0 (so the bake shows 0), which is
+    compared first; then the value's first component goes through Math Maximum with -1,
+    which gives -1 for a NaN and 0 for a 0, in Cycles as in Strata, so that the NaN
+    itself is compared."""
+    cycles, strata, warnings = so.compare_node(build)
+    film = np.where(np.isfinite(strata), strata, 0.0)
+    failures.close(cycles, film, what + " (as Cycles' film writes it)", warnings=warnings)
+
+    def through_maximum(nodes, links):
+        sep = nodes.new('ShaderNodeSeparateXYZ')
+        links.new(build(nodes, links), sep.inputs[0])
+        maximum = nodes.new('ShaderNodeMath')
+        maximum.operation = 'MAXIMUM'
+        links.new(sep.outputs[0], maximum.inputs[0])
+        maximum.inputs[1].default_value = -1.0
+        return maximum.outputs[0]
+    cycles, strata, warnings = so.compare_node(through_maximum)
+    failures.close(cycles, strata, what + " through Maximum(x, -1)", warnings=warnings)
+
+
 # Mix and MixRGB.
 
-def mix_color_node(blend, clamp_factor, clamp_result, factor=FACTOR):
+def mix_color_node(blend, clamp_factor, clamp_result, factor=FACTOR, b=COLOR_B):
     def build(nodes, links):
         n = nodes.new('ShaderNodeMix')
         n.data_type = 'RGBA'
@@ -73,7 +96,7 @@ def mix_color_node(blend, clamp_factor, clamp_result, factor=FACTOR):
         n.clamp_result = clamp_result
         links.new(uv_linear(nodes, links, *factor), by_id(n.inputs, "Factor_Float"))
         links.new(uv_vector(nodes, links, COLOR_A), by_id(n.inputs, "A_Color"))
-        links.new(uv_vector(nodes, links, COLOR_B), by_id(n.inputs, "B_Color"))
+        links.new(uv_vector(nodes, links, b), by_id(n.inputs, "B_Color"))
         return by_id(n.outputs, "Result_Color")
     return build
 
@@ -119,6 +142,10 @@ def check_mix(failures):
             check(failures, mix_color_node(blend, clamp_factor, clamp_result), name)
         for use_clamp in (False, True):
             check(failures, mix_rgb_node(blend, use_clamp), f"MixRGB {blend}{' clamped' if use_clamp else ''}")
+    # The blends' divisions at their zeros: Divide by 0, Dodge and Burn where 1 - t b or 1 - t + t b is 0.
+    for blend, b in (("DIVIDE", [(-0.7, 1.2, 0.1), 0.0, (0.2, 0.9, 0.05)]), ("DODGE", [1.0, 0.5, 2.0]),
+                     ("BURN", [0.0, 0.5, -1.0])):
+        check(failures, mix_color_node(blend, False, False, factor=(0.0, 0.0, 1.0), b=b), f"Mix {blend} at its zeros")
     for data_type, factor_mode in (('FLOAT', 'UNIFORM'), ('VECTOR', 'UNIFORM'), ('VECTOR', 'NON_UNIFORM')):
         for clamp_factor in (True, False):
             check(failures, mix_data_node(data_type, factor_mode, clamp_factor),
@@ -256,6 +283,14 @@ def check_curves(failures):
           "Float Curve short range")
     check(failures, curve_node('ShaderNodeRGBCurve', [CURVE_R, CURVE_G, CURVE_B, CURVE_C], COLOR_A),
           "RGB Curves default factor range")
+    # Blender keeps at least two points per curve; the degenerate curve is one whose
+    # points share their x: Cycles divides by its zero width, extrapolated or not.
+    point = [(0.5, 0.2), (0.5, 0.8)]
+    check_nan(failures, curve_node('ShaderNodeFloatCurve', [point], (1.0, 0.0, 0.0), factor=(0.0, 0.0, 1.0)),
+              "Float Curve of one x")
+    check(failures, curve_node('ShaderNodeFloatCurve', [point], (1.0, 0.0, 0.0), 'HORIZONTAL'),
+          "Float Curve of one x HORIZONTAL")
+    check_nan(failures, curve_node('ShaderNodeVectorCurve', [point, point, point], COLOR_A), "Vector Curves of one x")
 
 
 # Separate/Combine.
