@@ -20,11 +20,16 @@ using shader::f;
 using shader::set;
 using shader::v;
 
+/// Cycles' colour-to-float conversion, with the weights of RGB to BW.
+float rgb_to_gray(const Vec3& c) {
+  return shader::kRgbToY[0] * c.x + shader::kRgbToY[1] * c.y + shader::kRgbToY[2] * c.z;
+}
+
 /// Blender's implicit conversions and the closures' weights.
 void run_plumbing(const ShaderInstruction& ins, Vec3* r) {
   const auto& in = ins.in;
   switch (ins.op) {
-    case ShaderOp::ColorToFloat: set(r, ins.out[0], luminance(v(r, in[0]))); break;
+    case ShaderOp::ColorToFloat: set(r, ins.out[0], rgb_to_gray(v(r, in[0]))); break;
     case ShaderOp::VectorToFloat: {
       const Vec3& a = v(r, in[0]);
       set(r, ins.out[0], (a.x + a.y + a.z) * (1.0f / 3.0f));
