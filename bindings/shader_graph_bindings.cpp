@@ -224,10 +224,8 @@ py::tuple add_material_graph(SceneDesc& scene, const std::string& name, py::hand
   mat.name = name;
   mat.pass_index = pass_index;
   mat.base_color = {0, 0, 0};  // no BSDF: black, as in Cycles
-  for (const ProgramClosure& c : program->closures) {
-    mat.closures.push_back(c.base);
-    if (c.params[std::size_t(ClosureParam::Anisotropic)] != kNoReg) mat.tangent = TangentSource::RadialZ;
-  }
+  for (const ProgramClosure& c : program->closures) mat.closures.push_back(c.base);
+  mat.tangent = program->tangent;
   const Rgb e = program->constant_emission;
   mat.emission = program->emission == kNoReg ? Color3{std::max(e.x, 0.0f), std::max(e.y, 0.0f), std::max(e.z, 0.0f)}
                                              : Color3{0, 0, 0};

@@ -10,6 +10,7 @@
 
 #include "integrator/lamp_visibility.h"
 #include "integrator/path_kernel.h"
+#include "strata/scene/program_shading.h"
 #include "strata/integrator/kernel_variant.h"
 #include "strata/math/ray_offset.h"
 #include "strata/math/sampling.h"
@@ -63,6 +64,15 @@ Rgb PathTracer::lamps_crossed(const Ray& ray, float t_end, bool unweighted, floa
   return sum;
 }
 
+/// What a programmed surface lets through to a shadow ray (Light Path: Is Shadow Ray).
+Rgb PathTracer::program_transparency(const Ray& ray, const Hit& hit, const SurfacePoint& sp) const {
+  ShaderGlobals g = shader_globals_at(scene_, ray, hit, sp);
+  g.path_flags = kPathShadow;
+  ProgramShading shaded;
+  run_material_program(*sp.material->program, g, shaded);
+  return shaded.masks.transparency;
+}
+
 Rgb PathTracer::shadow_transmittance(Ray ray, int transparent_hits, bool catcher_path) const {
   const unsigned mask = ray_mask(kRayShadow, catcher_path);
   if (!scene_.features().has_transparency) return Rgb(scene_.accel().occluded(ray, mask) ? 0.0f : 1.0f);
@@ -73,11 +83,13 @@ Rgb PathTracer::shadow_transmittance(Ray ray, int transparent_hits, bool catcher
     const RenderMaterial& m = scene_.material_of(scene_.instance(hit.instance), hit.primitive);
     if (is_black(m.transparency) || hits >= transparent_hits) return Rgb(0.0f);
     // On past the surface: from its far side, the rest of the way.
-    const SurfacePoint sp = m.textured_weights ? make_surface_point<true>(scene_, ray, hit)
-                                               : make_surface_point<false>(scene_, ray, hit);
+    const bool varies = m.textured_weights || m.program;
+    const SurfacePoint sp = varies ? make_surface_point<true>(scene_, ray, hit)
+                                   : make_surface_point<false>(scene_, ray, hit);
     const Rgb transparency =
-        m.textured_weights ? surface_masks_at(scene_.textures(), m, sp.u, sp.v, UvFootprint{}).transparency
-                           : m.transparency;
+        m.program          ? program_transparency(ray, hit, sp)
+        : m.textured_weights ? surface_masks_at(scene_.textures(), m, sp.u, sp.v, UvFootprint{}).transparency
+                             : m.transparency;
     if (is_black(transparency)) return Rgb(0.0f);
     through *= transparency;
     const Vec3 origin = offset_ray_origin(sp.p, sp.p_error, dot(ray.direction, sp.ng) > 0 ? sp.ng : -sp.ng);

@@ -134,7 +134,10 @@ RenderMaterial convert_material(const MaterialDesc& md, std::size_t texture_coun
   RenderMaterial m = make_material(closures, max(to_rgb(md.emission), Rgb(0.0f)), float(md.pass_index));
   m.normal_map = md.normal_map;
   m.normal_map.strength = std::max(md.normal_map.strength, 0.0f);
-  if (is_anisotropic(md)) m.tangent = md.tangent == TangentSource::None ? TangentSource::RadialZ : md.tangent;
+  // A program's anisotropy may vary from 0 at its base: its own tangent says it needs one.
+  const bool program_tangent = md.program && md.tangent != TangentSource::None;
+  if (is_anisotropic(md) || program_tangent)
+    m.tangent = md.tangent == TangentSource::None ? TangentSource::RadialZ : md.tangent;
   if (md.normal_map.texture >= 0 && !m.textured()) m.closures = closures;
   if (md.program) use_program(md.program, m);
   return m;

@@ -79,7 +79,27 @@ bool bsdf_inputs(const std::string& type, ClosureType& kind, std::vector<ParamIn
   return true;
 }
 
+/// The tangent an anisotropic closure follows: Cycles 3.4's radial tangent around Z for
+/// an unlinked Tangent input, a Tangent node's own radial axis or UV map.
+TangentSource tangent_of(NodeCompiler& c) {
+  const ShaderSocketDesc* s = c.node().input("Tangent");
+  if (s == nullptr || !s->linked()) return TangentSource::RadialZ;
+  const ShaderNodeDesc& up = c.compiler().graph().nodes[std::size_t(s->from_node)];
+  if (up.type != "ShaderNodeTangent") {
+    c.warn("a Tangent input from a " + up.type + " node is not supported yet (Tangent nodes are); using the "
+           "radial tangent around Z");
+    return TangentSource::RadialZ;
+  }
+  if (up.string("direction_type") == "UV_MAP") return TangentSource::UVMap;
+  const std::string axis = up.string("axis", "Z");
+  return axis == "X" ? TangentSource::RadialX : axis == "Y" ? TangentSource::RadialY : TangentSource::RadialZ;
+}
+
+bool is_one(GraphCompiler& gc, ShaderReg r) { return gc.is_constant(r) && gc.value_of(r) == Vec3(1.0f, 1.0f, 1.0f); }
+
+/// weight x factor; a factor of constant 1 (a full weight, Strength 1) costs nothing.
 ShaderReg scaled(GraphCompiler& gc, ShaderReg weight, ShaderReg factor) {
+  if (gc.is_constant(factor) && gc.value_of(factor).x == 1.0f) return weight;
   ShaderInstruction ins;
   ins.op = ShaderOp::ScaleColor;
   ins.in[0] = weight;
@@ -95,6 +115,8 @@ ShaderReg unary(GraphCompiler& gc, ShaderOp op, ShaderReg x) {
 }
 
 ShaderReg product(GraphCompiler& gc, ShaderReg a, ShaderReg b) {
+  if (is_one(gc, a)) return b;
+  if (is_one(gc, b)) return a;
   ShaderInstruction ins;
   ins.op = ShaderOp::MultiplyColor;
   ins.in[0] = a;
@@ -160,6 +182,9 @@ class SurfaceCompiler {
     closure.base.distribution = distribution_of(c);
     for (const ParamInput& p : inputs) closure.params[std::size_t(p.param)] = c.in(p.id, p.type);
     if (c.linked("Normal")) closure.normal = c.in_vector("Normal");
+    if (c.linked("Clearcoat Normal")) c.warn("Clearcoat Normal is not supported yet; the clearcoat uses the Normal");
+    if (closure.base.type == ClosureType::Anisotropic || closure.base.type == ClosureType::Principled)
+      note_tangent(c, closure);
     if (closure.base.type != ClosureType::Principled) {
       closure.weight = weight;
       out_.closures.push_back(closure);
@@ -178,6 +203,21 @@ class SurfaceCompiler {
     transparent.weight = scaled(gc_, weight, unary(gc_, ShaderOp::OneMinusClamped, alpha));
     out_.closures.push_back(transparent);
     return true;
+  }
+
+  /// The program's one tangent, from the first closure whose roughness may depend on
+  /// direction (a constant anisotropy of 0 needs none).
+  void note_tangent(NodeCompiler& c, const ProgramClosure& closure) {
+    const ShaderReg a = closure.params[std::size_t(ClosureParam::Anisotropic)];
+    if (gc_.is_constant(a) && gc_.value_of(a).x == 0.0f) return;
+    const TangentSource t = tangent_of(c);
+    if (gc_.program().tangent == TangentSource::None) {
+      gc_.program().tangent = t;
+      if (t == TangentSource::UVMap) gc_.program().needs.tangent = gc_.program().needs.uv = true;
+      else gc_.program().needs.generated = true;
+    } else if (t != gc_.program().tangent) {
+      c.warn("one tangent per material is supported; using the first");
+    }
   }
 
   void add_emission(ShaderReg e) {

@@ -22,6 +22,8 @@
 
 namespace strata {
 
+struct SurfacePoint;
+
 /// The Cycles-compatible light passes, by first bounce (Direct / Indirect divided by
 /// the first hit's colour of that lobe type, as Cycles writes them).
 enum CyclesLight : int {
@@ -113,6 +115,7 @@ class PathTracer {
   /// shadows is on it, or the product of the transparencies it passes (at most
   /// `transparent_hits` of them; Cycles' transparent shadows).
   Rgb shadow_transmittance(Ray ray, int transparent_hits, bool catcher_path) const;
+  Rgb program_transparency(const Ray& ray, const Hit& hit, const SurfacePoint& sp) const;
 
   // The phases of one path (integrator/path_kernel.h, private to the engine) read the
   // scene, the settings and the queries above.

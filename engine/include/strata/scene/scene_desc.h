@@ -82,11 +82,6 @@ struct NormalMapDesc {
   float strength = 1;
 };
 
-/// The tangent anisotropic closures align their roughness with, as Cycles 3.4 makes it
-/// (svm_node_tangent): radial around the object's X, Y or Z axis from the generated
-/// coordinates (an unlinked Tangent input is RadialZ), or the UV map's MikkTSpace
-/// tangent (Tangent node, UV Map mode; the mesh's corner_tangents).
-enum class TangentSource : std::uint8_t { None, RadialX, RadialY, RadialZ, UVMap };
 
 /// A material: its BSDF nodes and its emission. Without closures the material is a
 /// Lambertian surface of `base_color` (the foundation's form, still accepted).

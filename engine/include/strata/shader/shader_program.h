@@ -74,6 +74,9 @@ struct ShaderProgram {
   std::vector<ProgramClosure> closures;
   ShaderReg emission = kNoReg;  ///< emitted radiance; kNoReg: none
   ShaderNeeds needs;
+  /// The tangent its anisotropic closures follow (scene_desc.h TangentSource): an
+  /// unlinked Tangent input is Cycles' radial tangent around Z, a Tangent node its own.
+  TangentSource tangent = TangentSource::None;
   /// Everything folded: the closures' bases and `constant_emission` are the material.
   bool is_constant() const { return code.empty(); }
   /// Something must run per hit: instructions, or a closure's own normal.
