@@ -35,3 +35,10 @@ set_tests_properties(bench_quick bench_adaptive_quick bench_export_quick bench_k
 add_executable(strata_embree_limit embree_limit.cpp)
 target_link_libraries(strata_embree_limit PRIVATE strata_engine)
 target_compile_options(strata_embree_limit PRIVATE ${STRATA_WARNINGS})
+
+# A shading program's cost per shading point and per instruction (Google Benchmark;
+# run by hand: bench/latest/shader_cost.md; not a test).
+find_package(benchmark REQUIRED)
+add_executable(strata_shader_cost shader_cost.cpp)
+target_link_libraries(strata_shader_cost PRIVATE strata_engine benchmark::benchmark)
+target_compile_options(strata_shader_cost PRIVATE ${STRATA_WARNINGS})
