@@ -5,6 +5,7 @@
 
 #include <pybind11/numpy.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "bindings.h"
@@ -118,7 +119,10 @@ py::array_t<float> evaluate_shader(py::handle graph, py::dict points, const std:
     base.world_to_object = base.object_to_world.inverse();
   }
   if (!camera_matrix.is_none()) {
-    base.camera_to_world = Affine::from_matrix(to_matrix(camera_matrix, {"evaluate_shader", "", "camera_matrix"}));
+    // Cycles' camera space looks along +z: Blender's camera matrix with its z axis negated.
+    Matrix4d m = to_matrix(camera_matrix, {"evaluate_shader", "", "camera_matrix"});
+    for (int row = 0; row < 4; ++row) m[std::size_t(4 * row + 2)] = -m[std::size_t(4 * row + 2)];
+    base.camera_to_world = Affine::from_matrix(m);
     base.world_to_camera = base.camera_to_world.inverse();
   }
   struct Field {
@@ -139,6 +143,17 @@ py::array_t<float> evaluate_shader(py::handle graph, py::dict points, const std:
                           {"interpolated_normal", &ShaderGlobals::interpolated_normal, nullptr},
                           {"object_location", &ShaderGlobals::object_location, nullptr},
                           {"object_color", &ShaderGlobals::object_color, nullptr},
+                          {"generated_dx", &ShaderGlobals::generated_dx, nullptr},
+                          {"generated_dy", &ShaderGlobals::generated_dy, nullptr},
+                          {"object_normal", &ShaderGlobals::object_normal, nullptr},
+                          {"dbary_dx", &ShaderGlobals::dbary_dx, nullptr},
+                          {"dbary_dy", &ShaderGlobals::dbary_dy, nullptr},
+                          {"object_alpha", nullptr, &ShaderGlobals::object_alpha},
+                          {"ray_depth", nullptr, &ShaderGlobals::ray_depth},
+                          {"diffuse_depth", nullptr, &ShaderGlobals::diffuse_depth},
+                          {"glossy_depth", nullptr, &ShaderGlobals::glossy_depth},
+                          {"transparent_depth", nullptr, &ShaderGlobals::transparent_depth},
+                          {"transmission_depth", nullptr, &ShaderGlobals::transmission_depth},
                           {"dP", nullptr, &ShaderGlobals::dP},
                           {"tangent_sign", nullptr, &ShaderGlobals::tangent_sign},
                           {"bary_u", nullptr, &ShaderGlobals::bary_u},
@@ -148,16 +163,25 @@ py::array_t<float> evaluate_shader(py::handle graph, py::dict points, const std:
                           {"material_index", nullptr, &ShaderGlobals::material_index},
                           {"ray_length", nullptr, &ShaderGlobals::ray_length}};
   std::vector<std::pair<const Field*, std::vector<float>>> given;
+  // Fields that are no floats: backfacing (0 or 1), path_flags (LightPathFlag bits), world_to_ndc (16).
+  std::vector<std::pair<std::string, std::vector<float>>> special_given;
   py::ssize_t count = -1;
   for (auto [k, v] : points) {
     const std::string key = py::str(k);
     const Field* field = nullptr;
     for (const Field& f : fields)
       if (key == f.key) field = &f;
-    if (field == nullptr) throw py::value_error("evaluate_shader: unknown point field '" + key + "'");
+    const bool special = key == "backfacing" || key == "path_flags" || key == "world_to_ndc";
+    if (field == nullptr && !special) throw py::value_error("evaluate_shader: unknown point field '" + key + "'");
     std::vector<float> values;
-    const std::size_t n = field->vec != nullptr ? copy_float_buffer(v, {"points", key, ""}, {3}, -1, values)
-                                                : copy_float_buffer(v, {"points", key, ""}, {1}, -1, values);
+    const py::ssize_t width = key == "world_to_ndc" ? 16 : (field != nullptr && field->vec != nullptr ? 3 : 1);
+    const std::size_t n = copy_float_buffer(v, {"points", key, ""}, {width}, -1, values);
+    if (special) {
+      if (count >= 0 && py::ssize_t(n) != count) throw py::value_error("evaluate_shader: point arrays differ in length");
+      count = py::ssize_t(n);
+      special_given.emplace_back(key, std::move(values));
+      continue;
+    }
     if (count >= 0 && py::ssize_t(n) != count) throw py::value_error("evaluate_shader: point arrays differ in length");
     count = py::ssize_t(n);
     given.emplace_back(field, std::move(values));
@@ -175,6 +199,11 @@ py::array_t<float> evaluate_shader(py::handle graph, py::dict points, const std:
           sg.*(field->vec) = Vec3(values[3 * i], values[3 * i + 1], values[3 * i + 2]);
         else
           sg.*(field->scalar) = values[i];
+      }
+      for (const auto& [key, values] : special_given) {
+        if (key == "backfacing") sg.backfacing = values[i] != 0.0f;
+        else if (key == "path_flags") sg.path_flags = std::uint32_t(values[i]);
+        else std::copy(values.begin() + 16 * i, values.begin() + 16 * (i + 1), sg.world_to_ndc.begin());
       }
       run_shader(program, sg, r.data());
       const Rgb e = program.raw_emission(r.data());
@@ -214,9 +243,12 @@ void bind_shader(py::module_& m) {
         py::arg("object_matrix") = py::none(), py::arg("camera_matrix") = py::none(),
         "Compiles a material's node graph and runs it at each point, returning the emission\n"
         "as computed, negative values kept (float32 (N, 3)). points: float32 arrays of equal length, named as ShaderGlobals'\n"
-        "fields: P, N, Ng, I, uv, duv_dx, duv_dy, generated, object_position, uv_tangent,\n"
-        "interpolated_normal, object_location, object_color ((N, 3)); dP, tangent_sign,\n"
-        "bary_u, bary_v, object_random, object_index, material_index, ray_length ((N,)).\n"
+        "fields: P, N, Ng, I, uv, duv_dx, duv_dy, generated, generated_dx, generated_dy,\n"
+        "object_position, uv_tangent, interpolated_normal, object_normal, dbary_dx, dbary_dy,\n"
+        "object_location, object_color ((N, 3)); dP, tangent_sign, bary_u, bary_v, object_random,\n"
+        "object_index, material_index, object_alpha, ray_length, ray_depth, diffuse_depth,\n"
+        "glossy_depth, transparent_depth, transmission_depth, backfacing (0/1), path_flags ((N,));\n"
+        "world_to_ndc ((N, 16), row-major).\n"
         "object_matrix, camera_matrix: 4x4 object-to-world and camera-to-world matrices.");
   m.def("shader_warnings", &compile_warnings, py::arg("graph"), py::arg("material") = "test",
         "The warnings compiling a material's node graph gives.");

@@ -157,8 +157,35 @@ def points(obj, resolution=RESOLUTION, view_from_camera=False):
     size = np.array(mesh.texspace_size)
     size = np.where(size == 0.0, 1.0, size)
     generated = (local - loc) / (2.0 * size) + 0.5
+    # Generated coordinates and the barycentrics move with P by Bump's offsets.
+    generated_dx = (inv @ (a * dP)) / (2.0 * size)
+    generated_dy = (inv @ (b * dP)) / (2.0 * size)
+    # The UV map's MikkTSpace tangent in object space (one for the whole plane).
+    mesh.calc_tangents()
+    loop = mesh.loops[0]
+    tangent = np.array(loop.tangent, dtype=np.float64)
+    sign = float(loop.bitangent_sign)
+    object_normal = m[:3, :3].T @ nrm
+    object_normal /= np.linalg.norm(object_normal)
+    bary_u, bary_v, dbary_dx, dbary_dy = _barycentrics(obj, local, inv @ (a * dP), inv @ (b * dP))
     f = np.float32
-    return {
+    extra = {
+        "generated_dx": np.tile(generated_dx, (count, 1)).astype(f),
+        "generated_dy": np.tile(generated_dy, (count, 1)).astype(f),
+        "uv_tangent": np.tile(tangent, (count, 1)).astype(f), "tangent_sign": np.full(count, sign, dtype=f),
+        "object_normal": np.tile(object_normal, (count, 1)).astype(f),
+        "bary_u": bary_u.astype(f), "bary_v": bary_v.astype(f),
+        "dbary_dx": dbary_dx.astype(f), "dbary_dy": dbary_dy.astype(f),
+        "object_color": np.tile(np.array(obj.color[:3]), (count, 1)).astype(f),
+        "object_alpha": np.full(count, obj.color[3], dtype=f),
+        "object_index": np.full(count, obj.pass_index, dtype=f),
+        "material_index": np.full(count, obj.active_material.pass_index if obj.active_material else 0, dtype=f),
+        "object_random": np.full(count, object_random(obj), dtype=f),
+    }
+    camera = bpy.context.scene.camera
+    if camera is not None:
+        extra["world_to_ndc"] = np.tile(world_to_ndc(camera).reshape(16), (count, 1)).astype(f)
+    return {**extra,
         "P": world.astype(f), "N": N.astype(f), "Ng": N.astype(f), "I": I.astype(f),
         "uv": uv_baked.astype(f),
         "duv_dx": np.tile([duv_dx[0], duv_dx[1], 0.0], (count, 1)).astype(f),
@@ -168,6 +195,60 @@ def points(obj, resolution=RESOLUTION, view_from_camera=False):
         "object_location": np.tile(m[:3, 3], (count, 1)).astype(f),
         "dP": np.full(count, dP, dtype=f), "ray_length": np.full(count, 1.0, dtype=f),
     }
+
+
+def object_random(obj):
+    """Object Info's Random as Cycles gets it from Blender: the hash of the object's name
+    (BLI_hash_string) over 2^32 - 1."""
+    h = 0
+    for ch in obj.name.encode():
+        h = (h * 37 + ch) & 0xFFFFFFFF
+    return np.float32(np.float32(h) * np.float32(1.0 / 0xFFFFFFFF))
+
+
+def world_to_ndc(camera):
+    """Cycles' worldtondc of a perspective camera with the sensor fit AUTO and no shift:
+    camera space looks along +z (Blender's camera with z negated); x_ndc = 0.5 + x / z
+    lens / sensor for a wide frame (the sensor spans the width), y_ndc alike."""
+    scene = bpy.context.scene
+    cam = camera.data
+    width = scene.render.resolution_x * scene.render.pixel_aspect_x
+    height = scene.render.resolution_y * scene.render.pixel_aspect_y
+    to_world = np.array(camera.matrix_world, dtype=np.float64) @ np.diag([1.0, 1.0, -1.0, 1.0])
+    to_camera = np.linalg.inv(to_world)
+    sensor = cam.sensor_width
+    if width >= height:
+        kx, ky = cam.lens / sensor, cam.lens / sensor * width / height
+    else:
+        kx, ky = cam.lens / sensor * height / width, cam.lens / sensor
+    projection = np.array([[kx, 0, 0.5, 0], [0, ky, 0.5, 0], [0, 0, 0, 0], [0, 0, 1, 0]])
+    return projection @ to_camera
+
+
+def _barycentrics(obj, local, d_local_x, d_local_y):
+    """Cycles' (u, v) of each point in its triangle of the plane (P = u p1 + v p2 +
+    (1 - u - v) p0 of Blender's loop triangle (p0, p1, p2)) and their changes for the
+    two offsets."""
+    mesh = obj.data
+    mesh.calc_loop_triangles()
+    count = len(local)
+    bu = np.zeros(count)
+    bv = np.zeros(count)
+    dx = np.zeros((count, 3))
+    dy = np.zeros((count, 3))
+    best = np.full(count, -np.inf)
+    for tri in mesh.loop_triangles:
+        p = [np.array(mesh.vertices[i].co, dtype=np.float64) for i in tri.vertices]
+        e1, e2 = p[1] - p[0], p[2] - p[0]
+        basis = np.linalg.pinv(np.stack([e1, e2], axis=1))  # (2, 3): local offset -> (u, v)
+        uv = (local - p[0]) @ basis.T
+        inside = np.minimum(np.minimum(uv[:, 0], uv[:, 1]), 1.0 - uv[:, 0] - uv[:, 1])
+        take = inside > best
+        best[take] = inside[take]
+        bu[take], bv[take] = uv[take, 0], uv[take, 1]
+        dx[take, :2] = basis @ d_local_x
+        dy[take, :2] = basis @ d_local_y
+    return bu, bv, dx, dy
 
 
 def _rows(matrix):

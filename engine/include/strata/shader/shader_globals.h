@@ -3,6 +3,7 @@
 // only what the program needs (ShaderNeeds); the rest keeps its defaults.
 #pragma once
 
+#include <array>
 #include <cstdint>
 
 #include "strata/math/transform.h"
@@ -21,36 +22,56 @@ enum LightPathFlag : std::uint32_t {
   kPathReflect = 1u << 5,
   kPathTransmit = 1u << 6,
   kPathVolumeScatter = 1u << 7,
+  /// Evaluating a light's or the background's emission reached by a bounce (Cycles'
+  /// PATH_RAY_EMISSION): Ray Depth counts one more, as for shadow rays.
+  kPathEmission = 1u << 8,
 };
 
 struct ShaderGlobals {
   Vec3 P;                ///< world position
-  Vec3 N{0, 0, 1};       ///< unit shading normal without maps, on the viewer's side
-  Vec3 Ng{0, 0, 1};      ///< unit geometric normal, on the viewer's side
-  Vec3 I{0, 0, 1};       ///< unit direction towards the viewer
+  Vec3 N{0, 0, 1};       ///< unit shading normal without maps, on the viewer's side (Cycles' sd->N)
+  Vec3 Ng{0, 0, 1};      ///< unit geometric normal, on the viewer's side (Cycles' sd->Ng)
+  Vec3 I{0, 0, 1};       ///< unit direction towards the viewer (Cycles' sd->I)
   /// Cycles' compact differential: the radius of one pixel's footprint at P. Bump
-  /// offsets P by dP along make_orthonormals(Ng) (shader/bump_offsets.h), as Cycles.
+  /// offsets P by dP along make_orthonormals(Ng) (shader/nodes/bump_offsets.h), as Cycles.
   float dP = 0;
   Vec3 uv;               ///< the UV map's (u, v, 0)
-  Vec3 duv_dx, duv_dy;   ///< change of uv for Bump's two offsets
+  /// Change of uv for Bump's two offsets of P: dP times make_orthonormals(Ng)'s two
+  /// directions, mapped to UV through the triangle's dP/du, dP/dv (Cycles' du, dv).
+  Vec3 duv_dx, duv_dy;
   Vec3 generated;        ///< Blender's generated (texture space) coordinates
+  Vec3 generated_dx, generated_dy;  ///< change of `generated` for Bump's two offsets (as duv_dx)
   Vec3 object_position;  ///< P in object space
-  /// MikkTSpace tangent of the UV map (unit, world space) and its bitangent sign;
-  /// zero without one.
+  /// The UV map's MikkTSpace tangent in object space as the triangle interpolates it
+  /// (not normalized: Cycles' tangent attribute) and its bitangent sign; zero without one.
   Vec3 uv_tangent;
   float tangent_sign = 1;
-  Vec3 interpolated_normal{0, 0, 1};  ///< the unit smooth normal before the viewer's side is chosen
-  float bary_u = 0, bary_v = 0;  ///< Blender's Parametric: (1 - u - v, u) of the triangle
-  bool backfacing = false;
+  /// The unit smooth normal before the viewer's side is chosen (world space).
+  Vec3 interpolated_normal{0, 0, 1};
+  /// The normal Cycles' tangent-space Normal Map builds on, in object space, before the
+  /// viewer's side is chosen: on smooth faces the vertex normals (each in object space,
+  /// unit) interpolated and not normalized; on flat faces the geometric normal taken
+  /// to object space (normalize(transpose(object_to_world) Ng)).
+  Vec3 object_normal{0, 0, 1};
+  float bary_u = 0, bary_v = 0;  ///< the triangle's barycentrics (Cycles' sd->u, sd->v); Parametric is (1-u-v, u)
+  Vec3 dbary_dx, dbary_dy;       ///< change of (bary_u, bary_v, 0) for Bump's two offsets (Cycles' du, dv)
+  bool backfacing = false;       ///< the viewer sees the face's back (N and Ng already flipped)
   Affine object_to_world, world_to_object;
   Affine world_to_camera, camera_to_world;
+  /// Cycles' worldtondc: world to the camera's normalized device coordinates ((0, 0) the
+  /// frame's bottom left, (1, 1) its top right), a projective 4x4 (row-major) applied with
+  /// the division by w; Texture Coordinate's Window.
+  std::array<float, 16> world_to_ndc{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
   // Object Info
-  Vec3 object_location;
+  Vec3 object_location;  ///< the object's origin in world space
   Vec3 object_color{1, 1, 1};
-  float object_alpha = 1, object_index = 0, material_index = 0, object_random = 0;
+  float object_alpha = 1, object_index = 0, material_index = 0;
+  float object_random = 0;  ///< Cycles' hash of the object's name (and instance) in [0, 1)
   // Light Path
   std::uint32_t path_flags = kPathCamera;
-  float ray_length = 0;
+  float ray_length = 0;  ///< distance the ray travelled to the point
+  /// Bounces of the path before this point: total, diffuse, glossy, transparent,
+  /// transmission (Cycles' integrator state; shadow rays count one more total bounce).
   float ray_depth = 0, diffuse_depth = 0, glossy_depth = 0, transparent_depth = 0, transmission_depth = 0;
   // Image textures
   const TextureSet* textures = nullptr;

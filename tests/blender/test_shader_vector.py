@@ -1,0 +1,192 @@
+"""Vector nodes against Cycles at 10 000 points (shader_oracle.py): Mapping (every type),
+Vector Rotate (every type, inverted or not), Vector Transform (every type between world,
+object and camera), Normal (both outputs), Normal Map (every space, strengths) and Bump
+(Cycles' three-tap evaluation of heights from UV, object and generated coordinates, with
+Strength, Distance, Invert and the Normal input varied), on a plane rotated, scaled
+non-uniformly and moved, seen by a camera."""
+import math
+import os
+import sys
+
+import bpy
+from mathutils import Euler, Matrix, Vector
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import shader_oracle as so  # noqa: E402
+
+PLANE = (Matrix.Translation((0.3, -0.2, 0.5)) @ Euler((0.4, 0.25, 0.7)).to_matrix().to_4x4()
+         @ Matrix.Diagonal((1.5, 0.8, 1.3, 1.0)))
+
+
+def add_camera(target):
+    """A perspective camera looking at the plane's centre from its front, off axis."""
+    for o in list(bpy.data.objects):
+        if o.type == 'CAMERA':
+            bpy.data.objects.remove(o, do_unlink=True)
+    cam = bpy.data.objects.new("OracleCamera", bpy.data.cameras.new("OracleCamera"))
+    bpy.context.scene.collection.objects.link(cam)
+    normal = (target.to_3x3().inverted().transposed() @ Vector((0, 0, 1))).normalized()
+    centre = target.translation
+    cam.location = centre + 4.0 * normal + Vector((0.6, -0.4, 0.3))
+    cam.rotation_euler = (centre - cam.location).to_track_quat('-Z', 'Y').to_euler()
+    bpy.context.scene.camera = cam
+    bpy.context.view_layer.update()
+    return cam
+
+
+class Bench:
+    """One plane and camera, their points computed once; each node baked once."""
+
+    def __init__(self, matrix=PLANE):
+        self.obj = so.make_plane(matrix=matrix)
+        add_camera(matrix)
+        self.obj.data.materials.append(so.material_from(lambda nodes, links: so.uv(nodes)))
+        self.pts = so.points(self.obj, view_from_camera=True)
+        self.failures = so.Failures()
+
+    def check(self, what, build, rel=1e-5, abs_tol=1e-5, min_fraction=0.99):
+        mat = so.material_from(build)
+        cycles = so.bake(self.obj, mat, view_from_camera=True)
+        warnings = []
+        strata = so.evaluate_strata(mat, self.pts, self.obj, warnings)
+        self.failures.close(cycles, strata, what, rel=rel, abs_tol=abs_tol, warnings=warnings,
+                            min_fraction=min_fraction)
+
+
+def position(nodes):
+    return nodes.new('ShaderNodeNewGeometry').outputs["Position"]
+
+
+def uv_colour(nodes, links, z=0.8):
+    """(u, v, z) as a colour."""
+    sep = nodes.new('ShaderNodeSeparateXYZ')
+    links.new(so.uv(nodes), sep.inputs[0])
+    comb = nodes.new('ShaderNodeCombineXYZ')
+    links.new(sep.outputs[0], comb.inputs[0])
+    links.new(sep.outputs[1], comb.inputs[1])
+    comb.inputs[2].default_value = z
+    return comb.outputs[0]
+
+
+def mapping(kind):
+    def build(nodes, links):
+        n = nodes.new('ShaderNodeMapping')
+        n.vector_type = kind
+        links.new(position(nodes), n.inputs["Vector"])
+        if kind in ('POINT', 'TEXTURE'):
+            n.inputs["Location"].default_value = (0.3, -1.2, 0.7)
+        n.inputs["Rotation"].default_value = (0.5, -1.1, 2.3)
+        n.inputs["Scale"].default_value = (1.5, 0.0 if kind == 'TEXTURE' else -0.7, 2.0)
+        return n.outputs[0]
+    return build
+
+
+def vector_rotate(kind, invert):
+    def build(nodes, links):
+        n = nodes.new('ShaderNodeVectorRotate')
+        n.rotation_type = kind
+        n.invert = invert
+        links.new(position(nodes), n.inputs["Vector"])
+        n.inputs["Center"].default_value = (0.2, -0.3, 0.1)
+        n.inputs["Axis"].default_value = (0.3, 1.0, -0.4)
+        n.inputs["Rotation"].default_value = (0.5, -1.1, 2.3)
+        links.new(so.uv_component(nodes, links, 0, -3.0, 3.0), n.inputs["Angle"])
+        return n.outputs[0]
+    return build
+
+
+def vector_transform(kind, source, target):
+    def build(nodes, links):
+        n = nodes.new('ShaderNodeVectorTransform')
+        n.vector_type = kind
+        n.convert_from = source
+        n.convert_to = target
+        links.new(position(nodes), n.inputs[0])
+        return n.outputs[0]
+    return build
+
+
+def normal_node(output):
+    def build(nodes, links):
+        n = nodes.new('ShaderNodeNormal')
+        n.outputs["Normal"].default_value = (0.3, -0.5, 0.8)
+        links.new(position(nodes), n.inputs[0])
+        return n.outputs[output]
+    return build
+
+
+def normal_map(space, strength):
+    def build(nodes, links):
+        n = nodes.new('ShaderNodeNormalMap')
+        n.space = space
+        n.inputs["Strength"].default_value = strength
+        links.new(uv_colour(nodes, links), n.inputs["Color"])
+        return n.outputs[0]
+    return build
+
+
+def height(nodes, links, source):
+    """A height field: sin(k u) from UV, or from the object or generated coordinates."""
+    sine = nodes.new('ShaderNodeMath')
+    sine.operation = 'SINE'
+    if source == "UV":
+        links.new(so.uv_component(nodes, links, 0, 0.0, 20.0), sine.inputs[0])
+    else:
+        sep = nodes.new('ShaderNodeSeparateXYZ')
+        links.new(nodes.new('ShaderNodeTexCoord').outputs[source], sep.inputs[0])
+        scale = nodes.new('ShaderNodeMath')
+        scale.operation = 'MULTIPLY_ADD'
+        links.new(sep.outputs[1], scale.inputs[0])
+        scale.inputs[1].default_value = 9.0
+        links.new(sep.outputs[0], scale.inputs[2])
+        links.new(scale.outputs[0], sine.inputs[0])
+    return sine.outputs[0]
+
+
+def bump(source, strength, distance, invert=False, normal=False):
+    def build(nodes, links):
+        n = nodes.new('ShaderNodeBump')
+        n.invert = invert
+        n.inputs["Strength"].default_value = strength
+        n.inputs["Distance"].default_value = distance
+        links.new(height(nodes, links, source), n.inputs["Height"])
+        if normal:
+            nm = nodes.new('ShaderNodeNormalMap')
+            nm.space = 'OBJECT'
+            links.new(uv_colour(nodes, links, 0.9), nm.inputs["Color"])
+            links.new(nm.outputs[0], n.inputs["Normal"])
+        return n.outputs[0]
+    return build
+
+
+def main():
+    bench = Bench()
+    for kind in ('POINT', 'TEXTURE', 'VECTOR', 'NORMAL'):
+        bench.check(f"Mapping {kind}", mapping(kind))
+    for kind in ('AXIS_ANGLE', 'X_AXIS', 'Y_AXIS', 'Z_AXIS', 'EULER_XYZ'):
+        for invert in (False, True):
+            bench.check(f"Vector Rotate {kind}{' inverted' if invert else ''}", vector_rotate(kind, invert))
+    spaces = ('WORLD', 'OBJECT', 'CAMERA')
+    for kind in ('POINT', 'VECTOR', 'NORMAL'):
+        for source in spaces:
+            for target in spaces:
+                if source != target:
+                    bench.check(f"Vector Transform {kind} {source} to {target}",
+                                vector_transform(kind, source, target))
+    for output in ("Normal", "Dot"):
+        bench.check(f"Normal {output}", normal_node(output))
+    for space in ('TANGENT', 'OBJECT', 'WORLD', 'BLENDER_OBJECT', 'BLENDER_WORLD'):
+        bench.check(f"Normal Map {space}", normal_map(space, 1.0))
+    bench.check("Normal Map TANGENT strength 0.4", normal_map('TANGENT', 0.4))
+    bench.check("Normal Map OBJECT strength 2.5", normal_map('OBJECT', 2.5))
+    for source, strength, distance, invert, normal in (
+            ("UV", 1.0, 1.0, False, False), ("UV", 0.6, 0.3, False, False), ("UV", 1.0, 2.0, True, False),
+            ("Object", 1.0, 0.5, False, False), ("Generated", 0.8, 1.5, False, False),
+            ("UV", 0.7, 0.8, False, True)):
+        bench.check(f"Bump {source} strength {strength} distance {distance}"
+                    f"{' inverted' if invert else ''}{' with a normal' if normal else ''}",
+                    bump(source, strength, distance, invert, normal))
+    bench.failures.finish()
+
+
+main()
