@@ -114,8 +114,8 @@ def _make_orthonormals(n):
 
 def _coordinate_material(output):
     def build(nodes, links):
-        if output == "UV":
-            return nodes.new('ShaderNodeTexCoord').outputs["UV"]
+        if output in ("UV", "Generated"):
+            return nodes.new('ShaderNodeTexCoord').outputs[output]
         return nodes.new('ShaderNodeNewGeometry').outputs["Position"]
     return material_from(build, name="OracleCoordinates")
 
@@ -144,10 +144,11 @@ def points(obj, resolution=RESOLUTION, view_from_camera=False):
         I = D
     else:
         I = N.copy()
-    # Cycles' bake differentials: a texel step in u and v on the surface, compacted.
+    # Cycles' bake differentials: half a texel step in u and v on the surface (Blender's
+    # bake rasteriser gives du/dx as 0.5 / the UV triangle's doubled area), compacted.
     dpdu = m[:3, :3] @ np.array([2.0 / n, 0, 0])
     dpdv = m[:3, :3] @ np.array([0, 2.0 / n, 0])
-    dP = 0.5 * (np.linalg.norm(dpdu) + np.linalg.norm(dpdv))
+    dP = 0.25 * (np.linalg.norm(dpdu) + np.linalg.norm(dpdv))
     a, b = _make_orthonormals(nrm)
     inv = np.linalg.inv(m[:3, :3])
     duv_dx = (inv @ (a * dP))[:2] / 2.0
@@ -156,7 +157,9 @@ def points(obj, resolution=RESOLUTION, view_from_camera=False):
     loc = np.array(mesh.texspace_location)
     size = np.array(mesh.texspace_size)
     size = np.where(size == 0.0, 1.0, size)
-    generated = (local - loc) / (2.0 * size) + 0.5
+    # Generated as Cycles interpolates it (Bump's finite differences of a height over
+    # it would magnify the rounding of one computed from the baked position).
+    generated = bake(obj, _coordinate_material("Generated"), resolution).astype(np.float64)
     # Generated coordinates and the barycentrics move with P by Bump's offsets.
     generated_dx = (inv @ (a * dP)) / (2.0 * size)
     generated_dy = (inv @ (b * dP)) / (2.0 * size)

@@ -126,7 +126,9 @@ def normal_map(space, strength):
 
 
 def height(nodes, links, source):
-    """A height field: sin(k u) from UV, or from the object or generated coordinates."""
+    """A height field: sin(k u) from UV, or sin(4 y + x) of the object or generated
+    coordinates (a height whose finite differences over Bump's offsets, a hundredth of the
+    plane, stay well above float rounding: Cycles' own values carry that noise)."""
     sine = nodes.new('ShaderNodeMath')
     sine.operation = 'SINE'
     if source == "UV":
@@ -137,7 +139,7 @@ def height(nodes, links, source):
         scale = nodes.new('ShaderNodeMath')
         scale.operation = 'MULTIPLY_ADD'
         links.new(sep.outputs[1], scale.inputs[0])
-        scale.inputs[1].default_value = 9.0
+        scale.inputs[1].default_value = 4.0
         links.new(sep.outputs[0], scale.inputs[2])
         links.new(scale.outputs[0], sine.inputs[0])
     return sine.outputs[0]
