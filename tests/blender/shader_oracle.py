@@ -200,13 +200,30 @@ def points(obj, resolution=RESOLUTION, view_from_camera=False):
     }
 
 
+def _hash_uint2(kx, ky):
+    """Cycles' hash_uint2 (Jenkins' lookup3 final mix), in 32-bit arithmetic."""
+    mask = 0xFFFFFFFF
+
+    def rot(x, k):
+        return ((x << k) | (x >> (32 - k))) & mask
+    a = b = c = (0xdeadbeef + (2 << 2) + 13) & mask
+    a = (a + kx) & mask
+    b = (b + ky) & mask
+    for x, y, k in (("c", "b", 14), ("a", "c", 11), ("b", "a", 25), ("c", "b", 16), ("a", "c", 4),
+                    ("b", "a", 14), ("c", "b", 24)):
+        v = {"a": a, "b": b, "c": c}
+        v[x] = ((v[x] ^ v[y]) - rot(v[y], k)) & mask
+        a, b, c = v["a"], v["b"], v["c"]
+    return c
+
+
 def object_random(obj):
-    """Object Info's Random as Cycles gets it from Blender: the hash of the object's name
-    (BLI_hash_string) over 2^32 - 1."""
+    """Object Info's Random of an object that is no instance, as Cycles' sync makes it:
+    hash_uint2(hash_string(name), 0) over 2^32 - 1."""
     h = 0
     for ch in obj.name.encode():
         h = (h * 37 + ch) & 0xFFFFFFFF
-    return np.float32(np.float32(h) * np.float32(1.0 / 0xFFFFFFFF))
+    return np.float32(np.float32(_hash_uint2(h, 0)) * np.float32(1.0 / 0xFFFFFFFF))
 
 
 def world_to_ndc(camera):

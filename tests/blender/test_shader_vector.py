@@ -191,4 +191,5 @@ def main():
     bench.failures.finish()
 
 
-main()
+if __name__ == "__main__":
+    main()

@@ -183,7 +183,7 @@ bool compile_input_node(NodeCompiler& c) {
     compile_unsupported(c, "the Attribute node is not supported yet; using Cycles' output for a missing attribute",
                         {{"Color", Vec3(0.0f)}, {"Vector", Vec3(0.0f)}, {"Fac", Vec3(0.0f)}, {"Alpha", Vec3(1, 0, 0)}});
   else if (type == "ShaderNodeVertexColor")
-    compile_unsupported(c, "the Color Attribute node is not supported yet; using Cycles' output for a missing attribute", {{"Color", Vec3(0.0f)}, {"Alpha", Vec3(1, 0, 0)}});
+    compile_unsupported(c, "the Color Attribute node is not supported yet; using Cycles' output for a missing attribute", {{"Color", Vec3(0.0f)}, {"Alpha", Vec3(0.0f)}});
   else if (type == "ShaderNodeWireframe")
     compile_unsupported(c, "the Wireframe node is not supported yet; using 0", {{"Fac", Vec3(0.0f)}});
   else return false;
