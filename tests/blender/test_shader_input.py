@@ -3,7 +3,7 @@ scaled non-uniformly and moved, with an object colour and indices, seen by a cam
 Texture Coordinate (every output, the From object), Geometry, Object Info, Layer Weight,
 Fresnel, Light Path (what a camera ray shows), Camera Data, UV Map, Tangent (radial
 about each axis, UV map), and Cycles' output of a missing attribute for the Attribute
-and Color Attribute nodes, which warn."""
+and Color Attribute nodes and Geometry's Pointiness on a flat surface, which warn."""
 import os
 import sys
 
@@ -108,9 +108,11 @@ def main():
     def uv_map(n, nodes, links):
         n.direction_type = 'UV_MAP'
     bench.check("Tangent UV map", output_of('ShaderNodeTangent', "Tangent", uv_map))
-    # Not supported yet: they warn, and give what Cycles gives for a missing attribute.
+    # Not supported yet: they warn, and give what Cycles gives for a missing attribute
+    # (Pointiness: what it gives on a flat surface).
     for node_type, outputs in (('ShaderNodeAttribute', ("Color", "Vector", "Fac", "Alpha")),
-                               ('ShaderNodeVertexColor', ("Color", "Alpha"))):
+                               ('ShaderNodeVertexColor', ("Color", "Alpha")),
+                               ('ShaderNodeNewGeometry', ("Pointiness",))):
         for output in outputs:
             def missing(n, nodes, links):
                 if n.bl_idname == 'ShaderNodeAttribute':

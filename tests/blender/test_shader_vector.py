@@ -125,23 +125,46 @@ def normal_map(space, strength):
     return build
 
 
+def source_socket(nodes, source):
+    """The vector (or float) a height is made of: a Texture Coordinate output, Geometry's
+    Position or Parametric, the UV Map node's UV, Camera Data's View Z Depth or the
+    Tangent node's (radial about Z)."""
+    if source in ("Position", "Parametric"):
+        return nodes.new('ShaderNodeNewGeometry').outputs[source]
+    if source == "UV Map":
+        return nodes.new('ShaderNodeUVMap').outputs["UV"]
+    if source == "View Z Depth":
+        return nodes.new('ShaderNodeCameraData').outputs[source]
+    if source == "Tangent":
+        t = nodes.new('ShaderNodeTangent')
+        t.direction_type = 'RADIAL'
+        t.axis = 'Z'
+        return t.outputs[0]
+    return nodes.new('ShaderNodeTexCoord').outputs[source]
+
+
 def height(nodes, links, source):
-    """A height field: sin(k u) from UV, or sin(4 y + x) of the object or generated
-    coordinates (a height whose finite differences over Bump's offsets, a hundredth of the
-    plane, stay well above float rounding: Cycles' own values carry that noise)."""
+    """A height field: sin(20 u) from UV, or sin(4 y + x) of another vector (sin(4 z) of a
+    float): heights whose finite differences over Bump's offsets, a hundredth of the
+    plane, stay well above float rounding (Cycles' own values carry that noise)."""
     sine = nodes.new('ShaderNodeMath')
     sine.operation = 'SINE'
     if source == "UV":
         links.new(so.uv_component(nodes, links, 0, 0.0, 20.0), sine.inputs[0])
+        return sine.outputs[0]
+    socket = source_socket(nodes, source)
+    scale = nodes.new('ShaderNodeMath')
+    scale.operation = 'MULTIPLY_ADD'
+    scale.inputs[1].default_value = 4.0
+    if socket.type == 'VALUE':
+        links.new(socket, scale.inputs[0])
+        scale.inputs[2].default_value = 0.0
     else:
         sep = nodes.new('ShaderNodeSeparateXYZ')
-        links.new(nodes.new('ShaderNodeTexCoord').outputs[source], sep.inputs[0])
-        scale = nodes.new('ShaderNodeMath')
-        scale.operation = 'MULTIPLY_ADD'
+        links.new(socket, sep.inputs[0])
         links.new(sep.outputs[1], scale.inputs[0])
-        scale.inputs[1].default_value = 4.0
         links.new(sep.outputs[0], scale.inputs[2])
-        links.new(scale.outputs[0], sine.inputs[0])
+    links.new(scale.outputs[0], sine.inputs[0])
     return sine.outputs[0]
 
 
@@ -184,7 +207,11 @@ def main():
     for source, strength, distance, invert, normal in (
             ("UV", 1.0, 1.0, False, False), ("UV", 0.6, 0.3, False, False), ("UV", 1.0, 2.0, True, False),
             ("Object", 1.0, 0.5, False, False), ("Generated", 0.8, 1.5, False, False),
-            ("UV", 0.7, 0.8, False, True)):
+            ("UV", 0.7, 0.8, False, True), ("Camera", 1.0, 0.5, False, False),
+            ("Window", 1.0, 0.05, False, False), ("Position", 1.0, 0.5, False, False),
+            ("Parametric", 1.0, 0.5, False, False), ("UV Map", 1.0, 0.5, False, False),
+            # Cycles evaluates these at the unmoved point: a flat height.
+            ("View Z Depth", 1.0, 0.5, False, False), ("Tangent", 1.0, 0.5, False, False)):
         bench.check(f"Bump {source} strength {strength} distance {distance}"
                     f"{' inverted' if invert else ''}{' with a normal' if normal else ''}",
                     bump(source, strength, distance, invert, normal))

@@ -73,6 +73,11 @@ struct ShaderGlobals {
   /// Bounces of the path before this point: total, diffuse, glossy, transparent,
   /// transmission (Cycles' integrator state; shadow rays count one more total bounce).
   float ray_depth = 0, diffuse_depth = 0, glossy_depth = 0, transparent_depth = 0, transmission_depth = 0;
+  // Bump's offsets (the program's own state: the kernel leaves these as they are). While
+  // BumpEnter has moved the point, the nodes Cycles has no offset variant of (Camera Data,
+  // Tangent, Geometry's Tangent) read the point as it was.
+  int bump_depth = 0;
+  Vec3 unmoved_P, unmoved_generated;
   // Image textures
   const TextureSet* textures = nullptr;
   UvFootprint uv_footprint;

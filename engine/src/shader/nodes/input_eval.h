@@ -69,6 +69,13 @@ inline Vec3 tex_coord(TexCoordOutput output, const ShaderGlobals& g, const float
   return Vec3(0.0f);
 }
 
+/// The point and its generated coordinates as they are without Bump's offsets (which
+/// Cycles' Camera Data and Tangent nodes do not see).
+inline const Vec3& unmoved_P(const ShaderGlobals& g) { return g.bump_depth > 0 ? g.unmoved_P : g.P; }
+inline const Vec3& unmoved_generated(const ShaderGlobals& g) {
+  return g.bump_depth > 0 ? g.unmoved_generated : g.generated;
+}
+
 /// A tangent around the axis through the centre of the texture space (Cycles' radial
 /// tangent), made perpendicular to N.
 inline Vec3 radial_tangent(TangentAxis axis, const Vec3& c, const ShaderGlobals& g) {
@@ -84,7 +91,7 @@ inline Vec3 geometry(GeometryOutput output, const ShaderGlobals& g) {
   switch (output) {
     case GeometryOutput::Position: return g.P;
     case GeometryOutput::Normal: return g.N;
-    case GeometryOutput::Tangent: return radial_tangent(TangentAxis::Z, g.generated, g);
+    case GeometryOutput::Tangent: return radial_tangent(TangentAxis::Z, unmoved_generated(g), g);
     case GeometryOutput::TrueNormal: return g.Ng;
     case GeometryOutput::Incoming: return g.I;
     case GeometryOutput::Parametric: return {1.0f - g.bary_u - g.bary_v, g.bary_u, 0.0f};
@@ -163,7 +170,7 @@ inline float light_path(LightPathOutput output, const ShaderGlobals& g) {
 }
 
 inline Vec3 camera_data(CameraDataOutput output, const ShaderGlobals& g) {
-  const Vec3 v = g.world_to_camera.point(g.P);
+  const Vec3 v = g.world_to_camera.point(unmoved_P(g));
   switch (output) {
     case CameraDataOutput::ViewVector: return normalize(v);
     case CameraDataOutput::ViewZDepth: return Vec3(v.z, 0, 0);
@@ -178,7 +185,7 @@ inline Vec3 tangent(TangentType type, TangentAxis axis, const ShaderGlobals& g) 
     const Vec3 t = transposed_normal(g.world_to_object, g.uv_tangent);
     return cross(g.N, normalize(cross(t, g.N)));
   }
-  return radial_tangent(axis, g.generated, g);
+  return radial_tangent(axis, unmoved_generated(g), g);
 }
 
 }  // namespace input_ops

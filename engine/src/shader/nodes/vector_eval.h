@@ -154,6 +154,10 @@ inline void run_vector_op(const ShaderInstruction& ins, const float* data, Shade
       set(r, ins.out[2], g.uv);
       set(r, ins.out[3], g.generated);
       set(r, ins.out[4], Vec3(g.bary_u, g.bary_v, 0));
+      if (g.bump_depth++ == 0) {
+        g.unmoved_P = g.P;
+        g.unmoved_generated = g.generated;
+      }
       move_to_bump_offset(g, ins.mode);
       break;
     case ShaderOp::BumpLeave:
@@ -163,6 +167,7 @@ inline void run_vector_op(const ShaderInstruction& ins, const float* data, Shade
       g.generated = v(r, in[3]);
       g.bary_u = r[in[4]].x;
       g.bary_v = r[in[4]].y;
+      --g.bump_depth;
       set(r, ins.out[0], 0.0f);
       break;
     default: break;
