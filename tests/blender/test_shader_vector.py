@@ -2,7 +2,8 @@
 Vector Rotate (every type, inverted or not), Vector Transform (every type between world,
 object and camera), Normal (both outputs), Normal Map (every space, strengths) and Bump
 (Cycles' three-tap evaluation of heights from UV, object and generated coordinates, with
-Strength, Distance, Invert and the Normal input varied), on a plane rotated, scaled
+Strength, Distance, Invert and the Normal input varied), Displacement and Vector
+Displacement, and a material's Displacement in Cycles 3.4's default Bump Only mode, on a plane rotated, scaled
 non-uniformly and moved, seen by a camera."""
 import math
 import os
@@ -184,6 +185,42 @@ def bump(source, strength, distance, invert=False, normal=False):
     return build
 
 
+def displacement_node(space, nodes, links):
+    d = nodes.new('ShaderNodeDisplacement')
+    d.space = space
+    d.inputs["Scale"].default_value = 0.3
+    d.inputs["Midlevel"].default_value = 0.4
+    links.new(height(nodes, links, "UV"), d.inputs["Height"])
+    return d.outputs[0]
+
+
+def vector_displacement_node(space, nodes, links):
+    d = nodes.new('ShaderNodeVectorDisplacement')
+    d.space = space
+    d.inputs["Scale"].default_value = 0.2
+    d.inputs["Midlevel"].default_value = 0.1
+    comb = nodes.new('ShaderNodeCombineXYZ')
+    links.new(height(nodes, links, "UV"), comb.inputs[0])
+    links.new(height(nodes, links, "Object"), comb.inputs[1])
+    links.new(so.uv_component(nodes, links, 1, -0.5, 0.5), comb.inputs[2])
+    links.new(comb.outputs[0], d.inputs["Vector"])
+    return d.outputs[0]
+
+
+def displaced(make, space, surface_reads="Normal"):
+    """The material's Displacement (Bump Only, Cycles 3.4's default) from `make`; the
+    emission is what the surface then sees of the normal."""
+    def build(nodes, links):
+        out = next(n for n in nodes if n.bl_idname == 'ShaderNodeOutputMaterial')
+        links.new(make(space, nodes, links), out.inputs["Displacement"])
+        if surface_reads == "Normal":
+            return nodes.new('ShaderNodeNewGeometry').outputs["Normal"]
+        n = nodes.new('ShaderNodeLayerWeight')
+        n.inputs["Blend"].default_value = 0.4
+        return n.outputs[surface_reads]
+    return build
+
+
 def main():
     bench = Bench()
     for kind in ('POINT', 'TEXTURE', 'VECTOR', 'NORMAL'):
@@ -215,6 +252,15 @@ def main():
         bench.check(f"Bump {source} strength {strength} distance {distance}"
                     f"{' inverted' if invert else ''}{' with a normal' if normal else ''}",
                     bump(source, strength, distance, invert, normal))
+    for space in ('OBJECT', 'WORLD'):
+        bench.check(f"Displacement {space}", lambda nodes, links, space=space: displacement_node(space, nodes, links))
+        bench.check(f"material Displacement {space}: the normal", displaced(displacement_node, space))
+    for space in ('TANGENT', 'OBJECT', 'WORLD'):
+        bench.check(f"Vector Displacement {space}",
+                    lambda nodes, links, space=space: vector_displacement_node(space, nodes, links))
+        bench.check(f"material Vector Displacement {space}: the normal", displaced(vector_displacement_node, space))
+    bench.check("material Displacement WORLD: Layer Weight's Facing",
+                displaced(displacement_node, 'WORLD', "Facing"))
     bench.failures.finish()
 
 

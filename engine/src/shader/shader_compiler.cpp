@@ -5,6 +5,7 @@
 
 #include "closure_compiler.h"
 #include "graph_compiler.h"
+#include "nodes/displacement_bump.h"
 #include "strata/core/error.h"
 #include "strata/shader/shader_vm.h"
 
@@ -70,6 +71,7 @@ ShaderProgram compile_material_graph(const ShaderGraphDesc& graph, const std::st
                                      std::size_t texture_count, std::vector<std::string>& warnings) {
   check_links(graph, material);
   GraphCompiler gc(graph, material, texture_count, warnings);
+  const ShaderReg displaced = shader::compile_displacement_bump(gc, graph.output);
   shader::CompiledSurface surface = shader::compile_surface(gc, graph.output, "Surface");
   fold_into_bases(gc, surface.closures);
   ShaderProgram& p = gc.program();
@@ -79,7 +81,9 @@ ShaderProgram compile_material_graph(const ShaderGraphDesc& graph, const std::st
     p.constant_emission = gc.value_of(p.emission);
     p.emission = kNoReg;
   }
-  gc.remove_dead_code(roots_of(p));
+  std::vector<ShaderReg> roots = roots_of(p);
+  roots.push_back(displaced);
+  gc.remove_dead_code(roots);
   return std::move(gc.program());
 }
 

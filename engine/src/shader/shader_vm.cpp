@@ -99,7 +99,10 @@ void run_instruction(const ShaderInstruction& ins, const float* data, ShaderGlob
     case ShaderOp::VectorTransform:
     case ShaderOp::Normal:
     case ShaderOp::NormalMap:
-    case ShaderOp::Bump: shader::run_vector_op(ins, data, g, r); break;
+    case ShaderOp::Bump:
+    case ShaderOp::SetNormal:
+    case ShaderOp::Displacement:
+    case ShaderOp::VectorDisplacement: shader::run_vector_op(ins, data, g, r); break;
     case ShaderOp::TexImage: shader::run_image_op(ins, data, g, r); break;
     case ShaderOp::TexNoise:
     case ShaderOp::TexVoronoi:

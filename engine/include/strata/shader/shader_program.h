@@ -28,6 +28,8 @@ enum class ShaderOp : std::uint16_t {
   Math, VectorMath, MapRange, Clamp, Mix, Invert, Gamma, BrightContrast, HueSaturation, RgbToBw, ColorRamp,
   RgbCurves, VectorCurves, FloatCurve, SeparateColor, CombineColor, SeparateXyz, CombineXyz, Blackbody, Wavelength,
   Mapping, VectorRotate, VectorTransform, Normal, NormalMap, Bump,
+  SetNormal,  // the material's Displacement (Bump Only): the shading normal the surface sees
+  Displacement, VectorDisplacement,
   // Texture
   TexImage, TexNoise, TexVoronoi, TexMusgrave, TexWave, TexMagic, TexBrick, TexChecker, TexGradient, TexWhiteNoise,
 };

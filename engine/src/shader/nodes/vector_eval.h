@@ -1,4 +1,4 @@
-// Vector nodes: Mapping, Vector Rotate, Vector Transform, Normal, Normal Map, Bump (and Bump's offsets of the point): what their instructions compute (see shader/nodes/node_eval.h).
+// Vector nodes: Mapping, Vector Rotate, Vector Transform, Normal, Normal Map, Bump (and Bump's offsets of the point), Displacement, Vector Displacement: what their instructions compute (see shader/nodes/node_eval.h).
 // Each follows Cycles' kernel (svm_mapping, svm_node_vector_rotate, ..., svm_node_set_bump).
 #pragma once
 
@@ -14,6 +14,9 @@ enum class VectorRotateType : std::uint8_t { AxisAngle, X, Y, Z, EulerXyz };
 enum class VectorTransformType : std::uint8_t { Point, Vector, Normal };
 enum class TransformSpace : std::uint8_t { World, Object, Camera };
 enum class NormalMapSpace : std::uint8_t { Tangent, Object, World, BlenderObject, BlenderWorld };
+/// The Displacement node's spaces; the Vector Displacement node's are Tangent, Object, World.
+enum class DisplacementSpace : std::uint8_t { Object, World };
+enum class VectorDisplacementSpace : std::uint8_t { Tangent, Object, World };
 
 namespace vector_ops {
 
@@ -98,6 +101,28 @@ inline Vec3 normal_map(NormalMapSpace space, Vec3 color, float strength, const S
   return is_zero(n) ? g.N : n;
 }
 
+/// The Displacement node: the normal times (height - midlevel) scale, in object or world space.
+inline Vec3 displacement(DisplacementSpace space, float height, float midlevel, float scale, const Vec3& normal,
+                         const ShaderGlobals& g) {
+  if (space == DisplacementSpace::World) return normal * ((height - midlevel) * scale);
+  const Vec3 n = normal_through(g.object_to_world, normal) * ((height - midlevel) * scale);
+  return g.object_to_world.vector(n);
+}
+
+/// The Vector Displacement node: (vector - midlevel) scale in tangent (x along the UV
+/// map's tangent, y along the normal, z along the bitangent), object or world space.
+inline Vec3 vector_displacement(VectorDisplacementSpace space, const Vec3& vector, float midlevel, float scale,
+                                const ShaderGlobals& g) {
+  Vec3 d = (vector - Vec3(midlevel)) * scale;
+  if (space == VectorDisplacementSpace::Tangent) {
+    const Vec3 normal = normal_through(g.object_to_world, g.N);
+    const Vec3& tangent = g.uv_tangent;
+    const Vec3 bitangent = normalize(cross(normal, tangent)) * g.tangent_sign;
+    d = tangent * d.x + normal * d.y + bitangent * d.z;
+  }
+  return space == VectorDisplacementSpace::World ? d : g.object_to_world.vector(d);
+}
+
 /// Cycles' signf: 1 or -1 (NaN gives 1).
 inline float sign_of(float x) { return x < 0.0f ? -1.0f : 1.0f; }
 
@@ -143,9 +168,26 @@ inline void run_vector_op(const ShaderInstruction& ins, const float* data, Shade
     case ShaderOp::NormalMap:
       set(r, ins.out[0], normal_map(NormalMapSpace(ins.mode), v(r, in[0]), f(r, in[1]), g));
       break;
-    case ShaderOp::Bump:
-      set(r, ins.out[0], bump(f(r, in[0]), f(r, in[1]), f(r, in[2]), f(r, in[3]), f(r, in[4]), ins.mode != 0,
-                              in[5] != kNoReg ? v(r, in[5]) : g.N, g));
+    case ShaderOp::Bump: {
+      const Vec3 normal = in[5] != kNoReg ? v(r, in[5]) : g.N;
+      // mode2 1: the heights are a material's Displacement vectors, taken along the
+      // shading normal (Cycles' dot with Geometry's Normal).
+      const auto height = [&](ShaderReg reg) { return ins.mode2 != 0 ? dot(v(r, reg), g.N) : f(r, reg); };
+      set(r, ins.out[0], bump(height(in[0]), height(in[1]), height(in[2]), f(r, in[3]), f(r, in[4]), ins.mode != 0,
+                              normal, g));
+      break;
+    }
+    case ShaderOp::Displacement:
+      set(r, ins.out[0], displacement(DisplacementSpace(ins.mode), f(r, in[0]), f(r, in[1]), f(r, in[2]),
+                                      in[3] != kNoReg ? v(r, in[3]) : g.N, g));
+      break;
+    case ShaderOp::VectorDisplacement:
+      set(r, ins.out[0],
+          vector_displacement(VectorDisplacementSpace(ins.mode), v(r, in[0]), f(r, in[1]), f(r, in[2]), g));
+      break;
+    case ShaderOp::SetNormal:
+      g.N = v(r, in[0]);
+      set(r, ins.out[0], 0.0f);
       break;
     case ShaderOp::BumpEnter:
       // The state the offset changes, kept in the output registers for BumpLeave.

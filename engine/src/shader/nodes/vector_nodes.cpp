@@ -1,5 +1,8 @@
-// Vector nodes: Mapping, Vector Rotate, Vector Transform, Normal, Normal Map, Bump (and Bump's offsets of the point): their instructions, from the nodes' settings and inputs.
+// Vector nodes: Mapping, Vector Rotate, Vector Transform, Normal, Normal Map, Bump (and Bump's offsets of the point), Displacement, Vector Displacement: their instructions, from the nodes' settings and inputs.
 #include "../graph_compiler.h"
+#include <tuple>
+
+#include "displacement_bump.h"
 #include "vector_eval.h"
 
 namespace strata::shader {
@@ -67,38 +70,80 @@ void compile_normal_map(NodeCompiler& c) {
   c.out("Normal", c.emit(ins, 1, true)[0]);
 }
 
+void compile_displacement(NodeCompiler& c) {
+  ShaderInstruction ins;
+  ins.op = ShaderOp::Displacement;
+  ins.mode = mode_of(c, "space", {"OBJECT", "WORLD"});
+  ins.in[0] = c.in_float("Height");
+  ins.in[1] = c.in_float("Midlevel", 0.5f);
+  ins.in[2] = c.in_float("Scale", 1.0f);
+  if (c.linked("Normal")) ins.in[3] = c.in_vector("Normal");
+  c.out("Displacement", c.emit(ins, 1, true)[0]);
+}
+
+void compile_vector_displacement(NodeCompiler& c) {
+  ShaderInstruction ins;
+  ins.op = ShaderOp::VectorDisplacement;
+  ins.mode = mode_of(c, "space", {"TANGENT", "OBJECT", "WORLD"});
+  ins.in[0] = c.in_color("Vector");
+  ins.in[1] = c.in_float("Midlevel");
+  ins.in[2] = c.in_float("Scale", 1.0f);
+  if (ins.mode == std::uint8_t(VectorDisplacementSpace::Tangent)) {
+    c.needs().tangent = c.needs().uv = true;
+    if (!c.setting("uv_map").empty()) c.warn("the UV map '" + c.setting("uv_map") + "' is read as the active UV map");
+  }
+  c.out("Displacement", c.emit(ins, 1, true)[0]);
+}
+
+/// The contexts of one Bump (or Displacement) at node `node`: its dx and dy offsets and
+/// (for Displacement) its own centre; unique per node and per enclosing context.
+class BumpContexts {
+ public:
+  BumpContexts(GraphCompiler& gc, int node)
+      : gc_(gc), outer_(gc.bump_context()), per_level_(3 * int(gc.graph().nodes.size()) + 1), node_(node) {}
+  bool too_deep() const { return outer_ > (1 << 24) / per_level_; }
+  /// 0: dx, 1: dy, 2: the displacement's centre.
+  int context(int which) const { return outer_ * per_level_ + 3 * node_ + 1 + which; }
+
+  /// `input` of the node (id) compiled at the point moved by offset `which`, between a
+  /// BumpEnter and a BumpLeave; returns the height and BumpLeave's token.
+  std::pair<ShaderReg, ShaderReg> at_offset(int which, const std::string& id, SocketType type) {
+    ShaderInstruction enter;
+    enter.op = ShaderOp::BumpEnter;
+    enter.mode = std::uint8_t(which);
+    const auto saved = gc_.emit(enter, 5, true);
+    gc_.set_bump_context(context(which));
+    const ShaderReg height = gc_.input(node_, id, type);
+    gc_.set_bump_context(outer_);
+    ShaderInstruction leave;
+    leave.op = ShaderOp::BumpLeave;
+    for (int i = 0; i < 5; ++i) leave.in[std::size_t(i)] = saved[std::size_t(i)];
+    return {height, gc_.emit(leave, 1, true)[0]};
+  }
+
+ private:
+  GraphCompiler& gc_;
+  int outer_, per_level_, node_;
+};
+
 /// Bump: the Height input compiled three times, as Cycles does: at the point and, in
 /// contexts of their own, with the point moved by its dx and dy offsets (BumpEnter ..
 /// BumpLeave around each). Bump reads the tokens BumpLeave writes, so dead-code
 /// removal keeps the moves.
 void compile_bump(NodeCompiler& c, int node) {
-  GraphCompiler& gc = c.compiler();
   ShaderInstruction ins;
   ins.op = ShaderOp::Bump;
   ins.mode = c.number("invert") != 0 ? 1 : 0;
   ins.in[0] = c.in_float("Height");
   ins.in[1] = ins.in[2] = ins.in[0];
-  if (c.linked("Height")) {
-    const int outer = gc.bump_context();
-    const int per_level = 2 * int(c.compiler().graph().nodes.size()) + 1;
-    if (outer > (1 << 24) / per_level) {
-      c.warn("Bump nodes nested too deep; the inner ones are flat");
-    } else {
-      for (int which = 0; which < 2; ++which) {
-        ShaderInstruction enter;
-        enter.op = ShaderOp::BumpEnter;
-        enter.mode = std::uint8_t(which);
-        const auto saved = c.emit(enter, 5, true);
-        gc.set_bump_context(outer * per_level + 2 * node + 1 + which);
-        ins.in[std::size_t(1 + which)] = c.in_float("Height");
-        gc.set_bump_context(outer);
-        ShaderInstruction leave;
-        leave.op = ShaderOp::BumpLeave;
-        for (int i = 0; i < 5; ++i) leave.in[std::size_t(i)] = saved[std::size_t(i)];
-        ins.in[std::size_t(6 + which)] = c.emit(leave, 1, true)[0];
-      }
-      c.needs().derivatives = true;
-    }
+  BumpContexts contexts(c.compiler(), node);
+  if (c.linked("Height") && contexts.too_deep()) {
+    c.warn("Bump nodes nested too deep; the inner ones are flat");
+  } else if (c.linked("Height")) {
+    for (int which = 0; which < 2; ++which)
+      std::tie(ins.in[std::size_t(1 + which)], ins.in[std::size_t(6 + which)]) =
+          contexts.at_offset(which, "Height", SocketType::Float);
+    c.needs().derivatives = true;
   }
   ins.in[3] = c.in_float("Strength", 1.0f);
   ins.in[4] = c.in_float("Distance", 1.0f);
@@ -108,6 +153,30 @@ void compile_bump(NodeCompiler& c, int node) {
 
 }  // namespace
 
+ShaderReg compile_displacement_bump(GraphCompiler& gc, int output_node) {
+  const ShaderSocketDesc* d = gc.graph().nodes[std::size_t(output_node)].input("Displacement");
+  if (d == nullptr || !d->linked()) return kNoReg;
+  BumpContexts contexts(gc, output_node);
+  ShaderInstruction ins;
+  ins.op = ShaderOp::Bump;
+  ins.mode2 = 1;  // heights along the normal
+  for (int which = 0; which < 2; ++which)
+    std::tie(ins.in[std::size_t(1 + which)], ins.in[std::size_t(6 + which)]) =
+        contexts.at_offset(which, "Displacement", SocketType::Vector);
+  // The centre in a context of its own too: the surface's nodes run after the normal is
+  // set and must not share the displacement's values of it.
+  gc.set_bump_context(contexts.context(2));
+  ins.in[0] = gc.input(output_node, "Displacement", SocketType::Vector);
+  gc.set_bump_context(0);
+  ins.in[3] = gc.constant(1.0f);  // Cycles' automatic Bump: strength 1, distance 1
+  ins.in[4] = gc.constant(1.0f);
+  gc.program().needs.derivatives = true;
+  ShaderInstruction set_normal;
+  set_normal.op = ShaderOp::SetNormal;
+  set_normal.in[0] = gc.emit(ins, 1, true)[0];
+  return gc.emit(set_normal, 1, true)[0];
+}
+
 bool compile_vector_node(NodeCompiler& c) {
   const std::string& type = c.node().type;
   if (type == "ShaderNodeMapping") compile_mapping(c);
@@ -115,6 +184,8 @@ bool compile_vector_node(NodeCompiler& c) {
   else if (type == "ShaderNodeVectorTransform") compile_vector_transform(c);
   else if (type == "ShaderNodeNormal") compile_normal(c);
   else if (type == "ShaderNodeNormalMap") compile_normal_map(c);
+  else if (type == "ShaderNodeDisplacement") compile_displacement(c);
+  else if (type == "ShaderNodeVectorDisplacement") compile_vector_displacement(c);
   else if (type == "ShaderNodeBump") compile_bump(c, int(&c.node() - c.compiler().graph().nodes.data()));
   else return false;
   return true;
