@@ -169,8 +169,12 @@ TEST(BumpNode, MovesThePointForEachOffsetAndRestoresIt) {
   EXPECT_EQ(std::count_if(q.code.begin(), q.code.end(),
                           [](const ShaderInstruction& i) { return i.op == ShaderOp::BumpEnter; }),
             0);
-  const Vec3 m = run(q, g);
-  EXPECT_NEAR(m.z, 1.0f, 1e-6f);
+  // Cycles' folding: the shading normal itself, not bent by ensure_valid_reflection.
+  ShaderGlobals grazing = g;
+  grazing.N = normalize(Vec3(0.9f, 0, 0.1f));
+  grazing.I = normalize(Vec3(-1, 0, 0.05f));
+  const Vec3 m = run(q, grazing);
+  EXPECT_EQ(m, grazing.N);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <tuple>
 
 #include "displacement_bump.h"
+#include "input_eval.h"
 #include "vector_eval.h"
 
 namespace strata::shader {
@@ -135,11 +136,23 @@ void compile_bump(NodeCompiler& c, int node) {
   ins.op = ShaderOp::Bump;
   ins.mode = c.number("invert") != 0 ? 1 : 0;
   ins.in[0] = c.in_float("Height");
+  if (c.compiler().is_constant(ins.in[0])) {
+    // A constant height: Cycles' constant folding makes the output the Normal input.
+    if (c.linked("Normal")) {
+      c.out("Normal", c.in_vector("Normal"));
+    } else {
+      ShaderInstruction normal;
+      normal.op = ShaderOp::Geometry;
+      normal.mode = std::uint8_t(GeometryOutput::Normal);
+      c.out("Normal", c.emit(normal, 1, true)[0]);
+    }
+    return;
+  }
   ins.in[1] = ins.in[2] = ins.in[0];
   BumpContexts contexts(c.compiler(), node);
-  if (c.linked("Height") && contexts.too_deep()) {
+  if (contexts.too_deep()) {
     c.warn("Bump nodes nested too deep; the inner ones are flat");
-  } else if (c.linked("Height")) {
+  } else {
     for (int which = 0; which < 2; ++which)
       std::tie(ins.in[std::size_t(1 + which)], ins.in[std::size_t(6 + which)]) =
           contexts.at_offset(which, "Height", SocketType::Float);
@@ -160,14 +173,15 @@ ShaderReg compile_displacement_bump(GraphCompiler& gc, int output_node) {
   ShaderInstruction ins;
   ins.op = ShaderOp::Bump;
   ins.mode2 = 1;  // heights along the normal
-  for (int which = 0; which < 2; ++which)
-    std::tie(ins.in[std::size_t(1 + which)], ins.in[std::size_t(6 + which)]) =
-        contexts.at_offset(which, "Displacement", SocketType::Vector);
   // The centre in a context of its own too: the surface's nodes run after the normal is
   // set and must not share the displacement's values of it.
   gc.set_bump_context(contexts.context(2));
   ins.in[0] = gc.input(output_node, "Displacement", SocketType::Vector);
   gc.set_bump_context(0);
+  if (gc.is_constant(ins.in[0])) return kNoReg;  // folded away, as Cycles folds it before bumping
+  for (int which = 0; which < 2; ++which)
+    std::tie(ins.in[std::size_t(1 + which)], ins.in[std::size_t(6 + which)]) =
+        contexts.at_offset(which, "Displacement", SocketType::Vector);
   ins.in[3] = gc.constant(1.0f);  // Cycles' automatic Bump: strength 1, distance 1
   ins.in[4] = gc.constant(1.0f);
   gc.program().needs.derivatives = true;
