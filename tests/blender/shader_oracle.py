@@ -121,7 +121,11 @@ def _coordinate_material(output):
 
 
 def points(obj, resolution=RESOLUTION, view_from_camera=False):
-    """The shading points of the bake's texels as evaluate_shader takes them."""
+    """The shading points of the bake's texels as evaluate_shader takes them: the baked
+    UV, position and generated coordinates, the plane's normals, the direction to the
+    viewer (the camera's, nudged as Cycles' bake nudges it, with view_from_camera), the
+    differentials of Bump's offsets, the UV map's tangent, the barycentrics, the
+    object's colour, indices and random number, and the scene camera's projection."""
     m = np.array(obj.matrix_world, dtype=np.float64)
     n = resolution
     uv_baked = bake(obj, _coordinate_material("UV"), resolution).astype(np.float64)
@@ -164,10 +168,11 @@ def points(obj, resolution=RESOLUTION, view_from_camera=False):
     generated_dx = (inv @ (a * dP)) / (2.0 * size)
     generated_dy = (inv @ (b * dP)) / (2.0 * size)
     # The UV map's MikkTSpace tangent in object space (one for the whole plane).
-    mesh.calc_tangents()
-    loop = mesh.loops[0]
-    tangent = np.array(loop.tangent, dtype=np.float64)
-    sign = float(loop.bitangent_sign)
+    tangent, sign = np.zeros(3), 1.0
+    if mesh.uv_layers:
+        mesh.calc_tangents()
+        tangent = np.array(mesh.loops[0].tangent, dtype=np.float64)
+        sign = float(mesh.loops[0].bitangent_sign)
     object_normal = m[:3, :3].T @ nrm
     object_normal /= np.linalg.norm(object_normal)
     bary_u, bary_v, dbary_dx, dbary_dy = _barycentrics(obj, local, inv @ (a * dP), inv @ (b * dP))
