@@ -29,7 +29,10 @@ enum LightPathFlag : std::uint32_t {
 
 struct ShaderGlobals {
   Vec3 P;                ///< world position
-  Vec3 N{0, 0, 1};       ///< unit shading normal without maps, on the viewer's side (Cycles' sd->N)
+  /// Unit shading normal without maps, on the viewer's side (Cycles' sd->N). A material's
+  /// Displacement (Bump Only) replaces it while the program runs: afterwards it is the
+  /// normal of the closures that have no normal register.
+  Vec3 N{0, 0, 1};
   Vec3 Ng{0, 0, 1};      ///< unit geometric normal, on the viewer's side (Cycles' sd->Ng)
   Vec3 I{0, 0, 1};       ///< unit direction towards the viewer (Cycles' sd->I)
   /// Cycles' compact differential: the radius of one pixel's footprint at P. Bump
@@ -57,6 +60,8 @@ struct ShaderGlobals {
   Vec3 dbary_dx, dbary_dy;       ///< change of (bary_u, bary_v, 0) for Bump's two offsets (Cycles' du, dv)
   bool backfacing = false;       ///< the viewer sees the face's back (N and Ng already flipped)
   Affine object_to_world, world_to_object;
+  /// Cycles' camera space: x right, y up, z forward (Blender's camera matrix with its z
+  /// axis negated).
   Affine world_to_camera, camera_to_world;
   /// Cycles' worldtondc: world to the camera's normalized device coordinates ((0, 0) the
   /// frame's bottom left, (1, 1) its top right), a projective 4x4 (row-major) applied with
@@ -64,14 +69,18 @@ struct ShaderGlobals {
   std::array<float, 16> world_to_ndc{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
   // Object Info
   Vec3 object_location;  ///< the object's origin in world space
-  Vec3 object_color{1, 1, 1};
-  float object_alpha = 1, object_index = 0, material_index = 0;
-  float object_random = 0;  ///< Cycles' hash of the object's name (and instance) in [0, 1)
+  Vec3 object_color{1, 1, 1};  ///< the object's Color property (rgb; its alpha is object_alpha)
+  float object_alpha = 1;
+  float object_index = 0, material_index = 0;  ///< the object's and the material's Pass Index
+  /// Cycles' random number of the object: hash_uint2(hash_string(name), 0) / (2^32 - 1)
+  /// for an object that is no instance (util/hash.h; an instance: its own random id).
+  float object_random = 0;
   // Light Path
   std::uint32_t path_flags = kPathCamera;
   float ray_length = 0;  ///< distance the ray travelled to the point
   /// Bounces of the path before this point: total, diffuse, glossy, transparent,
-  /// transmission (Cycles' integrator state; shadow rays count one more total bounce).
+  /// transmission (Cycles' integrator state; the program adds the one more total bounce
+  /// Cycles counts for shadow rays and kPathEmission).
   float ray_depth = 0, diffuse_depth = 0, glossy_depth = 0, transparent_depth = 0, transmission_depth = 0;
   // Bump's offsets (the program's own state: the kernel leaves these as they are). While
   // BumpEnter has moved the point, the nodes Cycles has no offset variant of (Camera Data,
