@@ -163,7 +163,8 @@ py::array_t<float> evaluate_shader(py::handle graph, py::dict points, const std:
                           {"material_index", nullptr, &ShaderGlobals::material_index},
                           {"ray_length", nullptr, &ShaderGlobals::ray_length}};
   std::vector<std::pair<const Field*, std::vector<float>>> given;
-  // Fields that are no floats: backfacing (0 or 1), path_flags (LightPathFlag bits), world_to_ndc (16).
+  // Fields that are no float or 3-vector: backfacing (0 or 1), path_flags (LightPathFlag
+  // bits), world_to_ndc (16), triangle (9).
   std::vector<std::pair<std::string, std::vector<float>>> special_given;
   py::ssize_t count = -1;
   for (auto [k, v] : points) {
@@ -171,10 +172,11 @@ py::array_t<float> evaluate_shader(py::handle graph, py::dict points, const std:
     const Field* field = nullptr;
     for (const Field& f : fields)
       if (key == f.key) field = &f;
-    const bool special = key == "backfacing" || key == "path_flags" || key == "world_to_ndc";
+    const bool special = key == "backfacing" || key == "path_flags" || key == "world_to_ndc" || key == "triangle";
     if (field == nullptr && !special) throw py::value_error("evaluate_shader: unknown point field '" + key + "'");
     std::vector<float> values;
-    const py::ssize_t width = key == "world_to_ndc" ? 16 : (field != nullptr && field->vec != nullptr ? 3 : 1);
+    const py::ssize_t width = key == "world_to_ndc" ? 16 : key == "triangle" ? 9
+                              : (field != nullptr && field->vec != nullptr ? 3 : 1);
     const std::size_t n = copy_float_buffer(v, {"points", key, ""}, {width}, -1, values);
     if (special) {
       if (count >= 0 && py::ssize_t(n) != count) throw py::value_error("evaluate_shader: point arrays differ in length");
@@ -203,6 +205,9 @@ py::array_t<float> evaluate_shader(py::handle graph, py::dict points, const std:
       for (const auto& [key, values] : special_given) {
         if (key == "backfacing") sg.backfacing = values[i] != 0.0f;
         else if (key == "path_flags") sg.path_flags = std::uint32_t(values[i]);
+        else if (key == "triangle")
+          for (std::size_t k = 0; k < 3; ++k)
+            sg.triangle[k] = Vec3(values[9 * i + 3 * k], values[9 * i + 3 * k + 1], values[9 * i + 3 * k + 2]);
         else std::copy(values.begin() + 16 * i, values.begin() + 16 * (i + 1), sg.world_to_ndc.begin());
       }
       run_shader(program, sg, r.data());
@@ -248,7 +253,7 @@ void bind_shader(py::module_& m) {
         "object_location, object_color ((N, 3)); dP, tangent_sign, bary_u, bary_v, object_random,\n"
         "object_index, material_index, object_alpha, ray_length, ray_depth, diffuse_depth,\n"
         "glossy_depth, transparent_depth, transmission_depth, backfacing (0/1), path_flags ((N,));\n"
-        "world_to_ndc ((N, 16), row-major).\n"
+        "world_to_ndc ((N, 16), row-major); triangle ((N, 9): its 3 world-space vertices).\n"
         "object_matrix, camera_matrix: 4x4 object-to-world and camera-to-world matrices.");
   m.def("shader_warnings", &compile_warnings, py::arg("graph"), py::arg("material") = "test",
         "The warnings compiling a material's node graph gives.");

@@ -124,7 +124,8 @@ def points(obj, resolution=RESOLUTION, view_from_camera=False):
     """The shading points of the bake's texels as evaluate_shader takes them: the baked
     UV, position and generated coordinates, the plane's normals, the direction to the
     viewer (the camera's, nudged as Cycles' bake nudges it, with view_from_camera), the
-    differentials of Bump's offsets, the UV map's tangent, the barycentrics, the
+    differentials of Bump's offsets, the UV map's tangent, the barycentrics and the
+    triangle, the
     object's colour, indices and random number, and the scene camera's projection."""
     m = np.array(obj.matrix_world, dtype=np.float64)
     n = resolution
@@ -175,7 +176,8 @@ def points(obj, resolution=RESOLUTION, view_from_camera=False):
         sign = float(mesh.loops[0].bitangent_sign)
     object_normal = m[:3, :3].T @ nrm
     object_normal /= np.linalg.norm(object_normal)
-    bary_u, bary_v, dbary_dx, dbary_dy = _barycentrics(obj, local, inv @ (a * dP), inv @ (b * dP))
+    bary_u, bary_v, dbary_dx, dbary_dy, corners = _barycentrics(obj, local, inv @ (a * dP), inv @ (b * dP))
+    triangle = corners @ m[:3, :3].T + m[:3, 3]
     f = np.float32
     extra = {
         "generated_dx": np.tile(generated_dx, (count, 1)).astype(f),
@@ -184,6 +186,7 @@ def points(obj, resolution=RESOLUTION, view_from_camera=False):
         "object_normal": np.tile(object_normal, (count, 1)).astype(f),
         "bary_u": bary_u.astype(f), "bary_v": bary_v.astype(f),
         "dbary_dx": dbary_dx.astype(f), "dbary_dy": dbary_dy.astype(f),
+        "triangle": triangle.reshape(count, 9).astype(f),
         "object_color": np.tile(np.array(obj.color[:3]), (count, 1)).astype(f),
         "object_alpha": np.full(count, obj.color[3], dtype=f),
         "object_index": np.full(count, obj.pass_index, dtype=f),
@@ -252,13 +255,14 @@ def world_to_ndc(camera):
 
 def _barycentrics(obj, local, d_local_x, d_local_y):
     """Cycles' (u, v) of each point in its triangle of the plane (P = u p1 + v p2 +
-    (1 - u - v) p0 of Blender's loop triangle (p0, p1, p2)) and their changes for the
-    two offsets."""
+    (1 - u - v) p0 of Blender's loop triangle (p0, p1, p2)), their changes for the two
+    offsets, and the triangle's vertices (object space)."""
     mesh = obj.data
     mesh.calc_loop_triangles()
     count = len(local)
     bu = np.zeros(count)
     bv = np.zeros(count)
+    corners = np.zeros((count, 3, 3))
     dx = np.zeros((count, 3))
     dy = np.zeros((count, 3))
     best = np.full(count, -np.inf)
@@ -273,7 +277,8 @@ def _barycentrics(obj, local, d_local_x, d_local_y):
         bu[take], bv[take] = uv[take, 0], uv[take, 1]
         dx[take, :2] = basis @ d_local_x
         dy[take, :2] = basis @ d_local_y
-    return bu, bv, dx, dy
+        corners[take] = np.stack(p)
+    return bu, bv, dx, dy, corners
 
 
 def _rows(matrix):

@@ -2,7 +2,7 @@
 scaled non-uniformly and moved, with an object colour and indices, seen by a camera:
 Texture Coordinate (every output, the From object), Geometry, Object Info, Layer Weight,
 Fresnel, Light Path (what a camera ray shows), Camera Data, UV Map, Tangent (radial
-about each axis, UV map), and Cycles' output of a missing attribute for the Attribute
+about Z, UV map), Wireframe (in world units and pixels, and in Bump's offsets), and Cycles' output of a missing attribute for the Attribute
 and Color Attribute nodes and Geometry's Pointiness on a flat surface, which warn."""
 import os
 import sys
@@ -108,6 +108,20 @@ def main():
     def uv_map(n, nodes, links):
         n.direction_type = 'UV_MAP'
     bench.check("Tangent UV map", output_of('ShaderNodeTangent', "Tangent", uv_map))
+    for size, pixel in ((0.15, False), (0.04, False), (3.0, True)):
+        def wire(n, nodes, links, size=size, pixel=pixel):
+            n.use_pixel_size = pixel
+            n.inputs["Size"].default_value = size
+        bench.check(f"Wireframe size {size}{' pixels' if pixel else ''}", output_of('ShaderNodeWireframe', "Fac", wire))
+
+    def wire_bump(nodes, links):
+        w = nodes.new('ShaderNodeWireframe')
+        w.inputs["Size"].default_value = 0.15
+        b = nodes.new('ShaderNodeBump')
+        b.inputs["Distance"].default_value = 0.001
+        links.new(w.outputs[0], b.inputs["Height"])
+        return b.outputs[0]
+    bench.check("Bump of a Wireframe", wire_bump)
     # Not supported yet: they warn, and give what Cycles gives for a missing attribute
     # (Pointiness: what it gives on a flat surface).
     for node_type, outputs in (('ShaderNodeAttribute', ("Color", "Vector", "Fac", "Alpha")),

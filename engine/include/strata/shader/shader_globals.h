@@ -58,6 +58,8 @@ struct ShaderGlobals {
   Vec3 object_normal{0, 0, 1};
   float bary_u = 0, bary_v = 0;  ///< the triangle's barycentrics (Cycles' sd->u, sd->v); Parametric is (1-u-v, u)
   Vec3 dbary_dx, dbary_dy;       ///< change of (bary_u, bary_v, 0) for Bump's two offsets (Cycles' du, dv)
+  /// The triangle's vertices in world space (Wireframe: the distance to its edges).
+  std::array<Vec3, 3> triangle{};
   bool backfacing = false;       ///< the viewer sees the face's back (N and Ng already flipped)
   Affine object_to_world, world_to_object;
   /// Cycles' camera space: x right, y up, z forward (Blender's camera matrix with its z
@@ -86,6 +88,7 @@ struct ShaderGlobals {
   // BumpEnter has moved the point, the nodes Cycles has no offset variant of (Camera Data,
   // Tangent, Geometry's Tangent) read the point as it was.
   int bump_depth = 0;
+  int bump_offset = 0;  ///< the outermost offset: 0 along dx, 1 along dy (Wireframe's own offset)
   Vec3 unmoved_P, unmoved_generated;
   // Image textures
   const TextureSet* textures = nullptr;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "bump_offsets.h"
 #include "node_eval.h"
 
 namespace strata::shader {
@@ -28,6 +29,8 @@ enum class TangentAxis : std::uint8_t { X, Y, Z };
 enum class TangentType : std::uint8_t { Radial, UvMap };
 
 namespace input_ops {
+
+using vector_ops::make_orthonormals;
 
 /// The transpose of `a`'s 3x3 part times `n`, normalized: with object_to_world, Cycles'
 /// object_inverse_normal_transform; with world_to_object, object_normal_transform.
@@ -188,6 +191,44 @@ inline Vec3 tangent(TangentType type, TangentAxis axis, const ShaderGlobals& g) 
   return radial_tangent(axis, unmoved_generated(g), g);
 }
 
+/// Cycles' wireframe: 1 within half of `size` (world units, or pixels with
+/// `pixel_size`) of one of the triangle's edges, else 0.
+inline float wireframe_at(const Vec3& p, float size, bool pixel_size, const Vec3& dx, const Vec3& dy,
+                          const ShaderGlobals& g) {
+  float width = 1.0f;
+  if (pixel_size) {
+    // The differentials projected to the plane facing the viewer: a pixel's size here.
+    const float wx = length(dx - g.I * dot(dx, g.I)), wy = length(dy - g.I * dot(dy, g.I));
+    width = (wx + wy) * 0.5f;
+  }
+  width *= 0.5f * size;  // half: the neighbouring face draws the other half
+  width *= width;
+  for (int i = 0; i < 3; ++i) {
+    const int i2 = i ? i - 1 : 2;
+    const Vec3 dir = p - g.triangle[std::size_t(i)];
+    const Vec3 edge = g.triangle[std::size_t(i)] - g.triangle[std::size_t(i2)];
+    const Vec3 c = cross(edge, dir);
+    if (dot(c, c) < dot(edge, edge) * width) return 1.0f;
+  }
+  return 0.0f;
+}
+
+/// In Bump's offsets Cycles evaluates Wireframe at the unmoved point, plus its own
+/// difference towards the offset's opposite.
+inline float wireframe(float size, bool pixel_size, const ShaderGlobals& g) {
+  Vec3 dx, dy;
+  make_orthonormals(g.Ng, dx, dy);
+  dx *= g.dP;
+  dy *= g.dP;
+  const Vec3& p = unmoved_P(g);
+  float f = wireframe_at(p, size, pixel_size, dx, dy, g);
+  if (g.bump_depth > 0) {
+    const Vec3& d = g.bump_offset == 0 ? dx : dy;
+    f += (f - wireframe_at(p - d, size, pixel_size, dx, dy, g)) / length(d);
+  }
+  return f;
+}
+
 }  // namespace input_ops
 
 inline void run_input_op(const ShaderInstruction& ins, const float* data, ShaderGlobals& g, Vec3* r) {
@@ -207,6 +248,7 @@ inline void run_input_op(const ShaderInstruction& ins, const float* data, Shader
     case ShaderOp::CameraData: set(r, ins.out[0], camera_data(CameraDataOutput(ins.mode), g)); break;
     case ShaderOp::UVMap: set(r, ins.out[0], g.uv); break;
     case ShaderOp::Tangent: set(r, ins.out[0], tangent(TangentType(ins.mode2), TangentAxis(ins.mode), g)); break;
+    case ShaderOp::Wireframe: set(r, ins.out[0], wireframe(f(r, in[0]), ins.mode != 0, g)); break;
     default: break;
   }
 }

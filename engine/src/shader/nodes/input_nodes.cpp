@@ -157,6 +157,15 @@ void compile_tangent(NodeCompiler& c) {
   c.out("Tangent", c.emit(ins, 1, true)[0]);
 }
 
+void compile_wireframe(NodeCompiler& c) {
+  ShaderInstruction ins;
+  ins.op = ShaderOp::Wireframe;
+  ins.mode = c.number("use_pixel_size") != 0 ? 1 : 0;
+  ins.in[0] = c.in_float("Size", 0.01f);
+  c.out("Fac", c.emit(ins, 1, true)[0]);
+  c.needs().derivatives = true;
+}
+
 /// Nodes not supported yet: a warning and Cycles' output where the data is missing
 /// (the sockets' own defaults otherwise, which are those values).
 void compile_unsupported(NodeCompiler& c, const std::string& message,
@@ -184,8 +193,7 @@ bool compile_input_node(NodeCompiler& c) {
                         {{"Color", Vec3(0.0f)}, {"Vector", Vec3(0.0f)}, {"Fac", Vec3(0.0f)}, {"Alpha", Vec3(1, 0, 0)}});
   else if (type == "ShaderNodeVertexColor")
     compile_unsupported(c, "the Color Attribute node is not supported yet; using Cycles' output for a missing attribute", {{"Color", Vec3(0.0f)}, {"Alpha", Vec3(0.0f)}});
-  else if (type == "ShaderNodeWireframe")
-    compile_unsupported(c, "the Wireframe node is not supported yet; using 0", {{"Fac", Vec3(0.0f)}});
+  else if (type == "ShaderNodeWireframe") compile_wireframe(c);
   else return false;
   return true;
 }

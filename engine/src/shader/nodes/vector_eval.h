@@ -197,6 +197,7 @@ inline void run_vector_op(const ShaderInstruction& ins, const float* data, Shade
       set(r, ins.out[3], g.generated);
       set(r, ins.out[4], Vec3(g.bary_u, g.bary_v, 0));
       if (g.bump_depth++ == 0) {
+        g.bump_offset = ins.mode;
         g.unmoved_P = g.P;
         g.unmoved_generated = g.generated;
       }
