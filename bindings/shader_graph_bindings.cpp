@@ -149,6 +149,7 @@ py::array_t<float> evaluate_shader(py::handle graph, py::dict points, const std:
                           {"dbary_dx", &ShaderGlobals::dbary_dx, nullptr},
                           {"dbary_dy", &ShaderGlobals::dbary_dy, nullptr},
                           {"object_alpha", nullptr, &ShaderGlobals::object_alpha},
+                          {"random_per_island", nullptr, &ShaderGlobals::random_per_island},
                           {"ray_depth", nullptr, &ShaderGlobals::ray_depth},
                           {"diffuse_depth", nullptr, &ShaderGlobals::diffuse_depth},
                           {"glossy_depth", nullptr, &ShaderGlobals::glossy_depth},
@@ -251,7 +252,7 @@ void bind_shader(py::module_& m) {
         "fields: P, N, Ng, I, uv, duv_dx, duv_dy, generated, generated_dx, generated_dy,\n"
         "object_position, uv_tangent, interpolated_normal, object_normal, dbary_dx, dbary_dy,\n"
         "object_location, object_color ((N, 3)); dP, tangent_sign, bary_u, bary_v, object_random,\n"
-        "object_index, material_index, object_alpha, ray_length, ray_depth, diffuse_depth,\n"
+        "object_index, material_index, object_alpha, random_per_island, ray_length, ray_depth, diffuse_depth,\n"
         "glossy_depth, transparent_depth, transmission_depth, backfacing (0/1), path_flags ((N,));\n"
         "world_to_ndc ((N, 16), row-major); triangle ((N, 9): its 3 world-space vertices).\n"
         "object_matrix, camera_matrix: 4x4 object-to-world and camera-to-world matrices.");

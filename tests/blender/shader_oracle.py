@@ -125,7 +125,7 @@ def points(obj, resolution=RESOLUTION, view_from_camera=False):
     UV, position and generated coordinates, the plane's normals, the direction to the
     viewer (the camera's, nudged as Cycles' bake nudges it, with view_from_camera), the
     differentials of Bump's offsets, the UV map's tangent, the barycentrics and the
-    triangle, the
+    triangle (and its Random Per Island), the
     object's colour, indices and random number, and the scene camera's projection."""
     m = np.array(obj.matrix_world, dtype=np.float64)
     n = resolution
@@ -176,7 +176,8 @@ def points(obj, resolution=RESOLUTION, view_from_camera=False):
         sign = float(mesh.loops[0].bitangent_sign)
     object_normal = m[:3, :3].T @ nrm
     object_normal /= np.linalg.norm(object_normal)
-    bary_u, bary_v, dbary_dx, dbary_dy, corners = _barycentrics(obj, local, inv @ (a * dP), inv @ (b * dP))
+    bary_u, bary_v, dbary_dx, dbary_dy, corners, tri_index = _barycentrics(obj, local, inv @ (a * dP),
+                                                                           inv @ (b * dP))
     triangle = corners @ m[:3, :3].T + m[:3, 3]
     f = np.float32
     extra = {
@@ -187,6 +188,7 @@ def points(obj, resolution=RESOLUTION, view_from_camera=False):
         "bary_u": bary_u.astype(f), "bary_v": bary_v.astype(f),
         "dbary_dx": dbary_dx.astype(f), "dbary_dy": dbary_dy.astype(f),
         "triangle": triangle.reshape(count, 9).astype(f),
+        "random_per_island": np.array(random_per_island(mesh), dtype=f)[tri_index],
         "object_color": np.tile(np.array(obj.color[:3]), (count, 1)).astype(f),
         "object_alpha": np.full(count, obj.color[3], dtype=f),
         "object_index": np.full(count, obj.pass_index, dtype=f),
@@ -225,6 +227,46 @@ def _hash_uint2(kx, ky):
     return c
 
 
+def _hash_uint(kx):
+    """Cycles' hash_uint (lookup3 with one word)."""
+    mask = 0xFFFFFFFF
+
+    def rot(x, k):
+        return ((x << k) | (x >> (32 - k))) & mask
+    a = b = c = (0xdeadbeef + (1 << 2) + 13) & mask
+    a = (a + kx) & mask
+    for x, y, k in (("c", "b", 14), ("a", "c", 11), ("b", "a", 25), ("c", "b", 16), ("a", "c", 4),
+                    ("b", "a", 14), ("c", "b", 24)):
+        v = {"a": a, "b": b, "c": c}
+        v[x] = ((v[x] ^ v[y]) - rot(v[y], k)) & mask
+        a, b, c = v["a"], v["b"], v["c"]
+    return c
+
+
+def random_per_island(mesh):
+    """Geometry's Random Per Island per loop triangle, as Cycles' sync computes it: the
+    vertices joined along the edges (a disjoint set, union by rank), the hash of each
+    triangle's first vertex's root."""
+    parents = list(range(len(mesh.vertices)))
+    ranks = [0] * len(parents)
+
+    def find(x):
+        while parents[x] != x:
+            x = parents[x]
+        return x
+    for e in mesh.edges:
+        x, y = find(e.vertices[0]), find(e.vertices[1])
+        if x == y:
+            continue
+        if ranks[x] < ranks[y]:
+            x, y = y, x
+        parents[y] = x
+        if ranks[x] == ranks[y]:
+            ranks[x] += 1
+    return [np.float32(np.float32(_hash_uint(find(t.vertices[0]))) * np.float32(1.0 / 0xFFFFFFFF))
+            for t in mesh.loop_triangles]
+
+
 def object_random(obj):
     """Object Info's Random of an object that is no instance, as Cycles' sync makes it:
     hash_uint2(hash_string(name), 0) over 2^32 - 1."""
@@ -256,13 +298,14 @@ def world_to_ndc(camera):
 def _barycentrics(obj, local, d_local_x, d_local_y):
     """Cycles' (u, v) of each point in its triangle of the plane (P = u p1 + v p2 +
     (1 - u - v) p0 of Blender's loop triangle (p0, p1, p2)), their changes for the two
-    offsets, and the triangle's vertices (object space)."""
+    offsets, the triangle's vertices (object space) and its index."""
     mesh = obj.data
     mesh.calc_loop_triangles()
     count = len(local)
     bu = np.zeros(count)
     bv = np.zeros(count)
     corners = np.zeros((count, 3, 3))
+    index = np.zeros(count, dtype=np.int64)
     dx = np.zeros((count, 3))
     dy = np.zeros((count, 3))
     best = np.full(count, -np.inf)
@@ -278,7 +321,8 @@ def _barycentrics(obj, local, d_local_x, d_local_y):
         dx[take, :2] = basis @ d_local_x
         dy[take, :2] = basis @ d_local_y
         corners[take] = np.stack(p)
-    return bu, bv, dx, dy, corners
+        index[take] = tri.index
+    return bu, bv, dx, dy, corners, index
 
 
 def _rows(matrix):

@@ -66,7 +66,8 @@ def main():
     def from_empty(n, nodes, links):
         n.object = empty
     bench.check("Texture Coordinate Object from an object", output_of('ShaderNodeTexCoord', "Object", from_empty))
-    for output in ("Position", "Normal", "Tangent", "True Normal", "Incoming", "Parametric", "Backfacing"):
+    for output in ("Position", "Normal", "Tangent", "True Normal", "Incoming", "Parametric", "Backfacing",
+                   "Random Per Island"):
         bench.check(f"Geometry {output}", output_of('ShaderNodeNewGeometry', output))
     for output in ("Location", "Color", "Alpha", "Object Index", "Material Index", "Random"):
         bench.check(f"Object Info {output}", output_of('ShaderNodeObjectInfo', output))

@@ -58,6 +58,10 @@ struct ShaderGlobals {
   Vec3 object_normal{0, 0, 1};
   float bary_u = 0, bary_v = 0;  ///< the triangle's barycentrics (Cycles' sd->u, sd->v); Parametric is (1-u-v, u)
   Vec3 dbary_dx, dbary_dy;       ///< change of (bary_u, bary_v, 0) for Bump's two offsets (Cycles' du, dv)
+  /// Geometry's Random Per Island, as Cycles' sync makes it per triangle: the mesh's
+  /// vertices joined along its edges into islands (Cycles' DisjointSet, union by rank, in
+  /// edge order); hash_uint_to_float(the island's root vertex) (util/hash.h).
+  float random_per_island = 0;
   /// The triangle's vertices in world space (Wireframe: the distance to its edges).
   std::array<Vec3, 3> triangle{};
   bool backfacing = false;       ///< the viewer sees the face's back (N and Ng already flipped)

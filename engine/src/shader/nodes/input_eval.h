@@ -100,7 +100,7 @@ inline Vec3 geometry(GeometryOutput output, const ShaderGlobals& g) {
     case GeometryOutput::Parametric: return {1.0f - g.bary_u - g.bary_v, g.bary_u, 0.0f};
     case GeometryOutput::Backfacing: return Vec3(g.backfacing ? 1.0f : 0.0f, 0, 0);
     case GeometryOutput::Pointiness: return Vec3(0.5f, 0, 0);  // no pointiness attribute: flat
-    case GeometryOutput::RandomPerIsland: return Vec3(0.0f);
+    case GeometryOutput::RandomPerIsland: return Vec3(g.random_per_island, 0, 0);
   }
   return Vec3(0.0f);
 }

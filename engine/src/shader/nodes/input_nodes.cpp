@@ -78,7 +78,6 @@ void compile_geometry(NodeCompiler& c) {
                       {"Random Per Island", G::RandomPerIsland}});
   c.needs().generated = true;
   if (output_linked(c, "Pointiness")) c.warn("Pointiness is not supported yet; using 0.5 (flat)");
-  if (output_linked(c, "Random Per Island")) c.warn("Random Per Island is not supported yet; using 0");
 }
 
 void compile_object_info(NodeCompiler& c) {
