@@ -1,7 +1,8 @@
 // Input and vector nodes where Cycles' bake of a plane seen by a camera cannot show
 // them: Light Path on other rays than a camera ray, the radial tangent about X and Y
-// (along a plane's normal), Fresnel on a back face, and Bump's moves of the point kept
-// by dead-code removal and undone after the height is read.
+// (along a plane's normal), Fresnel, Layer Weight and Normal Map on a back face, Bump's
+// moves of the point kept by dead-code removal and undone after the height is read, and
+// a constant height.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -129,6 +130,33 @@ TEST(FresnelNode, ABackFaceInvertsTheIor) {
   ShaderGlobals back = front;
   back.backfacing = true;
   EXPECT_LT(run(p, front).x, 0.2f);
+  EXPECT_EQ(run(p, back).x, 1.0f);
+}
+
+TEST(NormalMapNode, ABackFaceFlipsTheMappedNormal) {
+  ShaderGraphDesc graph;
+  graph.nodes.push_back(node("ShaderNodeNormalMap",
+                             {socket("Strength", SocketType::Float, 1), socket("Color", SocketType::Color, 0.9f, 0.5f, 0.5f)},
+                             {socket("Normal", SocketType::Vector)}));
+  graph.nodes[0].strings["space"] = "WORLD";
+  const ShaderProgram p = emitting(graph, 0, "Normal");
+  ShaderGlobals g;
+  EXPECT_EQ(run(p, g), Vec3(1, 0, 0));  // (2 colour - 1) normalized
+  g.backfacing = true;
+  EXPECT_EQ(run(p, g), Vec3(-1, 0, 0));
+}
+
+TEST(LayerWeightNode, ABackFaceInvertsTheFresnelIor) {
+  ShaderGraphDesc graph;
+  graph.nodes.push_back(node("ShaderNodeLayerWeight", {socket("Blend", SocketType::Float, 0.6f)},
+                             {socket("Fresnel", SocketType::Float)}));
+  const ShaderProgram p = emitting(graph, 0, "Fresnel");
+  ShaderGlobals front;
+  front.I = normalize(Vec3(0.8f, 0, 0.6f));
+  ShaderGlobals back = front;
+  back.backfacing = true;
+  // Front: eta = 1 / (1 - blend) = 2.5, partial reflection; back: 0.4, total reflection.
+  EXPECT_LT(run(p, front).x, 0.5f);
   EXPECT_EQ(run(p, back).x, 1.0f);
 }
 
