@@ -1,5 +1,6 @@
 // Vector nodes: Mapping, Vector Rotate, Vector Transform, Normal, Normal Map, Bump (and Bump's offsets of the point), Displacement, Vector Displacement: their instructions, from the nodes' settings and inputs.
 #include "../graph_compiler.h"
+#include <limits>
 #include <tuple>
 
 #include "displacement_bump.h"
@@ -102,7 +103,8 @@ class BumpContexts {
  public:
   BumpContexts(GraphCompiler& gc, int node)
       : gc_(gc), outer_(gc.bump_context()), per_level_(3 * int(gc.graph().nodes.size()) + 1), node_(node) {}
-  bool too_deep() const { return outer_ > (1 << 24) / per_level_; }
+  /// Whether the contexts' numbers would overflow (Bumps nested several deep).
+  bool too_deep() const { return outer_ >= (std::numeric_limits<int>::max() - per_level_) / per_level_; }
   /// 0: dx, 1: dy, 2: the displacement's centre.
   int context(int which) const { return outer_ * per_level_ + 3 * node_ + 1 + which; }
 
