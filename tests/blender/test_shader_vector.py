@@ -185,6 +185,29 @@ def bump(source, strength, distance, invert=False, normal=False):
     return build
 
 
+def bump_of_a_bump(with_normal):
+    """A Bump whose height is another Bump's normal (its x) plus sin(4 y + x) of the
+    object coordinates: Cycles gives the inner Bump its centre's value at the outer's
+    offsets."""
+    def build(nodes, links):
+        sep = nodes.new('ShaderNodeSeparateXYZ')
+        links.new(bump("UV", 1.0, 1.0)(nodes, links), sep.inputs[0])
+        add = nodes.new('ShaderNodeMath')
+        add.operation = 'ADD'
+        links.new(sep.outputs[0], add.inputs[0])
+        links.new(height(nodes, links, "Object"), add.inputs[1])
+        outer = nodes.new('ShaderNodeBump')
+        outer.inputs["Distance"].default_value = 0.5
+        links.new(add.outputs[0], outer.inputs["Height"])
+        if with_normal:
+            nm = nodes.new('ShaderNodeNormalMap')
+            nm.space = 'WORLD'
+            links.new(uv_colour(nodes, links, 0.9), nm.inputs["Color"])
+            links.new(nm.outputs[0], outer.inputs["Normal"])
+        return outer.outputs[0]
+    return build
+
+
 def displacement_node(space, nodes, links):
     d = nodes.new('ShaderNodeDisplacement')
     d.space = space
@@ -252,6 +275,8 @@ def main():
         bench.check(f"Bump {source} strength {strength} distance {distance}"
                     f"{' inverted' if invert else ''}{' with a normal' if normal else ''}",
                     bump(source, strength, distance, invert, normal))
+    bench.check("Bump of a Bump", bump_of_a_bump(False))
+    bench.check("Bump of a Bump with a normal", bump_of_a_bump(True))
     for space in ('OBJECT', 'WORLD'):
         bench.check(f"Displacement {space}", lambda nodes, links, space=space: displacement_node(space, nodes, links))
         bench.check(f"material Displacement {space}: the normal", displaced(displacement_node, space))

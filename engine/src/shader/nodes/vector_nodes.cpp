@@ -107,6 +107,16 @@ class BumpContexts {
   bool too_deep() const { return outer_ >= (std::numeric_limits<int>::max() - per_level_) / per_level_; }
   /// 0: dx, 1: dy, 2: the displacement's centre.
   int context(int which) const { return outer_ * per_level_ + 3 * node_ + 1 + which; }
+  /// Where the centre of the offset `context` is evaluated: the enclosing context of a
+  /// Bump, the displacement's own centre; -1 when `context` is no offset.
+  static int centre_of(const GraphCompiler& gc, int context) {
+    if (context <= 0) return -1;
+    const int per_level = 3 * int(gc.graph().nodes.size()) + 1;
+    const int outer = context / per_level, rest = context % per_level - 1;
+    const int owner = rest / 3, which = rest % 3;
+    if (which == 2) return -1;
+    return owner == gc.graph().output ? outer * per_level + 3 * owner + 3 : outer;
+  }
 
   /// `input` of the node (id) compiled at the point moved by offset `which`, between a
   /// BumpEnter and a BumpLeave; returns the height and BumpLeave's token.
@@ -129,6 +139,15 @@ class BumpContexts {
   int outer_, per_level_, node_;
 };
 
+/// The Normal input, or the shading normal where it is not linked.
+ShaderReg normal_or_shading_normal(NodeCompiler& c) {
+  if (c.linked("Normal")) return c.in_vector("Normal");
+  ShaderInstruction normal;
+  normal.op = ShaderOp::Geometry;
+  normal.mode = std::uint8_t(GeometryOutput::Normal);
+  return c.emit(normal, 1, true)[0];
+}
+
 /// Bump: the Height input compiled three times, as Cycles does: at the point and, in
 /// contexts of their own, with the point moved by its dx and dy offsets (BumpEnter ..
 /// BumpLeave around each). Bump reads the tokens BumpLeave writes, so dead-code
@@ -137,21 +156,24 @@ void compile_bump(NodeCompiler& c, int node) {
   ShaderInstruction ins;
   ins.op = ShaderOp::Bump;
   ins.mode = c.number("invert") != 0 ? 1 : 0;
+  GraphCompiler& gc = c.compiler();
+  if (const int centre = BumpContexts::centre_of(gc, gc.bump_context()); centre >= 0) {
+    // A Bump inside another's offset: Cycles gives it the value it has at the centre.
+    const int offset = gc.bump_context();
+    gc.set_bump_context(centre);
+    const Value at_centre = gc.output(node, "Normal");
+    gc.set_bump_context(offset);
+    c.out("Normal", at_centre.reg);
+    return;
+  }
   ins.in[0] = c.in_float("Height");
-  if (c.compiler().is_constant(ins.in[0])) {
+  if (gc.is_constant(ins.in[0])) {
     // A constant height: Cycles' constant folding makes the output the Normal input.
-    if (c.linked("Normal")) {
-      c.out("Normal", c.in_vector("Normal"));
-    } else {
-      ShaderInstruction normal;
-      normal.op = ShaderOp::Geometry;
-      normal.mode = std::uint8_t(GeometryOutput::Normal);
-      c.out("Normal", c.emit(normal, 1, true)[0]);
-    }
+    c.out("Normal", normal_or_shading_normal(c));
     return;
   }
   ins.in[1] = ins.in[2] = ins.in[0];
-  BumpContexts contexts(c.compiler(), node);
+  BumpContexts contexts(gc, node);
   if (contexts.too_deep()) {
     c.warn("Bump nodes nested too deep; the inner ones are flat");
   } else {
