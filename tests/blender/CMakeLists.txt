@@ -48,7 +48,9 @@ set(strata_blender_tests
   leaf_cards 300
   shader_math 300
   shader_programs 300
-  shader_color 300)
+  shader_color 300
+  shader_vector 90
+  shader_input 90)
 
 while(strata_blender_tests)
   list(POP_FRONT strata_blender_tests name timeout)

@@ -114,14 +114,19 @@ def _make_orthonormals(n):
 
 def _coordinate_material(output):
     def build(nodes, links):
-        if output == "UV":
-            return nodes.new('ShaderNodeTexCoord').outputs["UV"]
+        if output in ("UV", "Generated"):
+            return nodes.new('ShaderNodeTexCoord').outputs[output]
         return nodes.new('ShaderNodeNewGeometry').outputs["Position"]
     return material_from(build, name="OracleCoordinates")
 
 
 def points(obj, resolution=RESOLUTION, view_from_camera=False):
-    """The shading points of the bake's texels as evaluate_shader takes them."""
+    """The shading points of the bake's texels as evaluate_shader takes them: the baked
+    UV, position and generated coordinates, the plane's normals, the direction to the
+    viewer (the camera's, nudged as Cycles' bake nudges it, with view_from_camera), the
+    differentials of Bump's offsets, the UV map's tangent, the barycentrics and the
+    triangle (and its Random Per Island), the
+    object's colour, indices and random number, and the scene camera's projection."""
     m = np.array(obj.matrix_world, dtype=np.float64)
     n = resolution
     uv_baked = bake(obj, _coordinate_material("UV"), resolution).astype(np.float64)
@@ -144,10 +149,11 @@ def points(obj, resolution=RESOLUTION, view_from_camera=False):
         I = D
     else:
         I = N.copy()
-    # Cycles' bake differentials: a texel step in u and v on the surface, compacted.
+    # Cycles' bake differentials: half a texel step in u and v on the surface (Blender's
+    # bake rasteriser gives du/dx as 0.5 / the UV triangle's doubled area), compacted.
     dpdu = m[:3, :3] @ np.array([2.0 / n, 0, 0])
     dpdv = m[:3, :3] @ np.array([0, 2.0 / n, 0])
-    dP = 0.5 * (np.linalg.norm(dpdu) + np.linalg.norm(dpdv))
+    dP = 0.25 * (np.linalg.norm(dpdu) + np.linalg.norm(dpdv))
     a, b = _make_orthonormals(nrm)
     inv = np.linalg.inv(m[:3, :3])
     duv_dx = (inv @ (a * dP))[:2] / 2.0
@@ -156,9 +162,43 @@ def points(obj, resolution=RESOLUTION, view_from_camera=False):
     loc = np.array(mesh.texspace_location)
     size = np.array(mesh.texspace_size)
     size = np.where(size == 0.0, 1.0, size)
-    generated = (local - loc) / (2.0 * size) + 0.5
+    # Generated as Cycles interpolates it (Bump's finite differences of a height over
+    # it would magnify the rounding of one computed from the baked position).
+    generated = bake(obj, _coordinate_material("Generated"), resolution).astype(np.float64)
+    # Generated coordinates and the barycentrics move with P by Bump's offsets.
+    generated_dx = (inv @ (a * dP)) / (2.0 * size)
+    generated_dy = (inv @ (b * dP)) / (2.0 * size)
+    # The UV map's MikkTSpace tangent in object space (one for the whole plane).
+    tangent, sign = np.zeros(3), 1.0
+    if mesh.uv_layers:
+        mesh.calc_tangents()
+        tangent = np.array(mesh.loops[0].tangent, dtype=np.float64)
+        sign = float(mesh.loops[0].bitangent_sign)
+    object_normal = m[:3, :3].T @ nrm
+    object_normal /= np.linalg.norm(object_normal)
+    bary_u, bary_v, dbary_dx, dbary_dy, corners, tri_index = _barycentrics(obj, local, inv @ (a * dP),
+                                                                           inv @ (b * dP))
+    triangle = corners @ m[:3, :3].T + m[:3, 3]
     f = np.float32
-    return {
+    extra = {
+        "generated_dx": np.tile(generated_dx, (count, 1)).astype(f),
+        "generated_dy": np.tile(generated_dy, (count, 1)).astype(f),
+        "uv_tangent": np.tile(tangent, (count, 1)).astype(f), "tangent_sign": np.full(count, sign, dtype=f),
+        "object_normal": np.tile(object_normal, (count, 1)).astype(f),
+        "bary_u": bary_u.astype(f), "bary_v": bary_v.astype(f),
+        "dbary_dx": dbary_dx.astype(f), "dbary_dy": dbary_dy.astype(f),
+        "triangle": triangle.reshape(count, 9).astype(f),
+        "random_per_island": np.array(random_per_island(mesh), dtype=f)[tri_index],
+        "object_color": np.tile(np.array(obj.color[:3]), (count, 1)).astype(f),
+        "object_alpha": np.full(count, obj.color[3], dtype=f),
+        "object_index": np.full(count, obj.pass_index, dtype=f),
+        "material_index": np.full(count, obj.active_material.pass_index if obj.active_material else 0, dtype=f),
+        "object_random": np.full(count, object_random(obj), dtype=f),
+    }
+    camera = bpy.context.scene.camera
+    if camera is not None:
+        extra["world_to_ndc"] = np.tile(world_to_ndc(camera).reshape(16), (count, 1)).astype(f)
+    return {**extra,
         "P": world.astype(f), "N": N.astype(f), "Ng": N.astype(f), "I": I.astype(f),
         "uv": uv_baked.astype(f),
         "duv_dx": np.tile([duv_dx[0], duv_dx[1], 0.0], (count, 1)).astype(f),
@@ -168,6 +208,121 @@ def points(obj, resolution=RESOLUTION, view_from_camera=False):
         "object_location": np.tile(m[:3, 3], (count, 1)).astype(f),
         "dP": np.full(count, dP, dtype=f), "ray_length": np.full(count, 1.0, dtype=f),
     }
+
+
+def _hash_uint2(kx, ky):
+    """Cycles' hash_uint2 (Jenkins' lookup3 final mix), in 32-bit arithmetic."""
+    mask = 0xFFFFFFFF
+
+    def rot(x, k):
+        return ((x << k) | (x >> (32 - k))) & mask
+    a = b = c = (0xdeadbeef + (2 << 2) + 13) & mask
+    a = (a + kx) & mask
+    b = (b + ky) & mask
+    for x, y, k in (("c", "b", 14), ("a", "c", 11), ("b", "a", 25), ("c", "b", 16), ("a", "c", 4),
+                    ("b", "a", 14), ("c", "b", 24)):
+        v = {"a": a, "b": b, "c": c}
+        v[x] = ((v[x] ^ v[y]) - rot(v[y], k)) & mask
+        a, b, c = v["a"], v["b"], v["c"]
+    return c
+
+
+def _hash_uint(kx):
+    """Cycles' hash_uint (lookup3 with one word)."""
+    mask = 0xFFFFFFFF
+
+    def rot(x, k):
+        return ((x << k) | (x >> (32 - k))) & mask
+    a = b = c = (0xdeadbeef + (1 << 2) + 13) & mask
+    a = (a + kx) & mask
+    for x, y, k in (("c", "b", 14), ("a", "c", 11), ("b", "a", 25), ("c", "b", 16), ("a", "c", 4),
+                    ("b", "a", 14), ("c", "b", 24)):
+        v = {"a": a, "b": b, "c": c}
+        v[x] = ((v[x] ^ v[y]) - rot(v[y], k)) & mask
+        a, b, c = v["a"], v["b"], v["c"]
+    return c
+
+
+def random_per_island(mesh):
+    """Geometry's Random Per Island per loop triangle, as Cycles' sync computes it: the
+    vertices joined along the edges (a disjoint set, union by rank), the hash of each
+    triangle's first vertex's root."""
+    parents = list(range(len(mesh.vertices)))
+    ranks = [0] * len(parents)
+
+    def find(x):
+        while parents[x] != x:
+            x = parents[x]
+        return x
+    for e in mesh.edges:
+        x, y = find(e.vertices[0]), find(e.vertices[1])
+        if x == y:
+            continue
+        if ranks[x] < ranks[y]:
+            x, y = y, x
+        parents[y] = x
+        if ranks[x] == ranks[y]:
+            ranks[x] += 1
+    return [np.float32(np.float32(_hash_uint(find(t.vertices[0]))) * np.float32(1.0 / 0xFFFFFFFF))
+            for t in mesh.loop_triangles]
+
+
+def object_random(obj):
+    """Object Info's Random of an object that is no instance, as Cycles' sync makes it:
+    hash_uint2(hash_string(name), 0) over 2^32 - 1."""
+    h = 0
+    for ch in obj.name.encode():
+        h = (h * 37 + ch) & 0xFFFFFFFF
+    return np.float32(np.float32(_hash_uint2(h, 0)) * np.float32(1.0 / 0xFFFFFFFF))
+
+
+def world_to_ndc(camera):
+    """Cycles' worldtondc of a perspective camera with the sensor fit AUTO and no shift:
+    camera space looks along +z (Blender's camera with z negated); x_ndc = 0.5 + x / z
+    lens / sensor for a wide frame (the sensor spans the width), y_ndc alike."""
+    scene = bpy.context.scene
+    cam = camera.data
+    width = scene.render.resolution_x * scene.render.pixel_aspect_x
+    height = scene.render.resolution_y * scene.render.pixel_aspect_y
+    to_world = np.array(camera.matrix_world, dtype=np.float64) @ np.diag([1.0, 1.0, -1.0, 1.0])
+    to_camera = np.linalg.inv(to_world)
+    sensor = cam.sensor_width
+    if width >= height:
+        kx, ky = cam.lens / sensor, cam.lens / sensor * width / height
+    else:
+        kx, ky = cam.lens / sensor * height / width, cam.lens / sensor
+    projection = np.array([[kx, 0, 0.5, 0], [0, ky, 0.5, 0], [0, 0, 0, 0], [0, 0, 1, 0]])
+    return projection @ to_camera
+
+
+def _barycentrics(obj, local, d_local_x, d_local_y):
+    """Cycles' (u, v) of each point in its triangle of the plane (P = u p1 + v p2 +
+    (1 - u - v) p0 of Blender's loop triangle (p0, p1, p2)), their changes for the two
+    offsets, the triangle's vertices (object space) and its index."""
+    mesh = obj.data
+    mesh.calc_loop_triangles()
+    count = len(local)
+    bu = np.zeros(count)
+    bv = np.zeros(count)
+    corners = np.zeros((count, 3, 3))
+    index = np.zeros(count, dtype=np.int64)
+    dx = np.zeros((count, 3))
+    dy = np.zeros((count, 3))
+    best = np.full(count, -np.inf)
+    for tri in mesh.loop_triangles:
+        p = [np.array(mesh.vertices[i].co, dtype=np.float64) for i in tri.vertices]
+        e1, e2 = p[1] - p[0], p[2] - p[0]
+        basis = np.linalg.pinv(np.stack([e1, e2], axis=1))  # (2, 3): local offset -> (u, v)
+        uv = (local - p[0]) @ basis.T
+        inside = np.minimum(np.minimum(uv[:, 0], uv[:, 1]), 1.0 - uv[:, 0] - uv[:, 1])
+        take = inside > best
+        best[take] = inside[take]
+        bu[take], bv[take] = uv[take, 0], uv[take, 1]
+        dx[take, :2] = basis @ d_local_x
+        dy[take, :2] = basis @ d_local_y
+        corners[take] = np.stack(p)
+        index[take] = tri.index
+    return bu, bv, dx, dy, corners, index
 
 
 def _rows(matrix):
