@@ -166,8 +166,11 @@ RenderScene::RenderScene(const SceneDesc& desc, const FilmDesc& film, const Rend
              settings.watertight_intersection ? TriangleTest::Watertight : TriangleTest::Embree) {
   if (!is_finite(background_) || background_.x < 0 || background_.y < 0 || background_.z < 0)
     throw Error("world: the background colour must be finite and not negative");
-  camera_to_world_ = Affine::from(Affined::from_matrix(desc.camera.camera_to_world));
-  world_to_camera_ = Affine::from(Affined::from_matrix(desc.camera.camera_to_world).inverse());
+  // Cycles' camera space looks along +z: Blender's camera matrix with its z axis negated.
+  Affined camera = Affined::from_matrix(desc.camera.camera_to_world);
+  for (int row = 0; row < 3; ++row) camera.m[4 * row + 2] = -camera.m[4 * row + 2];
+  camera_to_world_ = Affine::from(camera);
+  world_to_camera_ = Affine::from(camera.inverse());
   add_materials(desc, warnings);
   add_meshes_and_textures(desc, settings, warnings);
   std::vector<EmissiveTriangle> emitters = add_instances(desc);

@@ -235,6 +235,13 @@ SurfacePoint make_surface_point(const RenderScene& scene, const Ray& ray, const 
 
 namespace {
 
+/// The transpose of `a`'s 3x3 part times `n` (a world normal taken to object space).
+Vec3 transposed_times(const Affine& a, const Vec3& n) {
+  const auto& m = a.m;
+  return {m[0] * n.x + m[4] * n.y + m[8] * n.z, m[1] * n.x + m[5] * n.y + m[9] * n.z,
+          m[2] * n.x + m[6] * n.y + m[10] * n.z};
+}
+
 /// Cycles' make_orthonormals: the directions its compact differentials (dP) stand for.
 void cycles_orthonormals(const Vec3& n, Vec3& a, Vec3& b) {
   a = n.x != n.y || n.x != n.z ? Vec3(n.z - n.y, n.x - n.z, n.y - n.x) : Vec3(n.z - n.y, n.x + n.z, -n.y - n.x);
@@ -250,17 +257,40 @@ Vec3 unfaced_smooth_normal(const HitTriangle& h, const SurfacePoint& sp) {
   return tmp.ns;
 }
 
+/// The change of a world point's barycentrics (Cycles' order: the weights of vertices
+/// 0 and 1) and generated coordinates for an offset d in the triangle's plane.
+void offset_changes(const HitTriangle& h, const WorldTriangle& t, const Vec3& d, Vec3& dbary, Vec3& dgenerated) {
+  constexpr float kCorners[6] = {0, 0, 1, 0, 0, 1};
+  const UvFootprint b = uv_footprint(t.e1, t.e2, kCorners, PixelFootprint{d, Vec3(0.0f)});
+  dbary = Vec3(-(b.du_dx + b.dv_dx), b.du_dx, 0.0f);
+  dgenerated = h.inst.world_to_object.vector(d) * h.mesh.generated_scale;
+}
+
+/// dP as Cycles' compact differential, and what Bump's two offsets along
+/// make_orthonormals(Ng) change: the UV, barycentrics and generated coordinates.
 void add_differentials(const RenderScene& scene, const HitTriangle& h, const WorldTriangle& t, ShaderGlobals& g) {
   const PixelFootprint f = scene.camera().pixel_footprint(t.p0 + t.e1 * h.u + t.e2 * h.v, t.n_face);
   const float dp = 0.5f * (length(f.dp_dx) + length(f.dp_dy));
   g.dP = std::isfinite(dp) ? dp : 0.0f;
-  if (h.mesh.corner_uvs.empty()) return;
   Vec3 a, b;
   cycles_orthonormals(g.Ng, a, b);
+  offset_changes(h, t, a * g.dP, g.dbary_dx, g.generated_dx);
+  offset_changes(h, t, b * g.dP, g.dbary_dy, g.generated_dy);
+  if (h.mesh.corner_uvs.empty()) return;
   const UvFootprint uv = uv_footprint(t.e1, t.e2, &h.mesh.corner_uvs[6 * std::size_t(h.primitive)],
                                       PixelFootprint{a * g.dP, b * g.dP});
   g.duv_dx = Vec3(uv.du_dx, uv.dv_dx, 0.0f);
   g.duv_dy = Vec3(uv.du_dy, uv.dv_dy, 0.0f);
+}
+
+/// The UV map's MikkTSpace tangent in object space, interpolated, and its sign.
+void add_uv_tangent(const HitTriangle& h, ShaderGlobals& g) {
+  const RenderMesh& mesh = h.mesh;
+  if (mesh.corner_tangents.empty()) return;
+  const std::uint32_t* t = &mesh.corner_tangents[3 * std::size_t(h.primitive)];
+  g.uv_tangent = h.interpolate(unpack_unit_vector(t[0]), unpack_unit_vector(t[1]), unpack_unit_vector(t[2]));
+  const int k = h.w >= h.u && h.w >= h.v ? 0 : h.u >= h.v ? 1 : 2;
+  g.tangent_sign = (mesh.tangent_signs[h.primitive] >> k) & 1u ? -1.0f : 1.0f;
 }
 
 void add_object_info(const RenderInstance& inst, const SurfacePoint& sp, ShaderGlobals& g) {
@@ -289,8 +319,8 @@ ShaderGlobals shader_globals_at(const RenderScene& scene, const Ray& ray, const 
   g.interpolated_normal = unfaced_smooth_normal(h, sp);
   g.N = sp.front_face ? g.interpolated_normal : -g.interpolated_normal;
   g.uv = Vec3(sp.u, sp.v, 0.0f);
-  g.bary_u = hit.u;
-  g.bary_v = hit.v;
+  g.bary_u = h.w;  // Cycles' barycentrics: the weights of vertices 0 and 1
+  g.bary_v = h.u;
   g.backfacing = !sp.front_face;
   g.ray_length = hit.t;
   add_differentials(scene, h, t, g);
@@ -298,6 +328,12 @@ ShaderGlobals shader_globals_at(const RenderScene& scene, const Ray& ray, const 
   g.world_to_camera = scene.world_to_camera();
   g.camera_to_world = scene.camera_to_world();
   g.object_position = inst.world_to_object.point(g.P);
+  const Vec3 n_object = interpolate_normal(h, placed);
+  g.object_normal = mesh.corner_normals.empty() ? normalize(transposed_times(inst.object_to_world, sp.front_face ? sp.ng : -sp.ng))
+                                                : n_object;
+  add_uv_tangent(h, g);
+  const Vec3 offset(scene.world_offset());
+  g.triangle = {t.p0 + offset, t.p0 + t.e1 + offset, t.p0 + t.e2 + offset};
   if (mesh.has_generated) {
     const Vec3 p = h.interpolate(mesh.positions[h.tri[0]], mesh.positions[h.tri[1]], mesh.positions[h.tri[2]]);
     g.generated = (p + mesh.generated_offset) * mesh.generated_scale + Vec3(0.5f);

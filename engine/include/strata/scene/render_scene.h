@@ -68,8 +68,8 @@ class RenderScene {
   const Camera& camera() const { return camera_; }
   /// Camera-relative world positions are absolute ones minus this.
   const Vec3d& world_offset() const { return world_offset_; }
-  /// The camera object's transforms in absolute world space, as Blender's matrix is
-  /// (looking down its -Z): what shading programs' Camera coordinates start from.
+  /// Cycles' camera space in absolute world space (x right, y up, z forward): shading
+  /// programs' Camera coordinates.
   const Affine& world_to_camera() const { return world_to_camera_; }
   const Affine& camera_to_world() const { return camera_to_world_; }
   /// What texture lookups scale the camera's pixel footprint by: pbrt-v4's
