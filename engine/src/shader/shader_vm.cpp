@@ -109,7 +109,8 @@ void run_instruction(const ShaderInstruction& ins, const float* data, ShaderGlob
     case ShaderOp::TexBrick:
     case ShaderOp::TexChecker:
     case ShaderOp::TexGradient:
-    case ShaderOp::TexWhiteNoise: shader::run_texture_op(ins, data, g, r); break;
+    case ShaderOp::TexWhiteNoise:
+    case ShaderOp::TexMapping: shader::run_texture_op(ins, data, g, r); break;
   }
 }
 

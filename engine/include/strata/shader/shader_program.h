@@ -30,6 +30,7 @@ enum class ShaderOp : std::uint16_t {
   Mapping, VectorRotate, VectorTransform, Normal, NormalMap, Bump,
   // Texture
   TexImage, TexNoise, TexVoronoi, TexMusgrave, TexWave, TexMagic, TexBrick, TexChecker, TexGradient, TexWhiteNoise,
+  TexMapping,  // a procedural texture's own mapping of its vector
 };
 
 inline constexpr int kMaxInstructionInputs = 10;
