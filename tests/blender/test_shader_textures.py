@@ -23,6 +23,7 @@ class Checks:
     def __init__(self):
         self.failures = so.Failures()
         self.lowest = {}  # node -> (checks, lowest fraction of points agreeing)
+        self.exact = {}  # node -> sum over its checks of the fraction of points equal to the bit
 
     def compare(self, node, what, build):
         cycles, strata, warnings = so.compare_node(build)
@@ -32,11 +33,12 @@ class Checks:
         fraction = float(ok.all(axis=1).mean())
         count, low = self.lowest.get(node, (0, 1.0))
         self.lowest[node] = (count + 1, min(low, fraction))
+        self.exact[node] = self.exact.get(node, 0.0) + float((cycles == strata).all(axis=1).mean())
 
     def finish(self):
         for node, (count, low) in self.lowest.items():
-            print(f"SUMMARY {node}: {count} checks, lowest agreement {100 * low:.2f} % of 10 000 points",
-                  flush=True)
+            print(f"SUMMARY {node}: {count} checks, lowest agreement {100 * low:.2f} % of 10 000 points, "
+                  f"{100 * self.exact[node] / count:.1f} % of all points equal to the bit", flush=True)
         self.failures.finish()
 
 

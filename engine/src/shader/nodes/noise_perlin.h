@@ -1,6 +1,11 @@
 // Perlin's improved gradient noise in 1 to 4 dimensions, with Cycles' gradients, hashes
 // and output scales (signed noise over about [-1, 1], unsigned over [0, 1]), and the
 // fractal sum of octaves the Noise and Wave textures use.
+//
+// Cycles' CPU kernel rounds some of these multiply-adds once (its vector code's
+// explicit fused multiply-adds, and those its compiler fuses); std::fma rounds the same
+// ones once here, so that the values agree with Cycles' to the bit, which the highest
+// octaves (up to 2^15 times the coordinate) and the distortion need.
 #pragma once
 
 #include <algorithm>
@@ -14,9 +19,13 @@ namespace strata::shader {
 
 namespace perlin {
 
-inline float fade(float t) { return t * t * t * (t * (t * 6.0f - 15.0f) + 10.0f); }
+/// 6t^5 - 15t^4 + 10t^3, as Cycles' scalar code (1D) rounds it.
+inline float fade(float t) { return t * t * t * std::fma(t, std::fma(t, 6.0f, -15.0f), 10.0f); }
+/// The same, as Cycles' vector code (2D to 4D) rounds it.
+inline float fade_simd(float t) { return (t * t) * (t * std::fma(t, std::fma(t, 6.0f, -15.0f), 10.0f)); }
 inline float negate_if(float value, std::uint32_t condition) { return condition != 0 ? -value : value; }
-inline float lerp(float a, float b, float t) { return (1.0f - t) * a + t * b; }
+/// (1 - t) a + t b, as Cycles' vector code rounds it.
+inline float lerp(float a, float b, float t) { return std::fma(t, b, (1.0f - t) * a); }
 
 /// x - floor(x), and floor(x) as an integer.
 inline float floorfrac(float x, int& i) {
@@ -67,12 +76,13 @@ inline float noise(const Point1& p) {
 inline float noise(const Point2& p) {
   int X, Y;
   const float fx = floorfrac(p[0], X), fy = floorfrac(p[1], Y);
-  const float u = fade(fx), v = fade(fy);
+  const float u = fade_simd(fx), v = fade_simd(fy);
   const auto g = [&](int i, int j) { return grad2(hash_uint2(u32(X + i), u32(Y + j)), fx - float(i), fy - float(j)); };
   return lerp(lerp(g(0, 0), g(1, 0), u), lerp(g(0, 1), g(1, 1), u), v);
 }
 
-/// The corners' gradients trilinearly mixed at (u, v, w), corner (i, j, k) from `g`.
+/// The corners' gradients trilinearly mixed at (u, v, w), corner (i, j, k) from `g`:
+/// along x first, then y, then z, as Cycles' vector code mixes.
 template <typename Gradient>
 inline float tri_mix(const Gradient& g, float u, float v, float w) {
   const float z0 = lerp(lerp(g(0, 0, 0), g(1, 0, 0), u), lerp(g(0, 1, 0), g(1, 1, 0), u), v);
@@ -86,22 +96,22 @@ inline float noise(const Point3& p) {
   const auto g = [&](int i, int j, int k) {
     return grad3(hash_uint3(u32(X + i), u32(Y + j), u32(Z + k)), fx - float(i), fy - float(j), fz - float(k));
   };
-  return tri_mix(g, fade(fx), fade(fy), fade(fz));
+  return tri_mix(g, fade_simd(fx), fade_simd(fy), fade_simd(fz));
 }
 
 inline float noise(const Point4& p) {
   int X, Y, Z, W;
   const float fx = floorfrac(p[0], X), fy = floorfrac(p[1], Y), fz = floorfrac(p[2], Z), fw = floorfrac(p[3], W);
-  const float u = fade(fx), v = fade(fy), t = fade(fz), s = fade(fw);
-  const auto at_w = [&](int l) {
-    const auto g = [&](int i, int j, int k) {
+  const float s = fade_simd(fw);
+  // Cycles' vectorised 4D noise mixes along w first, then along x, y and z.
+  const auto g = [&](int i, int j, int k) {
+    const auto at = [&](int l) {
       return grad4(hash_uint4(u32(X + i), u32(Y + j), u32(Z + k), u32(W + l)), fx - float(i), fy - float(j),
                    fz - float(k), fw - float(l));
     };
-    return tri_mix(g, u, v, t);
+    return lerp(at(0), at(1), s);
   };
-  const float a = at_w(0), b = at_w(1);
-  return a + s * (b - a);
+  return tri_mix(g, fade_simd(fx), fade_simd(fy), fade_simd(fz));
 }
 
 /// Cycles' (the OSL developers') factors that bring each dimension's noise to about [-1, 1].
@@ -117,10 +127,11 @@ inline float snoise(const Point<N>& p) {
   return perlin::kScale<N> * (std::isfinite(r) ? r : 0.0f);
 }
 
-/// Unsigned noise, about [0, 1].
+/// Unsigned noise, about [0, 1] (fused where Cycles' compiled code fuses it).
 template <int N>
 inline float unoise(const Point<N>& p) {
-  return 0.5f * snoise<N>(p) + 0.5f;
+  if constexpr (N == 2 || N == 3) return std::fma(0.5f, snoise<N>(p), 0.5f);
+  else return 0.5f * snoise<N>(p) + 0.5f;
 }
 
 /// Octaves of unsigned noise at doubling frequencies, each `roughness` times the last's
@@ -132,15 +143,15 @@ inline float fractal_noise(const Point<N>& p, float octaves, float roughness) {
   const float rough = std::clamp(roughness, 0.0f, 1.0f);
   const int n = int(octaves);
   for (int i = 0; i <= n; ++i) {
-    sum += unoise<N>(p * fscale) * amp;
+    sum = std::fma(unoise<N>(p * fscale), amp, sum);
     maxamp += amp;
     amp *= rough;
     fscale *= 2.0f;
   }
   const float rmd = octaves - std::floor(octaves);
   if (rmd == 0.0f) return sum / maxamp;
-  const float sum2 = (sum + unoise<N>(p * fscale) * amp) / (maxamp + amp);
-  return (1.0f - rmd) * (sum / maxamp) + rmd * sum2;
+  const float sum2 = std::fma(unoise<N>(p * fscale), amp, sum) / (maxamp + amp);
+  return std::fma(1.0f - rmd, sum / maxamp, rmd * sum2);
 }
 
 }  // namespace strata::shader

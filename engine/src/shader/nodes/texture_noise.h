@@ -3,6 +3,8 @@
 // as Cycles computes it.
 #pragma once
 
+#include <cmath>
+
 #include "hash.h"
 #include "noise_perlin.h"
 
@@ -14,7 +16,7 @@ template <int N>
 inline Point<N> random_offset(float seed) {
   Point<N> o;
   if constexpr (N == 1) {
-    o[0] = 100.0f + hash_to_float(Point1{seed}) * 100.0f;
+    o[0] = std::fma(hash_to_float(Point1{seed}), 100.0f, 100.0f);  // rounded once, as in Cycles
   } else {
     for (int i = 0; i < N; ++i) o[i] = 100.0f + hash_to_float(Point2{seed, float(i)}) * 100.0f;
   }
@@ -30,8 +32,9 @@ template <int N>
 inline NoiseResult noise_texture(Point<N> p, float detail, float roughness, float distortion, bool color) {
   if (distortion != 0.0f) {
     Point<N> d;
-    for (int i = 0; i < N; ++i) d[i] = snoise<N>(p + random_offset<N>(float(i))) * distortion;
-    p = p + d;
+    for (int i = 0; i < N; ++i) d[i] = snoise<N>(p + random_offset<N>(float(i)));
+    // Cycles' compiled code fuses this multiply-add except in 3D.
+    for (int i = 0; i < N; ++i) p[i] = N == 3 ? p[i] + d[i] * distortion : std::fma(d[i], distortion, p[i]);
   }
   NoiseResult r;
   r.fac = fractal_noise<N>(p, detail, roughness);
