@@ -46,7 +46,8 @@ set(strata_blender_tests
   shadow_catcher 300
   bench_light_passes 120
   leaf_cards 300
-  shader_math 300)
+  shader_math 300
+  shader_textures 300)
 
 while(strata_blender_tests)
   list(POP_FRONT strata_blender_tests name timeout)
