@@ -34,9 +34,15 @@ inline Point<N> operator*(Point<N> a, float s) {
   for (std::size_t i = 0; i < N; ++i) a[i] *= s;
   return a;
 }
+/// a / s as Cycles divides: its float2 and float4 multiply by 1 / s.
 template <std::size_t N>
 inline Point<N> operator/(Point<N> a, float s) {
-  for (std::size_t i = 0; i < N; ++i) a[i] /= s;
+  if constexpr (N == 2 || N == 4) {
+    const float inv = 1.0f / s;
+    for (std::size_t i = 0; i < N; ++i) a[i] *= inv;
+  } else {
+    for (std::size_t i = 0; i < N; ++i) a[i] /= s;
+  }
   return a;
 }
 /// a - s in every component (Cycles' float_n - float).
@@ -50,11 +56,14 @@ inline Point<N> floor(Point<N> a) {
   for (std::size_t i = 0; i < N; ++i) a[i] = std::floor(a[i]);
   return a;
 }
+/// The dot product summed and rounded as Cycles' float2 (one fused multiply-add),
+/// float3 and float4 (the SSE4.1 dot product's pairwise sums) do.
 template <std::size_t N>
 inline float dot(const Point<N>& a, const Point<N>& b) {
-  float d = 0.0f;
-  for (std::size_t i = 0; i < N; ++i) d += a[i] * b[i];
-  return d;
+  if constexpr (N == 1) return a[0] * b[0];
+  else if constexpr (N == 2) return std::fma(a[0], b[0], a[1] * b[1]);
+  else if constexpr (N == 3) return (a[0] * b[0] + a[1] * b[1]) + a[2] * b[2];
+  else return (a[0] * b[0] + a[1] * b[1]) + (a[2] * b[2] + a[3] * b[3]);
 }
 template <std::size_t N>
 inline float length(const Point<N>& a) { return std::sqrt(dot(a, a)); }

@@ -72,9 +72,14 @@ struct VoronoiCells {
     cell = floor<N>(coord);
     local = coord - cell;
   }
-  /// The feature point of the cell at `offset`, relative to this cell.
+  /// The feature point of the cell at `offset`, relative to this cell (its multiply-add
+  /// rounded once, as Cycles' compiled code fuses it).
   Point<N> feature_point(const Point<N>& offset) const {
-    return offset + hash_to_point(cell + offset) * randomness;
+    const Point<N> h = hash_to_point(cell + offset);
+    Point<N> p;
+    for (std::size_t i = 0; i < std::size_t(N); ++i)
+      p[i] = std::fma(h[i], randomness, offset[i]);
+    return p;
   }
 };
 
@@ -127,8 +132,11 @@ inline VoronoiResult<N> voronoi_f2(const VoronoiCells<N>& c, VoronoiMetric metri
 inline float smoothstep01(float x) {
   if (x < 0.0f) return 0.0f;
   if (x >= 1.0f) return 1.0f;
-  return (3.0f - 2.0f * x) * (x * x);
+  return std::fma(-2.0f, x, 3.0f) * (x * x);
 }
+
+/// a + t (b - a) - c, rounded as Cycles' compiled code rounds it.
+inline float mix_minus(float a, float b, float t, float c) { return std::fma(t, b - a, a) - c; }
 
 /// A smooth minimum over the 5^N nearest cells, blending colour and position alike.
 template <int N>
@@ -137,16 +145,18 @@ inline VoronoiResult<N> voronoi_smooth_f1(const VoronoiCells<N>& c, VoronoiMetri
   float smooth_distance = 8.0f;
   Vec3 smooth_color(0.0f);
   Point<N> smooth_position{};
+  const float color_correction_scale = std::fma(3.0f, smoothness, 1.0f);
   for_each_cell<N>(2, [&](const Point<N>& offset) {
     const Point<N> p = c.feature_point(offset);
     const float d = voronoi_distance<N>(p, c.local, metric, exponent);
     const float h = smoothstep01(0.5f + 0.5f * (smooth_distance - d) / smoothness);
     float correction = smoothness * h * (1.0f - h);
-    smooth_distance = smooth_distance + h * (d - smooth_distance) - correction;
-    correction /= 1.0f + 3.0f * smoothness;
+    smooth_distance = mix_minus(smooth_distance, d, h, correction);
+    correction /= color_correction_scale;
     const Vec3 cell_color = hash_to_color(c.cell + offset);
-    smooth_color = smooth_color + (cell_color - smooth_color) * h - Vec3(correction);
-    smooth_position = minus<N>(smooth_position + (p - smooth_position) * h, correction);
+    for (int i = 0; i < 3; ++i) smooth_color[i] = mix_minus(smooth_color[i], cell_color[i], h, correction);
+    for (std::size_t i = 0; i < std::size_t(N); ++i)
+      smooth_position[i] = mix_minus(smooth_position[i], p[i], h, correction);
   });
   return {smooth_distance, 0.0f, smooth_color, c.cell + smooth_position};
 }
@@ -154,10 +164,11 @@ inline VoronoiResult<N> voronoi_smooth_f1(const VoronoiCells<N>& c, VoronoiMetri
 template <int N>
 inline float voronoi_distance_to_edge(const VoronoiCells<N>& c) {
   if constexpr (N == 1) {
-    const float mid = c.feature_point({0.0f})[0], left = c.feature_point({-1.0f})[0];
+    // Cycles' compiled code fuses the middle point's product into both sums.
+    const float mid_hash = hash_to_float(c.cell), left = c.feature_point({-1.0f})[0];
     const float right = c.feature_point({1.0f})[0];
-    const float to_mid_left = std::fabs((mid + left) / 2.0f - c.local[0]);
-    const float to_mid_right = std::fabs((mid + right) / 2.0f - c.local[0]);
+    const float to_mid_left = std::fabs(std::fma(mid_hash, c.randomness, left) / 2.0f - c.local[0]);
+    const float to_mid_right = std::fabs(std::fma(mid_hash, c.randomness, right) / 2.0f - c.local[0]);
     return std::min(to_mid_left, to_mid_right);
   } else {
     Point<N> to_closest{};
