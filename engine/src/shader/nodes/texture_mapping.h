@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <cfloat>
 #include <cmath>
 #include <cstdint>
 
@@ -29,62 +30,80 @@ struct TexMappingDesc {
 };
 
 /// A 3x4 matrix, row major: a vector maps to (row . (v, 1)) per row.
-using Affine34 = std::array<double, 12>;
+using Affine34 = std::array<float, 12>;
 
+// The matrix is made in floats with the operations and roundings of Cycles' own
+// Transform code, so that the mapped coordinates agree with Cycles' to the bit.
 namespace texmap {
 
+inline float at(const Affine34& m, int row, int column) { return m[std::size_t(row * 4 + column)]; }
+
+/// Cycles' float4 dot product: two pairwise sums.
+inline float dot4(float a0, float a1, float a2, float a3, float b0, float b1, float b2, float b3) {
+  return (a0 * b0 + a1 * b1) + (a2 * b2 + a3 * b3);
+}
+
+/// a b as Cycles' Transform product (of the 4x4 matrices with a last row 0 0 0 1).
 inline Affine34 multiply(const Affine34& a, const Affine34& b) {
   Affine34 r{};
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 4; ++j) {
-      double s = j == 3 ? a[std::size_t(i * 4 + 3)] : 0.0;
-      for (int k = 0; k < 3; ++k) s += a[std::size_t(i * 4 + k)] * b[std::size_t(k * 4 + j)];
-      r[std::size_t(i * 4 + j)] = s;
-    }
-  }
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 4; ++j)
+      r[std::size_t(i * 4 + j)] = dot4(at(a, i, 0), at(a, i, 1), at(a, i, 2), at(a, i, 3), at(b, 0, j), at(b, 1, j),
+                                       at(b, 2, j), j == 3 ? 1.0f : 0.0f);
   return r;
 }
 
-inline Affine34 diagonal(double x, double y, double z) { return {x, 0, 0, 0, 0, y, 0, 0, 0, 0, z, 0}; }
+inline Affine34 diagonal(float x, float y, float z) { return {x, 0, 0, 0, 0, y, 0, 0, 0, 0, z, 0}; }
 
-/// Rotation about axis `axis` (0 x, 1 y, 2 z) by `angle`, right handed.
-inline Affine34 rotation(int axis, double angle) {
-  const double c = std::cos(angle), s = std::sin(angle);
-  switch (axis) {
-    case 0: return {1, 0, 0, 0, 0, c, -s, 0, 0, s, c, 0};
-    case 1: return {c, 0, s, 0, 0, 1, 0, 0, -s, 0, c, 0};
-    default: return {c, -s, 0, 0, s, c, 0, 0, 0, 0, 1, 0};
-  }
+/// Cycles' transform_rotate about the unit axis `a`.
+inline Affine34 rotation(float angle, const Vec3& a) {
+  const float s = std::sin(angle), c = std::cos(angle), t = 1.0f - c;
+  return {a.x * a.x * t + c,       a.x * a.y * t - s * a.z, a.x * a.z * t + s * a.y, 0.0f,
+          a.y * a.x * t + s * a.z, a.y * a.y * t + c,       a.y * a.z * t - s * a.x, 0.0f,
+          a.z * a.x * t - s * a.y, a.z * a.y * t + s * a.x, a.z * a.z * t + c,       0.0f};
 }
 
 /// Blender's XYZ Euler rotation: about x first, then y, then z.
 inline Affine34 euler(const Vec3& r) {
-  return multiply(rotation(2, r.z), multiply(rotation(1, r.y), rotation(0, r.x)));
+  return multiply(multiply(rotation(r.z, Vec3(0, 0, 1)), rotation(r.y, Vec3(0, 1, 0))), rotation(r.x, Vec3(1, 0, 0)));
 }
 
+/// Cycles' cross product in its AVX2 matrix inverse: each component's first product
+/// fused into the difference.
+inline Vec3 cross_fused(const Vec3& a, const Vec3& b) {
+  return {std::fma(a.y, b.z, -(a.z * b.y)), std::fma(a.z, b.x, -(a.x * b.z)), std::fma(a.x, b.y, -(a.y * b.x))};
+}
+
+inline float dot3(const Vec3& a, const Vec3& b) { return (a.x * b.x + a.y * b.y) + a.z * b.z; }
+
+/// Cycles' transform_inverse (its AVX2 implementation, which matches Embree's).
 inline Affine34 inverse(const Affine34& m) {
-  const auto a = [&](int i, int j) { return m[std::size_t(i * 4 + j)]; };
-  const double det = a(0, 0) * (a(1, 1) * a(2, 2) - a(1, 2) * a(2, 1)) -
-                     a(0, 1) * (a(1, 0) * a(2, 2) - a(1, 2) * a(2, 0)) +
-                     a(0, 2) * (a(1, 0) * a(2, 1) - a(1, 1) * a(2, 0));
+  Vec3 x(at(m, 0, 0), at(m, 1, 0), at(m, 2, 0)), y(at(m, 0, 1), at(m, 1, 1), at(m, 2, 1));
+  Vec3 z(at(m, 0, 2), at(m, 1, 2), at(m, 2, 2));
+  const Vec3 w(at(m, 0, 3), at(m, 1, 3), at(m, 2, 3));
+  float det = dot3(x, cross_fused(y, z));
+  if (det == 0.0f) {  // degenerate: Cycles nudges the diagonal and tries again
+    x.x += 1e-8f;
+    y.y += 1e-8f;
+    z.z += 1e-8f;
+    det = dot3(x, cross(y, z));
+    if (det == 0.0f) det = FLT_MAX;
+  }
+  const Vec3 rows[3] = {cross_fused(y, z) / det, cross_fused(z, x) / det, cross_fused(x, y) / det};
   Affine34 r{};
   for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) {
-      // The cofactor of (j, i) over the determinant.
-      const int r0 = (j + 1) % 3, r1 = (j + 2) % 3, c0 = (i + 1) % 3, c1 = (i + 2) % 3;
-      r[std::size_t(i * 4 + j)] = (a(r0, c0) * a(r1, c1) - a(r0, c1) * a(r1, c0)) / det;
-    }
+    r[std::size_t(i * 4)] = rows[i].x;
+    r[std::size_t(i * 4 + 1)] = rows[i].y;
+    r[std::size_t(i * 4 + 2)] = rows[i].z;
+    r[std::size_t(i * 4 + 3)] = -dot3(rows[i], w);
   }
-  for (int i = 0; i < 3; ++i)
-    r[std::size_t(i * 4 + 3)] = -(r[std::size_t(i * 4)] * a(0, 3) + r[std::size_t(i * 4 + 1)] * a(1, 3) +
-                                  r[std::size_t(i * 4 + 2)] * a(2, 3));
   return r;
 }
 
 inline Affine34 transposed_linear(const Affine34& m) {
   Affine34 r{};
   for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) r[std::size_t(i * 4 + j)] = m[std::size_t(j * 4 + i)];
+    for (int j = 0; j < 3; ++j) r[std::size_t(i * 4 + j)] = at(m, j, i);
   return r;
 }
 
@@ -97,7 +116,7 @@ inline Affine34 texture_mapping_matrix(const TexMappingDesc& m) {
   Affine34 projection{};
   for (int row = 0; row < 3; ++row)
     if (m.axes[std::size_t(row)] != TexMappingAxis::None)
-      projection[std::size_t(row * 4 + int(m.axes[std::size_t(row)]) - 1)] = 1.0;
+      projection[std::size_t(row * 4 + int(m.axes[std::size_t(row)]) - 1)] = 1.0f;
   Vec3 s = m.scale;
   if (m.type == TexMappingType::Texture || m.type == TexMappingType::Normal) {
     for (int i = 0; i < 3; ++i)  // keeps the matrix invertible
@@ -112,9 +131,9 @@ inline Affine34 texture_mapping_matrix(const TexMappingDesc& m) {
   Affine34 mat{};
   switch (m.type) {
     case TexMappingType::Texture:
-      mat = texmap::inverse(texmap::multiply(translate, texmap::multiply(rotate, scale)));
+      mat = texmap::inverse(texmap::multiply(texmap::multiply(translate, rotate), scale));
       break;
-    case TexMappingType::Point: mat = texmap::multiply(translate, texmap::multiply(rotate, scale)); break;
+    case TexMappingType::Point: mat = texmap::multiply(texmap::multiply(translate, rotate), scale); break;
     case TexMappingType::Vector: mat = texmap::multiply(rotate, scale); break;
     case TexMappingType::Normal:
       mat = texmap::transposed_linear(texmap::inverse(texmap::multiply(rotate, scale)));
@@ -123,14 +142,18 @@ inline Affine34 texture_mapping_matrix(const TexMappingDesc& m) {
   return texmap::multiply(mat, projection);
 }
 
-/// `m` (12 floats, row major) applied to the point `v`; normalised (0 stays 0) when
-/// `normalize_result`, as Cycles does for normals.
+/// `m` (12 floats, row major) applied to the point `v` as Cycles' transform_point
+/// (fused, from z to x); normalised (0 stays 0) when `normalize_result`, as Cycles
+/// does for normals.
 inline Vec3 apply_texture_mapping(const float* m, const Vec3& v, bool normalize_result) {
-  Vec3 r(m[0] * v.x + m[1] * v.y + m[2] * v.z + m[3], m[4] * v.x + m[5] * v.y + m[6] * v.z + m[7],
-         m[8] * v.x + m[9] * v.y + m[10] * v.z + m[11]);
+  const auto row = [&](int i) {
+    const float* r = m + 4 * i;
+    return std::fma(v.x, r[0], std::fma(v.y, r[1], std::fma(v.z, r[2], r[3])));
+  };
+  Vec3 r(row(0), row(1), row(2));
   if (normalize_result) {
     const float len = length(r);
-    r = len != 0.0f ? r / len : Vec3(0.0f);
+    if (len != 0.0f) r = r * (1.0f / len);  // Cycles' safe_normalize
   }
   return r;
 }
