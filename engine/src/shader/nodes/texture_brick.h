@@ -37,8 +37,9 @@ inline BrickPattern brick_pattern(const Vec3& p, const BrickSettings& s) {
     offset = (row % s.offset_frequency) != 0 ? 0.0f : brick_width * s.offset;
   }
   const int brick = int(std::floor((p.x + offset) / brick_width));
-  const float x = (p.x + offset) - brick_width * float(brick);
-  const float y = p.y - s.row_height * float(row);
+  // The multiply-adds here are rounded once, as Cycles' compiled code fuses them.
+  const float x = std::fma(-brick_width, float(brick), p.x + offset);
+  const float y = std::fma(-s.row_height, float(row), p.y);
   const std::uint32_t key = (std::uint32_t(row) << 16) + (std::uint32_t(brick) & 0xFFFFu);
   const float t = brick_noise(key) + s.bias;
   BrickPattern r;
@@ -51,15 +52,19 @@ inline BrickPattern brick_pattern(const Vec3& p, const BrickSettings& s) {
   } else {
     min_dist = 1.0f - min_dist / s.mortar_size;
     const float f = min_dist / s.mortar_smooth, ff = f * f;
-    r.mortar = min_dist < s.mortar_smooth ? 3.0f * ff - 2.0f * ff * f : 1.0f;
+    r.mortar = min_dist < s.mortar_smooth ? std::fma(3.0f, ff, -(2.0f * ff * f)) : 1.0f;
   }
   return r;
 }
 
-/// The texture's colour: the bricks' two colours mixed by the tint, mortar over them.
+/// The texture's colour: the bricks' two colours mixed by the tint, mortar over them
+/// (each weighted sum's second product fused, as Cycles' compiled code rounds it).
 inline Vec3 brick_color(const BrickPattern& b, Vec3 color1, const Vec3& color2, const Vec3& mortar) {
-  if (b.mortar != 1.0f) color1 = color1 * (1.0f - b.tint) + color2 * b.tint;
-  return color1 * (1.0f - b.mortar) + mortar * b.mortar;
+  const auto mix = [](const Vec3& a, float wa, const Vec3& b, float wb) {
+    return Vec3(std::fma(wb, b.x, wa * a.x), std::fma(wb, b.y, wa * a.y), std::fma(wb, b.z, wa * a.z));
+  };
+  if (b.mortar != 1.0f) color1 = mix(color1, 1.0f - b.tint, color2, b.tint);
+  return mix(color1, 1.0f - b.mortar, mortar, b.mortar);
 }
 
 }  // namespace strata::shader
