@@ -127,6 +127,13 @@ inline float snoise(const Point<N>& p) {
   return perlin::kScale<N> * (std::isfinite(r) ? r : 0.0f);
 }
 
+/// snoise(p) + offset, the scaling fused into the sum as Cycles' compiled code does.
+template <int N>
+inline float snoise_plus(const Point<N>& p, float offset) {
+  const float r = perlin::noise(p);
+  return std::fma(perlin::kScale<N>, std::isfinite(r) ? r : 0.0f, offset);
+}
+
 /// Unsigned noise, about [0, 1] (fused where Cycles' compiled code fuses it).
 template <int N>
 inline float unoise(const Point<N>& p) {

@@ -1,6 +1,8 @@
 // The Musgrave Texture's five fractals of signed Perlin noise (from "Texturing and
 // Modelling: A Procedural Approach", as Cycles writes them) in 1 to 4 dimensions:
 // H is the fractal dimension, each octave's frequency `lacunarity` times the last's.
+// The multiply-adds Cycles' compiled code fuses are rounded once here too (std::fma),
+// so that the sums agree with Cycles' to the bit.
 #pragma once
 
 #include <algorithm>
@@ -19,12 +21,12 @@ inline float musgrave_fbm(Point<N> p, float H, float lacunarity, float octaves) 
   float value = 0.0f, pwr = 1.0f;
   const float pwHL = std::pow(lacunarity, -H);
   for (int i = 0; i < int(octaves); ++i) {
-    value += snoise<N>(p) * pwr;
+    value = std::fma(snoise<N>(p), pwr, value);
     pwr *= pwHL;
     p = p * lacunarity;
   }
   const float rmd = octaves - std::floor(octaves);
-  if (rmd != 0.0f) value += rmd * snoise<N>(p) * pwr;
+  if (rmd != 0.0f) value = std::fma(rmd * snoise<N>(p), pwr, value);
   return value;
 }
 
@@ -33,12 +35,12 @@ inline float musgrave_multifractal(Point<N> p, float H, float lacunarity, float 
   float value = 1.0f, pwr = 1.0f;
   const float pwHL = std::pow(lacunarity, -H);
   for (int i = 0; i < int(octaves); ++i) {
-    value *= (pwr * snoise<N>(p) + 1.0f);
+    value *= std::fma(pwr, snoise<N>(p), 1.0f);
     pwr *= pwHL;
     p = p * lacunarity;
   }
   const float rmd = octaves - std::floor(octaves);
-  if (rmd != 0.0f) value *= (rmd * pwr * snoise<N>(p) + 1.0f);
+  if (rmd != 0.0f) value *= std::fma(rmd * pwr, snoise<N>(p), 1.0f);
   return value;
 }
 
@@ -46,15 +48,15 @@ template <int N>
 inline float musgrave_hetero_terrain(Point<N> p, float H, float lacunarity, float octaves, float offset) {
   const float pwHL = std::pow(lacunarity, -H);
   float pwr = pwHL;
-  float value = offset + snoise<N>(p);  // the first octave unscaled
+  float value = snoise_plus<N>(p, offset);  // the first octave unscaled
   p = p * lacunarity;
   for (int i = 1; i < int(octaves); ++i) {
-    value += (snoise<N>(p) + offset) * pwr * value;
+    value = std::fma(snoise_plus<N>(p, offset) * pwr, value, value);
     pwr *= pwHL;
     p = p * lacunarity;
   }
   const float rmd = octaves - std::floor(octaves);
-  if (rmd != 0.0f) value += rmd * ((snoise<N>(p) + offset) * pwr * value);
+  if (rmd != 0.0f) value = std::fma(rmd, snoise_plus<N>(p, offset) * pwr * value, value);
   return value;
 }
 
@@ -65,16 +67,16 @@ inline float musgrave_hybrid_multifractal(Point<N> p, float H, float lacunarity,
   float pwr = 1.0f, value = 0.0f, weight = 1.0f;
   for (int i = 0; weight > 0.001f && i < int(octaves); ++i) {
     weight = std::min(weight, 1.0f);
-    const float signal = (snoise<N>(p) + offset) * pwr;
+    const float signal = snoise_plus<N>(p, offset) * pwr;
     pwr *= pwHL;
-    value += weight * signal;
+    value = std::fma(weight, signal, value);
     weight *= gain * signal;
     p = p * lacunarity;
   }
   const float rmd = octaves - std::floor(octaves);
   if (rmd != 0.0f && weight > 0.001f) {
     weight = std::min(weight, 1.0f);
-    value += rmd * weight * ((snoise<N>(p) + offset) * pwr);
+    value = std::fma(rmd * weight, snoise_plus<N>(p, offset) * pwr, value);
   }
   return value;
 }
@@ -94,7 +96,7 @@ inline float musgrave_ridged_multifractal(Point<N> p, float H, float lacunarity,
     signal = offset - std::fabs(snoise<N>(p));
     signal *= signal;
     signal *= weight;
-    value += signal * pwr;
+    value = std::fma(signal, pwr, value);
     pwr *= pwHL;
   }
   return value;
