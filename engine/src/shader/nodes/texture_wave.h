@@ -40,12 +40,15 @@ inline float wave_coordinate(WaveType type, WaveDirection direction, const Vec3&
 inline float wave_texture(const Vec3& coord, const WaveSettings& s) {
   constexpr float kTwoPi = 6.28318530717958647692f;
   constexpr float kHalfPi = 1.57079632679489661923f;
-  // Cycles nudges the point off unit coordinates, where bands would meet exactly.
-  const Vec3 p = (coord * s.scale + Vec3(0.000001f)) * 0.999999f;
+  // Cycles nudges the point off unit coordinates, where bands would meet exactly (the
+  // scaling fused into the nudge, as its compiled code does).
+  const auto nudge = [&](float x) { return std::fma(x, s.scale, 0.000001f) * 0.999999f; };
+  const Vec3 p(nudge(coord.x), nudge(coord.y), nudge(coord.z));
   float n = wave_coordinate(s.type, s.direction, p) + s.phase;
   if (s.distortion != 0.0f) {
     const Vec3 q = p * s.detail_scale;
-    n += s.distortion * (fractal_noise<3>(Point3{q.x, q.y, q.z}, s.detail, s.detail_roughness) * 2.0f - 1.0f);
+    const float noise = fractal_noise<3>(Point3{q.x, q.y, q.z}, s.detail, s.detail_roughness);
+    n = std::fma(s.distortion, std::fma(noise, 2.0f, -1.0f), n);  // fused, as in Cycles
   }
   switch (s.profile) {
     case WaveProfile::Sine: return 0.5f + 0.5f * std::sin(n - kHalfPi);
