@@ -18,9 +18,9 @@ inline Vec3 magic_texture(const Vec3& p, float scale, int depth, float distortio
   float z = -std::cos((-px - py + pz) * 5.0f * scale);
   if (depth > 0) {
     x *= distortion;
-    y *= distortion;
     z *= distortion;
-    y = -std::cos(x - y + z) * distortion;
+    // y's scaled value has one use, which Cycles' compiled code fuses with it.
+    y = -std::cos(std::fma(-y, distortion, x) + z) * distortion;
     if (depth > 1) x = std::cos(x - y - z) * distortion;
     if (depth > 2) z = std::sin(-x - y - z) * distortion;
     if (depth > 3) x = -std::cos(-x + y - z) * distortion;
