@@ -3,8 +3,8 @@ Noise, Voronoi, Musgrave, Wave, Magic, Brick, Checker, Gradient and White Noise 
 dimension, feature, metric, type, direction and profile, with fractional Detail that
 runs the fractal loops' last partial octave, and the unlinked Vector (Generated) with
 and without the node's own texture mapping. Tolerance: 1e-4 relative, 1e-5 absolute,
-at 99 % of the points (the rest: cell and band edges)."""
-import math
+at 99 % of the points (the rest: cell and band edges); the summary also gives the share
+of points equal to Cycles' to the bit."""
 import os
 import sys
 import time
@@ -44,7 +44,7 @@ class Checks:
 
 def multiply_add(nodes, links, a, b, c):
     """a * b + c with a linked and b, c linked or constant, as a Multiply and an Add node:
-    Cycles' Multiply Add node may fuse them (one rounding), so its last bit is not
+    Cycles' Multiply Add node fuses them (one rounding), so its last bit is not
     Strata's, and the hashes of the textures' cells and the steep mortar and high
     octaves see that bit."""
     def math(operation, x, y):
