@@ -180,7 +180,7 @@ std::size_t add_instance(SceneDesc& scene, const std::string& name, const Intege
                          double shadow_terminator_geometry_offset, double shadow_terminator_offset,
                          bool visible_camera, bool visible_diffuse, bool visible_glossy, bool visible_transmission,
                          bool visible_volume_scatter, bool visible_shadow, bool is_holdout,
-                         bool is_shadow_catcher, py::handle color, double alpha, const Integer& random_id) {
+                         bool is_shadow_catcher, py::handle color, double alpha, py::handle random_id) {
   check_name(name, "object");
   const std::int64_t mesh = mesh_arg.fits ? mesh_arg.value : -1;
   if (mesh < 0 || static_cast<std::size_t>(mesh) >= scene.meshes.size()) {
@@ -211,7 +211,10 @@ std::size_t add_instance(SceneDesc& scene, const std::string& name, const Intege
   inst.is_shadow_catcher = is_shadow_catcher;
   const Color3 rgb = to_color(color, {"object", name, "color"}, true);
   inst.color = {rgb.r, rgb.g, rgb.b, float(to_finite(py::float_(alpha), {"object", name, "alpha"}, -1e15, 1e15))};
-  inst.random_id = std::uint32_t(to_int(random_id, {"object", name, "random_id"}, 0, 0xFFFFFFFFll));
+  if (!random_id.is_none()) {
+    if (!py::isinstance<py::int_>(random_id)) throw py::type_error("object '" + name + "': random_id must be an int");
+    inst.random_id = std::uint32_t(to_int(random_id.cast<Integer>(), {"object", name, "random_id"}, 0, 0xFFFFFFFFll));
+  }
   scene.instances.push_back(std::move(inst));
   return scene.instances.size() - 1;
 }
@@ -622,7 +625,7 @@ void bind_scene_desc(py::module_& m) {
            "visible_camera"_a = true, "visible_diffuse"_a = true, "visible_glossy"_a = true,
            "visible_transmission"_a = true, "visible_volume_scatter"_a = true, "visible_shadow"_a = true,
            "is_holdout"_a = false, "is_shadow_catcher"_a = false,
-           "color"_a = py::make_tuple(1.0, 1.0, 1.0), "alpha"_a = 1.0, "random_id"_a = 0,
+           "color"_a = py::make_tuple(1.0, 1.0, 1.0), "alpha"_a = 1.0, "random_id"_a = py::none(),
            "Places mesh `mesh` with the row-major 4x4 object-to-world `matrix`;\n"
            "materials[slot] are material indices (empty: the default material);\n"
            "shadow_terminator_*: Cycles' per-object Shadow Terminator Geometry and Shading\n"
@@ -630,7 +633,8 @@ void bind_scene_desc(py::module_& m) {
            "emissive object lights only the kinds of rays and lobes it is visible to); is_holdout:\n"
            "a cut-out of the camera's view (Object > Visibility > Mask > Holdout);\n"
            "is_shadow_catcher: Object > Visibility > Mask > Shadow Catcher (Cycles' compositing);\n"
-           "color (RGB), alpha and random_id (uint32): Object Info's Color, Alpha and Random.")
+           "color (RGB), alpha and random_id (uint32, an instance's; none: from the name, as\n"
+           "Cycles): Object Info's Color, Alpha and Random.")
       .def("add_material", &add_material, "name"_a,
            "base_color"_a = py::make_tuple(0.8, 0.8, 0.8),
            "emission"_a = py::make_tuple(0.0, 0.0, 0.0), "closures"_a = py::none(), "pass_index"_a = 0,

@@ -51,7 +51,8 @@ set(strata_blender_tests
   shader_color 300
   shader_vector 90
   shader_input 90
-  shader_textures 300)
+  shader_textures 300
+  procedural_scenes 300)
 
 while(strata_blender_tests)
   list(POP_FRONT strata_blender_tests name timeout)

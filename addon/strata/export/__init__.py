@@ -118,7 +118,7 @@ class _SceneExport:
         # Object Info's Color, Alpha and Random, for shading programs.
         settings = dict(visibility, is_holdout=holdout, is_shadow_catcher=catcher,
                         color=tuple(float(c) for c in ob.color[:3]), alpha=float(ob.color[3]),
-                        random_id=int(instance.random_id) & 0xFFFFFFFF)
+                        random_id=int(instance.random_id) & 0xFFFFFFFF if is_instance else None)
         if kind != 'MESH':
             self.deferred.append((ob, name, matrix, settings))
             return

@@ -13,6 +13,7 @@
 #include "strata/math/triangle.h"
 #include "strata/scene/mesh_repair.h"
 #include "strata/scene/shadow_terminator.h"
+#include "shader/nodes/hash.h"
 
 namespace strata {
 
@@ -215,6 +216,15 @@ std::vector<EmissiveTriangle> RenderScene::add_instances(const SceneDesc& desc) 
 }
 
 /// Camera-relative transforms: translated in double, then rounded to float.
+/// Cycles' object random number: an instance's random id, or for an object of its own
+/// hash_uint2(hash_string(name), 0), over the 32-bit range.
+float object_random(const InstanceDesc& id) {
+  std::uint32_t h = 0;
+  for (const unsigned char c : id.name) h = h * 37u + c;
+  const std::uint32_t random_id = id.random_id ? *id.random_id : shader::hash_uint2(h, 0);
+  return float(random_id) * (1.0f / float(0xFFFFFFFFu));
+}
+
 RenderInstance RenderScene::make_instance(const InstanceDesc& id, std::size_t scene_materials) {
   const std::string what = "object " + quoted(id.name);
   if (id.mesh >= meshes_.size())
@@ -239,8 +249,7 @@ RenderInstance RenderScene::make_instance(const InstanceDesc& id, std::size_t sc
   inst.world_to_object = Affine::from(Affined::from_matrix(id.object_to_world).inverse());
   inst.color = Vec3(id.color[0], id.color[1], id.color[2]);
   inst.alpha = id.color[3];
-  // Cycles' object random number: the instance's random id over the 32-bit range.
-  inst.random = float(id.random_id) * (1.0f / float(0xFFFFFFFFu));
+  inst.random = object_random(id);
   for (const float offset : {id.shadow_terminator_geometry_offset, id.shadow_terminator_offset})
     if (!(offset >= 0.0f && offset <= 1.0f)) throw Error(what + ": shadow terminator offsets must be in [0, 1]");
   if (!meshes_[id.mesh].corner_normals.empty()) {  // flat meshes have no terminator to hide

@@ -16,6 +16,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -67,10 +68,12 @@ struct InstanceDesc {
   /// Object > Visibility > Mask > Shadow Catcher: the camera sees the shadows and
   /// light other objects add to it, not the object itself (Cycles' compositing).
   bool is_shadow_catcher = false;
-  /// Object Info: the object's Color property (RGBA) and Blender's per-instance random id
-  /// (DEG ObjectInstance.random_id), read by shading programs only.
+  /// Object Info: the object's Color property (RGBA) and, for an instance (particles,
+  /// collection instances), Blender's per-instance random id (DEG ObjectInstance.random_id);
+  /// none: an object of its own, whose random number Cycles makes from its name. Read by
+  /// shading programs only.
   std::array<float, 4> color{1, 1, 1, 1};
-  std::uint32_t random_id = 0;
+  std::optional<std::uint32_t> random_id;
 };
 
 enum class NormalMapSpace { Tangent, Object, World };
