@@ -3,6 +3,7 @@
 #include "../graph_compiler.h"
 #include "image_eval.h"
 #include "input_eval.h"
+#include "texture_vector.h"
 
 namespace strata::shader {
 
@@ -32,15 +33,11 @@ ImageProjection projection_of(NodeCompiler& c) {
   return ImageProjection::Flat;
 }
 
-/// The texture's coordinates: the Vector input, or the UV map when it is unlinked.
+/// The texture's coordinates: the Vector input, or the UV map when it is unlinked,
+/// through the node's own mapping; `at_uv`: the mesh's own UVs, unmapped.
 ShaderReg coordinates(NodeCompiler& c, bool& at_uv) {
-  at_uv = !c.linked("Vector");
-  if (!at_uv) return c.in_vector("Vector");
-  ShaderInstruction uv;
-  uv.op = ShaderOp::TexCoord;
-  uv.mode = std::uint8_t(TexCoordOutput::UV);
-  c.needs().uv = true;
-  return c.emit(uv, 1, true)[0];
+  at_uv = !c.linked("Vector") && tex_mapping_of(c).is_identity();
+  return texture_vector(c, TexCoordOutput::UV);
 }
 
 void compile_image(NodeCompiler& c, int node) {
