@@ -10,6 +10,7 @@
 #include "bindings.h"
 #include "buffer_views.h"
 #include "strata/bsdf/bsdf.h"
+#include "strata/scene/program_emitter.h"
 #include "strata/shader/shader_compiler.h"
 #include "strata/shader/shader_vm.h"
 
@@ -249,6 +250,9 @@ void bind_shader(py::module_& m) {
         "interpolated_normal, object_location, object_color ((N, 3)); dP, tangent_sign,\n"
         "bary_u, bary_v, object_random, object_index, material_index, ray_length ((N,)).\n"
         "object_matrix, camera_matrix: 4x4 object-to-world and camera-to-world matrices.");
+  m.def("set_program_emitters", &set_program_emitters, py::arg("enabled"),
+        "For tests: whether emission a shading program varies over a surface is a light\n"
+        "next-event estimation samples (default True); scenes committed afterwards follow it.");
   m.def("shader_warnings", &compile_warnings, py::arg("graph"), py::arg("material") = "test",
         "The warnings compiling a material's node graph gives.");
 }

@@ -48,6 +48,7 @@ set(strata_blender_tests
   leaf_cards 300
   shader_math 300
   shader_programs 300
+  program_emission 120
   shader_color 300)
 
 while(strata_blender_tests)

@@ -25,6 +25,7 @@
 #include "strata/math/frame.h"
 #include "strata/math/ray_offset.h"
 #include "strata/math/sampling.h"
+#include "strata/scene/program_emitter.h"
 #include "strata/scene/shading.h"
 #include "strata/scene/shadow_terminator.h"
 #include "strata/scene/surface_point.h"
@@ -491,6 +492,13 @@ class PathKernel {
     if (!agree) return;
     const BsdfEval e = light_sample_eval(s.wi, families, sp, shading, cos_d);
     if (is_black(e.total())) return;
+    Rgb radiance = s.radiance;
+    if constexpr (kDetail) {
+      if (es.emitter >= lights_.lights().size() && lights_.triangle_of(es.emitter).programmed) {
+        radiance = programmed_radiance(es, sp);
+        if (is_black(radiance)) return;
+      }
+    }
     const Ray shadow = shadow_ray(s, hit, sp, terminator, shading_above);
     Rgb through(1.0f);
     if (rules.cast_shadow) {
@@ -500,7 +508,18 @@ class PathKernel {
     }
     if (is_black(through)) return;
     const float w = s.is_delta || !rules.use_mis ? 1.0f : power_heuristic(s.pdf, e.pdf);
-    add_direct_light(e, path_.beta * through * s.radiance * (w / s.pdf), es.emitter, !shading_above);
+    add_direct_light(e, path_.beta * through * radiance * (w / s.pdf), es.emitter, !shading_above);
+  }
+
+  /// A programmed emitter's radiance at the light sample's point: its program run
+  /// there, seen from the shading point, as Cycles shades a mesh light's sample.
+  Rgb programmed_radiance(const EmitterSample& es, const SurfacePoint& sp) const {
+    const EmissiveTriangle& tri = lights_.triangle_of(es.emitter);
+    const Ray ray{sp.p, es.sample.wi, 0.0f, std::numeric_limits<float>::infinity()};
+    const Hit at{es.sample.distance, es.u, es.v, tri.instance, tri.primitive};
+    ShaderGlobals depths;
+    add_path_state(depths);
+    return program_emission_at(scene_, ray, at, depths);
   }
 
   /// The BSDF's value for a light sample, with only the lobe families its emitter

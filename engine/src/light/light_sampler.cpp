@@ -142,7 +142,7 @@ std::optional<EmitterSample> LightSampler::sample(const Vec3& p, const Vec3& n, 
   const float cos_l = std::abs(dot(tn, wi));
   if (!(cos_l > 0)) return std::nullopt;
   LightSample s{wi, dist, q, tri.radiance, pmf * d2 / (tri.area * cos_l), false};
-  return EmitterSample{s, index};
+  return EmitterSample{s, index, b.x, b.y};
 }
 
 std::size_t LightSampler::memory_bytes() const {

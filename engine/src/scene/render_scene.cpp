@@ -12,6 +12,7 @@
 #include "strata/core/error.h"
 #include "strata/math/triangle.h"
 #include "strata/scene/mesh_repair.h"
+#include "strata/scene/program_emitter.h"
 #include "strata/scene/shadow_terminator.h"
 
 namespace strata {
@@ -256,14 +257,16 @@ RenderInstance RenderScene::make_instance(const InstanceDesc& id, std::size_t sc
 }
 
 /// Emissive triangles, in world space, for next-event estimation, and the way back
-/// from a hit triangle to its emitter for the BSDF-hit side of MIS.
+/// from a hit triangle to its emitter for the BSDF-hit side of MIS. A programmed
+/// emission's radiance is estimated once the scene can be shaded (build_light_sampler).
 void RenderScene::add_emissive_triangles(std::uint32_t instance, std::vector<EmissiveTriangle>& emitters) {
   const RenderInstance& inst = instances_[instance];
   const RenderMesh& mesh = meshes_[inst.mesh];
   emitter_offset_.push_back(LightTree::kNone);
   for (std::uint32_t t = 0; t < mesh.triangles.size(); ++t) {
     const RenderMaterial& mat = material_of(inst, t);
-    if (is_black(mat.emission)) continue;
+    const bool programmed = has_programmed_emission(mat) && program_emitters_enabled();
+    if (is_black(mat.emission) && !programmed) continue;
     if (emitter_offset_.back() == LightTree::kNone) {
       emitter_offset_.back() = std::uint32_t(triangle_emitter_.size());
       triangle_emitter_.resize(triangle_emitter_.size() + mesh.triangles.size(), LightTree::kNone);
@@ -275,7 +278,7 @@ void RenderScene::add_emissive_triangles(std::uint32_t instance, std::vector<Emi
     const float area = float(triangle_area(e1, e2));  // +inf past float's range: not sampled
     if (!(area > 0) || !std::isfinite(area)) continue;
     triangle_emitter_[emitter_offset_.back() + t] = std::uint32_t(emitters.size());  // the lamps come first, later
-    emitters.push_back({p0, e1, e2, mat.emission, area, inst.visibility, inst.is_shadow_catcher});
+    emitters.push_back({p0, e1, e2, mat.emission, area, inst.visibility, inst.is_shadow_catcher, programmed, instance, t});
   }
 }
 
@@ -317,6 +320,7 @@ void RenderScene::add_flattened(std::uint32_t instance) {
 /// Emitter indices count the lamps first, then the emissive triangles.
 void RenderScene::build_light_sampler(std::vector<Light> lamps, std::vector<EmissiveTriangle> emitters,
                                       const RenderSettings& settings) {
+  estimate_programmed_radiance(*this, emitters);
   const float radius = scene_radius(meshes_, instances_);
   for (std::uint32_t& e : triangle_emitter_)
     if (e != LightTree::kNone) e += std::uint32_t(lamps.size());

@@ -22,10 +22,15 @@ namespace strata {
 /// A world-space (camera-relative) triangle of an emissive material; two-sided.
 struct EmissiveTriangle {
   Vec3 p0, e1, e2;  ///< p = p0 + b1 e1 + b2 e2
+  /// Its radiance; for programmed emission an estimate, which only weighs its selection
+  /// (the kernel runs the program at each light sample).
   Rgb radiance;
   float area;
   RayVisibility visibility = kVisibleToAllRays;  ///< its object's
   bool is_shadow_catcher = false;                ///< its object's
+  /// Its material's emission varies over the surface (a shading program computes it).
+  bool programmed = false;
+  std::uint32_t instance = 0, primitive = 0;  ///< where it is in the scene, for the program
 };
 
 /// What Cycles lets a user switch off per emitter: the kinds of lobes its light samples
@@ -42,6 +47,7 @@ struct EmitterRules {
 struct EmitterSample {
   LightSample sample;
   std::uint32_t emitter;  ///< index in [0, light_count + triangle_count)
+  float u = 0, v = 0;     ///< on an emissive triangle: the point's barycentrics b1, b2
 };
 
 class LightSampler {
