@@ -7,8 +7,8 @@ world, a card (an 8 x 8 grid) whose Emission Strength is 16 max(u - 0.4, 0) of i
 (dark on part of it, so triangles whose estimate is zero must still be chosen) lights a
 grey diffuse floor; the camera looks down on both. Checks against Cycles at the same
 settings: the image mean within 2 %, every 8 x 8 block mean within 3 times Cycles
-against itself at another seed (plus 1 % of the block), and the floor's noise (RMS
-against Cycles at 4x the samples) at most 3 times Cycles' own at equal samples and at
+against itself at another seed (plus 1 % of the block), the floor's mean within 1.5 % of
+Cycles at 4x the samples, and the floor's noise (RMS against that) at most 3 times Cycles' own at equal samples and at
 most a quarter of Strata's with BSDF sampling alone.
 
 Strata's floor noise is above Cycles' even for constant emission (2.7x here): Cycles
@@ -46,6 +46,9 @@ CARD_SIZE = 1.0
 # sampling's alone by the other.
 NOISE_FACTOR = 3.0
 NEE_GAIN = 4.0
+# The floor's mean against Cycles at 4x the samples: the light samples must carry the
+# emission at their point (the selection estimate in its place makes it 1.04).
+FLOOR_MEAN_TOLERANCE = 0.015
 
 
 def math_node(nodes, links, op, a, value):
@@ -80,7 +83,8 @@ def build_scene():
 
 
 def floor_mask(scene, card):
-    """The pixels that see the floor and not the card, 2 pixels clear of its edge."""
+    """The pixels that see the floor and not the card, 4 pixels clear of its edge (the
+    engines' pixel filters blend the bright card into its neighbours differently)."""
     origin, dirs = U.camera_rays(scene, RES, RES)
     to_card = np.array(card.matrix_world.inverted())
     o = to_card[:3, :3] @ origin + to_card[:3, 3]
@@ -90,7 +94,7 @@ def floor_mask(scene, card):
     p = o + np.where(np.isfinite(t), t, 0.0)[..., None] * d
     on_card = (t > 0) & (np.abs(p[..., 0]) <= 0.5 * CARD_SIZE) & (np.abs(p[..., 1]) <= 0.5 * CARD_SIZE)
     _, t_floor = U.ray_plane_hit(origin, dirs, 2, 0.0)
-    return U.erode(np.isfinite(t_floor) & ~on_card, 2)
+    return U.erode(np.isfinite(t_floor) & ~on_card, 4)
 
 
 def floor_rms(a, reference, mask):
@@ -118,6 +122,9 @@ def main():
     checks.check(abs(ratio - 1) < 0.02, f"image mean Strata / Cycles {ratio:.4f}")
     U.compare_within_cycles_noise(checks, strata[..., :3], cycles[..., :3], cycles_other[..., :3])
     mask = floor_mask(scene, card)
+    floor_ratio = U.rgb(strata)[mask].mean() / U.rgb(reference)[mask].mean()
+    checks.check(abs(floor_ratio - 1) < FLOOR_MEAN_TOLERANCE,
+                 f"floor mean Strata / Cycles at {REFERENCE_SAMPLES} samples {floor_ratio:.4f}")
     noise = {what: floor_rms(a, reference, mask)
              for what, a in (("Strata", strata), ("Cycles", cycles), ("BSDF sampling only", without_nee))}
     U.log(f"floor noise (RMS against Cycles at {REFERENCE_SAMPLES} samples, {int(mask.sum())} px): "

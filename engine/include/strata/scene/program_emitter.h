@@ -27,7 +27,7 @@ bool program_emitters_enabled();
 ShaderGlobals emitter_globals_at(const RenderScene& scene, const Ray& ray, const Hit& hit, const SurfacePoint& sp);
 
 /// The emission the material's program gives at `hit` (an emitter's point) seen along
-/// `ray`, with `g`'s depths; black where negative.
+/// `ray`, with the path depths `depths` holds; black where negative.
 Rgb program_emission_at(const RenderScene& scene, const Ray& ray, const Hit& hit, const ShaderGlobals& depths);
 
 /// Sets the radiance of every programmed emitter to its selection estimate: the
