@@ -11,6 +11,7 @@
 #include "bindings.h"
 #include "buffer_views.h"
 #include "strata/bsdf/bsdf.h"
+#include "strata/scene/program_emitter.h"
 #include "strata/shader/shader_compiler.h"
 #include "strata/shader/shader_vm.h"
 
@@ -285,6 +286,9 @@ void bind_shader(py::module_& m) {
         "glossy_depth, transparent_depth, transmission_depth, backfacing (0/1), path_flags ((N,));\n"
         "world_to_ndc ((N, 16), row-major); triangle ((N, 9): its 3 world-space vertices).\n"
         "object_matrix, camera_matrix: 4x4 object-to-world and camera-to-world matrices.");
+  m.def("set_program_emitters", &set_program_emitters, py::arg("enabled"),
+        "For tests: whether emission a shading program varies over a surface is a light\n"
+        "next-event estimation samples (default True); scenes committed afterwards follow it.");
   m.def("shader_warnings", &compile_warnings, py::arg("graph"), py::arg("material") = "test",
         "The warnings compiling a material's node graph gives.");
 }

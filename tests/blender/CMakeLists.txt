@@ -52,7 +52,8 @@ set(strata_blender_tests
   shader_vector 90
   shader_input 90
   shader_textures 300
-  procedural_scenes 300)
+  procedural_scenes 300
+  program_emission 120)
 
 while(strata_blender_tests)
   list(POP_FRONT strata_blender_tests name timeout)
