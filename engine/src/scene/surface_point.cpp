@@ -310,8 +310,7 @@ ShaderGlobals shader_globals_at(const RenderScene& scene, const Ray& ray, const 
   const RenderInstance& inst = *sp.instance;
   const RenderMesh& mesh = scene.mesh(inst.mesh);
   const HitTriangle h{inst, mesh, mesh.triangles[hit.primitive], hit.primitive, 1.0f - hit.u - hit.v, hit.u, hit.v};
-  SurfacePoint placed;
-  const WorldTriangle t = place_hit(scene, ray, hit, h, placed);
+  const ShaderNeeds& needs = sp.material->program->needs;
   ShaderGlobals g;
   g.P = Vec3(Vec3d(sp.p) + scene.world_offset());
   g.I = -ray.direction;
@@ -323,25 +322,37 @@ ShaderGlobals shader_globals_at(const RenderScene& scene, const Ray& ray, const 
   g.bary_v = h.u;
   g.backfacing = !sp.front_face;
   g.ray_length = hit.t;
-  add_differentials(scene, h, t, g);
   add_object_info(inst, sp, g);
   g.world_to_camera = scene.world_to_camera();
   g.camera_to_world = scene.camera_to_world();
   g.object_position = inst.world_to_object.point(g.P);
-  const Vec3 n_object = interpolate_normal(h, placed);
-  g.object_normal = mesh.corner_normals.empty() ? normalize(transposed_times(inst.object_to_world, sp.front_face ? sp.ng : -sp.ng))
-                                                : n_object;
-  add_uv_tangent(h, g);
-  const Vec3 offset(scene.world_offset());
-  g.triangle = {t.p0 + offset, t.p0 + t.e1 + offset, t.p0 + t.e2 + offset};
   if (mesh.has_generated) {
     const Vec3 p = h.interpolate(mesh.positions[h.tri[0]], mesh.positions[h.tri[1]], mesh.positions[h.tri[2]]);
     g.generated = (p + mesh.generated_offset) * mesh.generated_scale + Vec3(0.5f);
   } else {
     g.generated = g.object_position;  // Cycles' fallback without the attribute
   }
+  if (needs.tangent) {
+    SurfacePoint unfaced = sp;
+    const Vec3 n_object = interpolate_normal(h, unfaced);
+    g.object_normal = mesh.corner_normals.empty()
+                          ? normalize(transposed_times(inst.object_to_world, sp.front_face ? sp.ng : -sp.ng))
+                          : n_object;
+    add_uv_tangent(h, g);
+  }
   g.textures = &scene.textures();
-  if (!mesh.corner_uvs.empty() && t.n_face != Vec3(0.0f)) g.uv_footprint = uv_footprint_at(scene, h, t, sp);
+  // The triangle itself only for what needs the pixel's footprint on it.
+  if (needs.derivatives || needs.filtered_images) {
+    SurfacePoint placed;
+    const WorldTriangle t = place_hit(scene, ray, hit, h, placed);
+    if (needs.derivatives) {
+      add_differentials(scene, h, t, g);
+      const Vec3 offset(scene.world_offset());
+      g.triangle = {t.p0 + offset, t.p0 + t.e1 + offset, t.p0 + t.e2 + offset};
+    }
+    if (needs.filtered_images && !mesh.corner_uvs.empty() && t.n_face != Vec3(0.0f))
+      g.uv_footprint = uv_footprint_at(scene, h, t, sp);
+  }
   return g;
 }
 

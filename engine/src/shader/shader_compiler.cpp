@@ -65,6 +65,17 @@ std::vector<ShaderReg> roots_of(const ShaderProgram& p) {
   return roots;
 }
 
+/// What the instructions that survived read: Bump's offsets and Wireframe need the
+/// pixel's differentials, image lookups the textures (and, filtered, the UV footprint).
+void add_needs_of_code(ShaderProgram& p) {
+  for (const ShaderInstruction& ins : p.code) {
+    p.needs.derivatives |= ins.op == ShaderOp::BumpEnter || ins.op == ShaderOp::Wireframe;
+    if (ins.op != ShaderOp::TexImage) continue;
+    p.needs.textures = true;
+    p.needs.filtered_images |= p.data[ins.data + 1] != 0.0f;
+  }
+}
+
 }  // namespace
 
 ShaderProgram compile_material_graph(const ShaderGraphDesc& graph, const std::string& material,
@@ -84,6 +95,7 @@ ShaderProgram compile_material_graph(const ShaderGraphDesc& graph, const std::st
   std::vector<ShaderReg> roots = roots_of(p);
   roots.push_back(displaced);
   gc.remove_dead_code(roots);
+  add_needs_of_code(p);
   return std::move(gc.program());
 }
 

@@ -68,6 +68,7 @@ struct ProgramClosure {
 struct ShaderNeeds {
   bool uv = false, generated = false, tangent = false, derivatives = false, object_info = false;
   bool path_state = false, camera = false, textures = false;
+  bool filtered_images = false;  ///< an image looked up over the pixel's footprint
 };
 
 struct ShaderProgram {
