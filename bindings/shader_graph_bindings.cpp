@@ -75,7 +75,10 @@ ShaderSocketDesc to_socket(py::handle h, const std::string& what, std::size_t no
   }
   if (d.contains("from_node")) {
     const Integer index = d["from_node"].cast<Integer>();
-    s.from_node = std::int32_t(to_int(index, {"material", what, "from_node"}, 0, std::int64_t(node_count) - 1));
+    if (!index.fits || index.value < 0 || index.value >= std::int64_t(node_count))
+      throw py::value_error(what + ": linked to node " + (index.fits ? std::to_string(index.value) : "beyond 64 bits") +
+                            ", but the graph has " + std::to_string(node_count) + " nodes");
+    s.from_node = std::int32_t(index.value);
     if (!d.contains("from_output")) throw py::value_error(what + ": a link needs 'from_output'");
     s.from_output = py::str(d["from_output"]);
   }
@@ -100,8 +103,11 @@ ShaderNodeDesc to_node(py::handle h, const std::string& material, std::size_t no
   for (const char* side : {"inputs", "outputs"}) {
     if (!d.contains(side)) continue;
     auto& sockets = std::string(side) == "inputs" ? n.inputs : n.outputs;
-    for (py::handle s : as_sequence(d[side], what + ": " + side))
-      sockets.push_back(to_socket(s, what + ": a socket", node_count));
+    for (py::handle s : as_sequence(d[side], what + ": " + side)) {
+      const py::dict sd = as_dict(s, what + ": a socket");
+      const std::string id = sd.contains("id") ? std::string(py::str(sd["id"])) : std::string("?");
+      sockets.push_back(to_socket(s, what + ": socket '" + id + "'", node_count));
+    }
   }
   return n;
 }
@@ -242,6 +248,7 @@ ShaderGraphDesc to_shader_graph(py::handle graph, const std::string& material) {
   if (!d.contains("nodes") || !d.contains("output"))
     throw py::value_error(where(material, "") + ": a node graph needs 'nodes' and 'output'");
   const py::sequence nodes = as_sequence(d["nodes"], where(material, "") + ": nodes");
+  if (nodes.size() == 0) throw py::value_error(where(material, "") + ": its node graph has no nodes");
   for (py::handle n : nodes) g.nodes.push_back(to_node(n, material, nodes.size()));
   g.output = std::int32_t(to_int(d["output"].cast<Integer>(), {"material", material, "output"}, 0,
                                  std::int64_t(g.nodes.size()) - 1));

@@ -34,6 +34,7 @@ import time
 import warnings
 
 import cases_geometry
+import cases_graphs
 import cases_lights_camera
 import cases_passes
 import cases_random
@@ -42,7 +43,8 @@ import cases_shading
 from fuzz_support import Violation
 from known_failures import KNOWN_FAILURES, KNOWN_SANITIZER_FAILURES
 
-CASE_MODULES = (cases_geometry, cases_lights_camera, cases_shading, cases_passes, cases_session, cases_random)
+CASE_MODULES = (cases_geometry, cases_lights_camera, cases_shading, cases_graphs, cases_passes, cases_session,
+                cases_random)
 # Exceptions the bindings raise on purpose (pybind11 maps std::bad_alloc to MemoryError,
 # std::exception to RuntimeError); any other type means a bug in a binding or a case.
 REFUSALS = (ValueError, TypeError, IndexError, OverflowError, MemoryError, RuntimeError)
