@@ -5,7 +5,8 @@ The scene (built here, 48 x 48 px, 256 samples, both engines matched): under an 
 lamp, a floor whose Diffuse colour is a Combine XYZ of sines of its Object coordinates
 (stripes), a sphere whose Mix Shader of Diffuse and Glossy takes its Fac from the
 Normal coordinate's z through Math nodes, and a card whose Emission strength follows
-its UV (an emitter only BSDF sampling finds). Checks against Cycles at the same
+its UV. And Texture Coordinate's Window on a plane filling a shifted, tilted camera's
+view (perspective and orthographic): every pixel within 0.01 of Cycles'. Checks against Cycles at the same
 settings: the image mean within 2 %, and every 8 x 8 block mean within 3 times Cycles
 against itself at another seed (plus 1 % of the block).
 
@@ -20,6 +21,7 @@ import os
 import sys
 
 import bpy
+import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import strata_test_utils as U  # noqa: E402
@@ -105,8 +107,36 @@ def build_scene():
     return scene
 
 
+def window_scene(projection):
+    """A plane filling a shifted, tilted camera's view, emitting its Window coordinates."""
+    scene = U.empty_scene()
+    U.world(scene, (0.0, 0.0, 0.0))
+
+    def build(nodes, links):
+        emission = nodes.new("ShaderNodeEmission")
+        links.new(nodes.new("ShaderNodeTexCoord").outputs["Window"], emission.inputs["Color"])
+        return emission
+    U.add_mesh(bpy.ops.mesh.primitive_plane_add, "Screen", U.node_material("Window", build), size=20.0)
+    cam = U.camera_above(scene, 6.0, lens=30.0)
+    cam.rotation_euler = (0.3, 0.0, 0.4)
+    cam.data.shift_x = 0.1
+    cam.data.type = projection
+    U.matched_settings.apply(scene, samples=16, seed=0, resolution=(64, 40), threads=2)
+    return scene
+
+
+def check_window(checks):
+    """Texture Coordinate's Window, Cycles' normalised frame coordinates, per pixel."""
+    for projection in ("PERSP", "ORTHO"):
+        scene = window_scene(projection)
+        cycles, strata = U.render_against_cycles(scene, 'STRATA')
+        worst = float(np.abs(cycles[..., :3] - strata[..., :3]).max())
+        checks.check(worst < 0.01, f"Window coordinates ({projection}): largest pixel difference {worst:.4f}")
+
+
 def main():
     checks = U.Checks()
+    check_window(checks)
     scene = build_scene()
     cycles, strata, cycles_other = U.render_with_cycles_noise(scene)
     ratio = strata[..., :3].mean() / cycles[..., :3].mean()

@@ -20,6 +20,27 @@ namespace strata {
 
 namespace {
 
+/// Cycles' worldtondc: Cycles' camera space (`world_to_camera`) to the frame's
+/// normalised coordinates ((0, 0) bottom left, (1, 1) top right), projective for a
+/// perspective camera (x / z at unit distance), as a row-major 4 x 4.
+std::array<float, 16> frame_ndc_transform(const CameraDesc& c, const Affined& world_to_camera) {
+  const double sx = 0.5 / c.half_width, sy = 0.5 / c.half_height;
+  const double ox = (c.half_width - c.shift_x) * sx, oy = (c.half_height - c.shift_y) * sy;
+  const bool persp = c.projection == Projection::Perspective;
+  // Camera space to NDC: x' = sx x + ox w', with w' = z (perspective) or 1.
+  const double proj[16] = {sx, 0, persp ? ox : 0.0, persp ? 0.0 : ox, 0, sy, persp ? oy : 0.0, persp ? 0.0 : oy,
+                           0,  0, 0,              0,              0, 0,  persp ? 1.0 : 0.0, persp ? 0.0 : 1.0};
+  std::array<float, 16> out{};
+  for (int r = 0; r < 4; ++r)
+    for (int k = 0; k < 4; ++k) {
+      double v = proj[4 * r + 3] * (k == 3 ? 1.0 : 0.0);
+      for (int j = 0; j < 3; ++j) v += proj[4 * r + j] * world_to_camera.m[std::size_t(4 * j + k)];
+      out[std::size_t(4 * r + k)] = float(v);
+    }
+  return out;
+}
+
+
 std::string quoted(const std::string& s) { return "'" + s + "'"; }
 
 Rgb to_rgb(const Color3& c) { return {c.r, c.g, c.b}; }
@@ -173,6 +194,7 @@ RenderScene::RenderScene(const SceneDesc& desc, const FilmDesc& film, const Rend
   for (int row = 0; row < 3; ++row) camera.m[4 * row + 2] = -camera.m[4 * row + 2];
   camera_to_world_ = Affine::from(camera);
   world_to_camera_ = Affine::from(camera.inverse());
+  world_to_ndc_ = frame_ndc_transform(desc.camera, camera.inverse());
   add_materials(desc, warnings);
   add_meshes_and_textures(desc, settings, warnings);
   std::vector<EmissiveTriangle> emitters = add_instances(desc);

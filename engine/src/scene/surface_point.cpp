@@ -325,6 +325,7 @@ ShaderGlobals shader_globals_at(const RenderScene& scene, const Ray& ray, const 
   add_object_info(inst, sp, g);
   g.world_to_camera = scene.world_to_camera();
   g.camera_to_world = scene.camera_to_world();
+  g.world_to_ndc = scene.world_to_ndc();
   g.object_position = inst.world_to_object.point(g.P);
   if (mesh.has_generated) {
     const Vec3 p = h.interpolate(mesh.positions[h.tri[0]], mesh.positions[h.tri[1]], mesh.positions[h.tri[2]]);

@@ -72,6 +72,8 @@ class RenderScene {
   /// programs' Camera coordinates.
   const Affine& world_to_camera() const { return world_to_camera_; }
   const Affine& camera_to_world() const { return camera_to_world_; }
+  /// Cycles' worldtondc (Texture Coordinate's Window), row-major, applied with the divide by w.
+  const std::array<float, 16>& world_to_ndc() const { return world_to_ndc_; }
   /// What texture lookups scale the camera's pixel footprint by: pbrt-v4's
   /// max(1/8, 1/sqrt(samples)). Many samples per pixel already average the texture over
   /// the pixel filter; a full-pixel footprint on top blurs it twice, away from Cycles'
@@ -123,6 +125,7 @@ class RenderScene {
   Vec3d world_offset_;
   Camera camera_;
   Affine camera_to_world_, world_to_camera_;
+  std::array<float, 16> world_to_ndc_{};
   std::vector<RenderMesh> meshes_;
   std::vector<RenderInstance> instances_;
   std::vector<std::vector<Vec3>> flattened_positions_;  ///< per instance (RenderSettings::flatten_meshes)
