@@ -7,21 +7,6 @@
 
 namespace strata {
 
-namespace {
-
-/// The closures' pass-through parts: Transparent and Holdout have no lobe.
-SurfaceMasks masks_of(const ClosureDesc* closures, std::size_t count) {
-  SurfaceMasks m;
-  for (std::size_t i = 0; i < count; ++i) {
-    const ClosureDesc& c = closures[i];
-    if (c.type != ClosureType::Transparent && c.type != ClosureType::Holdout) continue;
-    const Rgb part = max(Rgb(c.weight.r * c.color.r, c.weight.g * c.color.g, c.weight.b * c.color.b), Rgb(0.0f));
-    (c.type == ClosureType::Transparent ? m.transparency : m.holdout) += part;
-  }
-  return m;
-}
-
-}  // namespace
 
 void run_material_program(const ShaderProgram& program, ShaderGlobals& g, ProgramShading& out) {
   // Uninitialised on purpose: run_shader writes every register the program uses first.
@@ -31,7 +16,7 @@ void run_material_program(const ShaderProgram& program, ShaderGlobals& g, Progra
   run_shader(program, g, r);
   out.count = closures_at(program, r, out.closures.data(), out.closures.size());
   out.emission = emission_at(program, r);
-  out.masks = masks_of(out.closures.data(), out.count);
+  out.masks = pass_through_of(out.closures.data(), out.count);
   // A material Displacement (Bump Only) moves N itself; a closure's own normal wins.
   out.has_normal = !(g.N == n_before);
   out.normal = g.N;

@@ -7,6 +7,7 @@
 
 #include "strata/core/error.h"
 #include "strata/scene/closure_builder.h"
+#include "strata/scene/shading.h"
 
 namespace strata {
 
@@ -15,8 +16,6 @@ namespace {
 std::string quoted(const std::string& s) { return "'" + s + "'"; }
 
 Rgb to_rgb(const Color3& c) { return {c.r, c.g, c.b}; }
-
-Rgb rgb_product(const Color3& a, const Color3& b) { return {a.r * b.r, a.g * b.g, a.b * b.b}; }
 
 /// A material without BSDF nodes renders as Lambert of its base colour, as Blender's.
 std::vector<ClosureDesc> lambert(const Color3& c) {
@@ -43,11 +42,9 @@ void keep_closures_for_rebuilds(const std::vector<ClosureDesc>& closures, Render
 
 /// Transparent and Holdout nodes have no lobe: what they let through or cut out.
 void add_pass_through(const std::vector<ClosureDesc>& closures, RenderMaterial& m) {
-  for (const ClosureDesc& c : closures)
-    if (c.type == ClosureType::Transparent)
-      m.transparency += max(rgb_product(c.weight, c.color), Rgb(0.0f));
-    else if (c.type == ClosureType::Holdout)
-      m.holdout += max(rgb_product(c.weight, c.color), Rgb(0.0f));
+  const SurfaceMasks masks = pass_through_of(closures.data(), closures.size());
+  m.transparency += masks.transparency;
+  m.holdout += masks.holdout;
 }
 
 RenderMaterial make_material(const std::vector<ClosureDesc>& closures, const Rgb& emission, float pass_index) {

@@ -80,6 +80,17 @@ Bsdf material_bsdf_at(const TextureSet& textures, const RenderMaterial& material
   return build_bsdf(closures.data(), n, blur_alpha);
 }
 
+SurfaceMasks pass_through_of(const ClosureDesc* closures, std::size_t count) {
+  SurfaceMasks m;
+  for (std::size_t i = 0; i < count; ++i) {
+    const ClosureDesc& c = closures[i];
+    if (c.type != ClosureType::Transparent && c.type != ClosureType::Holdout) continue;
+    const Rgb part = max(Rgb(c.weight.r * c.color.r, c.weight.g * c.color.g, c.weight.b * c.color.b), Rgb(0.0f));
+    (c.type == ClosureType::Transparent ? m.transparency : m.holdout) += part;
+  }
+  return m;
+}
+
 SurfaceMasks surface_masks_at(const TextureSet& textures, const RenderMaterial& material, float u, float v,
                               const UvFootprint& footprint) {
   SurfaceMasks masks;

@@ -9,6 +9,8 @@
 #include "strata/math/triangle.h"
 #include "strata/scene/consistent_normal.h"
 #include "strata/scene/shading.h"
+#include "shader/nodes/bump_offsets.h"
+#include "shader/nodes/input_eval.h"
 
 namespace strata {
 
@@ -235,20 +237,6 @@ SurfacePoint make_surface_point(const RenderScene& scene, const Ray& ray, const 
 
 namespace {
 
-/// The transpose of `a`'s 3x3 part times `n` (a world normal taken to object space).
-Vec3 transposed_times(const Affine& a, const Vec3& n) {
-  const auto& m = a.m;
-  return {m[0] * n.x + m[4] * n.y + m[8] * n.z, m[1] * n.x + m[5] * n.y + m[9] * n.z,
-          m[2] * n.x + m[6] * n.y + m[10] * n.z};
-}
-
-/// Cycles' make_orthonormals: the directions its compact differentials (dP) stand for.
-void cycles_orthonormals(const Vec3& n, Vec3& a, Vec3& b) {
-  a = n.x != n.y || n.x != n.z ? Vec3(n.z - n.y, n.x - n.z, n.y - n.x) : Vec3(n.z - n.y, n.x + n.z, -n.y - n.x);
-  a = normalize(a);
-  b = cross(n, a);
-}
-
 /// The smooth normal before it faces the viewer (ng's own side on a flat mesh).
 Vec3 unfaced_smooth_normal(const HitTriangle& h, const SurfacePoint& sp) {
   SurfacePoint tmp = sp;
@@ -273,7 +261,7 @@ void add_differentials(const RenderScene& scene, const HitTriangle& h, const Wor
   const float dp = 0.5f * (length(f.dp_dx) + length(f.dp_dy));
   g.dP = std::isfinite(dp) ? dp : 0.0f;
   Vec3 a, b;
-  cycles_orthonormals(g.Ng, a, b);
+  shader::vector_ops::make_orthonormals(g.Ng, a, b);
   offset_changes(h, t, a * g.dP, g.dbary_dx, g.generated_dx);
   offset_changes(h, t, b * g.dP, g.dbary_dy, g.generated_dy);
   if (h.mesh.corner_uvs.empty()) return;
@@ -337,7 +325,7 @@ ShaderGlobals shader_globals_at(const RenderScene& scene, const Ray& ray, const 
     SurfacePoint unfaced = sp;
     const Vec3 n_object = interpolate_normal(h, unfaced);
     g.object_normal = mesh.corner_normals.empty()
-                          ? normalize(transposed_times(inst.object_to_world, sp.front_face ? sp.ng : -sp.ng))
+                          ? shader::input_ops::transposed_normal(inst.object_to_world, sp.front_face ? sp.ng : -sp.ng)
                           : n_object;
     add_uv_tangent(h, g);
   }

@@ -95,6 +95,14 @@ class NodeCompiler {
   ShaderReg in_float(const std::string& id, float fallback = 0) { return in(id, SocketType::Float, Vec3(fallback)); }
   ShaderReg in_vector(const std::string& id) { return in(id, SocketType::Vector); }
   ShaderReg in_color(const std::string& id) { return in(id, SocketType::Color); }
+  /// Whether any node of the graph reads this node's output `id` (Cycles computes some
+  /// outputs only then, and an image's alpha association depends on it).
+  bool output_read(const std::string& id) const {
+    for (const ShaderNodeDesc& n : c_.graph().nodes)
+      for (const ShaderSocketDesc& s : n.inputs)
+        if (s.from_node == node_ && s.from_output == id) return true;
+    return false;
+  }
   bool linked(const std::string& id) const {
     const ShaderSocketDesc* s = node().input(id);
     return s != nullptr && s->linked();

@@ -19,6 +19,10 @@ Bsdf material_bsdf_at(const TextureSet& textures, const RenderMaterial& material
 struct SurfaceMasks {
   Rgb transparency{0.0f}, holdout{0.0f};
 };
+/// What constant closures let through and hold out: Transparent and Holdout nodes,
+/// weight x colour each, negative parts dropped.
+SurfaceMasks pass_through_of(const ClosureDesc* closures, std::size_t count);
+
 SurfaceMasks surface_masks_at(const TextureSet& textures, const RenderMaterial& material, float u, float v,
                               const UvFootprint& footprint);
 

@@ -9,19 +9,11 @@ namespace strata::shader {
 
 namespace {
 
-/// Whether any node of the graph reads output `id` of node `node`.
-bool output_read(const ShaderGraphDesc& g, int node, const std::string& id) {
-  for (const ShaderNodeDesc& n : g.nodes)
-    for (const ShaderSocketDesc& s : n.inputs)
-      if (s.from_node == node && s.from_output == id) return true;
-  return false;
-}
-
 /// Cycles gives an image's colour premultiplied by its alpha unless the node's Alpha
 /// output is read too, or the image's alpha is not associated with its colour.
-bool associated_alpha(NodeCompiler& c, int node) {
+bool associated_alpha(NodeCompiler& c) {
   const std::string mode = c.setting("image.alpha_mode", "STRAIGHT");
-  return !output_read(c.compiler().graph(), node, "Alpha") && mode != "CHANNEL_PACKED" && mode != "NONE" &&
+  return !c.output_read("Alpha") && mode != "CHANNEL_PACKED" && mode != "NONE" &&
          c.number("image.is_data") == 0;
 }
 
@@ -40,7 +32,7 @@ ShaderReg coordinates(NodeCompiler& c, bool& at_uv) {
   return texture_vector(c, TexCoordOutput::UV);
 }
 
-void compile_image(NodeCompiler& c, int node) {
+void compile_image(NodeCompiler& c) {
   const double index = c.number("image", -1);
   if (!(index >= 0 && index < double(c.compiler().texture_count()))) {
     // Cycles shows an Image Texture without a usable image in pink.
@@ -53,7 +45,7 @@ void compile_image(NodeCompiler& c, int node) {
   ins.op = ShaderOp::TexImage;
   ins.in[0] = coordinates(c, at_uv);
   ins.mode = std::uint8_t(projection_of(c));
-  ins.mode2 = associated_alpha(c, node) ? 1 : 0;
+  ins.mode2 = associated_alpha(c) ? 1 : 0;
   // Filtered over the pixel's footprint only where the footprint is the lookup's own.
   const bool filtered = at_uv && ins.mode == std::uint8_t(ImageProjection::Flat);
   ins.data = c.compiler().add_data({float(index), filtered ? 1.0f : 0.0f});
@@ -67,7 +59,7 @@ void compile_image(NodeCompiler& c, int node) {
 
 bool compile_image_node(NodeCompiler& c) {
   if (c.node().type != "ShaderNodeTexImage") return false;
-  compile_image(c, c.index());
+  compile_image(c);
   return true;
 }
 

@@ -16,25 +16,12 @@ std::uint8_t dimensions_of(NodeCompiler& c, const std::string& key) {
   return std::uint8_t(mode_of(c, key, kDimensions) + 1);
 }
 
-/// Whether a node of the graph reads this node's output `id` (Cycles computes some
-/// outputs, such as Noise's colour, only then).
-bool output_read(NodeCompiler& c, const std::string& id) {
-  const ShaderGraphDesc& graph = c.compiler().graph();
-  for (const ShaderNodeDesc& n : graph.nodes) {
-    for (const ShaderSocketDesc& s : n.inputs) {
-      if (s.linked() && s.from_output == id && std::size_t(s.from_node) < graph.nodes.size() &&
-          &graph.nodes[std::size_t(s.from_node)] == &c.node())
-        return true;
-    }
-  }
-  return false;
-}
 
 void compile_noise(NodeCompiler& c) {
   ShaderInstruction ins;
   ins.op = ShaderOp::TexNoise;
   ins.mode = dimensions_of(c, "noise_dimensions");
-  ins.mode2 = output_read(c, "Color") ? 1 : 0;
+  ins.mode2 = c.output_read("Color") ? 1 : 0;
   ins.in[0] = texture_vector(c);
   ins.in[1] = c.in_float("W");
   ins.in[2] = c.in_float("Scale", 5.0f);
